@@ -1,0 +1,101 @@
+//! `anticipator train`: train the network on the paper's 333 patterns and
+//! write the model and the training curve.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::net::{EpochStats, ModelFile, TrainConfig, Trainer, TrainingInfo, TrainingSet};
+use crate::{Error, Result};
+
+/// What `train` was asked to do.
+#[derive(Clone, Debug)]
+pub struct TrainJob {
+    /// The training parameters.
+    pub config: TrainConfig,
+    /// Where to write the model (`.ron` or `.json`).
+    pub out: Option<PathBuf>,
+    /// Where to write the curve (`epoch,rms,max`).
+    pub curve: Option<PathBuf>,
+}
+
+/// What `train --json` prints.
+#[derive(Clone, Debug, Serialize)]
+pub struct TrainSummary {
+    /// Training patterns (333).
+    pub patterns: usize,
+    /// Epochs run.
+    pub epochs: usize,
+    /// Final maximum absolute normalised error.
+    pub max_error: f64,
+    /// Final RMS normalised error.
+    pub rms_error: f64,
+    /// Whether the maximum error reached the target.
+    pub reached_target: bool,
+    /// Host wall-clock seconds spent training.
+    pub seconds: f64,
+    /// Where the model was written, if anywhere.
+    pub model_path: Option<PathBuf>,
+    /// The model itself.
+    pub model: ModelFile,
+}
+
+/// Trains the paper's network; `progress` is called after every epoch.
+pub fn train_paper_network(
+    config: &TrainConfig,
+    progress: impl FnMut(&EpochStats),
+) -> Result<(ModelFile, crate::net::TrainOutcome)> {
+    let set = TrainingSet::paper();
+    let trainer = Trainer::new(config.clone())?;
+    let outcome = trainer.run(&set, progress);
+    let info = TrainingInfo {
+        seed: config.seed,
+        epochs: outcome.epochs as u64,
+        max_error: outcome.max_error,
+        rms_error: outcome.rms_error,
+        learning_rate: Some(config.learning_rate),
+        target_error: Some(config.target_error),
+        init_scale: Some(config.init_scale),
+        patterns: Some(set.len() as u64),
+        generator: Some("splitmix64".into()),
+    };
+    let file = ModelFile::new(&outcome.network, set.rho, Some(info));
+    Ok((file, outcome))
+}
+
+/// Runs the job: trains, writes what was asked, returns the summary.
+pub fn run(job: &TrainJob, progress: impl FnMut(&EpochStats)) -> Result<TrainSummary> {
+    // Fail on an unwritable extension before spending the training time.
+    if let Some(out) = &job.out {
+        ModelFile::new(&crate::net::Network::zeros(&[3, 1])?, 1.0, None).to_text(out)?;
+    }
+    let start = Instant::now();
+    let (model, outcome) = train_paper_network(&job.config, progress)?;
+    let seconds = start.elapsed().as_secs_f64();
+    if let Some(out) = &job.out {
+        model.save(out)?;
+    }
+    if let Some(curve) = &job.curve {
+        write_curve(curve, &outcome.curve)?;
+    }
+    Ok(TrainSummary {
+        patterns: TrainingSet::paper().len(),
+        epochs: outcome.epochs,
+        max_error: outcome.max_error,
+        rms_error: outcome.rms_error,
+        reached_target: outcome.reached_target,
+        seconds,
+        model_path: job.out.clone(),
+        model,
+    })
+}
+
+/// Writes `epoch,rms,max` rows.
+pub fn write_curve(path: &Path, curve: &[EpochStats]) -> Result<()> {
+    let mut text = String::from("epoch,rms,max\n");
+    for s in curve {
+        text.push_str(&format!("{},{},{}\n", s.epoch, s.rms, s.max));
+    }
+    std::fs::write(path, text).map_err(|e| Error::io(path, e))
+}

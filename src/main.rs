@@ -1,0 +1,214 @@
+//! The `anticipator` command line: parses flags into the library's validated
+//! jobs, runs them, prints the result. No logic of its own lives here.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand, ValueEnum};
+
+use anticipator::app;
+use anticipator::net::{ModelFile, TrainConfig};
+use anticipator::predict::Rho;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "anticipator",
+    version,
+    about = "Trajectory prediction (Payeur et al. 1995) and neural-chip emulation"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Train the 3-20-20-1 network on the paper's 333 patterns.
+    Train(TrainArgs),
+    /// Predict position, velocity and acceleration from a measurement CSV.
+    Predict(PredictArgs),
+}
+
+#[derive(clap::Args, Debug)]
+struct TrainArgs {
+    /// Seed of the initial weights and presentation orders.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Stop when the maximum absolute normalised error is at most this.
+    #[arg(long, default_value_t = 0.02)]
+    target_error: f64,
+    /// Stop after this many epochs at the latest.
+    #[arg(long, default_value_t = 22_000)]
+    max_epochs: usize,
+    /// Learning rate of the per-pattern updates.
+    #[arg(long, default_value_t = 0.1)]
+    learning_rate: f64,
+    /// Initial weights are uniform in [-init-scale, init-scale).
+    #[arg(long, default_value_t = 1.0)]
+    init_scale: f64,
+    /// Hidden layer sizes, comma separated.
+    #[arg(long, value_delimiter = ',', default_value = "20,20")]
+    hidden: Vec<usize>,
+    /// Write the model here (.ron or .json).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Write the training curve (epoch,rms,max) here as CSV.
+    #[arg(long)]
+    curve: Option<PathBuf>,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum MethodArg {
+    Network,
+    Cubic,
+    ExactCubic,
+}
+
+#[derive(clap::Args, Debug)]
+struct PredictArgs {
+    /// The trained model (.ron or .json); the built-in default model if omitted.
+    #[arg(long)]
+    model: Option<PathBuf>,
+    /// Measurement CSV: t,x,y,theta or t,x,y,z,theta,phi,psi.
+    #[arg(long)]
+    input: PathBuf,
+    /// Write predictions here instead of standard output.
+    #[arg(long)]
+    output: Option<PathBuf>,
+    /// The displacement map.
+    #[arg(long, value_enum, default_value = "network")]
+    method: MethodArg,
+    /// Periods ahead, by iterating the one-period prediction.
+    #[arg(long, default_value_t = 1)]
+    horizon: usize,
+    /// Normalisation of the position modules' inputs (default: the model's rho).
+    #[arg(long)]
+    rho_position: Option<f64>,
+    /// Normalisation of the velocity modules' inputs (default: the model's rho).
+    #[arg(long)]
+    rho_velocity: Option<f64>,
+    /// Normalisation of the acceleration modules' inputs (default: the model's rho).
+    #[arg(long)]
+    rho_acceleration: Option<f64>,
+}
+
+fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(len);
+    if let Ok(style) = indicatif::ProgressStyle::with_template(&format!(
+        "{what} {{bar:40}} {{pos}}/{{len}} {{msg}} eta {{eta}}"
+    )) {
+        bar.set_style(style);
+    }
+    bar
+}
+
+fn train(args: TrainArgs) -> Result<()> {
+    let mut shape = vec![3];
+    shape.extend(&args.hidden);
+    shape.push(1);
+    let job = app::train::TrainJob {
+        config: TrainConfig {
+            shape,
+            seed: args.seed,
+            learning_rate: args.learning_rate,
+            target_error: args.target_error,
+            max_epochs: args.max_epochs,
+            init_scale: args.init_scale,
+        },
+        out: args.out,
+        curve: args.curve,
+    };
+    let bar = progress_bar(args.max_epochs as u64, "training");
+    let summary = app::train::run(&job, |s| {
+        if s.epoch % 64 == 0 {
+            bar.set_position(s.epoch as u64);
+            bar.set_message(format!("max {:.4} rms {:.4}", s.max, s.rms));
+        }
+    })?;
+    bar.finish_and_clear();
+    if args.json {
+        println!("{}", serde_json::to_string(&summary)?);
+    } else {
+        println!(
+            "{} patterns, {} epochs, max error {:.6}, rms error {:.6}, target {} {}, {:.2} s",
+            summary.patterns,
+            summary.epochs,
+            summary.max_error,
+            summary.rms_error,
+            job.config.target_error,
+            if summary.reached_target {
+                "reached"
+            } else {
+                "NOT reached"
+            },
+            summary.seconds
+        );
+        if let Some(p) = &summary.model_path {
+            println!("model written to {}", p.display());
+        }
+    }
+    Ok(())
+}
+
+fn predict(args: PredictArgs) -> Result<()> {
+    let (file, network) = match &args.model {
+        Some(path) => ModelFile::load(path)?,
+        None => anticipator::net::default_model()?,
+    };
+    let rho = Rho {
+        position: args.rho_position.unwrap_or(file.rho),
+        velocity: args.rho_velocity.unwrap_or(file.rho),
+        acceleration: args.rho_acceleration.unwrap_or(file.rho),
+    };
+    let job = app::predict::PredictJob {
+        input: args.input,
+        method: match args.method {
+            MethodArg::Network => app::predict::Method::Network,
+            MethodArg::Cubic => app::predict::Method::Cubic,
+            MethodArg::ExactCubic => app::predict::Method::ExactCubic,
+        },
+        network: Some(network),
+        rho,
+        horizon: args.horizon,
+    };
+    let (m, rows) = app::predict::run(&job)?;
+    match &args.output {
+        Some(path) => {
+            let f = std::fs::File::create(path)
+                .with_context(|| format!("creating {}", path.display()))?;
+            anticipator::motion::write_predictions_csv(std::io::BufWriter::new(f), m.kind, &rows)?;
+        }
+        None => {
+            anticipator::motion::write_predictions_csv(std::io::stdout().lock(), m.kind, &rows)?
+        }
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Train(a) => train(a),
+        Command::Predict(a) => predict(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            if let Some(io) = e.downcast_ref::<std::io::Error>()
+                && io.kind() == std::io::ErrorKind::BrokenPipe
+            {
+                return ExitCode::SUCCESS;
+            }
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

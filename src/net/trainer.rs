@@ -1,0 +1,296 @@
+//! Per-pattern backpropagation as the paper trains: every pattern once per
+//! epoch, in a fresh random order, plain gradient descent on
+//! `E = (t - o)^2 / 2`, no momentum; the error over all patterns is measured
+//! after every epoch and training stops once its maximum is at most the
+//! target, or at the epoch cap.
+//!
+//! The arithmetic follows the C peer in `shared/peers/` operation for
+//! operation (same initial draws, same presentation orders, same order of
+//! every sum), so that the two can be compared; only the sigmoid is our own
+//! (see [`super::activation`]).
+
+use super::network::{Layer, Network};
+use super::rng::SplitMix64;
+use super::training_set::TrainingSet;
+use crate::{Error, Result};
+
+/// What to train and how.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrainConfig {
+    /// Layer sizes, inputs first (the paper's `[3, 20, 20, 1]`).
+    pub shape: Vec<usize>,
+    /// Seed of the initial weights and of the presentation orders.
+    pub seed: u64,
+    /// Learning rate.
+    pub learning_rate: f64,
+    /// Stop when the maximum absolute normalised error is at most this.
+    pub target_error: f64,
+    /// Stop after this many epochs at the latest.
+    pub max_epochs: usize,
+    /// Initial weights and biases are uniform in `[-init_scale, init_scale)`.
+    pub init_scale: f64,
+}
+
+impl Default for TrainConfig {
+    fn default() -> Self {
+        TrainConfig {
+            shape: Network::PAPER_SHAPE.to_vec(),
+            seed: 1,
+            learning_rate: 0.1,
+            target_error: 0.02,
+            max_epochs: 22_000,
+            init_scale: 1.0,
+        }
+    }
+}
+
+impl TrainConfig {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |field: &str, message: String| Err(Error::invalid("training", field, message));
+        if !(self.learning_rate.is_finite() && self.learning_rate > 0.0) {
+            return bad(
+                "learning_rate",
+                format!("{} is not a positive number", self.learning_rate),
+            );
+        }
+        if !(self.target_error.is_finite() && self.target_error >= 0.0) {
+            return bad(
+                "target_error",
+                format!("{} is not a non-negative number", self.target_error),
+            );
+        }
+        if !(self.init_scale.is_finite() && self.init_scale > 0.0) {
+            return bad(
+                "init_scale",
+                format!("{} is not a positive number", self.init_scale),
+            );
+        }
+        Network::zeros(&self.shape).map(|_| ())
+    }
+}
+
+/// The error over the training set after one epoch.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EpochStats {
+    /// Epochs done (0 before training).
+    pub epoch: usize,
+    /// Root-mean-square normalised error.
+    pub rms: f64,
+    /// Maximum absolute normalised error.
+    pub max: f64,
+}
+
+/// The result of a training run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrainOutcome {
+    /// The trained network.
+    pub network: Network,
+    /// Epochs run.
+    pub epochs: usize,
+    /// Final RMS error.
+    pub rms_error: f64,
+    /// Final maximum error.
+    pub max_error: f64,
+    /// Whether the maximum error reached the target.
+    pub reached_target: bool,
+    /// The error after every epoch, from epoch 0.
+    pub curve: Vec<EpochStats>,
+}
+
+/// A network being trained, with its scratch buffers.
+#[derive(Clone, Debug)]
+pub struct Trainer {
+    config: TrainConfig,
+    network: Network,
+    rng: SplitMix64,
+    order: Vec<usize>,
+    /// `activations[0]` is the input; `activations[k + 1]` layer `k`'s output.
+    activations: Vec<Vec<f64>>,
+    /// `deltas[k]`: error terms of layer `k`'s units.
+    deltas: Vec<Vec<f64>>,
+}
+
+impl Trainer {
+    /// A trainer with weights drawn from the seed (layer by layer: weights
+    /// row by row, then biases, as the C peer draws them).
+    pub fn new(config: TrainConfig) -> Result<Self> {
+        config.validate()?;
+        let mut network = Network::zeros(&config.shape)?;
+        let mut rng = SplitMix64::new(config.seed);
+        for layer in network.layers_mut() {
+            for i in 0..layer.outputs() {
+                for j in 0..layer.inputs() {
+                    layer.set_weight(i, j, rng.next_symmetric(config.init_scale));
+                }
+            }
+            for b in layer.biases_mut() {
+                *b = rng.next_symmetric(config.init_scale);
+            }
+        }
+        let activations = config.shape.iter().map(|&n| vec![0.0; n]).collect();
+        let deltas = config.shape[1..].iter().map(|&n| vec![0.0; n]).collect();
+        Ok(Trainer {
+            config,
+            network,
+            rng,
+            order: Vec::new(),
+            activations,
+            deltas,
+        })
+    }
+
+    /// The network as it stands.
+    pub fn network(&self) -> &Network {
+        &self.network
+    }
+
+    /// One epoch: shuffle the presentation order, then one update per pattern.
+    pub fn epoch(&mut self, set: &TrainingSet) {
+        if self.order.len() != set.len() {
+            self.order = (0..set.len()).collect();
+        }
+        self.rng.shuffle(&mut self.order);
+        let lr = self.config.learning_rate;
+        for n in 0..self.order.len() {
+            let p = set.patterns[self.order[n]];
+            train_pattern(
+                &mut self.network,
+                &mut self.activations,
+                &mut self.deltas,
+                &p.inputs,
+                p.target,
+                lr,
+            );
+        }
+    }
+
+    /// RMS and maximum absolute error over `set`.
+    pub fn evaluate(&self, set: &TrainingSet) -> EpochStats {
+        let (rms, max) = evaluate(&self.network, set);
+        EpochStats { epoch: 0, rms, max }
+    }
+
+    /// Trains until the target or the cap, calling `on_epoch` after every
+    /// epoch (and once before the first, for epoch 0).
+    pub fn run(mut self, set: &TrainingSet, mut on_epoch: impl FnMut(&EpochStats)) -> TrainOutcome {
+        let mut curve = Vec::new();
+        let mut stats = self.evaluate(set);
+        on_epoch(&stats);
+        curve.push(stats);
+        let mut epochs = 0;
+        while stats.max > self.config.target_error && epochs < self.config.max_epochs {
+            self.epoch(set);
+            epochs += 1;
+            stats = EpochStats {
+                epoch: epochs,
+                ..self.evaluate(set)
+            };
+            on_epoch(&stats);
+            curve.push(stats);
+        }
+        TrainOutcome {
+            network: self.network,
+            epochs,
+            rms_error: stats.rms,
+            max_error: stats.max,
+            reached_target: stats.max <= self.config.target_error,
+            curve,
+        }
+    }
+}
+
+/// One backpropagation step on one pattern.
+#[inline]
+fn train_pattern(
+    network: &mut Network,
+    activations: &mut [Vec<f64>],
+    deltas: &mut [Vec<f64>],
+    input: &[f64; 3],
+    target: f64,
+    lr: f64,
+) {
+    let layers = network.layers_mut();
+    let n = layers.len();
+    activations[0].copy_from_slice(input);
+    for k in 0..n {
+        let (before, after) = activations.split_at_mut(k + 1);
+        layers[k].forward(&before[k], &mut after[0]);
+    }
+    let o = activations[n][0];
+    deltas[n - 1][0] = (target - o) * 0.5 * (1.0 - o * o);
+    for k in (1..n).rev() {
+        let (lower, upper) = deltas.split_at_mut(k);
+        back_propagate(&layers[k], &upper[0], &activations[k], &mut lower[k - 1]);
+    }
+    for k in 0..n {
+        update(&mut layers[k], &deltas[k], &activations[k], lr);
+    }
+}
+
+/// `delta_below[j] = (sum_i w_ij delta[i]) f'(h_j)`.
+#[inline(always)]
+fn back_propagate(layer: &Layer, delta: &[f64], below: &[f64], delta_below: &mut [f64]) {
+    let o = layer.outputs();
+    for ((column, &h), d) in layer
+        .weights_by_input()
+        .chunks_exact(o)
+        .zip(below)
+        .zip(delta_below.iter_mut())
+    {
+        let mut s = 0.0;
+        for (&w, &di) in column.iter().zip(delta) {
+            s += w * di;
+        }
+        *d = s * 0.5 * (1.0 - h * h);
+    }
+}
+
+/// `w_ij += (lr delta_i) x_j`, `b_i += lr delta_i`.
+#[inline(always)]
+fn update(layer: &mut Layer, delta: &[f64], input: &[f64], lr: f64) {
+    let o = layer.outputs();
+    let mut g = [0.0; 64];
+    let g = if o <= 64 {
+        &mut g[..o]
+    } else {
+        return update_wide(layer, delta, input, lr);
+    };
+    for (gi, &d) in g.iter_mut().zip(delta) {
+        *gi = lr * d;
+    }
+    for (column, &x) in layer.weights_by_input_mut().chunks_exact_mut(o).zip(input) {
+        for (w, &gi) in column.iter_mut().zip(g.iter()) {
+            *w += gi * x;
+        }
+    }
+    for (b, &gi) in layer.biases_mut().iter_mut().zip(g.iter()) {
+        *b += gi;
+    }
+}
+
+#[cold]
+fn update_wide(layer: &mut Layer, delta: &[f64], input: &[f64], lr: f64) {
+    let o = layer.outputs();
+    let g: Vec<f64> = delta.iter().map(|&d| lr * d).collect();
+    for (column, &x) in layer.weights_by_input_mut().chunks_exact_mut(o).zip(input) {
+        for (w, &gi) in column.iter_mut().zip(&g) {
+            *w += gi * x;
+        }
+    }
+    for (b, &gi) in layer.biases_mut().iter_mut().zip(&g) {
+        *b += gi;
+    }
+}
+
+/// RMS and maximum absolute error of `network` over `set`.
+pub fn evaluate(network: &Network, set: &TrainingSet) -> (f64, f64) {
+    let mut se = 0.0;
+    let mut max: f64 = 0.0;
+    for p in &set.patterns {
+        let e = p.target - network.forward(p.inputs);
+        se += e * e;
+        max = max.max(e.abs());
+    }
+    ((se / set.len() as f64).sqrt(), max)
+}

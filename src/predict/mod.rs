@@ -1,0 +1,39 @@
+//! The paper's mathematics: the window of the six latest samples, the
+//! conditioning modules of Appendix B, the cubic displacement maps of
+//! Appendix A, and the predictor that runs them over every degree of freedom.
+//!
+//! Everything here is plain `f64`: it is the reference against which every
+//! hardware model is measured. The network lives in [`crate::net`] and plugs
+//! in through [`DisplacementMap`]; nothing here knows about it.
+
+pub mod conditioning;
+pub mod cubic;
+pub mod predictor;
+pub mod window;
+
+pub use conditioning::{Quantity, Rho, RhoTable};
+pub use cubic::{ExactCubic, PaperCubic};
+pub use predictor::{FloatPredictor, Prediction, StreamingPredictor};
+pub use window::{Dof, ObjectKind, WINDOW_LEN, Window};
+
+/// A map from three normalised differences `(d1, d2, d3)` (latest first) to
+/// the normalised difference expected over the next sampling period.
+///
+/// The paper's cubic model, the exact cubic extrapolation and the trained
+/// network all implement it, so one conditioning module serves them all.
+pub trait DisplacementMap {
+    /// The predicted next difference, in the same normalised units as the inputs.
+    fn displacement(&self, inputs: [f64; 3]) -> f64;
+}
+
+impl<M: DisplacementMap + ?Sized> DisplacementMap for &M {
+    fn displacement(&self, inputs: [f64; 3]) -> f64 {
+        (**self).displacement(inputs)
+    }
+}
+
+impl<M: DisplacementMap + ?Sized> DisplacementMap for Box<M> {
+    fn displacement(&self, inputs: [f64; 3]) -> f64 {
+        (**self).displacement(inputs)
+    }
+}
