@@ -35,6 +35,7 @@
 
 pub mod app;
 pub mod error;
+pub mod hardware;
 pub mod motion;
 pub mod net;
 pub mod predict;

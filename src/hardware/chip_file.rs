@@ -1,0 +1,334 @@
+//! Chip files: one RON file per part under `chips/`, read with serde
+//! (unknown fields refused, the kind of part an externally tagged enum).
+//!
+//! ```ron
+//! ChipFile(
+//!     name: "TI TMS320C25",
+//!     vendor: "Texas Instruments",
+//!     summary: "16-bit fixed-point DSP, 100 ns cycle",
+//!     part: Dsp(( /* the kind's own fields, see its module */ )),
+//!     parts: Exactly(1),
+//!     host: None,
+//!     sources: {
+//!         "dsp.cycle_ns": (kind: DataSheet, confidence: High, reference: "TI SPRS010"),
+//!     },
+//! )
+//! ```
+//!
+//! Every number in `part`, `parts` and `host` must have an entry in
+//! `sources` (the entry for a path covers everything below it), saying where
+//! it comes from and how sure we are: loading refuses a file with a number
+//! of unknown origin. Syntax and type errors are reported as `file:line:col`,
+//! bad values by their field path (`dsp.accumulator_bits`).
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use super::host::HostSpec;
+use crate::{Error, Result};
+
+/// The kind of part and its parameters.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Part {
+    /// An analog neural array (Intel 80170NX ETANN-like).
+    AnalogArray(super::analog::AnalogArraySpec),
+    /// A cascadable digital neural unit (Neural Semiconductor CNU3232S-like).
+    DigitalNeuralUnit(super::digital::DigitalUnitSpec),
+    /// A digital signal processor (TMS320 family).
+    Dsp(super::dsp::DspSpec),
+}
+
+impl Part {
+    /// The prefix of this kind's field paths (`analog`, `digital`, `dsp`).
+    pub fn path_prefix(&self) -> &'static str {
+        match self {
+            Part::AnalogArray(_) => "analog",
+            Part::DigitalNeuralUnit(_) => "digital",
+            Part::Dsp(_) => "dsp",
+        }
+    }
+}
+
+/// How many parts the deployment uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Parts {
+    /// Exactly this many (modules are split between them).
+    Exactly(u32),
+    /// As many as the mapping needs, up to this many.
+    AsNeeded(u32),
+}
+
+impl Parts {
+    /// The largest number of parts allowed.
+    pub fn max(&self) -> u32 {
+        match *self {
+            Parts::Exactly(n) | Parts::AsNeeded(n) => n,
+        }
+    }
+}
+
+/// Where a number comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum SourceKind {
+    /// The part's data sheet or user's guide.
+    DataSheet,
+    /// The 1995 paper.
+    Paper,
+    /// A credible secondary source (survey, wiki, users' paper, emulator).
+    Secondary,
+    /// Computed from other numbers (the derivation in `reference`).
+    Derived,
+    /// Our assumption where no source was found (the reason in `reference`).
+    Assumed,
+}
+
+/// How sure we are of a number.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Confidence {
+    /// Stated by a primary source.
+    High,
+    /// Stated by a secondary source, or a primary one that may be imprecise.
+    Medium,
+    /// Recalled, weakly sourced, or assumed.
+    Low,
+}
+
+/// The provenance of one number (or of every number below a path).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Source {
+    /// Where it comes from.
+    pub kind: SourceKind,
+    /// How sure we are.
+    pub confidence: Confidence,
+    /// The document, page or derivation.
+    pub reference: String,
+}
+
+/// A chip file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChipFile {
+    /// Part name (`TI TMS320C25`).
+    pub name: String,
+    /// Maker.
+    pub vendor: String,
+    /// One line for reports.
+    pub summary: String,
+    /// The kind of part and its parameters.
+    pub part: Part,
+    /// How many of it the deployment uses.
+    pub parts: Parts,
+    /// The processor that runs what the part cannot (conditioning beside a
+    /// neural chip); `None` where the part does everything.
+    #[serde(default)]
+    pub host: Option<HostSpec>,
+    /// Provenance of every number, by field path.
+    pub sources: BTreeMap<String, Source>,
+}
+
+/// A chip file as loaded: its contents and where it came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadedChip {
+    /// The file.
+    pub path: PathBuf,
+    /// Its contents, validated.
+    pub chip: ChipFile,
+}
+
+impl ChipFile {
+    /// Parses `text` (no validation); `path` names the file in errors.
+    pub fn parse(text: &str, path: &Path) -> Result<Self> {
+        ron::from_str(text).map_err(|e| Error::Parse {
+            path: path.to_path_buf(),
+            location: format!("{}:{}", e.span.start.line, e.span.start.col),
+            message: e.code.to_string(),
+        })
+    }
+
+    /// Reads, parses and validates a chip file.
+    pub fn load(path: &Path) -> Result<LoadedChip> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let chip = Self::parse(&text, path)?;
+        chip.validate(&path.display().to_string())?;
+        Ok(LoadedChip {
+            path: path.to_path_buf(),
+            chip,
+        })
+    }
+
+    /// Checks every value's range and that every number has a source.
+    pub fn validate(&self, source: &str) -> Result<()> {
+        if self.name.trim().is_empty() {
+            return Err(Error::invalid(source, "name", "empty"));
+        }
+        if self.parts.max() == 0 {
+            return Err(Error::invalid(
+                source,
+                "parts",
+                "0 parts: at least one is needed",
+            ));
+        }
+        match &self.part {
+            Part::AnalogArray(s) => s.validate(source, "analog")?,
+            Part::DigitalNeuralUnit(s) => s.validate(source, "digital")?,
+            Part::Dsp(s) => s.validate(source, "dsp")?,
+        }
+        if let Some(h) = &self.host {
+            h.validate(source, "host")?;
+        }
+        for (path, s) in &self.sources {
+            if s.reference.trim().is_empty() {
+                return Err(Error::invalid(
+                    source,
+                    format!("sources.\"{path}\".reference"),
+                    "empty: say where the number comes from",
+                ));
+            }
+        }
+        self.check_sources(source)
+    }
+
+    /// Every numeric leaf of `part`, `parts` and `host` must be covered by a
+    /// `sources` entry for its path or a prefix of it.
+    fn check_sources(&self, source: &str) -> Result<()> {
+        let mut numbers = Vec::new();
+        let part =
+            serde_json::to_value(&self.part).map_err(|e| Error::Unsupported(e.to_string()))?;
+        // Externally tagged: {"Dsp": {...}} -> "dsp.<field>".
+        if let serde_json::Value::Object(m) = &part {
+            for v in m.values() {
+                numeric_paths(v, self.part.path_prefix().to_string(), &mut numbers);
+            }
+        }
+        numbers.push("parts".to_string());
+        if let Some(h) = &self.host {
+            let v = serde_json::to_value(h).map_err(|e| Error::Unsupported(e.to_string()))?;
+            numeric_paths(&v, "host".to_string(), &mut numbers);
+        }
+        for path in numbers {
+            if !self.has_source(&path) {
+                return Err(Error::invalid(
+                    source,
+                    format!("sources.\"{path}\""),
+                    "missing: every number needs its source and confidence (an entry for this path or a parent)",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether `path` or one of its parents has a source.
+    pub fn has_source(&self, path: &str) -> bool {
+        let mut p = path;
+        loop {
+            if self.sources.contains_key(p) {
+                return true;
+            }
+            match p.rfind(['.', '[']) {
+                Some(i) => p = &p[..i],
+                None => return false,
+            }
+        }
+    }
+
+    /// The source recorded for `path` (or its nearest parent).
+    pub fn source_of(&self, path: &str) -> Option<&Source> {
+        let mut p = path;
+        loop {
+            if let Some(s) = self.sources.get(p) {
+                return Some(s);
+            }
+            p = &p[..p.rfind(['.', '['])?];
+        }
+    }
+}
+
+fn numeric_paths(v: &serde_json::Value, path: String, out: &mut Vec<String>) {
+    match v {
+        serde_json::Value::Number(_) => out.push(path),
+        serde_json::Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                numeric_paths(x, format!("{path}[{i}]"), out);
+            }
+        }
+        serde_json::Value::Object(m) => {
+            for (k, x) in m {
+                // Enum variants serialise as {"Variant": ...}: keep the path flat.
+                let child = if k.chars().next().is_some_and(char::is_uppercase) {
+                    path.clone()
+                } else {
+                    format!("{path}.{k}")
+                };
+                numeric_paths(x, child, out);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// Every `.ron` file in `dir`, sorted by name.
+pub fn chip_files_in(dir: &Path) -> Result<Vec<PathBuf>> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| Error::io(dir, e))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
+/// Range checks shared by every kind of part; `path` is the dotted field path.
+pub mod check {
+    use crate::{Error, Result};
+
+    /// `value` must lie in `lo..=hi`.
+    pub fn int_in(source: &str, path: &str, value: u64, lo: u64, hi: u64) -> Result<()> {
+        if value < lo || value > hi {
+            return Err(Error::invalid(
+                source,
+                path,
+                format!("{value} is out of range {lo}..={hi}"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// `value` must be finite and strictly positive.
+    pub fn positive(source: &str, path: &str, value: f64) -> Result<()> {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(Error::invalid(
+                source,
+                path,
+                format!("{value} must be a positive finite number"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// `value` must be finite and not negative.
+    pub fn non_negative(source: &str, path: &str, value: f64) -> Result<()> {
+        if !(value.is_finite() && value >= 0.0) {
+            return Err(Error::invalid(
+                source,
+                path,
+                format!("{value} must be a finite number >= 0"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// `value` must lie in `lo..=hi` and be finite.
+    pub fn float_in(source: &str, path: &str, value: f64, lo: f64, hi: f64) -> Result<()> {
+        if !(value.is_finite() && value >= lo && value <= hi) {
+            return Err(Error::invalid(
+                source,
+                path,
+                format!("{value} is out of range {lo}..={hi}"),
+            ));
+        }
+        Ok(())
+    }
+}

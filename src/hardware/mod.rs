@@ -1,0 +1,109 @@
+//! The deployment side: the [`Implementation`] trait that the f64 reference
+//! and every emulated chip implement, the chip files that describe the parts
+//! (see [`chip_file`]), the cost and counter types every model reports, and
+//! the [`planner`] that turns a chip file and a trained model into an
+//! implementation.
+//!
+//! A new part of a known kind is a new file under `chips/`; a new kind of
+//! part is one new module here plus one variant of [`chip_file::Part`].
+//!
+//! Time is modelled, never measured: every stage of a step reports the
+//! cycles its unit spends and the seconds those cycles take at the clock the
+//! chip file gives.
+
+pub mod analog;
+pub mod chip_file;
+pub mod cost;
+pub mod digital;
+pub mod dsp;
+pub mod host;
+pub mod planner;
+pub mod reference;
+
+use std::path::PathBuf;
+
+use serde::Serialize;
+
+pub use chip_file::{ChipFile, Part};
+pub use cost::{CounterSet, Counters, Stage, StepCost};
+pub use host::{HostSpec, Hosted, NeuralAccelerator};
+pub use planner::{Deployment, build};
+pub use reference::FloatReference;
+
+use crate::Result;
+use crate::predict::{Prediction, Window};
+
+/// The kind of an implementation, as reports name it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ImplementationKind {
+    /// The f64 predictor (network or cubic) every model is measured against.
+    Reference,
+    /// An analog neural array (ETANN-like).
+    AnalogArray,
+    /// A digital neural unit (CNU3232S-like).
+    DigitalNeuralUnit,
+    /// A digital signal processor.
+    Dsp,
+}
+
+/// How close to the f64 reference an implementation promises to be; the
+/// conformance suite holds every implementation to the tolerance it declares.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Tolerance {
+    /// Largest RMS difference of position predictions from the reference on
+    /// the noise-free conformance scenarios, in % of the working range.
+    pub position_rms_pct: f64,
+    /// Largest single difference of a position prediction, in % of the range.
+    pub position_max_pct: f64,
+    /// Whether the implementation must give the reference's bits exactly.
+    pub exact: bool,
+}
+
+impl Tolerance {
+    /// Bit-exact agreement.
+    pub const EXACT: Tolerance = Tolerance {
+        position_rms_pct: 0.0,
+        position_max_pct: 0.0,
+        exact: true,
+    };
+}
+
+/// What an implementation is, for reports.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ImplementationInfo {
+    /// Display name (`TI TMS320C25`, `float reference (network)`).
+    pub name: String,
+    /// The chip file it was built from, if any.
+    pub chip_file: Option<PathBuf>,
+    /// Its kind.
+    pub kind: ImplementationKind,
+    /// How many parts (chips, units, processors) the deployment uses.
+    pub parts: usize,
+    /// The arithmetic, in a few words (`Q15 weights, 32-bit accumulator`).
+    pub precision: String,
+    /// The tolerance it declares against the reference.
+    pub tolerance: Tolerance,
+    /// Notes a report should show (mapping, warnings at build time).
+    pub notes: Vec<String>,
+}
+
+/// A way to run the predictor: the float reference, or an emulated chip.
+///
+/// One call is one sampling instant: every module of the object (9 planar,
+/// 18 spatial) from the window of the six latest samples, with what it cost.
+pub trait Implementation: Send {
+    /// Name, chip file, parts used, precision, declared tolerance.
+    fn info(&self) -> &ImplementationInfo;
+
+    /// Predicts position, velocity and acceleration of every DOF at `t0 + T`
+    /// from a full window, and returns the cost of doing so.
+    fn predict(&mut self, window: &Window, out: &mut Prediction) -> Result<StepCost>;
+
+    /// Overflows, saturations and clipped conversions since the last reset,
+    /// per stage.
+    fn counters(&self) -> &Counters;
+
+    /// Sets every counter back to zero.
+    fn reset_counters(&mut self);
+}
