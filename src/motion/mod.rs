@@ -1,6 +1,11 @@
 //! Where measurements come from: CSV files of sampled poses, and generated
-//! trajectories (scenarios) with seeded measurement noise.
+//! scenarios (trajectories with their sampling and working range) with
+//! seeded measurement noise.
 
 pub mod measurements;
+pub mod noise;
+pub mod scenario;
 
 pub use measurements::{Measurements, read_csv, write_predictions_csv};
+pub use noise::{NoiseDistribution, NoiseSource};
+pub use scenario::{NoiseLevel, Sampled, Scenario, Trajectory};
