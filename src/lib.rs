@@ -36,6 +36,7 @@
 pub mod app;
 pub mod error;
 pub mod hardware;
+pub mod harness;
 pub mod motion;
 pub mod net;
 pub mod predict;

@@ -29,6 +29,62 @@ enum Command {
     Train(TrainArgs),
     /// Predict position, velocity and acceleration from a measurement CSV.
     Predict(PredictArgs),
+    /// Run every implementation (the f64 reference and each chip file) over
+    /// the scenarios: accuracy loss, latency, budget, counters.
+    Report(ReportArgs),
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum ObjectArg {
+    Planar,
+    Spatial,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum FormatArg {
+    Md,
+    Json,
+    Csv,
+}
+
+#[derive(clap::Args, Debug)]
+struct ReportArgs {
+    /// Chip files or directories of them (default: every file in chips/).
+    #[arg(long, num_args = 1..)]
+    chips: Vec<PathBuf>,
+    /// Built-in scenario names or scenario RON files (default: the object's default set).
+    #[arg(long, num_args = 1..)]
+    scenario: Vec<String>,
+    /// Object kind of the default scenarios.
+    #[arg(long, value_enum, default_value = "planar")]
+    object: ObjectArg,
+    /// Sampling period in seconds (default: each scenario's own, 0.04 s for the built-ins).
+    #[arg(long)]
+    period: Option<f64>,
+    /// Time the vision system takes per sample, in seconds.
+    #[arg(long, default_value_t = 0.02)]
+    vision_latency: f64,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "md")]
+    format: FormatArg,
+    /// Seed of chip instances (analog mismatch) and of noise.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Trained model (default: the built-in model).
+    #[arg(long)]
+    model: Option<PathBuf>,
+    /// Add measurement noise at each scenario's Table I level (uniform or gaussian).
+    #[arg(long)]
+    noise: Option<NoiseArg>,
+    /// Leave out the paper's cubic and exact cubic reference rows.
+    #[arg(long)]
+    no_cubic: bool,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum NoiseArg {
+    Uniform,
+    Gaussian,
 }
 
 #[derive(clap::Args, Debug)]
@@ -193,11 +249,70 @@ fn predict(args: PredictArgs) -> Result<()> {
     Ok(())
 }
 
+fn report(args: ReportArgs) -> Result<bool> {
+    use anticipator::harness;
+    use anticipator::motion::{NoiseDistribution, Scenario};
+    use anticipator::predict::ObjectKind;
+    let network = match &args.model {
+        Some(path) => ModelFile::load(path)?.1,
+        None => anticipator::net::default_model()?.1,
+    };
+    let object = match args.object {
+        ObjectArg::Planar => ObjectKind::Planar,
+        ObjectArg::Spatial => ObjectKind::Spatial,
+    };
+    let scenarios = if args.scenario.is_empty() {
+        Scenario::default_set(object)
+    } else {
+        args.scenario
+            .iter()
+            .map(|s| Scenario::resolve(s))
+            .collect::<anticipator::Result<Vec<_>>>()?
+    };
+    let chips = if args.chips.is_empty() {
+        harness::expand_chip_paths(&[harness::default_chip_dir()])?
+    } else {
+        harness::expand_chip_paths(&args.chips)?
+    };
+    let config = harness::HarnessConfig {
+        chips,
+        noise: args.noise.map(|n| {
+            let d = match n {
+                NoiseArg::Uniform => NoiseDistribution::Uniform,
+                NoiseArg::Gaussian => NoiseDistribution::Gaussian,
+            };
+            (scenarios[0].noise, d)
+        }),
+        scenarios,
+        network,
+        period: args.period,
+        vision_latency: args.vision_latency,
+        seed: args.seed,
+        include_cubic_references: !args.no_cubic,
+    };
+    let report = harness::run(&config)?;
+    let format = match args.format {
+        FormatArg::Md => harness::render::Format::Markdown,
+        FormatArg::Json => harness::render::Format::Json,
+        FormatArg::Csv => harness::render::Format::Csv,
+    };
+    print!("{}", harness::render::render(&report, format)?);
+    for f in &report.failures {
+        eprintln!("error: {}: {}", f.chip_file.display(), f.error);
+    }
+    Ok(report.failures.is_empty())
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Train(a) => train(a),
         Command::Predict(a) => predict(a),
+        Command::Report(a) => match report(a) {
+            Ok(true) => Ok(()),
+            Ok(false) => return ExitCode::FAILURE,
+            Err(e) => Err(e),
+        },
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,6 +1,11 @@
 //! One integration-test binary (links once on two cores); each module tests
 //! one part of the crate through its public interface.
 
+mod common;
+
 mod analog;
+mod cli;
 mod digital;
 mod dsp;
+mod network;
+mod predictor;

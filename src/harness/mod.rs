@@ -1,0 +1,466 @@
+//! The deployment harness: scenarios x implementations. For every pair it
+//! runs the whole sampled path through the implementation and through the
+//! f64 reference, and reports accuracy loss against the reference, error
+//! against the clean truth, latency per step from the cost model (with its
+//! stages), the latency budget, and the counters.
+
+pub mod metrics;
+pub mod render;
+
+use std::path::{Path, PathBuf};
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::hardware::chip_file::{ChipFile, LoadedChip};
+use crate::hardware::{
+    self, Counters, Deployment, FloatReference, Implementation, ImplementationInfo, StepCost,
+};
+use crate::motion::{NoiseDistribution, NoiseLevel, Scenario};
+use crate::net::Network;
+use crate::predict::{
+    ExactCubic, FloatPredictor, ObjectKind, PaperCubic, Prediction, Quantity, Window,
+};
+use crate::{Error, Result};
+
+pub use metrics::{AccuracyStats, QuantityStats};
+
+/// A validated harness run.
+#[derive(Clone, Debug)]
+pub struct HarnessConfig {
+    /// Chip files to run (each becomes one implementation).
+    pub chips: Vec<PathBuf>,
+    /// Scenarios, all of one object kind.
+    pub scenarios: Vec<Scenario>,
+    /// The trained network.
+    pub network: Network,
+    /// Sampling period for the run and the budget; each scenario's own when `None`.
+    pub period: Option<f64>,
+    /// Time the vision system takes per sample (s).
+    pub vision_latency: f64,
+    /// Seed of chip instances and noise.
+    pub seed: u64,
+    /// Measurement noise (none by default: accuracy loss is a property of the
+    /// arithmetic, measured on clean inputs).
+    pub noise: Option<(NoiseLevel, NoiseDistribution)>,
+    /// Also report the paper's cubic and the exact cubic (in f64) as
+    /// reference points.
+    pub include_cubic_references: bool,
+}
+
+/// One stage of the latency, averaged over the steps.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct StageSummary {
+    /// Stage name.
+    pub name: String,
+    /// Unit that runs it.
+    pub unit: String,
+    /// Mean cycles per step.
+    pub cycles: f64,
+    /// Mean seconds per step.
+    pub seconds: f64,
+    /// Largest seconds in any step.
+    pub worst_seconds: f64,
+}
+
+/// Latency of one prediction step, from the cost model.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Latency {
+    /// Typical (mean) seconds per step.
+    pub seconds: f64,
+    /// Worst seconds of any step.
+    pub worst_seconds: f64,
+    /// Mean cycles per step (summed over the units' own clocks).
+    pub cycles: f64,
+    /// Steps per second at the typical latency.
+    pub steps_per_second: Option<f64>,
+    /// Whether the implementation has a cost model (the f64 references do not).
+    pub modelled: bool,
+    /// Stages in order.
+    pub stages: Vec<StageSummary>,
+}
+
+/// The latency budget of one sampling period.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Budget {
+    /// Sampling period (s).
+    pub period: f64,
+    /// Time the vision system takes (s).
+    pub vision_latency: f64,
+    /// The predictor's worst-case latency (s).
+    pub predictor_latency: f64,
+    /// `period - vision_latency - predictor_latency` (s).
+    pub slack: f64,
+    /// Whether the slack is not negative.
+    pub fits: bool,
+}
+
+/// Everything measured for one implementation.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ImplementationReport {
+    /// Display name.
+    pub name: String,
+    /// Chip file it was built from.
+    pub chip_file: Option<PathBuf>,
+    /// Kind.
+    pub kind: hardware::ImplementationKind,
+    /// Parts used.
+    pub parts: usize,
+    /// Arithmetic.
+    pub precision: String,
+    /// Difference from the f64 network reference.
+    pub accuracy_loss: AccuracyStats,
+    /// Error against the clean truth.
+    pub error_vs_truth: AccuracyStats,
+    /// Latency per step.
+    pub latency: Latency,
+    /// Budget verdict.
+    pub budget: Budget,
+    /// Counters, summed over every step of every scenario.
+    pub counters: Counters,
+    /// Notes of the implementation.
+    pub notes: Vec<String>,
+}
+
+/// A chip file that could not be loaded, built or run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Failure {
+    /// The file.
+    pub chip_file: PathBuf,
+    /// Why.
+    pub error: String,
+}
+
+/// The whole report.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Report {
+    /// Object kind.
+    pub object: ObjectKind,
+    /// Scenario names.
+    pub scenarios: Vec<String>,
+    /// Vision latency used for every budget.
+    pub vision_latency: f64,
+    /// One entry per implementation, the float reference first.
+    pub implementations: Vec<ImplementationReport>,
+    /// Chip files that failed, with the reason.
+    pub failures: Vec<Failure>,
+}
+
+/// What one implementation produced on one scenario.
+struct ScenarioRun {
+    loss: metrics::AccuracyAccumulator,
+    truth: metrics::AccuracyAccumulator,
+    costs: Vec<StepCost>,
+    counters: Counters,
+    info: ImplementationInfo,
+    period: f64,
+}
+
+/// How to build an implementation for a scenario.
+#[derive(Clone, Debug)]
+enum Source {
+    NetworkReference,
+    PaperCubic,
+    ExactCubic,
+    Chip(LoadedChip),
+}
+
+impl HarnessConfig {
+    /// Checks the configuration.
+    pub fn validate(&self) -> Result<ObjectKind> {
+        let first = self
+            .scenarios
+            .first()
+            .ok_or_else(|| Error::invalid("report", "--scenario", "no scenario to run"))?;
+        for s in &self.scenarios {
+            if s.object != first.object {
+                return Err(Error::invalid(
+                    "report",
+                    "--scenario",
+                    format!(
+                        "{} is {} but {} is {}: one object kind per report",
+                        s.name,
+                        s.object.name(),
+                        first.name,
+                        first.object.name()
+                    ),
+                ));
+            }
+        }
+        if let Some(p) = self.period
+            && !(p.is_finite() && p > 0.0)
+        {
+            return Err(Error::invalid(
+                "report",
+                "--period",
+                format!("{p}: must be positive"),
+            ));
+        }
+        if !(self.vision_latency.is_finite() && self.vision_latency >= 0.0) {
+            return Err(Error::invalid(
+                "report",
+                "--vision-latency",
+                format!("{}: must be >= 0", self.vision_latency),
+            ));
+        }
+        Ok(first.object)
+    }
+}
+
+/// Runs the harness. Chip files that fail are listed in
+/// [`Report::failures`]; the others are still reported.
+pub fn run(config: &HarnessConfig) -> Result<Report> {
+    let object = config.validate()?;
+    let scenarios: Vec<Scenario> = config
+        .scenarios
+        .iter()
+        .map(|s| {
+            config
+                .period
+                .map_or_else(|| s.clone(), |p| s.with_period(p))
+        })
+        .collect();
+    let mut sources = vec![Source::NetworkReference];
+    if config.include_cubic_references {
+        sources.push(Source::PaperCubic);
+        sources.push(Source::ExactCubic);
+    }
+    let mut failures = Vec::new();
+    for path in &config.chips {
+        match ChipFile::load(path) {
+            Ok(c) => sources.push(Source::Chip(c)),
+            Err(e) => failures.push(Failure {
+                chip_file: path.clone(),
+                error: e.to_string(),
+            }),
+        }
+    }
+    let pairs: Vec<(usize, usize)> = (0..sources.len())
+        .flat_map(|i| (0..scenarios.len()).map(move |j| (i, j)))
+        .collect();
+    let runs: Vec<Result<ScenarioRun>> = pairs
+        .par_iter()
+        .map(|&(i, j)| run_one(&sources[i], &scenarios[j], config))
+        .collect();
+    let mut implementations = Vec::new();
+    for (i, source) in sources.iter().enumerate() {
+        let mine: Vec<&Result<ScenarioRun>> = runs[i * scenarios.len()..(i + 1) * scenarios.len()]
+            .iter()
+            .collect();
+        if let Some(Err(e)) = mine.iter().find(|r| r.is_err()) {
+            match source {
+                Source::Chip(c) => failures.push(Failure {
+                    chip_file: c.path.clone(),
+                    error: e.to_string(),
+                }),
+                _ => {
+                    return Err(Error::Unsupported(format!(
+                        "the float reference failed: {e}"
+                    )));
+                }
+            }
+            continue;
+        }
+        let ok: Vec<&ScenarioRun> = mine.iter().filter_map(|r| r.as_ref().ok()).collect();
+        implementations.push(summarise(&ok, config.vision_latency));
+    }
+    failures.sort_by(|a, b| a.chip_file.cmp(&b.chip_file));
+    Ok(Report {
+        object,
+        scenarios: scenarios.iter().map(|s| s.name.clone()).collect(),
+        vision_latency: config.vision_latency,
+        implementations,
+        failures,
+    })
+}
+
+fn build(
+    source: &Source,
+    scenario: &Scenario,
+    config: &HarnessConfig,
+) -> Result<Box<dyn Implementation>> {
+    let rho = scenario.rho_table();
+    let period = scenario.period;
+    Ok(match source {
+        Source::NetworkReference => Box::new(FloatReference::new(
+            "float reference (network, f64)",
+            FloatPredictor::new(config.network.clone(), rho, period)?,
+        )),
+        Source::PaperCubic => Box::new(FloatReference::new(
+            "paper's cubic (f64)",
+            FloatPredictor::new(PaperCubic, rho, period)?,
+        )),
+        Source::ExactCubic => Box::new(FloatReference::new(
+            "exact cubic (f64)",
+            FloatPredictor::new(ExactCubic, rho, period)?,
+        )),
+        Source::Chip(c) => {
+            let deployment = Deployment {
+                network: config.network.clone(),
+                kind: scenario.object,
+                period,
+                rho,
+                seed: config.seed,
+            };
+            hardware::build(&c.chip, Some(&c.path), &deployment)
+                .map_err(|e| Error::Unsupported(format!("{}: {e}", c.path.display())))?
+        }
+    })
+}
+
+fn run_one(source: &Source, scenario: &Scenario, config: &HarnessConfig) -> Result<ScenarioRun> {
+    let mut imp = build(source, scenario, config)?;
+    let reference = FloatPredictor::new(
+        config.network.clone(),
+        scenario.rho_table(),
+        scenario.period,
+    )?;
+    let (level, distribution) = config.noise.unwrap_or_default();
+    let sampled = scenario.sample(level, distribution, config.seed);
+    let dofs = scenario.object.dofs();
+    let mut window = Window::new(scenario.object);
+    let mut out = Prediction::new(dofs.len());
+    let mut expected = Prediction::new(dofs.len());
+    let mut loss = metrics::AccuracyAccumulator::default();
+    let mut truth = metrics::AccuracyAccumulator::default();
+    let mut costs = Vec::new();
+    imp.reset_counters();
+    for k in 0..sampled.measured.len() {
+        window.push(&sampled.measured[k])?;
+        if !window.is_full() || k + 1 >= sampled.measured.len() {
+            continue;
+        }
+        let cost = imp.predict(&window, &mut out).map_err(|e| {
+            Error::Unsupported(format!("{} on {}: {e}", imp.info().name, scenario.name))
+        })?;
+        costs.push(cost);
+        reference.predict(&window, &mut expected)?;
+        for q in Quantity::ALL {
+            let got = out.get(q);
+            let want = expected.get(q);
+            let real = sampled.truth(q, k + 1);
+            for (i, &dof) in dofs.iter().enumerate() {
+                if !got[i].is_finite() {
+                    return Err(Error::Unsupported(format!(
+                        "{} gave a non-finite {} of {} on {} at sample {}",
+                        imp.info().name,
+                        q.name(),
+                        dof.name(),
+                        scenario.name,
+                        k
+                    )));
+                }
+                let range = scenario.working_range[i];
+                loss.add(q, dof, got[i] - want[i], range, scenario.period);
+                truth.add(q, dof, got[i] - real[i], range, scenario.period);
+            }
+        }
+    }
+    Ok(ScenarioRun {
+        loss,
+        truth,
+        costs,
+        counters: imp.counters().clone(),
+        info: imp.info().clone(),
+        period: scenario.period,
+    })
+}
+
+fn summarise(runs: &[&ScenarioRun], vision_latency: f64) -> ImplementationReport {
+    let info = runs[0].info.clone();
+    let mut loss = metrics::AccuracyAccumulator::default();
+    let mut truth = metrics::AccuracyAccumulator::default();
+    let mut counters = Counters::default();
+    for r in runs {
+        loss.merge(&r.loss);
+        truth.merge(&r.truth);
+        counters.add(&r.counters);
+    }
+    let costs: Vec<&StepCost> = runs.iter().flat_map(|r| r.costs.iter()).collect();
+    let latency = latency_of(&costs);
+    let period = runs.iter().map(|r| r.period).fold(f64::INFINITY, f64::min);
+    let slack = period - vision_latency - latency.worst_seconds;
+    ImplementationReport {
+        name: info.name.clone(),
+        chip_file: info.chip_file.clone(),
+        kind: info.kind,
+        parts: info.parts,
+        precision: info.precision.clone(),
+        accuracy_loss: loss.stats(),
+        error_vs_truth: truth.stats(),
+        budget: Budget {
+            period,
+            vision_latency,
+            predictor_latency: latency.worst_seconds,
+            slack,
+            fits: slack >= 0.0,
+        },
+        latency,
+        counters,
+        notes: info.notes,
+    }
+}
+
+fn latency_of(costs: &[&StepCost]) -> Latency {
+    let n = costs.len().max(1) as f64;
+    let modelled = costs.iter().any(|c| !c.stages.is_empty());
+    let mut stages: Vec<StageSummary> = Vec::new();
+    for c in costs {
+        for s in &c.stages {
+            match stages
+                .iter_mut()
+                .find(|x| x.name == s.name && x.unit == s.unit)
+            {
+                Some(x) => {
+                    x.cycles += s.cycles as f64;
+                    x.seconds += s.seconds;
+                    x.worst_seconds = x.worst_seconds.max(s.seconds);
+                }
+                None => stages.push(StageSummary {
+                    name: s.name.clone(),
+                    unit: s.unit.clone(),
+                    cycles: s.cycles as f64,
+                    seconds: s.seconds,
+                    worst_seconds: s.seconds,
+                }),
+            }
+        }
+    }
+    for s in &mut stages {
+        s.cycles /= n;
+        s.seconds /= n;
+    }
+    let seconds = costs.iter().map(|c| c.seconds()).sum::<f64>() / n;
+    let worst_seconds = costs.iter().map(|c| c.seconds()).fold(0.0, f64::max);
+    Latency {
+        seconds,
+        worst_seconds,
+        cycles: costs.iter().map(|c| c.cycles() as f64).sum::<f64>() / n,
+        steps_per_second: (modelled && seconds > 0.0).then(|| 1.0 / seconds),
+        modelled,
+        stages,
+    }
+}
+
+/// The chip files of a directory, or the files given.
+pub fn expand_chip_paths(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            out.extend(crate::hardware::chip_file::chip_files_in(p)?);
+        } else {
+            out.push(p.clone());
+        }
+    }
+    Ok(out)
+}
+
+/// The default chip directory (`chips/` of the working directory, or of the
+/// crate when run from elsewhere with cargo).
+pub fn default_chip_dir() -> PathBuf {
+    let here = Path::new("chips");
+    if here.is_dir() {
+        return here.to_path_buf();
+    }
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("chips")
+}

@@ -1,0 +1,226 @@
+//! The command line: every command's output and its refusal of bad input.
+
+use crate::common::{run_cli, stderr, stdout, temp_dir, write};
+
+use anticipator::app::predict::predict_measurements;
+use anticipator::motion::read_csv;
+use anticipator::net::default_model;
+use anticipator::predict::Rho;
+
+fn modulated_circle_csv(rows: usize) -> String {
+    let mut s = String::from("t,x,y,theta\n");
+    for k in 0..rows {
+        let t = k as f64 * 0.04;
+        let th = (36.0 * t).to_radians();
+        let r = 200.0 * (2.0 * th).cos();
+        s.push_str(&format!(
+            "{t},{},{},{}\n",
+            r * th.cos(),
+            r * th.sin(),
+            30.0 * t
+        ));
+    }
+    s
+}
+
+#[test]
+fn predict_matches_the_library() {
+    let dir = temp_dir();
+    let input = write(&dir, "path.csv", &modulated_circle_csv(40));
+    let output = dir.path().join("out.csv");
+    let o = run_cli(&[
+        "predict",
+        "--input",
+        input.to_str().unwrap(),
+        "--output",
+        output.to_str().unwrap(),
+        "--rho-position",
+        "40",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&output).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "t,x,y,theta,v_x,v_y,v_theta,a_x,a_y,a_theta"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(
+        rows.len(),
+        40 - 5,
+        "one row per input row from the sixth on"
+    );
+    let m = read_csv(&input).unwrap();
+    let (_, net) = default_model().unwrap();
+    let want = predict_measurements(
+        &m,
+        &net,
+        Rho {
+            position: 40.0,
+            velocity: 22.5,
+            acceleration: 22.5,
+        },
+        1,
+    )
+    .unwrap();
+    for (row, (t, p)) in rows.iter().zip(&want) {
+        assert_eq!(row[0], *t);
+        assert_eq!(row[1..4], p.position[..3]);
+        assert_eq!(row[4..7], p.velocity[..3]);
+        assert_eq!(row[7..10], p.acceleration[..3]);
+    }
+    assert!(
+        (rows[0][0] - 0.24).abs() < 1e-12,
+        "the first prediction is for t0 + T"
+    );
+}
+
+#[test]
+fn predict_with_the_cubic_and_a_horizon() {
+    let dir = temp_dir();
+    let input = write(&dir, "path.csv", &modulated_circle_csv(12));
+    let o = run_cli(&[
+        "predict",
+        "--input",
+        input.to_str().unwrap(),
+        "--method",
+        "exact-cubic",
+        "--horizon",
+        "3",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let first: Vec<f64> = out
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert!((first[0] - (0.2 + 3.0 * 0.04)).abs() < 1e-12);
+}
+
+fn refused(csv: &str, expect: &[&str]) {
+    let dir = temp_dir();
+    let input = write(&dir, "bad.csv", csv);
+    let o = run_cli(&[
+        "predict",
+        "--input",
+        input.to_str().unwrap(),
+        "--method",
+        "cubic",
+    ]);
+    assert!(!o.status.success(), "should fail: {csv}");
+    let e = stderr(&o);
+    assert!(e.contains("bad.csv"), "names the file: {e}");
+    for w in expect {
+        assert!(e.contains(w), "{e:?} should mention {w:?}");
+    }
+    assert!(!e.contains("panicked"), "{e}");
+}
+
+#[test]
+fn predict_refuses_bad_measurements_naming_row_column_and_value() {
+    let good = modulated_circle_csv(8);
+    let mut lines: Vec<String> = good.lines().map(String::from).collect();
+    let with_line = |k: usize, text: &str| {
+        let mut l = lines.clone();
+        l[k] = text.to_string();
+        l.join("\n") + "\n"
+    };
+    refused(
+        &with_line(3, "0.08,1.0,NaN,2.4"),
+        &["row 4", "column y", "NaN"],
+    );
+    refused(
+        &with_line(3, "0.08,1.0,inf,2.4"),
+        &["row 4", "column y", "inf"],
+    );
+    refused(
+        &with_line(3, "0.08,1.0,abc,2.4"),
+        &["row 4", "column y", "abc"],
+    );
+    refused(
+        &with_line(4, "0.08,1.0,2.0,2.4"),
+        &["row 5", "does not increase"],
+    );
+    refused(&with_line(4, "0.17,1.0,2.0,2.4"), &["row 5", "uniform"]);
+    refused(&with_line(0, "t,x,y,phi"), &["header", "phi"]);
+    refused(&with_line(0, "t,x,y"), &["header"]);
+    refused(&with_line(0, "x,y,theta,t"), &["header", "first column"]);
+    lines.truncate(5);
+    refused(&(lines.join("\n") + "\n"), &["4 samples", "6"]);
+}
+
+#[test]
+fn predict_refuses_a_model_of_the_wrong_shape() {
+    let dir = temp_dir();
+    let input = write(&dir, "path.csv", &modulated_circle_csv(8));
+    let (mut file, _) = default_model().unwrap();
+    file.layers[0].weights[0].push(0.0);
+    let model = dir.path().join("wide.json");
+    file.save(&model).unwrap();
+    let o = run_cli(&[
+        "predict",
+        "--model",
+        model.to_str().unwrap(),
+        "--input",
+        input.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(
+        e.contains("wide.json") && e.contains("layers[0].weights[0]") && e.contains("4 weights"),
+        "{e}"
+    );
+}
+
+#[test]
+fn train_prints_the_json_summary_and_writes_model_and_curve() {
+    let dir = temp_dir();
+    let out = dir.path().join("m.ron");
+    let curve = dir.path().join("curve.csv");
+    let o = run_cli(&[
+        "train",
+        "--seed",
+        "3",
+        "--max-epochs",
+        "30",
+        "--out",
+        out.to_str().unwrap(),
+        "--curve",
+        curve.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(stdout(&o).trim()).unwrap();
+    for key in [
+        "patterns",
+        "epochs",
+        "max_error",
+        "rms_error",
+        "seconds",
+        "model",
+    ] {
+        assert!(v.get(key).is_some(), "{key} in {v}");
+    }
+    assert_eq!(v["patterns"], 333);
+    assert_eq!(v["epochs"], 30);
+    assert_eq!(v["model"]["format"], "anticipator-model");
+    let curve = std::fs::read_to_string(curve).unwrap();
+    assert_eq!(curve.lines().next().unwrap(), "epoch,rms,max");
+    assert_eq!(curve.lines().count(), 1 + 31);
+    assert!(anticipator::net::ModelFile::load(&out).is_ok());
+}
+
+#[test]
+fn train_refuses_bad_flags_before_training() {
+    let o = run_cli(&["train", "--learning-rate=-0.1"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("learning_rate"));
+    let o = run_cli(&["train", "--out", "model.txt"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains(".ron or .json"));
+}
