@@ -94,13 +94,8 @@ fn spatial_predictor_runs_18_modules_and_iterates_ahead() {
     }
     let p = last.unwrap();
     let want = pose(9.0 * t);
-    for i in 0..6 {
-        assert!(
-            (p.position[i] - want[i]).abs() < 1e-9,
-            "dof {i}: {} vs {}",
-            p.position[i],
-            want[i]
-        );
+    for (i, (got, want)) in p.position.iter().zip(want).enumerate() {
+        assert!((got - want).abs() < 1e-9, "dof {i}: {got} vs {want}");
     }
     assert!((p.velocity[3] - 30.0).abs() < 1e-9);
 }
