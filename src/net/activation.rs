@@ -24,20 +24,23 @@ fn expm1_clamped(x: f64) -> f64 {
     let t = x * LOG2_E + ROUND_MAGIC;
     let k = t - ROUND_MAGIC;
     let r = (x - k * LN2_HI) - k * LN2_LO;
-    // expm1(r) for |r| <= 0.347: r + r^2/2! + ... + r^13/13!
-    let p = 1.0 / 6_227_020_800.0;
-    let p = p * r + 1.0 / 479_001_600.0;
-    let p = p * r + 1.0 / 39_916_800.0;
-    let p = p * r + 1.0 / 3_628_800.0;
-    let p = p * r + 1.0 / 362_880.0;
-    let p = p * r + 1.0 / 40_320.0;
-    let p = p * r + 1.0 / 5_040.0;
-    let p = p * r + 1.0 / 720.0;
-    let p = p * r + 1.0 / 120.0;
-    let p = p * r + 1.0 / 24.0;
-    let p = p * r + 1.0 / 6.0;
-    let p = p * r + 0.5;
-    let em_r = (p * r) * r + r;
+    // expm1(r) for |r| <= 0.347: r + r^2 (1/2! + r/3! + ... + r^11/13!),
+    // the bracket by Estrin's scheme (depth 4 instead of Horner's 12: the
+    // forward pass is bound by this latency).
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let r8 = r4 * r4;
+    let a = 1.0 / 2.0 + r * (1.0 / 6.0);
+    let b = 1.0 / 24.0 + r * (1.0 / 120.0);
+    let c = 1.0 / 720.0 + r * (1.0 / 5_040.0);
+    let d = 1.0 / 40_320.0 + r * (1.0 / 362_880.0);
+    let e = 1.0 / 3_628_800.0 + r * (1.0 / 39_916_800.0);
+    let f = 1.0 / 479_001_600.0 + r * (1.0 / 6_227_020_800.0);
+    let ab = a + r2 * b;
+    let cd = c + r2 * d;
+    let ef = e + r2 * f;
+    let p = (ab + r4 * cd) + r8 * ef;
+    let em_r = r + r2 * p;
     // 2^k from the integer held in t's mantissa: bits(t) = bits(1.5*2^52) + k.
     let k_bits = t.to_bits().wrapping_sub(ROUND_MAGIC.to_bits());
     let scale = f64::from_bits(k_bits.wrapping_add(1023) << 52);

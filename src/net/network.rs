@@ -125,13 +125,18 @@ impl Layer {
     /// Pre-activations `b_i + sum_j w_ij x_j` into `out`.
     #[inline(always)]
     pub fn pre_activation(&self, input: &[f64], out: &mut [f64]) {
-        let o = self.outputs;
-        let out = &mut out[..o];
-        out.copy_from_slice(&self.biases);
-        for (column, &x) in self.by_input.chunks_exact(o).zip(&input[..self.inputs]) {
-            for (s, &w) in out.iter_mut().zip(column) {
-                *s += w * x;
-            }
+        match (self.inputs, self.outputs) {
+            (3, 20) => dense::<3, 20>(&self.by_input, &self.biases, input, out),
+            (20, 20) => dense::<20, 20>(&self.by_input, &self.biases, input, out),
+            (20, 1) => dense::<20, 1>(&self.by_input, &self.biases, input, out),
+            _ => dense_any(
+                self.inputs,
+                self.outputs,
+                &self.by_input,
+                &self.biases,
+                input,
+                out,
+            ),
         }
     }
 
@@ -141,6 +146,47 @@ impl Layer {
         self.pre_activation(input, out);
         for s in &mut out[..self.outputs] {
             *s = bipolar_sigmoid(*s);
+        }
+    }
+}
+
+/// `out = b + W x` for the common sizes: fixed bounds let the compiler
+/// unroll and vectorise across units without bounds checks. The sum of each
+/// unit is still `b_i + w_i0 x_0 + w_i1 x_1 + ...` in that order.
+#[inline(always)]
+fn dense<const I: usize, const O: usize>(
+    by_input: &[f64],
+    biases: &[f64],
+    input: &[f64],
+    out: &mut [f64],
+) {
+    let (columns, _) = by_input.as_chunks::<O>();
+    let mut s: [f64; O] = match biases.try_into() {
+        Ok(b) => b,
+        Err(_) => return dense_any(I, O, by_input, biases, input, out),
+    };
+    for (column, &x) in columns[..I].iter().zip(&input[..I]) {
+        for (si, &w) in s.iter_mut().zip(column) {
+            *si += w * x;
+        }
+    }
+    out[..O].copy_from_slice(&s);
+}
+
+#[inline(always)]
+fn dense_any(
+    inputs: usize,
+    outputs: usize,
+    by_input: &[f64],
+    biases: &[f64],
+    input: &[f64],
+    out: &mut [f64],
+) {
+    let out = &mut out[..outputs];
+    out.copy_from_slice(biases);
+    for (column, &x) in by_input.chunks_exact(outputs).zip(&input[..inputs]) {
+        for (s, &w) in out.iter_mut().zip(column) {
+            *s += w * x;
         }
     }
 }
@@ -213,8 +259,28 @@ impl Network {
     }
 
     /// The network's output for three normalised inputs.
+    ///
+    /// On x86-64 machines with AVX2 the same code runs compiled for AVX2
+    /// (chosen at run time); it has no fused multiply-add, so the result is
+    /// the same to the bit either way.
     #[inline]
     pub fn forward(&self, input: [f64; 3]) -> f64 {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has just been checked for AVX2.
+            return unsafe { self.forward_avx2(input) };
+        }
+        self.forward_portable(input)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn forward_avx2(&self, input: [f64; 3]) -> f64 {
+        self.forward_portable(input)
+    }
+
+    #[inline(always)]
+    fn forward_portable(&self, input: [f64; 3]) -> f64 {
         if self.max_width() <= STACK_WIDTH {
             let mut a = [0.0; STACK_WIDTH];
             let mut b = [0.0; STACK_WIDTH];

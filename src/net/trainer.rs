@@ -146,11 +146,31 @@ impl Trainer {
     }
 
     /// One epoch: shuffle the presentation order, then one update per pattern.
+    ///
+    /// Runs compiled for AVX2 where the CPU has it (no fused multiply-add, so
+    /// the same bits either way).
     pub fn epoch(&mut self, set: &TrainingSet) {
         if self.order.len() != set.len() {
             self.order = (0..set.len()).collect();
         }
         self.rng.shuffle(&mut self.order);
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has just been checked for AVX2.
+            unsafe { self.updates_avx2(set) };
+            return;
+        }
+        self.updates(set);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn updates_avx2(&mut self, set: &TrainingSet) {
+        self.updates(set);
+    }
+
+    #[inline(always)]
+    fn updates(&mut self, set: &TrainingSet) {
         let lr = self.config.learning_rate;
         for n in 0..self.order.len() {
             let p = set.patterns[self.order[n]];
@@ -201,7 +221,7 @@ impl Trainer {
 }
 
 /// One backpropagation step on one pattern.
-#[inline]
+#[inline(always)]
 fn train_pattern(
     network: &mut Network,
     activations: &mut [Vec<f64>],
@@ -231,6 +251,36 @@ fn train_pattern(
 /// `delta_below[j] = (sum_i w_ij delta[i]) f'(h_j)`.
 #[inline(always)]
 fn back_propagate(layer: &Layer, delta: &[f64], below: &[f64], delta_below: &mut [f64]) {
+    match layer.outputs() {
+        1 => back_propagate_n::<1>(layer, delta, below, delta_below),
+        20 => back_propagate_n::<20>(layer, delta, below, delta_below),
+        _ => back_propagate_any(layer, delta, below, delta_below),
+    }
+}
+
+/// [`back_propagate`] for `O` units: fixed bounds, same order of sums.
+#[inline(always)]
+fn back_propagate_n<const O: usize>(
+    layer: &Layer,
+    delta: &[f64],
+    below: &[f64],
+    delta_below: &mut [f64],
+) {
+    let Ok(delta) = <&[f64; O]>::try_from(&delta[..O]) else {
+        return back_propagate_any(layer, delta, below, delta_below);
+    };
+    let (columns, _) = layer.weights_by_input().as_chunks::<O>();
+    for ((column, &h), d) in columns.iter().zip(below).zip(delta_below.iter_mut()) {
+        let mut s = 0.0;
+        for (&w, &di) in column.iter().zip(delta) {
+            s += w * di;
+        }
+        *d = s * 0.5 * (1.0 - h * h);
+    }
+}
+
+#[inline(always)]
+fn back_propagate_any(layer: &Layer, delta: &[f64], below: &[f64], delta_below: &mut [f64]) {
     let o = layer.outputs();
     for ((column, &h), d) in layer
         .weights_by_input()
@@ -249,6 +299,34 @@ fn back_propagate(layer: &Layer, delta: &[f64], below: &[f64], delta_below: &mut
 /// `w_ij += (lr delta_i) x_j`, `b_i += lr delta_i`.
 #[inline(always)]
 fn update(layer: &mut Layer, delta: &[f64], input: &[f64], lr: f64) {
+    match layer.outputs() {
+        1 => update_n::<1>(layer, delta, input, lr),
+        20 => update_n::<20>(layer, delta, input, lr),
+        _ => update_any(layer, delta, input, lr),
+    }
+}
+
+/// [`update`] for `O` units: fixed bounds, same arithmetic.
+#[inline(always)]
+fn update_n<const O: usize>(layer: &mut Layer, delta: &[f64], input: &[f64], lr: f64) {
+    let mut g = [0.0; O];
+    for (gi, &d) in g.iter_mut().zip(delta) {
+        *gi = lr * d;
+    }
+    let inputs = layer.inputs();
+    let (columns, _) = layer.weights_by_input_mut().as_chunks_mut::<O>();
+    for (column, &x) in columns.iter_mut().zip(&input[..inputs]) {
+        for (w, &gi) in column.iter_mut().zip(&g) {
+            *w += gi * x;
+        }
+    }
+    for (b, &gi) in layer.biases_mut().iter_mut().zip(&g) {
+        *b += gi;
+    }
+}
+
+#[inline(always)]
+fn update_any(layer: &mut Layer, delta: &[f64], input: &[f64], lr: f64) {
     let o = layer.outputs();
     let mut g = [0.0; 64];
     let g = if o <= 64 {
@@ -285,6 +363,8 @@ fn update_wide(layer: &mut Layer, delta: &[f64], input: &[f64], lr: f64) {
 
 /// RMS and maximum absolute error of `network` over `set`.
 pub fn evaluate(network: &Network, set: &TrainingSet) -> (f64, f64) {
+    // One pass per pattern: the passes are independent, so the processor
+    // overlaps them (measured faster than evaluating eight at a time).
     let mut se = 0.0;
     let mut max: f64 = 0.0;
     for p in &set.patterns {
