@@ -227,7 +227,7 @@ fn corrupt_model_files_are_refused_with_file_field_and_value() {
     // JSON cannot hold NaN; a string in its place is a type error with a position.
     refused(
         "nan.json",
-        &good.replacen("0.4993225747463017", "\"NaN\"", 1),
+        &with(&|v| v["layers"][0]["weights"][0][0] = "NaN".into()),
         &["nan.json:"],
     );
     refused("syntax.json", "{\"format\": ", &["syntax.json:1:"]);
