@@ -4,7 +4,9 @@
 mod common;
 
 mod analog;
+mod chip_files;
 mod cli;
+mod conformance;
 mod digital;
 mod dsp;
 mod network;

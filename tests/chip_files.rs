@@ -1,0 +1,118 @@
+//! Chip file loading: syntax errors with `file:line:col`, unknown fields,
+//! impossible values and numbers without a source are refused, naming the
+//! file and the field.
+
+use anticipator::hardware::chip_file::ChipFile;
+
+use crate::common::{run_cli, stderr, temp_dir, write};
+
+/// A chip file of a kind whose own fields are given by `part`.
+fn chip(part: &str, extra: &str, sources: &str) -> String {
+    format!(
+        r#"ChipFile(
+    name: "test part",
+    vendor: "nobody",
+    summary: "for tests",
+    part: {part},
+    parts: Exactly(1),
+    host: None,
+    sources: {{ "parts": (kind: Assumed, confidence: Low, reference: "test") {sources} }},
+    {extra}
+)"#
+    )
+}
+
+fn load_err(text: &str) -> String {
+    let dir = temp_dir();
+    let path = write(&dir, "part.ron", text);
+    match ChipFile::load(&path) {
+        Ok(_) => panic!("should be refused:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn syntax_errors_give_file_line_and_column() {
+    let e = load_err("ChipFile(\n  name: \"x\",\n  vendor: 3,\n)");
+    assert!(e.contains("part.ron:3:"), "{e}");
+}
+
+#[test]
+fn unknown_fields_are_refused_by_name() {
+    let good_part = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/chips"))
+        .ok()
+        .and_then(|mut d| d.next())
+        .and_then(|e| e.ok())
+        .map(|e| std::fs::read_to_string(e.path()).unwrap());
+    let text = match good_part {
+        Some(t) => t.replacen("name:", "bogus_field: 1,\n    name:", 1),
+        None => chip("Dsp(())", "bogus_field: 1,", ""),
+    };
+    let e = load_err(&text);
+    assert!(e.contains("bogus_field"), "{e}");
+}
+
+#[test]
+fn a_kind_of_part_that_does_not_exist_is_refused() {
+    let e = load_err(&chip("Quantum(())", "", ""));
+    assert!(e.contains("Quantum"), "{e}");
+}
+
+#[test]
+fn zero_parts_and_missing_sources_are_refused_with_their_field() {
+    for path in anticipator::hardware::chip_file::chip_files_in(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/chips"
+    )))
+    .unwrap()
+    {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let chip = ChipFile::parse(&text, &path).unwrap();
+        let mut zero = chip.clone();
+        zero.parts = anticipator::hardware::chip_file::Parts::Exactly(0);
+        assert!(
+            zero.validate("x")
+                .unwrap_err()
+                .to_string()
+                .contains("parts")
+        );
+        // Take away the source of one number: refused, naming its path.
+        let mut missing = chip.clone();
+        let key = missing.sources.keys().next().cloned().unwrap();
+        missing.sources.remove(&key);
+        let e = missing.validate("x").unwrap_err().to_string();
+        assert!(
+            e.contains("sources") && e.contains(key.split(['.', '[']).next().unwrap()),
+            "{e}"
+        );
+    }
+}
+
+#[test]
+fn report_lists_a_broken_chip_file_and_still_reports_the_others() {
+    let dir = temp_dir();
+    let broken = write(&dir, "broken.ron", "ChipFile(name: ");
+    let o = run_cli(&[
+        "report",
+        "--chips",
+        broken.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert!(
+        !o.status.success(),
+        "a failed chip file makes the exit code non-zero"
+    );
+    let e = stderr(&o);
+    assert!(e.contains("broken.ron:1:"), "{e}");
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(
+        v["implementations"][0]["name"],
+        "float reference (network, f64)"
+    );
+    assert_eq!(
+        v["implementations"][0]["accuracy_loss"]["position"]["rms_pct"],
+        0.0
+    );
+    assert_eq!(v["failures"][0]["chip_file"], broken.to_str().unwrap());
+}
