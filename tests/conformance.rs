@@ -24,10 +24,13 @@ fn chip_paths() -> Vec<PathBuf> {
     chip_files_in(&Path::new(env!("CARGO_MANIFEST_DIR")).join("chips")).unwrap()
 }
 
-/// Something that builds an implementation for a scenario and network.
+/// Builds an implementation for a scenario and a network.
+type Builder = Box<dyn Fn(&Scenario, &Network) -> anticipator::Result<Box<dyn Implementation>>>;
+
+/// Something to check: a name and how to build it.
 struct Candidate {
     name: String,
-    build: Box<dyn Fn(&Scenario, &Network) -> anticipator::Result<Box<dyn Implementation>>>,
+    build: Builder,
 }
 
 fn candidates() -> Vec<Candidate> {
