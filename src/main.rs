@@ -32,6 +32,69 @@ enum Command {
     /// Run every implementation (the f64 reference and each chip file) over
     /// the scenarios: accuracy loss, latency, budget, counters.
     Report(ReportArgs),
+    /// The latency budget of one sampling period, stage by stage.
+    Budget(BudgetArgs),
+    /// Vary one chip-file parameter and report accuracy loss and latency.
+    Sweep(SweepArgs),
+}
+
+#[derive(clap::Args, Debug)]
+struct BudgetArgs {
+    /// Chip file (default: every file in chips/).
+    #[arg(long)]
+    chip: Option<PathBuf>,
+    /// Sampling period in seconds: the deadline.
+    #[arg(long)]
+    period: f64,
+    /// Time the vision system takes per sample, in seconds.
+    #[arg(long)]
+    vision_latency: f64,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "md")]
+    format: FormatArg,
+    /// Object kind of the default scenarios.
+    #[arg(long, value_enum, default_value = "planar")]
+    object: ObjectArg,
+    /// Built-in scenario names or scenario RON files.
+    #[arg(long, num_args = 1..)]
+    scenario: Vec<String>,
+    /// Exit non-zero when a budget is not met (for CI).
+    #[arg(long)]
+    strict: bool,
+    /// Seed of chip instances.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+}
+
+#[derive(clap::Args, Debug)]
+struct SweepArgs {
+    /// The chip file to vary.
+    #[arg(long)]
+    chip: PathBuf,
+    /// NAME=FROM..TO[:STEP], NAME a field as the chip file spells it (bare when unique, or a dotted path).
+    #[arg(long)]
+    param: String,
+    /// Accuracy budget: largest position RMS loss, in % of the working range.
+    #[arg(long)]
+    budget: Option<f64>,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "md")]
+    format: FormatArg,
+    /// Object kind of the default scenarios.
+    #[arg(long, value_enum, default_value = "planar")]
+    object: ObjectArg,
+    /// Built-in scenario names or scenario RON files.
+    #[arg(long, num_args = 1..)]
+    scenario: Vec<String>,
+    /// Sampling period in seconds (default: each scenario's own).
+    #[arg(long)]
+    period: Option<f64>,
+    /// Time the vision system takes per sample, in seconds.
+    #[arg(long, default_value_t = 0.02)]
+    vision_latency: f64,
+    /// Seed of chip instances.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -276,6 +339,7 @@ fn report(args: ReportArgs) -> Result<bool> {
     };
     let config = harness::HarnessConfig {
         chips,
+        loaded_chips: vec![],
         noise: args.noise.map(|n| {
             let d = match n {
                 NoiseArg::Uniform => NoiseDistribution::Uniform,
@@ -303,16 +367,114 @@ fn report(args: ReportArgs) -> Result<bool> {
     Ok(report.failures.is_empty())
 }
 
+fn scenarios_for(
+    names: &[String],
+    object: ObjectArg,
+) -> Result<Vec<anticipator::motion::Scenario>> {
+    use anticipator::motion::Scenario;
+    let kind = match object {
+        ObjectArg::Planar => anticipator::predict::ObjectKind::Planar,
+        ObjectArg::Spatial => anticipator::predict::ObjectKind::Spatial,
+    };
+    Ok(if names.is_empty() {
+        Scenario::default_set(kind)
+    } else {
+        names
+            .iter()
+            .map(|s| Scenario::resolve(s))
+            .collect::<anticipator::Result<Vec<_>>>()?
+    })
+}
+
+fn budget(args: BudgetArgs) -> Result<bool> {
+    use anticipator::harness::{self, budget};
+    let chips = match &args.chip {
+        Some(c) => vec![c.clone()],
+        None => harness::expand_chip_paths(&[harness::default_chip_dir()])?,
+    };
+    let config = harness::HarnessConfig {
+        chips,
+        loaded_chips: vec![],
+        scenarios: scenarios_for(&args.scenario, args.object)?,
+        network: anticipator::net::default_model()?.1,
+        period: Some(args.period),
+        vision_latency: args.vision_latency,
+        seed: args.seed,
+        noise: None,
+        include_cubic_references: false,
+    };
+    let report = harness::run(&config)?;
+    let budgets = budget::budgets(&report);
+    match args.format {
+        FormatArg::Json => println!("{}", serde_json::to_string_pretty(&budgets)?),
+        FormatArg::Md => print!("{}", budget::to_markdown(&budgets)),
+        FormatArg::Csv => anyhow::bail!("budget is written as md or json"),
+    }
+    for f in &report.failures {
+        eprintln!("error: {}: {}", f.chip_file.display(), f.error);
+    }
+    if budgets.is_empty() && report.failures.is_empty() {
+        anyhow::bail!("no chip file with a cost model to budget");
+    }
+    let missed: Vec<&str> = budgets
+        .iter()
+        .filter(|b| !b.fits)
+        .map(|b| b.implementation.as_str())
+        .collect();
+    if args.strict && !missed.is_empty() {
+        eprintln!("budget not met: {}", missed.join(", "));
+        return Ok(false);
+    }
+    Ok(report.failures.is_empty())
+}
+
+fn sweep(args: SweepArgs) -> Result<bool> {
+    use anticipator::harness::{self, sweep};
+    let base = anticipator::hardware::chip_file::ChipFile::load(&args.chip)?;
+    let range = sweep::SweepRange::parse(&args.param)?;
+    let config = harness::HarnessConfig {
+        chips: vec![],
+        loaded_chips: vec![],
+        scenarios: scenarios_for(&args.scenario, args.object)?,
+        network: anticipator::net::default_model()?.1,
+        period: args.period,
+        vision_latency: args.vision_latency,
+        seed: args.seed,
+        noise: None,
+        include_cubic_references: false,
+    };
+    let bar = progress_bar(range.values.len() as u64, "sweep");
+    let result = sweep::run_sweep(&base, &range, args.budget, &config, |k| {
+        bar.set_position(k as u64)
+    })?;
+    bar.finish_and_clear();
+    match args.format {
+        FormatArg::Json => println!("{}", serde_json::to_string_pretty(&result)?),
+        FormatArg::Md => print!("{}", result.to_markdown()),
+        FormatArg::Csv => {
+            let mut w = csv::Writer::from_writer(std::io::stdout().lock());
+            for p in &result.points {
+                w.serialize(p)?;
+            }
+            w.flush()?;
+        }
+    }
+    Ok(true)
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Train(a) => train(a),
-        Command::Predict(a) => predict(a),
-        Command::Report(a) => match report(a) {
-            Ok(true) => Ok(()),
-            Ok(false) => return ExitCode::FAILURE,
-            Err(e) => Err(e),
-        },
+        Command::Train(a) => train(a).map(|()| true),
+        Command::Predict(a) => predict(a).map(|()| true),
+        Command::Report(a) => report(a),
+        Command::Budget(a) => budget(a),
+        Command::Sweep(a) => sweep(a),
+    };
+    let result = match result {
+        Ok(true) => Ok(()),
+        Ok(false) => return ExitCode::FAILURE,
+        Err(e) => Err(e),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

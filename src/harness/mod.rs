@@ -4,8 +4,11 @@
 //! against the clean truth, latency per step from the cost model (with its
 //! stages), the latency budget, and the counters.
 
+pub mod budget;
 pub mod metrics;
+pub mod pareto;
 pub mod render;
+pub mod sweep;
 
 use std::path::{Path, PathBuf};
 
@@ -30,6 +33,9 @@ pub use metrics::{AccuracyStats, QuantityStats};
 pub struct HarnessConfig {
     /// Chip files to run (each becomes one implementation).
     pub chips: Vec<PathBuf>,
+    /// Chip descriptions already in memory (a sweep's variants), run after
+    /// the files.
+    pub loaded_chips: Vec<LoadedChip>,
     /// Scenarios, all of one object kind.
     pub scenarios: Vec<Scenario>,
     /// The trained network.
@@ -235,6 +241,7 @@ pub fn run(config: &HarnessConfig) -> Result<Report> {
             }),
         }
     }
+    sources.extend(config.loaded_chips.iter().cloned().map(Source::Chip));
     let pairs: Vec<(usize, usize)> = (0..sources.len())
         .flat_map(|i| (0..scenarios.len()).map(move |j| (i, j)))
         .collect();
