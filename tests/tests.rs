@@ -7,6 +7,7 @@ mod analog;
 mod chip_files;
 mod cli;
 mod conformance;
+mod decisions;
 mod digital;
 mod dsp;
 mod network;
