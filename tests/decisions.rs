@@ -10,8 +10,8 @@ proptest! {
         let pts: Vec<(f64, f64)> = points.iter().map(|&(a, b)| (a as f64, b as f64)).collect();
         let front = pareto_front(&pts);
         let dominated = |i: usize| pts.iter().any(|&(c, d)| c <= pts[i].0 && d <= pts[i].1 && (c < pts[i].0 || d < pts[i].1));
-        for i in 0..pts.len() {
-            prop_assert_eq!(front.contains(&i), !dominated(i), "point {} {:?}", i, pts[i]);
+        for (i, p) in pts.iter().enumerate() {
+            prop_assert_eq!(front.contains(&i), !dominated(i), "point {} {:?}", i, p);
         }
         // The front is never empty when there are points, and its members do
         // not dominate each other.
