@@ -1,1 +1,564 @@
-//! Integration tests of the digital model.
+//! Integration tests of the digital model: the chip file, bit-exact agreement
+//! of the mapped, cascaded array with the direct evaluator, the mapping's
+//! properties, the timing that gives the paper's 100,000 patterns/s, bad
+//! input, and accuracy against the float predictor.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use anticipator::hardware::chip_file::{ChipFile, Part, Parts, SourceKind};
+use anticipator::hardware::cost::Counters;
+use anticipator::hardware::digital::{
+    Accumulation, ActivationFunction, CnuArray, DigitalUnitSpec, DirectEvaluator, Mapping,
+    Overflow, Rounding,
+};
+use anticipator::hardware::{Deployment, Implementation, NeuralAccelerator, build};
+use anticipator::net::{Layer, Network, default_model};
+use anticipator::predict::{FloatPredictor, ObjectKind, Prediction, Rho, RhoTable, Window};
+use anticipator::{Error, Result};
+use proptest::prelude::*;
+use rand::rngs::Xoshiro256PlusPlus;
+use rand::{RngExt, SeedableRng};
+
+const CHIP: &str = "chips/ns-cnu3232s.ron";
+
+fn chip() -> ChipFile {
+    ChipFile::load(Path::new(CHIP))
+        .expect("the shipped chip file loads")
+        .chip
+}
+
+fn spec_of(chip: &ChipFile) -> DigitalUnitSpec {
+    match &chip.part {
+        Part::DigitalNeuralUnit(s) => s.clone(),
+        other => panic!("not a digital unit: {other:?}"),
+    }
+}
+
+/// A circle of radius 100 mm sampled every 0.04 s (a turn in 4 s),
+/// rotating at 90 deg/s; spatial adds z and two more angles.
+fn circle(kind: ObjectKind, steps: usize) -> Vec<Vec<f64>> {
+    let period = 0.04;
+    (0..steps)
+        .map(|k| {
+            let t = k as f64 * period;
+            let a = std::f64::consts::TAU * t / 4.0;
+            let (x, y, th) = (100.0 * a.cos(), 100.0 * a.sin(), 90.0 * t);
+            match kind {
+                ObjectKind::Planar => vec![x, y, th],
+                ObjectKind::Spatial => vec![x, y, -50.0 * a.sin(), th, 45.0 * t, -30.0 * t],
+            }
+        })
+        .collect()
+}
+
+/// rho per DOF = 22.5 * max|D1| / 18, so the largest first difference is 0.8.
+fn rho_for(path: &[Vec<f64>]) -> RhoTable {
+    let dofs = path[0].len();
+    RhoTable(
+        (0..dofs)
+            .map(|i| {
+                let d1 = path
+                    .windows(2)
+                    .map(|w| (w[1][i] - w[0][i]).abs())
+                    .fold(0.0, f64::max);
+                Rho::uniform(22.5 * d1 / 18.0)
+            })
+            .collect(),
+    )
+}
+
+fn deployment(kind: ObjectKind, rho: RhoTable) -> Deployment {
+    Deployment {
+        network: default_model().unwrap().1,
+        kind,
+        period: 0.04,
+        rho,
+        seed: 1,
+    }
+}
+
+/// Position differences between `imp` and the float predictor along `path`,
+/// in % of each DOF's range: (rms, max).
+fn position_error_pct(
+    imp: &mut dyn Implementation,
+    path: &[Vec<f64>],
+    kind: ObjectKind,
+) -> (f64, f64) {
+    let rho = rho_for(path);
+    let reference = FloatPredictor::new(default_model().unwrap().1, rho, 0.04).unwrap();
+    let dofs = kind.dofs().len();
+    let range: Vec<f64> = (0..dofs)
+        .map(|i| {
+            let (lo, hi) = path.iter().fold((f64::MAX, f64::MIN), |(lo, hi), s| {
+                (lo.min(s[i]), hi.max(s[i]))
+            });
+            hi - lo
+        })
+        .collect();
+    let mut window = Window::new(kind);
+    let (mut sum2, mut max, mut n) = (0.0f64, 0.0f64, 0usize);
+    for sample in path {
+        window.push(sample).unwrap();
+        if !window.is_full() {
+            continue;
+        }
+        let mut a = Prediction::new(dofs);
+        let mut b = Prediction::new(dofs);
+        imp.predict(&window, &mut a).unwrap();
+        reference.predict(&window, &mut b).unwrap();
+        for (i, r) in range.iter().enumerate() {
+            let e = 100.0 * (a.position[i] - b.position[i]).abs() / r;
+            sum2 += e * e;
+            max = max.max(e);
+            n += 1;
+        }
+    }
+    ((sum2 / n as f64).sqrt(), max)
+}
+
+#[test]
+fn chip_file_loads_and_maps_planar_and_spatial() {
+    let chip = chip();
+    for (kind, units) in [(ObjectKind::Planar, 21), (ObjectKind::Spatial, 42)] {
+        let path = circle(kind, 20);
+        let imp = build(
+            &chip,
+            Some(Path::new(CHIP)),
+            &deployment(kind, rho_for(&path)),
+        )
+        .unwrap();
+        let info = imp.info();
+        assert_eq!(info.parts, units, "{kind:?}: {:?}", info.notes);
+        assert_eq!(info.chip_file.as_deref(), Some(Path::new(CHIP)));
+        assert!(!info.tolerance.exact);
+    }
+}
+
+#[test]
+fn every_number_of_the_chip_file_says_paper_or_assumed() {
+    let chip = chip();
+    for field in ["inputs", "nodes"] {
+        let s = chip.source_of(&format!("digital.{field}")).unwrap();
+        assert_eq!(s.kind, SourceKind::Paper);
+    }
+    for field in [
+        "input_bits",
+        "accumulator_bits",
+        "timing.clock_hz",
+        "activation.index_bits",
+    ] {
+        let s = chip.source_of(&format!("digital.{field}")).unwrap();
+        assert_eq!(s.kind, SourceKind::Assumed, "{field}");
+    }
+}
+
+#[test]
+fn the_papers_100000_patterns_per_second_emerge_from_the_file() {
+    let chip = chip();
+    let spec = spec_of(&chip);
+    let network = default_model().unwrap().1;
+    let rated = spec.rated_patterns_per_second();
+    // 25 MHz / (32 inputs x 8 bit-serial clocks) = 97,656: the paper's round 100,000.
+    assert!((rated - 1e5).abs() / 1e5 < 0.03, "{rated}");
+    let array = CnuArray::with_network(&spec, &network, 9, chip.parts).unwrap();
+    let full = array.timing().steps_per_second();
+    assert!(
+        (full - rated).abs() < 1e-6,
+        "the units limit the pipeline: {full} vs {rated}"
+    );
+
+    let mut half = spec.clone();
+    half.timing.clock_hz /= 2.0;
+    assert!((half.rated_patterns_per_second() - rated / 2.0).abs() < 1e-6);
+    let slow = CnuArray::with_network(&half, &network, 9, chip.parts).unwrap();
+    assert!((slow.timing().steps_per_second() - full / 2.0).abs() < 1e-6);
+    assert!(
+        (slow.timing().latency_seconds() - 2.0 * array.timing().latency_seconds()).abs() < 1e-12
+    );
+
+    // The other reading of the same figure: word-parallel at 3.2 MHz.
+    let mut parallel = spec.clone();
+    parallel.timing.accumulation = Accumulation::WordParallel;
+    parallel.timing.clock_hz = 3.2e6;
+    assert!((parallel.rated_patterns_per_second() - 1e5).abs() < 1e-6);
+}
+
+#[test]
+fn step_cost_is_the_pipeline_latency_plus_the_host() {
+    let chip = chip();
+    let path = circle(ObjectKind::Planar, 12);
+    let mut imp = build(&chip, None, &deployment(ObjectKind::Planar, rho_for(&path))).unwrap();
+    let mut w = Window::new(ObjectKind::Planar);
+    for s in &path[..6] {
+        w.push(s).unwrap();
+    }
+    let mut p = Prediction::new(3);
+    let cost = imp.predict(&w, &mut p).unwrap();
+    let names: Vec<&str> = cost.stages.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "precondition",
+            "bus 1",
+            "layer 1",
+            "bus 2",
+            "layer 2",
+            "bus 3",
+            "layer 3",
+            "bus out",
+            "postcondition"
+        ]
+    );
+    let spec = spec_of(&chip);
+    let array = CnuArray::with_network(&spec, &default_model().unwrap().1, 9, chip.parts).unwrap();
+    let cnu: f64 = cost
+        .stages
+        .iter()
+        .filter(|s| s.unit.starts_with("cnu"))
+        .map(|s| s.seconds)
+        .sum();
+    assert!((cnu - array.timing().latency_seconds()).abs() < 1e-15);
+    // 27 + 256 + 180 + 256 + 180 + (2 x 256 + 3 partial sums x 3) + 9 clocks
+    assert_eq!(
+        array.timing().latency_cycles(),
+        27 + 256 + 180 + 256 + 180 + 521 + 9
+    );
+}
+
+#[test]
+fn a_mapping_over_the_allowed_units_is_refused_with_its_reason() {
+    let mut chip = chip();
+    chip.parts = Parts::AsNeeded(20);
+    let path = circle(ObjectKind::Planar, 10);
+    let e = build(&chip, None, &deployment(ObjectKind::Planar, rho_for(&path)))
+        .err()
+        .unwrap();
+    assert!(matches!(e, Error::Unsupported(_)));
+    let msg = e.to_string();
+    assert!(
+        msg.contains("21 units") && msg.contains("allows 20"),
+        "{msg}"
+    );
+    chip.parts = Parts::Exactly(21);
+    assert!(build(&chip, None, &deployment(ObjectKind::Planar, rho_for(&path))).is_ok());
+}
+
+type SpecChange = Box<dyn Fn(&mut DigitalUnitSpec)>;
+
+#[test]
+fn widths_the_model_cannot_do_are_refused_by_field() {
+    let chip = chip();
+    let base = spec_of(&chip);
+    let cases: Vec<(SpecChange, &str)> = vec![
+        (
+            Box::new(|s| s.accumulator_bits = 15),
+            "digital.accumulator_bits",
+        ),
+        (
+            Box::new(|s| s.accumulator_bits = 60),
+            "digital.accumulator_bits",
+        ),
+        (Box::new(|s| s.input_bits = 20), "digital.input_bits"),
+        (Box::new(|s| s.weight_bits = 1), "digital.weight_bits"),
+        (
+            Box::new(|s| s.activation.output_bits = 9),
+            "digital.activation.output_bits",
+        ),
+        (
+            Box::new(|s| s.activation.index_bits = 17),
+            "digital.activation.index_bits",
+        ),
+        (
+            Box::new(|s| s.input_frac_bits = 8),
+            "digital.input_frac_bits",
+        ),
+        (Box::new(|s| s.bias_bits = 30), "digital.bias_bits"),
+        (
+            Box::new(|s| s.timing.clock_hz = f64::NAN),
+            "digital.timing.clock_hz",
+        ),
+        (
+            Box::new(|s| s.activation.functions.clear()),
+            "digital.activation.functions",
+        ),
+    ];
+    for (change, field) in cases {
+        let mut s = base.clone();
+        change(&mut s);
+        let e = s.validate("test", "digital").unwrap_err().to_string();
+        assert!(e.contains(field), "{field}: {e}");
+    }
+    // A table that cannot hold the network's function, and a table finer
+    // than the accumulator: refused at build time, with the reason.
+    let network = default_model().unwrap().1;
+    let mut s = base.clone();
+    s.activation.functions = vec![ActivationFunction::Threshold];
+    let e = CnuArray::with_network(&s, &network, 9, Parts::AsNeeded(64))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("bipolar sigmoid"), "{e}");
+    let mut s = base.clone();
+    s.activation.index_bits = 16;
+    s.activation.span_log2 = 0;
+    s.input_frac_bits = 0;
+    s.weight_bits = 2;
+    s.input_bits = 2;
+    s.activation.output_bits = 2;
+    let e = CnuArray::with_network(&s, &network, 9, Parts::AsNeeded(64))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("left shift"), "{e}");
+    // The shipped file with the host removed.
+    let mut c = chip.clone();
+    c.host = None;
+    let path = circle(ObjectKind::Planar, 10);
+    let e = build(&c, None, &deployment(ObjectKind::Planar, rho_for(&path)))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("host"), "{e}");
+}
+
+#[test]
+fn a_narrow_accumulator_reports_the_worst_case_and_counts_overflows() {
+    let chip = chip();
+    let path = circle(ObjectKind::Planar, 120);
+    for (overflow, name) in [
+        (Overflow::Saturate, "saturated"),
+        (Overflow::Wrap, "wrapped"),
+    ] {
+        let mut c = chip.clone();
+        let Part::DigitalNeuralUnit(s) = &mut c.part else {
+            unreachable!()
+        };
+        s.accumulator_bits = 16;
+        s.bias_bits = 16;
+        s.overflow = overflow;
+        let mut imp = build(&c, None, &deployment(ObjectKind::Planar, rho_for(&path))).unwrap();
+        let warning = imp
+            .info()
+            .notes
+            .iter()
+            .find(|n| n.contains("worst-case sum") && n.contains("16 bits"))
+            .cloned();
+        assert!(
+            warning.as_ref().is_some_and(|w| w.contains(name)),
+            "{:?}",
+            imp.info().notes
+        );
+        let (rms, _) = position_error_pct(imp.as_mut(), &path, ObjectKind::Planar);
+        assert!(rms.is_finite());
+        let total = imp.counters().total();
+        match overflow {
+            Overflow::Saturate => assert!(total.saturations > 0 && total.wraps == 0, "{total:?}"),
+            Overflow::Wrap => assert!(total.wraps > 0 && total.saturations == 0, "{total:?}"),
+        }
+        imp.reset_counters();
+        assert_eq!(imp.counters().total().overflows(), 0);
+    }
+    // The shipped 24-bit accumulator holds every worst case: nothing to count.
+    let mut imp = build(&chip, None, &deployment(ObjectKind::Planar, rho_for(&path))).unwrap();
+    assert!(
+        !imp.info()
+            .notes
+            .iter()
+            .any(|n| n.contains("overflows are possible"))
+    );
+    position_error_pct(imp.as_mut(), &path, ObjectKind::Planar);
+    assert_eq!(imp.counters().total().overflows(), 0);
+}
+
+#[test]
+fn accuracy_against_the_float_predictor_is_within_the_declared_tolerance() {
+    let chip = chip();
+    for kind in [ObjectKind::Planar, ObjectKind::Spatial] {
+        let path = circle(kind, 200);
+        let mut imp = build(&chip, None, &deployment(kind, rho_for(&path))).unwrap();
+        let (rms, max) = position_error_pct(imp.as_mut(), &path, kind);
+        let tol = imp.info().tolerance;
+        eprintln!("{kind:?}: position error vs float: rms {rms:.4} %, max {max:.4} % of range");
+        assert!(
+            rms <= tol.position_rms_pct && max <= tol.position_max_pct,
+            "{rms} {max}"
+        );
+        // and not trivially: 8-bit words do lose something
+        assert!(rms > 0.0);
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Property tests
+
+fn random_network(shape: &[usize], seed: u64, scale: f64) -> Network {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    let layers = shape
+        .windows(2)
+        .map(|w| {
+            let rows: Vec<Vec<f64>> = (0..w[1])
+                .map(|_| (0..w[0]).map(|_| rng.random_range(-scale..scale)).collect())
+                .collect();
+            let biases: Vec<f64> = (0..w[1]).map(|_| rng.random_range(-scale..scale)).collect();
+            Layer::from_rows(&rows, &biases).unwrap()
+        })
+        .collect();
+    Network::from_layers(layers).unwrap()
+}
+
+fn arb_spec() -> impl Strategy<Value = DigitalUnitSpec> {
+    (
+        (4u32..=12, 3u32..=12, 0u32..=10, 0u32..=3),
+        (2u32..=9, 0u32..=4, 0u32..=2, 0usize..3, any::<bool>()),
+        (4u32..=32, 4u32..=32),
+    )
+        .prop_map(
+            |(
+                (ib, wb, acc_extra, ob_less),
+                (index_bits, span, fx_less, rounding, wrap),
+                (ui, un),
+            )| {
+                let mut s = spec_of(&chip());
+                s.input_bits = ib;
+                s.weight_bits = wb;
+                s.accumulator_bits = ib + wb + acc_extra;
+                s.bias_bits = s.accumulator_bits;
+                s.activation.output_bits = (ib - ob_less.min(ib - 2)).max(2);
+                s.activation.index_bits = index_bits;
+                s.activation.span_log2 = span;
+                s.input_frac_bits = (ib - 1).saturating_sub(fx_less);
+                s.rounding = [
+                    Rounding::Truncate,
+                    Rounding::RoundHalfUp,
+                    Rounding::RoundHalfEven,
+                ][rounding];
+                s.overflow = if wrap {
+                    Overflow::Wrap
+                } else {
+                    Overflow::Saturate
+                };
+                s.inputs = ui;
+                s.nodes = un;
+                s
+            },
+        )
+}
+
+fn arb_shape() -> impl Strategy<Value = Vec<usize>> {
+    prop::collection::vec(1usize..=70, 0..=2).prop_map(|hidden| {
+        let mut s = vec![3];
+        s.extend(hidden);
+        s.push(1);
+        s
+    })
+}
+
+/// Runs the mapped array and the direct evaluator on random input words;
+/// outputs and every counter must agree. Returns the overflows seen.
+fn check_bit_exact(
+    spec: &DigitalUnitSpec,
+    network: &Network,
+    modules: usize,
+    seed: u64,
+) -> Result<u64> {
+    let mut array = CnuArray::with_network(spec, network, modules, Parts::AsNeeded(100_000))?;
+    let direct_net = array.network().clone();
+    let direct = DirectEvaluator::new(&direct_net);
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    let top = 1i64 << (spec.input_bits - 1);
+    let mut out = Vec::new();
+    let mut overflows = 0;
+    for _ in 0..4 {
+        let words: Vec<i64> = (0..3 * modules)
+            .map(|_| rng.random_range(-top..top))
+            .collect();
+        array.reset_counters();
+        array.run_words(&words, &mut out)?;
+        let mut counters = Counters::default();
+        let mut expected = Vec::new();
+        for m in 0..modules {
+            expected.extend(direct.evaluate(&words[3 * m..3 * m + 3], &mut counters)?);
+        }
+        assert_eq!(out, expected, "outputs differ");
+        for (stage, c) in &counters.stages {
+            assert_eq!(array.counters().stages.get(stage), Some(c), "{stage}");
+        }
+        overflows += counters.total().overflows();
+    }
+    Ok(overflows)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    #[test]
+    fn the_mapped_cascaded_array_agrees_bit_for_bit_with_the_direct_evaluator(
+        spec in arb_spec(),
+        shape in arb_shape(),
+        modules in 1usize..=6,
+        scale in prop::sample::select(vec![0.3, 1.0, 4.0, 40.0]),
+        seed in any::<u64>(),
+    ) {
+        let network = random_network(&shape, seed, scale);
+        match check_bit_exact(&spec, &network, modules, seed ^ 0x5eed) {
+            Ok(_) => {}
+            // Refusals are allowed (a table finer than the accumulator), panics are not.
+            Err(Error::Unsupported(m)) => prop_assert!(m.contains("shift"), "{}", m),
+            Err(e) => prop_assert!(false, "{}", e),
+        }
+    }
+
+    #[test]
+    fn mapping_places_every_weight_once_within_capacity(
+        shape in arb_shape(),
+        modules in 1usize..=18,
+        ui in 1usize..=32,
+        un in 1usize..=32,
+    ) {
+        let m = Mapping::new(modules, &shape, ui, un).unwrap();
+        let mut placed: HashMap<(usize, usize, usize, usize), usize> = HashMap::new();
+        for (k, layer) in m.layers.iter().enumerate() {
+            for chain in &layer.chains {
+                prop_assert!(chain.nodes.len() <= un, "chain over its node slots");
+                prop_assert!(!chain.units.is_empty());
+                for (pos, &id) in chain.units.iter().enumerate() {
+                    let unit = &m.units[id];
+                    prop_assert_eq!(unit.slots.len(), ui);
+                    prop_assert_eq!((unit.layer, unit.position), (k, pos));
+                    for node in &chain.nodes {
+                        for input in unit.slots.iter().flatten() {
+                            if input.module == node.module {
+                                *placed.entry((node.module, k, node.index, input.index)).or_default() += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let weights: usize = shape.windows(2).map(|w| modules * w[0] * w[1]).sum();
+        prop_assert_eq!(placed.len(), weights, "every weight placed");
+        prop_assert!(placed.values().all(|&n| n == 1), "no weight twice");
+        prop_assert!(m.unit_count() <= m.unshared_bound(), "{} > {}", m.unit_count(), m.unshared_bound());
+        prop_assert!(m.unit_count() >= m.weight_bound());
+    }
+}
+
+#[test]
+fn a_cascade_wider_than_one_unit_is_bit_exact_with_saturation() {
+    // 3-70-40-1: 70 inputs chain three units, 40 nodes two chains; weights
+    // large enough that a 16-bit accumulator saturates on the way.
+    let mut spec = spec_of(&chip());
+    spec.accumulator_bits = 16;
+    spec.bias_bits = 16;
+    let network = random_network(&[3, 70, 40, 1], 7, 1.5);
+    let mut array = CnuArray::with_network(&spec, &network, 5, Parts::AsNeeded(1000)).unwrap();
+    assert!(array.mapping().layers[1].longest_chain() >= 3);
+    assert!(array.mapping().layers[1].chains.len() >= 2);
+    let overflows = check_bit_exact(&spec, &network, 5, 11).unwrap();
+    assert!(overflows > 0, "the test must exercise saturation");
+    // The array also serves the accelerator interface of the host adapter.
+    let mut outputs = vec![0.0; 5];
+    let mut cost = Default::default();
+    NeuralAccelerator::evaluate(&mut array, &[[0.1, -0.2, 0.3]; 5], &mut outputs, &mut cost)
+        .unwrap();
+    assert!(outputs.iter().all(|o| o.abs() <= 1.0));
+}
