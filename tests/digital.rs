@@ -562,3 +562,36 @@ fn a_cascade_wider_than_one_unit_is_bit_exact_with_saturation() {
         .unwrap();
     assert!(outputs.iter().all(|o| o.abs() <= 1.0));
 }
+
+#[test]
+fn the_mapping_report_gives_units_latency_and_throughput() {
+    let chip = chip();
+    let spec = spec_of(&chip);
+    let path = circle(ObjectKind::Spatial, 10);
+    let r = anticipator::hardware::digital::mapping_report(
+        &spec,
+        &chip,
+        &deployment(ObjectKind::Spatial, rho_for(&path)),
+    )
+    .unwrap();
+    assert_eq!((r.modules, r.units, r.units_allowed), (18, 42, 64));
+    let units: Vec<usize> = r.layers.iter().map(|l| l.units).collect();
+    assert_eq!(units, [12, 18, 12]);
+    assert_eq!(r.layers[2].longest_chain, 2);
+    assert!(
+        r.layers
+            .iter()
+            .all(|l| l.worst_case_sum.1 <= r.accumulator_bits)
+    );
+    // 18 x 20 = 360 words on the bus into layer 2 (one clock each) take
+    // longer than a unit's 256 clocks: the shared bus limits the spatial pipeline.
+    assert_eq!(r.layers[1].bus_cycles, 360);
+    assert!(
+        r.bottleneck.contains("bus into layer 2"),
+        "{}",
+        r.bottleneck
+    );
+    assert!((r.steps_per_second - spec.timing.clock_hz / 360.0).abs() < 1e-6);
+    assert!(r.steps_per_second < r.rated_patterns_per_second);
+    assert!(r.latency_seconds > 0.0 && r.warnings.is_empty(), "{r:?}");
+}

@@ -35,10 +35,12 @@ use crate::{Error, Result};
 
 /// The tolerance the model declares against the f64 reference on smooth,
 /// noise-free scenarios with the paper-like file (8-bit words, 256-entry
-/// table): see `docs/cnu.md` for the measurement it is based on.
+/// table). Measured on circle, modulated circle, sinusoid and line paths
+/// (rho = 22.5 max|D1| / 18): at most 0.09 % RMS and 0.23 % max of the
+/// range; declared with a margin of about 3 to 4 (see `docs/cnu.md`).
 pub const PAPER_LIKE_TOLERANCE: Tolerance = Tolerance {
-    position_rms_pct: 0.5,
-    position_max_pct: 2.0,
+    position_rms_pct: 0.3,
+    position_max_pct: 1.0,
     exact: false,
 };
 

@@ -5,7 +5,7 @@
 //! ([`mapping`]), the simulation of the mapped, cascaded array with its
 //! timing ([`array`]), and a direct evaluator of the same integer network
 //! written without the mapping ([`direct`]), against which the array is
-//! checked bit for bit.
+//! checked bit for bit. [`mapping_report`] sums a mapping up for reports.
 //!
 //! No data sheet of the Neural Semiconductor CNU3232S was found: the paper
 //! gives 32 inputs, 1,024 weights, 32 nodes, several activation functions,
@@ -19,6 +19,7 @@ pub mod array;
 pub mod direct;
 pub mod mapping;
 pub mod program;
+pub mod report;
 
 use std::path::Path;
 
@@ -35,6 +36,7 @@ pub use array::{CnuArray, PipelineTiming};
 pub use direct::DirectEvaluator;
 pub use mapping::Mapping;
 pub use program::{ActivationTable, QuantizedLayer, QuantizedNetwork};
+pub use report::{LayerReport, MappingReport, mapping_report};
 
 /// Parameters of the part, as the chip file gives them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
