@@ -372,12 +372,37 @@ fn a_narrow_accumulator_reports_the_worst_case_and_counts_overflows() {
 #[test]
 fn accuracy_against_the_float_predictor_is_within_the_declared_tolerance() {
     let chip = chip();
-    for kind in [ObjectKind::Planar, ObjectKind::Spatial] {
-        let path = circle(kind, 200);
+    let tau = std::f64::consts::TAU;
+    let sinusoid: Vec<Vec<f64>> = (0..200)
+        .map(|k| {
+            let t = k as f64 * 0.04;
+            vec![
+                50.0 * t,
+                80.0 * (tau * t / 3.0).sin(),
+                20.0 * (tau * t / 5.0).sin(),
+            ]
+        })
+        .collect();
+    for (name, kind, path) in [
+        (
+            "circle",
+            ObjectKind::Planar,
+            circle(ObjectKind::Planar, 200),
+        ),
+        (
+            "circle",
+            ObjectKind::Spatial,
+            circle(ObjectKind::Spatial, 200),
+        ),
+        ("sinusoid", ObjectKind::Planar, sinusoid),
+    ] {
         let mut imp = build(&chip, None, &deployment(kind, rho_for(&path))).unwrap();
         let (rms, max) = position_error_pct(imp.as_mut(), &path, kind);
         let tol = imp.info().tolerance;
-        eprintln!("{kind:?}: position error vs float: rms {rms:.4} %, max {max:.4} % of range");
+        eprintln!(
+            "{name} {kind:?}: position error vs float: rms {rms:.4} %, max {max:.4} % of range"
+        );
+        assert_eq!(imp.counters().total().overflows(), 0);
         assert!(
             rms <= tol.position_rms_pct && max <= tol.position_max_pct,
             "{rms} {max}"
