@@ -620,3 +620,45 @@ fn the_mapping_report_gives_units_latency_and_throughput() {
     assert!(r.steps_per_second < r.rated_patterns_per_second);
     assert!(r.latency_seconds > 0.0 && r.warnings.is_empty(), "{r:?}");
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    /// Any chip-file values near and beyond the limits: refused by field,
+    /// refused at build, or run; never a panic, whatever the inputs.
+    #[test]
+    fn arbitrary_unit_parameters_never_panic(
+        words in (1u32..=17, 1u32..=17, -1i32..=30, 0u32..=4, 0u32..=8),
+        table in (1u32..=17, 0u32..=17, 0u32..=3, 0u32..=64),
+        sizes in (0u32..=40, 0u32..=40),
+        clock in prop::sample::select(vec![0.0, 1e3, 25e6, 25e6, 25e6, f64::INFINITY]),
+        x in prop::sample::select(vec![0.0, 0.5, -0.99, 1.0, 7.5, -1e9, f64::INFINITY, f64::NAN]),
+    ) {
+        let (ib, wb, acc_extra, bias_less, fx_less) = words;
+        let (index_bits, span, out_less, shift_max) = table;
+        let mut s = spec_of(&chip());
+        s.input_bits = ib;
+        s.weight_bits = wb;
+        s.accumulator_bits = (ib + wb).saturating_add_signed(acc_extra);
+        s.bias_bits = s.accumulator_bits.saturating_sub(bias_less);
+        s.input_frac_bits = ib.saturating_sub(fx_less);
+        s.activation.index_bits = index_bits;
+        s.activation.span_log2 = span;
+        s.activation.output_bits = (ib + 1).saturating_sub(out_less);
+        s.activation.shift_max = shift_max;
+        (s.inputs, s.nodes) = sizes;
+        s.timing.clock_hz = clock;
+        if s.validate("test", "digital").is_err() {
+            return Ok(());
+        }
+        let network = default_model().unwrap().1;
+        let Ok(mut array) = CnuArray::with_network(&s, &network, 9, Parts::AsNeeded(10_000)) else {
+            return Ok(());
+        };
+        let mut outputs = vec![0.0; 9];
+        let mut cost = Default::default();
+        NeuralAccelerator::evaluate(&mut array, &[[x, -x, 0.25]; 9], &mut outputs, &mut cost).unwrap();
+        prop_assert!(outputs.iter().all(|o| o.abs() <= 1.0));
+        prop_assert!(array.timing().steps_per_second() > 0.0);
+    }
+}
