@@ -662,3 +662,60 @@ proptest! {
         prop_assert!(array.timing().steps_per_second() > 0.0);
     }
 }
+
+#[test]
+fn the_integer_network_converges_to_the_float_one_as_words_widen() {
+    use anticipator::hardware::digital::QuantizedNetwork;
+    use anticipator::hardware::digital::array::training_set_error;
+    let network = default_model().unwrap().1;
+    let mut previous = f64::MAX;
+    for bits in [6u32, 8, 10, 12, 16] {
+        let mut s = spec_of(&chip());
+        s.input_bits = bits;
+        s.weight_bits = bits;
+        s.activation.output_bits = bits;
+        s.activation.index_bits = bits;
+        s.input_frac_bits = bits - 1;
+        s.accumulator_bits = 40;
+        s.bias_bits = 40;
+        let q = QuantizedNetwork::new(&s, &network).unwrap();
+        let (rms, max) = training_set_error(&q, &network).unwrap();
+        assert!(rms < previous, "{bits} bits: {rms} not below {previous}");
+        previous = rms;
+        if bits == 16 {
+            assert!(rms < 2e-4 && max < 1e-3, "{rms} {max}");
+        }
+    }
+}
+
+#[test]
+fn narrower_words_declare_a_wider_tolerance_and_keep_it() {
+    let path = circle(ObjectKind::Planar, 200);
+    let mut c = chip();
+    let Part::DigitalNeuralUnit(s) = &mut c.part else {
+        unreachable!()
+    };
+    s.input_bits = 6;
+    s.weight_bits = 6;
+    s.activation.output_bits = 6;
+    s.activation.index_bits = 6;
+    s.input_frac_bits = 5;
+    let mut imp = build(&c, None, &deployment(ObjectKind::Planar, rho_for(&path))).unwrap();
+    let tol = imp.info().tolerance;
+    let paper = anticipator::hardware::digital::array::PAPER_LIKE_TOLERANCE;
+    assert!(
+        tol.position_rms_pct > 2.0 * paper.position_rms_pct,
+        "{tol:?}"
+    );
+    let (rms, max) = position_error_pct(imp.as_mut(), &path, ObjectKind::Planar);
+    assert!(rms > 0.1, "6-bit words must lose visibly: {rms}");
+    assert!(rms <= tol.position_rms_pct && max <= tol.position_max_pct);
+    // The shipped file declares the paper-like tolerance itself.
+    let imp = build(
+        &chip(),
+        None,
+        &deployment(ObjectKind::Planar, rho_for(&path)),
+    )
+    .unwrap();
+    assert_eq!(imp.info().tolerance, paper);
+}

@@ -37,12 +37,57 @@ use crate::{Error, Result};
 /// noise-free scenarios with the paper-like file (8-bit words, 256-entry
 /// table). Measured on circle, modulated circle, sinusoid and line paths
 /// (rho = 22.5 max|D1| / 18): at most 0.09 % RMS and 0.23 % max of the
-/// range; declared with a margin of about 3 to 4 (see `docs/cnu.md`).
+/// range; declared with a margin of about 3 to 4 (see `docs/cnu.md`). Other
+/// widths declare it scaled by [`scaled_tolerance`].
 pub const PAPER_LIKE_TOLERANCE: Tolerance = Tolerance {
     position_rms_pct: 0.3,
     position_max_pct: 1.0,
     exact: false,
 };
+
+/// Network output error of the paper-like file with the default model on
+/// the 333 training inputs (RMS, max; normalised units), measured: the
+/// reference that [`PAPER_LIKE_TOLERANCE`] goes with.
+pub const PAPER_LIKE_NETWORK_ERROR: (f64, f64) = (0.0201, 0.0612);
+
+/// The tolerance declared for a network whose output error on the training
+/// inputs is `(rms, max)`: the paper-like tolerance, widened in proportion
+/// when the chip file's widths (or the model) make the network less exact,
+/// never narrowed.
+pub fn scaled_tolerance(rms: f64, max: f64) -> Tolerance {
+    let (ref_rms, ref_max) = PAPER_LIKE_NETWORK_ERROR;
+    let scale = (rms / ref_rms).max(max / ref_max).max(1.0);
+    Tolerance {
+        position_rms_pct: PAPER_LIKE_TOLERANCE.position_rms_pct * scale,
+        position_max_pct: PAPER_LIKE_TOLERANCE.position_max_pct * scale,
+        exact: false,
+    }
+}
+
+/// RMS and largest difference between the integer network (direct
+/// evaluator) and the f64 network on the inputs of the paper's training set.
+pub fn training_set_error(net: &QuantizedNetwork, network: &Network) -> Result<(f64, f64)> {
+    if net.inputs() != 3 || net.outputs() != 1 {
+        return Ok((0.0, 0.0));
+    }
+    let direct = super::direct::DirectEvaluator::new(net);
+    let mut counters = Counters::default();
+    let mut clipped = 0;
+    let (mut sum2, mut max) = (0.0f64, 0.0f64);
+    let set = crate::net::TrainingSet::paper();
+    for p in &set.patterns {
+        let words: Vec<i64> = p
+            .inputs
+            .iter()
+            .map(|&x| net.quantize_input(x, &mut clipped))
+            .collect();
+        let y = net.output_value(direct.evaluate(&words, &mut counters)?[0]);
+        let e = (y - network.forward(p.inputs)).abs();
+        sum2 += e * e;
+        max = max.max(e);
+    }
+    Ok(((sum2 / set.len() as f64).sqrt(), max))
+}
 
 /// One unit's program.
 #[derive(Clone, Debug)]
@@ -193,7 +238,11 @@ impl CnuArray {
             preloads.push(layer_preloads);
         }
         let timing = timing(spec, &mapping, &programs);
+        let (err_rms, err_max) = training_set_error(&net, network)?;
         let mut notes = mapping.summary();
+        notes.push(format!(
+            "network output vs f64 on the 333 training inputs: rms {err_rms:.5}, max {err_max:.5} (normalised units)"
+        ));
         notes.push(format!(
             "{used} units of {} allowed; latency {} cycles = {:.2} us per step; full pipeline {:.0} steps/s (limited by {}); one unit rated {:.0} patterns/s",
             parts.max(),
@@ -227,7 +276,7 @@ impl CnuArray {
             kind: ImplementationKind::DigitalNeuralUnit,
             parts: used,
             precision: spec.precision(),
-            tolerance: PAPER_LIKE_TOLERANCE,
+            tolerance: scaled_tolerance(err_rms, err_max),
             notes,
         };
         let buses = network
