@@ -1,0 +1,435 @@
+//! The compiler from a [`FixedPlan`] to a TMS320C25 program: the data
+//! memory layout (samples, outputs, activations, biases, constants,
+//! temporaries), the program-memory tables (weights for `MAC`, the sigmoid
+//! table for `TBLR`), and the code: one block per module (preconditioning,
+//! `CALL` of the network, postconditioning), the network subroutine (one
+//! repeated `MAC` per unit) and one sigmoid subroutine per layer.
+//!
+//! The program must fit the chip file's memory sizes; if it does not, the
+//! error says which part does not fit and by how much.
+
+use std::collections::BTreeMap;
+
+use super::arith::Rounding;
+use super::core::{Addr, Op};
+use super::plan::FixedPlan;
+use crate::predict::Quantity;
+use crate::{Error, Result};
+
+/// Where things are in data memory.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    /// Samples of DOF `i`: 12 words from `samples + 12 i` (hi, lo of s0..s5).
+    pub samples: u16,
+    /// Output of module `m` (of the whole plan): hi, lo at `outputs + 2 m`.
+    pub outputs: u16,
+    /// Network input buffer (3 words), then the layer buffers.
+    pub layer_buffers: Vec<u16>,
+    /// Data words used.
+    pub data_words: u32,
+    /// Program words: code.
+    pub code_words: u32,
+    /// Program words: weights and sigmoid table.
+    pub table_words: u32,
+}
+
+/// A compiled program and its layout.
+#[derive(Clone, Debug)]
+pub struct Program {
+    /// Instructions (branch targets are indices).
+    pub ops: Vec<Op>,
+    /// Initial data memory contents `(address, value)` (constants, biases).
+    pub data_init: Vec<(u16, i16)>,
+    /// Program-memory data `(address, value)` (weights, table).
+    pub program_init: Vec<(u16, i16)>,
+    /// Layout.
+    pub layout: Layout,
+    /// The modules (indices into the plan) the program runs, in order.
+    pub modules: Vec<usize>,
+}
+
+struct Data {
+    next: u32,
+    init: Vec<(u16, i16)>,
+    constants: BTreeMap<i16, u16>,
+}
+
+impl Data {
+    fn alloc(&mut self, words: u32) -> u16 {
+        let a = self.next;
+        self.next += words;
+        a as u16
+    }
+    fn constant(&mut self, v: i16) -> u16 {
+        if let Some(&a) = self.constants.get(&v) {
+            return a;
+        }
+        let a = self.alloc(1);
+        self.init.push((a, v));
+        self.constants.insert(v, a);
+        a
+    }
+    fn word(&mut self, v: i16) -> u16 {
+        let a = self.alloc(1);
+        self.init.push((a, v));
+        a
+    }
+}
+
+struct Code {
+    ops: Vec<Op>,
+}
+
+impl Code {
+    fn here(&self) -> u16 {
+        self.ops.len() as u16
+    }
+    fn push(&mut self, op: Op) {
+        self.ops.push(op);
+    }
+    /// Adds half an LSB of a right shift by `e` (when rounding).
+    fn add_half(&mut self, d: &mut Data, e: i32, rounding: Rounding) {
+        if rounding == Rounding::RoundHalfUp && e > 0 {
+            if e - 1 <= 15 {
+                let one = d.constant(1);
+                self.push(Op::Add(Addr::Direct(one), (e - 1) as u8));
+            } else {
+                let c = d.constant(1 << (e - 17));
+                self.push(Op::Addh(Addr::Direct(c)));
+            }
+        }
+    }
+    /// Stores the low word of `ACC >> e` (`e` in -7..=31); ACC may be shifted.
+    fn narrow(&mut self, dst: u16, e: i32, checked: bool) {
+        let a = Addr::Direct(dst);
+        match e {
+            e if e <= 0 => self.push(Op::Sacl(a, (-e) as u8, checked)),
+            1..=8 => {
+                self.sfr(e);
+                self.push(Op::Sacl(a, 0, checked));
+            }
+            9..=16 => self.push(Op::Sach(a, (16 - e) as u8, checked)),
+            _ => {
+                self.sfr(e - 16);
+                self.push(Op::Sach(a, 0, checked));
+            }
+        }
+    }
+    fn sfr(&mut self, n: i32) {
+        match n {
+            0 => {}
+            1 => self.push(Op::Sfr),
+            n => {
+                self.push(Op::Rptk((n - 1) as u8));
+                self.push(Op::Sfr);
+            }
+        }
+    }
+    fn load_double(&mut self, hi: u16) {
+        self.push(Op::Zalh(Addr::Direct(hi)));
+        self.push(Op::Adds(Addr::Direct(hi + 1)));
+    }
+    fn add_double(&mut self, hi: u16) {
+        self.push(Op::Addh(Addr::Direct(hi)));
+        self.push(Op::Adds(Addr::Direct(hi + 1)));
+    }
+    fn sub_double(&mut self, hi: u16) {
+        self.push(Op::Subh(Addr::Direct(hi)));
+        self.push(Op::Subs(Addr::Direct(hi + 1)));
+    }
+    fn store_double(&mut self, hi: u16) {
+        self.push(Op::Sach(Addr::Direct(hi), 0, false));
+        self.push(Op::Sacl(Addr::Direct(hi + 1), 0, false));
+    }
+}
+
+fn pm_code(shift: i32) -> u8 {
+    match shift {
+        0 => 0,
+        1 => 1,
+        4 => 2,
+        _ => 3,
+    }
+}
+
+/// Compiles the modules `modules` (indices into `plan.modules`) for a part
+/// with `data_words` of data memory and `program_words` of program memory.
+pub fn compile(
+    plan: &FixedPlan,
+    modules: &[usize],
+    dofs: usize,
+    data_words: u32,
+    program_words: u32,
+) -> Result<Program> {
+    let n_layers = plan.layers.len();
+    if n_layers + 2 > super::core::MAX_STAGES {
+        return Err(Error::Unsupported(format!(
+            "a network of {n_layers} layers: the DSP compiler handles at most {}",
+            super::core::MAX_STAGES - 2
+        )));
+    }
+    let rounding = plan.rounding;
+    let mut d = Data {
+        next: 0,
+        init: Vec::new(),
+        constants: BTreeMap::new(),
+    };
+    let samples = d.alloc(12 * dofs as u32);
+    let outputs = d.alloc(2 * plan.modules.len() as u32);
+    let mut layer_buffers = vec![d.alloc(3)];
+    for l in &plan.layers {
+        layer_buffers.push(d.alloc(l.outputs as u32));
+    }
+    let mut biases = Vec::new();
+    for l in &plan.layers {
+        let base = d.next as u16;
+        for &b in &l.biases {
+            d.word(b);
+        }
+        biases.push(base);
+    }
+    // Temporaries.
+    let diffs = d.alloc(10);
+    let d16 = d.alloc(3);
+    let abs_hi = d.alloc(2);
+    let [sign, y0, y1, frac, diff, tmp, yabs, yres, nh, nl] = std::array::from_fn(|_| d.alloc(1));
+
+    // Program memory: the sigmoid table, then the weights.
+    let mut program_init = Vec::new();
+    let table_base: u16 = 0;
+    for (k, &v) in plan.table.iter().enumerate() {
+        program_init.push((table_base + k as u16, v));
+    }
+    let mut next_pm = plan.table.len() as u32;
+    let mut weight_base = Vec::new();
+    for l in &plan.layers {
+        weight_base.push(next_pm as u16);
+        for (k, &w) in l.weights.iter().enumerate() {
+            program_init.push(((next_pm + k as u32) as u16, w));
+        }
+        next_pm += l.weights.len() as u32;
+    }
+    let table_words = next_pm;
+    if table_words > 32767 {
+        return Err(Error::Unsupported(format!(
+            "the DSP tables take {table_words} program words: more than the 32K TBLR can address with a positive index"
+        )));
+    }
+    let n_tab = d.constant(plan.table_entries() as i16);
+    let t_base = d.constant(table_base as i16);
+    let t_end = d.constant(plan.table[plan.table_entries()]);
+
+    let mut c = Code { ops: Vec::new() };
+    c.push(match plan.overflow {
+        super::arith::Overflow::Saturate => Op::Sovm,
+        super::arith::Overflow::Wrap => Op::Rovm,
+    });
+    c.push(Op::Larp(1));
+    // Call targets are patched once the subroutines are placed.
+    let mut net_calls = Vec::new();
+    for &mi in modules {
+        let m = &plan.modules[mi];
+        let s = samples + 12 * m.dof as u16;
+        let scale = d.word(m.scale);
+        let rho = d.word(m.rho);
+        let recip = d.word(m.recip);
+        c.push(Op::Mark(0));
+        c.push(Op::Spm(0));
+        let needed = m.quantity.samples_needed() - 1;
+        for k in 0..needed {
+            let hi = s + 2 * k as u16;
+            c.load_double(hi);
+            c.sub_double(hi + 2);
+            c.store_double(diffs + 2 * k as u16);
+        }
+        for j in 0..3u16 {
+            let dj = diffs + 2 * j;
+            c.load_double(dj);
+            match m.quantity {
+                Quantity::Position => {}
+                Quantity::Velocity => c.sub_double(dj + 2),
+                Quantity::Acceleration => {
+                    c.sub_double(dj + 2);
+                    c.sub_double(dj + 2);
+                    c.add_double(dj + 4);
+                }
+            }
+            c.add_half(&mut d, m.diff_shift, rounding);
+            c.narrow(d16 + j, m.diff_shift, true);
+            c.push(Op::Lt(Addr::Direct(d16 + j)));
+            c.push(Op::Mpy(Addr::Direct(scale)));
+            c.push(Op::Pac);
+            c.add_half(&mut d, m.scale_frac, rounding);
+            c.narrow(layer_buffers[0] + j, m.scale_frac, true);
+        }
+        net_calls.push(c.here());
+        c.push(Op::Call(0));
+        c.push(Op::Mark((n_layers + 1) as u8));
+        c.push(Op::Spm(0));
+        c.push(Op::Lt(Addr::Direct(layer_buffers[n_layers])));
+        c.push(Op::Mpy(Addr::Direct(rho)));
+        c.push(Op::Pac);
+        c.add_half(&mut d, m.post_shift, rounding);
+        c.sfr(m.post_shift);
+        let out = outputs + 2 * mi as u16;
+        match m.quantity {
+            Quantity::Position => c.add_double(s),
+            Quantity::Velocity => c.add_double(diffs),
+            Quantity::Acceleration => {
+                c.add_double(diffs);
+                c.sub_double(diffs + 2);
+            }
+        }
+        if m.quantity != Quantity::Position {
+            c.push(Op::Sach(Addr::Direct(nh), 0, false));
+            c.push(Op::Sacl(Addr::Direct(nl), 0, false));
+            c.push(Op::Lt(Addr::Direct(recip)));
+            c.push(Op::Mpyu(Addr::Direct(nl)));
+            c.push(Op::Pac);
+            c.push(Op::Sach(Addr::Direct(tmp), 0, false));
+            c.push(Op::Lac(Addr::Direct(tmp), 0));
+            c.push(Op::Mpy(Addr::Direct(nh)));
+            c.push(Op::Apac);
+        }
+        c.store_double(out);
+    }
+    c.push(Op::Idle);
+
+    // The sigmoid subroutines, one per layer (their index shifts differ).
+    let mut sig_entry = Vec::new();
+    for l in &plan.layers {
+        sig_entry.push(c.here());
+        c.push(Op::Sach(Addr::Direct(sign), 0, false));
+        c.push(Op::Abs);
+        c.store_double(abs_hi);
+        c.sfr(l.index_shift);
+        let blz = c.here();
+        c.push(Op::Blz(0));
+        c.push(Op::Sub(Addr::Direct(n_tab), 0));
+        let bgez = c.here();
+        c.push(Op::Bgez(0));
+        c.push(Op::Add(Addr::Direct(n_tab), 0));
+        c.push(Op::Add(Addr::Direct(t_base), 0));
+        c.push(Op::Tblr(Addr::Direct(y0)));
+        c.push(Op::Addk(1));
+        c.push(Op::Tblr(Addr::Direct(y1)));
+        c.load_double(abs_hi);
+        c.narrow(frac, l.index_shift - 15, false);
+        c.push(Op::Lac(Addr::Direct(frac), 0));
+        c.push(Op::Andk(0x7FFF));
+        c.push(Op::Sacl(Addr::Direct(frac), 0, false));
+        c.push(Op::Lac(Addr::Direct(y1), 0));
+        c.push(Op::Sub(Addr::Direct(y0), 0));
+        c.push(Op::Sacl(Addr::Direct(diff), 0, true));
+        c.push(Op::Spm(0));
+        c.push(Op::Lt(Addr::Direct(frac)));
+        c.push(Op::Mpy(Addr::Direct(diff)));
+        c.push(Op::Pac);
+        c.add_half(&mut d, 15, rounding);
+        c.narrow(tmp, 15, true);
+        c.push(Op::Lac(Addr::Direct(tmp), 0));
+        c.push(Op::Add(Addr::Direct(y0), 0));
+        let b_fix = c.here();
+        c.push(Op::B(0));
+        let clamp = c.here();
+        if !plan.table_saturated {
+            c.push(Op::CountClip);
+        }
+        c.push(Op::Lac(Addr::Direct(t_end), 0));
+        let fix = c.here();
+        c.push(Op::Sacl(Addr::Direct(yabs), 0, false));
+        c.push(Op::Lac(Addr::Direct(sign), 0));
+        let bpos = c.here();
+        c.push(Op::Bgez(0));
+        c.push(Op::Lac(Addr::Direct(yabs), 0));
+        c.push(Op::Neg);
+        let bdone = c.here();
+        c.push(Op::B(0));
+        let pos = c.here();
+        c.push(Op::Lac(Addr::Direct(yabs), 0));
+        let done = c.here();
+        c.push(Op::Sacl(Addr::Direct(yres), 0, false));
+        c.push(Op::Ret);
+        c.ops[blz as usize] = Op::Blz(clamp);
+        c.ops[bgez as usize] = Op::Bgez(clamp);
+        c.ops[b_fix as usize] = Op::B(fix);
+        c.ops[bpos as usize] = Op::Bgez(pos);
+        c.ops[bdone as usize] = Op::B(done);
+    }
+
+    // The network subroutine.
+    let net = c.here();
+    for (k, l) in plan.layers.iter().enumerate() {
+        c.push(Op::Mark((k + 1) as u8));
+        for i in 0..l.outputs {
+            c.push(Op::Spm(pm_code(l.product_shift)));
+            c.push(Op::Lac(
+                Addr::Direct(biases[k] + i as u16),
+                l.bias_shift as u8,
+            ));
+            c.push(Op::Mpyk(0));
+            c.push(Op::Lrlk(1, layer_buffers[k]));
+            if l.inputs > 1 {
+                c.push(Op::Rptk((l.inputs - 1) as u8));
+            }
+            if l.inputs > 256 {
+                return Err(Error::Unsupported(format!(
+                    "layer {}: {} inputs, RPTK repeats at most 256",
+                    k + 1,
+                    l.inputs
+                )));
+            }
+            c.push(Op::Mac(
+                weight_base[k] + (i * l.inputs) as u16,
+                Addr::IndInc,
+            ));
+            c.push(Op::Apac);
+            c.push(Op::Call(sig_entry[k]));
+            c.push(Op::Lac(Addr::Direct(yres), 0));
+            c.push(Op::Sacl(
+                Addr::Direct(layer_buffers[k + 1] + i as u16),
+                0,
+                true,
+            ));
+        }
+    }
+    c.push(Op::Ret);
+    for at in net_calls {
+        c.ops[at as usize] = Op::Call(net);
+    }
+
+    let code_words: u32 = c.ops.iter().map(Op::words).sum();
+    let data_used = d.next;
+    if data_used > data_words {
+        return Err(Error::Unsupported(format!(
+            "the DSP program needs {data_used} data words (samples {}, outputs {}, activations {}, biases, constants and temporaries), the part has {data_words}: {} too many",
+            12 * dofs,
+            2 * plan.modules.len(),
+            3 + plan.layers.iter().map(|l| l.outputs).sum::<usize>(),
+            data_used - data_words
+        )));
+    }
+    if code_words + table_words > program_words {
+        return Err(Error::Unsupported(format!(
+            "the DSP program needs {} program words (code {code_words}, sigmoid table {}, weights {}), the part has {program_words}: {} too many",
+            code_words + table_words,
+            plan.table.len(),
+            table_words as usize - plan.table.len(),
+            code_words + table_words - program_words
+        )));
+    }
+    Ok(Program {
+        ops: c.ops,
+        data_init: d.init,
+        program_init,
+        layout: Layout {
+            samples,
+            outputs,
+            layer_buffers,
+            data_words: data_used,
+            code_words,
+            table_words,
+        },
+        modules: modules.to_vec(),
+    })
+}

@@ -1,0 +1,635 @@
+//! The emulated TMS320C25 core: the registers (32-bit ACC, 32-bit P, 16-bit
+//! T, eight auxiliary registers, ARP, PM, OVM, OV), a documented subset of the
+//! instruction set (see `docs/dsp.md`), and the execution loop, generic over
+//! a [`Bus`] that gives data and program memory and the cycles of each
+//! instruction class (in the spirit of rustboyadvance-ng's `Bus` trait), so
+//! that another memory map or timing plugs in without touching the core.
+//!
+//! Instructions are held decoded (an enum, not 16-bit opcodes); each knows
+//! its size in program words for the memory check. Two annotations that are
+//! not C25 instructions and take no cycle carry the emulator's bookkeeping:
+//! [`Op::Mark`] (the stage that the following instructions belong to, for the
+//! per-stage cycles and counters) and [`Op::CountClip`] (a table read past
+//! its end). Stores carry a `checked` flag: a narrowing store of a value
+//! that does not fit a word is counted as a wrap (the C25 itself stores the
+//! bits without a flag); the halves of a double word are stored unchecked.
+
+use crate::hardware::cost::CounterSet;
+use crate::{Error, Result};
+
+/// Largest number of stages the core keeps apart.
+pub const MAX_STAGES: usize = 8;
+
+/// An operand in data memory.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Addr {
+    /// Direct: a full 16-bit data address (DP paging is not modelled).
+    Direct(u16),
+    /// `*`: the address in the current auxiliary register.
+    Ind,
+    /// `*+`: the same, then the register is incremented.
+    IndInc,
+    /// `*-`: the same, then the register is decremented.
+    IndDec,
+}
+
+/// The instructions of the subset (operands decoded).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Op {
+    /// `LAC dma, shift`: ACC = sign-extended word << shift (0..=15).
+    Lac(Addr, u8),
+    /// `ADD dma, shift`: ACC += word << shift.
+    Add(Addr, u8),
+    /// `SUB dma, shift`: ACC -= word << shift.
+    Sub(Addr, u8),
+    /// `ADDH dma`: ACC += word << 16.
+    Addh(Addr),
+    /// `SUBH dma`: ACC -= word << 16.
+    Subh(Addr),
+    /// `ADDS dma`: ACC += zero-extended word.
+    Adds(Addr),
+    /// `SUBS dma`: ACC -= zero-extended word.
+    Subs(Addr),
+    /// `ZALH dma`: ACC = word << 16.
+    Zalh(Addr),
+    /// `ZALR dma`: ACC = word << 16 | 0x8000 (load with rounding).
+    Zalr(Addr),
+    /// `SACH dma, shift`: word = high half of (ACC << shift), shift 0..=7.
+    Sach(Addr, u8, bool),
+    /// `SACL dma, shift`: word = low half of (ACC << shift), shift 0..=7.
+    Sacl(Addr, u8, bool),
+    /// `LACK k`: ACC = k (8 bits, unsigned).
+    Lack(u8),
+    /// `ADDK k`: ACC += k.
+    Addk(u8),
+    /// `SUBK k`: ACC -= k.
+    Subk(u8),
+    /// `ANDK k`: ACC &= k (16 bits, zero-extended; two words).
+    Andk(u16),
+    /// `ZAC`: ACC = 0.
+    Zac,
+    /// `ABS`: ACC = |ACC|.
+    Abs,
+    /// `NEG`: ACC = -ACC.
+    Neg,
+    /// `SFL`: ACC <<= 1.
+    Sfl,
+    /// `SFR`: ACC >>= 1 (arithmetic: SXM = 1).
+    Sfr,
+    /// `LT dma`: T = word.
+    Lt(Addr),
+    /// `LTA dma`: T = word, ACC += shifted P.
+    Lta(Addr),
+    /// `MPY dma`: P = T * word (signed).
+    Mpy(Addr),
+    /// `MPYK k`: P = T * k (13-bit signed immediate).
+    Mpyk(i16),
+    /// `MPYU dma`: P = T * word (both unsigned).
+    Mpyu(Addr),
+    /// `MAC pma, dma`: ACC += shifted P, T = word, P = T * pm[pma] (pma advances when repeated).
+    Mac(u16, Addr),
+    /// `MACD pma, dma`: as MAC, and the word is copied to the next address.
+    Macd(u16, Addr),
+    /// `APAC`: ACC += shifted P.
+    Apac,
+    /// `PAC`: ACC = shifted P.
+    Pac,
+    /// `SPAC`: ACC -= shifted P.
+    Spac,
+    /// `SPM k`: product shift mode (0: none, 1: <<1, 2: <<4, 3: >>6).
+    Spm(u8),
+    /// `SOVM`: overflow mode on (saturate).
+    Sovm,
+    /// `ROVM`: overflow mode off (wrap).
+    Rovm,
+    /// `LARK ar, k`: AR = k (8 bits).
+    Lark(u8, u8),
+    /// `LRLK ar, k`: AR = k (16 bits; two words).
+    Lrlk(u8, u16),
+    /// `LARP k`: ARP = k.
+    Larp(u8),
+    /// `RPTK k`: the next instruction runs k + 1 times.
+    Rptk(u8),
+    /// `RPT dma`: the next instruction runs (low 8 bits of word) + 1 times.
+    Rpt(Addr),
+    /// `SUBC dma`: one conditional subtract-and-shift division step.
+    Subc(Addr),
+    /// `TBLR dma`: word = pm[low 16 bits of ACC].
+    Tblr(Addr),
+    /// `B target`.
+    B(u16),
+    /// `BANZ target, *-`: branch if AR(ARP) != 0; AR decremented.
+    Banz(u16),
+    /// `BGEZ target`.
+    Bgez(u16),
+    /// `BLZ target`.
+    Blz(u16),
+    /// `BZ target`.
+    Bz(u16),
+    /// `BNZ target`.
+    Bnz(u16),
+    /// `CALL target`.
+    Call(u16),
+    /// `RET`.
+    Ret,
+    /// `IDLE`: the end of the program.
+    Idle,
+    /// Annotation (no cycle): the following instructions belong to stage k.
+    Mark(u8),
+    /// Annotation (no cycle): count a clipped table read.
+    CountClip,
+}
+
+/// Cost classes of the chip file's cycle table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Class {
+    /// One-word instructions.
+    Basic,
+    /// Two-word instructions with a long immediate.
+    LongImmediate,
+    /// Branches.
+    Branch,
+    /// CALL and RET.
+    Call,
+    /// TBLR.
+    TableRead,
+    /// The first MAC of a repeat (or a lone one).
+    MacFirst,
+    /// Each further MAC of a repeat.
+    MacRepeat,
+    /// Annotations: no cycle.
+    Free,
+}
+
+impl Op {
+    /// Size in program words.
+    pub fn words(&self) -> u32 {
+        match self {
+            Op::Andk(_)
+            | Op::Lrlk(..)
+            | Op::Mac(..)
+            | Op::Macd(..)
+            | Op::B(_)
+            | Op::Banz(_)
+            | Op::Bgez(_)
+            | Op::Blz(_)
+            | Op::Bz(_)
+            | Op::Bnz(_)
+            | Op::Call(_) => 2,
+            Op::Mark(_) | Op::CountClip => 0,
+            _ => 1,
+        }
+    }
+
+    /// The cost class of one execution.
+    pub fn class(&self) -> Class {
+        match self {
+            Op::Andk(_) | Op::Lrlk(..) => Class::LongImmediate,
+            Op::B(_) | Op::Banz(_) | Op::Bgez(_) | Op::Blz(_) | Op::Bz(_) | Op::Bnz(_) => {
+                Class::Branch
+            }
+            Op::Call(_) | Op::Ret => Class::Call,
+            Op::Tblr(_) => Class::TableRead,
+            Op::Mac(..) | Op::Macd(..) => Class::MacFirst,
+            Op::Mark(_) | Op::CountClip => Class::Free,
+            _ => Class::Basic,
+        }
+    }
+}
+
+/// Memory and timing the core runs against.
+pub trait Bus {
+    /// A data word.
+    fn read(&self, addr: u16) -> i16;
+    /// Writes a data word.
+    fn write(&mut self, addr: u16, value: i16);
+    /// A program-memory word (coefficients, tables).
+    fn program(&self, addr: u16) -> i16;
+    /// Cycles of one execution of an instruction of `class`.
+    fn cycles(&self, class: Class) -> u32;
+}
+
+/// Cycle costs per class, from the chip file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CycleTable {
+    /// Indexed by `Class as usize`.
+    pub by_class: [u32; 8],
+}
+
+impl CycleTable {
+    /// From the chip file's table.
+    pub fn from_spec(c: &super::Cycles) -> Self {
+        CycleTable {
+            by_class: [
+                c.basic,
+                c.long_immediate,
+                c.branch,
+                c.call,
+                c.table_read,
+                c.mac_first,
+                c.mac_repeat,
+                0,
+            ],
+        }
+    }
+}
+
+/// Zero-wait-state on-chip memory: the whole 64K data and program spaces
+/// (the compiler checks that its layout fits the chip file's sizes).
+#[derive(Clone)]
+pub struct OnChip {
+    /// Data memory.
+    pub data: Box<[i16]>,
+    /// Program memory (the data part: coefficients and tables).
+    pub program: Box<[i16]>,
+    /// Cycle table.
+    pub costs: CycleTable,
+}
+
+impl OnChip {
+    /// Empty memory with `costs`.
+    pub fn new(costs: CycleTable) -> Self {
+        OnChip {
+            data: vec![0; 65536].into_boxed_slice(),
+            program: vec![0; 65536].into_boxed_slice(),
+            costs,
+        }
+    }
+}
+
+impl Bus for OnChip {
+    #[inline(always)]
+    fn read(&self, addr: u16) -> i16 {
+        self.data[addr as usize]
+    }
+    #[inline(always)]
+    fn write(&mut self, addr: u16, value: i16) {
+        self.data[addr as usize] = value;
+    }
+    #[inline(always)]
+    fn program(&self, addr: u16) -> i16 {
+        self.program[addr as usize]
+    }
+    #[inline(always)]
+    fn cycles(&self, class: Class) -> u32 {
+        self.costs.by_class[class as usize]
+    }
+}
+
+/// Registers, mode bits and the emulator's per-stage tallies.
+#[derive(Clone, Debug, Default)]
+pub struct Core {
+    /// Accumulator.
+    pub acc: i32,
+    /// Product register.
+    pub p: i32,
+    /// Multiplicand register.
+    pub t: i16,
+    /// Auxiliary registers.
+    pub ar: [u16; 8],
+    /// Auxiliary register pointer.
+    pub arp: u8,
+    /// Product shift mode (0..=3).
+    pub pm: u8,
+    /// Overflow mode: saturate when set.
+    pub ovm: bool,
+    /// Sticky overflow flag.
+    pub ov: bool,
+    /// Program counter (index of the next instruction).
+    pub pc: u16,
+    /// Return stack (8 levels).
+    pub stack: Vec<u16>,
+    /// Current stage.
+    pub stage: usize,
+    /// Cycles per stage.
+    pub cycles: [u64; MAX_STAGES],
+    /// Counters per stage.
+    pub counters: [CounterSet; MAX_STAGES],
+    /// Instructions executed (repetitions included, annotations not).
+    pub instructions: u64,
+}
+
+impl Core {
+    /// A core after reset (OVM off, PM 0, ARP 0).
+    pub fn new() -> Self {
+        Core::default()
+    }
+
+    /// Zeroes the cycle, instruction and counter tallies.
+    pub fn clear_tallies(&mut self) {
+        self.cycles = [0; MAX_STAGES];
+        self.counters = [CounterSet::default(); MAX_STAGES];
+        self.instructions = 0;
+    }
+
+    #[inline(always)]
+    fn overflowed(&mut self, exact: i64) -> i32 {
+        if exact >= i32::MIN as i64 && exact <= i32::MAX as i64 {
+            return exact as i32;
+        }
+        self.ov = true;
+        let c = &mut self.counters[self.stage];
+        if self.ovm {
+            c.saturations += 1;
+            if exact > 0 { i32::MAX } else { i32::MIN }
+        } else {
+            c.wraps += 1;
+            exact as i32
+        }
+    }
+
+    #[inline(always)]
+    fn alu_add(&mut self, v: i64) {
+        let exact = self.acc as i64 + v;
+        self.acc = self.overflowed(exact);
+    }
+
+    #[inline(always)]
+    fn shifted_p(&mut self) -> i32 {
+        match self.pm {
+            0 => self.p,
+            3 => self.p >> 6,
+            m => {
+                let s = if m == 1 { 1 } else { 4 };
+                let v = ((self.p as u32) << s) as i32;
+                if v >> s != self.p {
+                    self.counters[self.stage].wraps += 1;
+                }
+                v
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn address(&mut self, a: Addr) -> u16 {
+        match a {
+            Addr::Direct(x) => x,
+            Addr::Ind => self.ar[self.arp as usize & 7],
+            Addr::IndInc => {
+                let r = &mut self.ar[self.arp as usize & 7];
+                let x = *r;
+                *r = x.wrapping_add(1);
+                x
+            }
+            Addr::IndDec => {
+                let r = &mut self.ar[self.arp as usize & 7];
+                let x = *r;
+                *r = x.wrapping_sub(1);
+                x
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn store_check(&mut self, exact: i64, checked: bool) {
+        if checked && (exact < i16::MIN as i64 || exact > i16::MAX as i64) {
+            self.counters[self.stage].wraps += 1;
+        }
+    }
+
+    /// Runs `program` from instruction `start` until `IDLE`; at most
+    /// `max_instructions` are executed (a guard against a runaway program).
+    pub fn run<B: Bus>(
+        &mut self,
+        program: &[Op],
+        bus: &mut B,
+        start: u16,
+        max_instructions: u64,
+    ) -> Result<()> {
+        self.pc = start;
+        let limit = self.instructions + max_instructions;
+        loop {
+            let Some(&op) = program.get(self.pc as usize) else {
+                return Err(Error::Unsupported(format!(
+                    "DSP program ran off its end at instruction {}",
+                    self.pc
+                )));
+            };
+            self.pc = self.pc.wrapping_add(1);
+            let mut repeat = 1u32;
+            let mut op = op;
+            if matches!(op, Op::Rptk(_) | Op::Rpt(_)) {
+                repeat = match op {
+                    Op::Rptk(k) => k as u32 + 1,
+                    Op::Rpt(a) => {
+                        let a = self.address(a);
+                        (bus.read(a) as u16 & 0xFF) as u32 + 1
+                    }
+                    _ => 1,
+                };
+                self.cycles[self.stage] += bus.cycles(Class::Basic) as u64;
+                self.instructions += 1;
+                let Some(&next) = program.get(self.pc as usize) else {
+                    return Err(Error::Unsupported("RPT at the end of the program".into()));
+                };
+                self.pc = self.pc.wrapping_add(1);
+                op = next;
+            }
+            match op {
+                Op::Idle => {
+                    self.instructions += 1;
+                    self.cycles[self.stage] += bus.cycles(Class::Basic) as u64;
+                    return Ok(());
+                }
+                Op::Mac(pma, a) | Op::Macd(pma, a) => {
+                    let first = bus.cycles(Class::MacFirst) as u64;
+                    let more = bus.cycles(Class::MacRepeat) as u64;
+                    self.cycles[self.stage] += first + more * (repeat as u64 - 1);
+                    self.instructions += repeat as u64;
+                    let data_move = matches!(op, Op::Macd(..));
+                    for r in 0..repeat {
+                        let sp = self.shifted_p() as i64;
+                        self.alu_add(sp);
+                        let addr = self.address(a);
+                        let w = bus.read(addr);
+                        self.t = w;
+                        self.p = w as i32 * bus.program(pma.wrapping_add(r as u16)) as i32;
+                        if data_move {
+                            bus.write(addr.wrapping_add(1), w);
+                        }
+                    }
+                }
+                _ => {
+                    let class = op.class();
+                    self.cycles[self.stage] += bus.cycles(class) as u64 * repeat as u64;
+                    if class != Class::Free {
+                        self.instructions += repeat as u64;
+                    }
+                    for _ in 0..repeat {
+                        self.step(op, bus)?;
+                    }
+                }
+            }
+            if self.instructions > limit {
+                return Err(Error::Unsupported(format!(
+                    "DSP program did not reach IDLE within {max_instructions} instructions"
+                )));
+            }
+        }
+    }
+
+    /// Executes one (non-repeat, non-MAC) instruction.
+    #[inline(always)]
+    fn step<B: Bus>(&mut self, op: Op, bus: &mut B) -> Result<()> {
+        match op {
+            Op::Lac(a, s) => {
+                let a = self.address(a);
+                self.acc = (bus.read(a) as i32) << s;
+            }
+            Op::Add(a, s) => {
+                let a = self.address(a);
+                self.alu_add((bus.read(a) as i64) << s);
+            }
+            Op::Sub(a, s) => {
+                let a = self.address(a);
+                self.alu_add(-((bus.read(a) as i64) << s));
+            }
+            Op::Addh(a) => {
+                let a = self.address(a);
+                self.alu_add((bus.read(a) as i64) << 16);
+            }
+            Op::Subh(a) => {
+                let a = self.address(a);
+                self.alu_add(-((bus.read(a) as i64) << 16));
+            }
+            Op::Adds(a) => {
+                let a = self.address(a);
+                self.alu_add(bus.read(a) as u16 as i64);
+            }
+            Op::Subs(a) => {
+                let a = self.address(a);
+                self.alu_add(-(bus.read(a) as u16 as i64));
+            }
+            Op::Zalh(a) => {
+                let a = self.address(a);
+                self.acc = (bus.read(a) as i32) << 16;
+            }
+            Op::Zalr(a) => {
+                let a = self.address(a);
+                self.acc = ((bus.read(a) as i32) << 16) | 0x8000;
+            }
+            Op::Sach(a, s, checked) => {
+                let a = self.address(a);
+                let exact = ((self.acc as i64) << s) >> 16;
+                self.store_check(exact, checked);
+                bus.write(a, (((self.acc as u32) << s) >> 16) as u16 as i16);
+            }
+            Op::Sacl(a, s, checked) => {
+                let a = self.address(a);
+                let exact = (self.acc as i64) << s;
+                self.store_check(exact, checked);
+                bus.write(a, ((self.acc as u32) << s) as u16 as i16);
+            }
+            Op::Lack(k) => self.acc = k as i32,
+            Op::Addk(k) => self.alu_add(k as i64),
+            Op::Subk(k) => self.alu_add(-(k as i64)),
+            Op::Andk(k) => self.acc &= k as i32,
+            Op::Zac => self.acc = 0,
+            Op::Abs => {
+                if self.acc < 0 {
+                    self.acc = self.overflowed(-(self.acc as i64));
+                }
+            }
+            Op::Neg => self.acc = self.overflowed(-(self.acc as i64)),
+            Op::Sfl => self.acc = ((self.acc as u32) << 1) as i32,
+            Op::Sfr => self.acc >>= 1,
+            Op::Lt(a) => {
+                let a = self.address(a);
+                self.t = bus.read(a);
+            }
+            Op::Lta(a) => {
+                let a = self.address(a);
+                self.t = bus.read(a);
+                let sp = self.shifted_p() as i64;
+                self.alu_add(sp);
+            }
+            Op::Mpy(a) => {
+                let a = self.address(a);
+                self.p = self.t as i32 * bus.read(a) as i32;
+            }
+            Op::Mpyk(k) => self.p = self.t as i32 * k as i32,
+            Op::Mpyu(a) => {
+                let a = self.address(a);
+                self.p = (self.t as u16 as u32).wrapping_mul(bus.read(a) as u16 as u32) as i32;
+            }
+            Op::Apac => {
+                let sp = self.shifted_p() as i64;
+                self.alu_add(sp);
+            }
+            Op::Pac => self.acc = self.shifted_p(),
+            Op::Spac => {
+                let sp = self.shifted_p() as i64;
+                self.alu_add(-sp);
+            }
+            Op::Spm(k) => self.pm = k & 3,
+            Op::Sovm => self.ovm = true,
+            Op::Rovm => self.ovm = false,
+            Op::Lark(r, k) => self.ar[r as usize & 7] = k as u16,
+            Op::Lrlk(r, k) => self.ar[r as usize & 7] = k,
+            Op::Larp(k) => self.arp = k & 7,
+            Op::Subc(a) => {
+                let a = self.address(a);
+                let d = ((bus.read(a) as u16 as u32) << 15) as i32;
+                let diff = self.acc.wrapping_sub(d);
+                self.acc = if diff >= 0 {
+                    diff.wrapping_shl(1).wrapping_add(1)
+                } else {
+                    self.acc.wrapping_shl(1)
+                };
+            }
+            Op::Tblr(a) => {
+                let a = self.address(a);
+                let v = bus.program(self.acc as u16);
+                bus.write(a, v);
+            }
+            Op::B(t) => self.pc = t,
+            Op::Banz(t) => {
+                let r = self.arp as usize & 7;
+                let v = self.ar[r];
+                self.ar[r] = v.wrapping_sub(1);
+                if v != 0 {
+                    self.pc = t;
+                }
+            }
+            Op::Bgez(t) => {
+                if self.acc >= 0 {
+                    self.pc = t
+                }
+            }
+            Op::Blz(t) => {
+                if self.acc < 0 {
+                    self.pc = t
+                }
+            }
+            Op::Bz(t) => {
+                if self.acc == 0 {
+                    self.pc = t
+                }
+            }
+            Op::Bnz(t) => {
+                if self.acc != 0 {
+                    self.pc = t
+                }
+            }
+            Op::Call(t) => {
+                if self.stack.len() >= 8 {
+                    return Err(Error::Unsupported(
+                        "DSP hardware stack overflow (8 levels)".into(),
+                    ));
+                }
+                self.stack.push(self.pc);
+                self.pc = t;
+            }
+            Op::Ret => {
+                self.pc = self
+                    .stack
+                    .pop()
+                    .ok_or_else(|| Error::Unsupported("DSP RET with an empty stack".into()))?;
+            }
+            Op::Mark(k) => self.stage = (k as usize).min(MAX_STAGES - 1),
+            Op::CountClip => self.counters[self.stage].clipped += 1,
+            Op::Rptk(_) | Op::Rpt(_) | Op::Mac(..) | Op::Macd(..) | Op::Idle => {}
+        }
+        Ok(())
+    }
+}

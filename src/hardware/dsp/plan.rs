@@ -1,0 +1,439 @@
+//! The fixed-point plan of a deployment on a 16-bit part: the Q format of
+//! every layer (chosen from the weight ranges and the accumulator's headroom,
+//! or taken from the chip file), the quantised weights and biases, the
+//! sigmoid table, and the per-module constants of the conditioning (shifts,
+//! `1/rho`, `rho`, `1/T`, `1/T^2`). Both fixed-point evaluators run from it.
+
+use fixed::types::I1F15;
+
+use super::arith::{Overflow, Rounding};
+use super::{Division, DspSpec};
+use crate::net::{Network, bipolar_sigmoid};
+use crate::predict::{Quantity, RhoTable};
+use crate::{Error, Result};
+
+/// One layer in fixed point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LayerPlan {
+    /// Inputs per unit.
+    pub inputs: usize,
+    /// Units.
+    pub outputs: usize,
+    /// Weights, row-major: `weights[i * inputs + j]` from input `j` to unit `i`.
+    pub weights: Vec<i16>,
+    /// Biases.
+    pub biases: Vec<i16>,
+    /// Fraction bits of the layer's inputs.
+    pub input_frac: u32,
+    /// Fraction bits of its weights and biases.
+    pub weight_frac: u32,
+    /// Product shift mode (0, 1, 4 or -6).
+    pub product_shift: i32,
+    /// Fraction bits of the sums in the accumulator: `input + weight + shift`.
+    pub acc_frac: i32,
+    /// Left shift of the bias when loaded into the accumulator (`input + shift`).
+    pub bias_shift: u32,
+    /// Right shift of `|sum|` giving the table index.
+    pub index_shift: i32,
+    /// Largest |sum| the formats can reach, as a fraction of the accumulator range.
+    pub headroom_used: f64,
+}
+
+impl LayerPlan {
+    /// Weight from input `j` to unit `i`.
+    pub fn weight(&self, i: usize, j: usize) -> i16 {
+        self.weights[i * self.inputs + j]
+    }
+}
+
+/// The constants of one conditioning module.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModulePlan {
+    /// DOF index.
+    pub dof: usize,
+    /// Quantity predicted.
+    pub quantity: Quantity,
+    /// Right shift of the 32-bit difference to its 16-bit word.
+    pub diff_shift: i32,
+    /// `2^(diff_shift - sample_frac + input_frac) / rho` in Q`scale_frac`.
+    pub scale: i16,
+    /// Fraction bits of `scale`.
+    pub scale_frac: i32,
+    /// `rho` in Q`rho_frac`.
+    pub rho: i16,
+    /// Fraction bits of `rho`.
+    pub rho_frac: i32,
+    /// Right shift of `y * rho` to the sample format: `15 + rho_frac - sample_frac`.
+    pub post_shift: i32,
+    /// `1/T` or `1/T^2` in Q`recip_frac` (0 for position).
+    pub recip: i16,
+    /// Fraction bits of `recip`.
+    pub recip_frac: i32,
+    /// Fraction bits of the module's 32-bit output.
+    pub out_frac: i32,
+}
+
+/// Everything the fixed-point evaluators need.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FixedPlan {
+    /// Layers.
+    pub layers: Vec<LayerPlan>,
+    /// Sigmoid table, `entries + 1` Q15 values.
+    pub table: Vec<i16>,
+    /// `log2(entries / range)`: the table step is `2^-table_step_log2`.
+    pub table_step_log2: i32,
+    /// Whether the last entry is the largest Q15 value (the function is
+    /// saturated there, so reading past the table loses nothing).
+    pub table_saturated: bool,
+    /// Modules, in DOF then quantity order.
+    pub modules: Vec<ModulePlan>,
+    /// Fraction bits of the 32-bit samples.
+    pub sample_frac: u32,
+    /// Fraction bits of the network inputs.
+    pub input_frac: u32,
+    /// Accumulator overflow.
+    pub overflow: Overflow,
+    /// Store rounding.
+    pub rounding: Rounding,
+    /// Warnings for the report (formats the file forces that lack headroom).
+    pub notes: Vec<String>,
+}
+
+/// The stage names, in order: `precondition`, `layer 1`.., `postcondition`.
+pub fn stage_names(layers: usize) -> Vec<String> {
+    let mut v = vec!["precondition".to_string()];
+    v.extend((1..=layers).map(|k| format!("layer {k}")));
+    v.push("postcondition".to_string());
+    v
+}
+
+/// `round(v * 2^frac)` if it fits a signed word.
+fn quantise(v: f64, frac: i32) -> Option<i16> {
+    let q = (v * (frac as f64).exp2()).round_ties_even();
+    (q >= i16::MIN as f64 && q <= i16::MAX as f64).then_some(q as i16)
+}
+
+/// Largest fraction bit count `<= 15` at which `v` (positive) rounds to at most 32767.
+fn best_frac(v: f64) -> i32 {
+    let mut f = 15;
+    while f > -30 && quantise(v, f).is_none() {
+        f -= 1;
+    }
+    f
+}
+
+impl FixedPlan {
+    /// The plan of `network` on the part `spec`, for the modules of `rho`
+    /// (one entry per DOF) and the sampling period `period`.
+    pub fn new(
+        spec: &DspSpec,
+        source: &str,
+        network: &Network,
+        rho: &RhoTable,
+        dofs: usize,
+        period: f64,
+    ) -> Result<Self> {
+        let formats = spec
+            .formats
+            .as_ref()
+            .ok_or_else(|| Error::invalid(source, "dsp.formats", "missing"))?;
+        let table_spec = spec
+            .sigmoid
+            .as_ref()
+            .ok_or_else(|| Error::invalid(source, "dsp.sigmoid", "missing"))?;
+        if spec.division == Division::Subc {
+            return Err(Error::Unsupported(format!(
+                "{source}: dsp.division: Subc is not available in this build of the fixed-point compiler (use Reciprocal)"
+            )));
+        }
+        let n_layers = network.layers().len();
+        for (name, given) in [
+            (
+                "weight_frac_bits",
+                formats.weight_frac_bits.as_ref().map(Vec::len),
+            ),
+            (
+                "product_shift",
+                formats.product_shift.as_ref().map(Vec::len),
+            ),
+        ] {
+            if let Some(n) = given
+                && n != n_layers
+            {
+                return Err(Error::invalid(
+                    source,
+                    format!("dsp.formats.{name}"),
+                    format!("{n} entries for a network of {n_layers} layers"),
+                ));
+            }
+        }
+        let table_step_log2 = (table_spec.entries as f64 / table_spec.range)
+            .log2()
+            .round() as i32;
+        let mut notes = Vec::new();
+        let mut layers = Vec::with_capacity(n_layers);
+        for (k, layer) in network.layers().iter().enumerate() {
+            let input_frac = if k == 0 { formats.input_frac_bits } else { 15 };
+            let largest = (0..layer.outputs())
+                .flat_map(|i| {
+                    (0..layer.inputs())
+                        .map(move |j| layer.weight(i, j).abs())
+                        .chain(std::iter::once(layer.bias(i).abs()))
+                })
+                .fold(0.0, f64::max);
+            let given_frac = formats.weight_frac_bits.as_ref().map(|v| v[k]);
+            let given_shift = formats.product_shift.as_ref().map(|v| v[k]);
+            let mut weight_frac = match given_frac {
+                Some(f) => f as i32,
+                None => best_frac(largest).clamp(0, 15),
+            };
+            let mut order: Vec<i32> = [0, 1, 4, -6]
+                .into_iter()
+                .filter(|s| spec.product_shifts.contains(s))
+                .collect();
+            if let Some(s) = given_shift {
+                order = vec![s];
+            }
+            let plan = loop {
+                let candidate =
+                    quantise_layer(layer, k, weight_frac, formats.saturate_weights, source)?;
+                let mut chosen = None;
+                for &shift in &order {
+                    let bias_shift = input_frac as i32 + shift;
+                    if !(0..=15).contains(&bias_shift) {
+                        continue;
+                    }
+                    let bound = sum_bound(&candidate, bias_shift as u32, shift);
+                    let index_shift = input_frac as i32 + weight_frac + shift - table_step_log2;
+                    if !(8..=31).contains(&index_shift) {
+                        continue;
+                    }
+                    let fits = bound <= i32::MAX as f64;
+                    if fits || given_shift.is_some() && given_frac.is_some() {
+                        if !fits {
+                            notes.push(format!(
+                                "layer {}: the formats the chip file sets can reach {:.2} x the accumulator range: sums may overflow",
+                                k + 1,
+                                bound / i32::MAX as f64
+                            ));
+                        }
+                        chosen = Some((shift, bias_shift as u32, index_shift, bound));
+                        break;
+                    }
+                }
+                match chosen {
+                    Some((shift, bias_shift, index_shift, bound)) => {
+                        let mut l = candidate;
+                        l.input_frac = input_frac;
+                        l.product_shift = shift;
+                        l.acc_frac = input_frac as i32 + weight_frac + shift;
+                        l.bias_shift = bias_shift;
+                        l.index_shift = index_shift;
+                        l.headroom_used = bound / i32::MAX as f64;
+                        break l;
+                    }
+                    None if given_frac.is_none() && weight_frac > 0 => weight_frac -= 1,
+                    None => {
+                        return Err(Error::invalid(
+                            source,
+                            "dsp.formats",
+                            format!(
+                                "layer {}: no product shift of {:?} keeps the sums of Q{} weights in the accumulator with a bias shift in 0..=15 and a table index shift >= 8",
+                                k + 1,
+                                order,
+                                weight_frac
+                            ),
+                        ));
+                    }
+                }
+            };
+            layers.push(plan);
+        }
+
+        let entries = table_spec.entries as usize;
+        let step = table_spec.range / entries as f64;
+        let table: Vec<i16> = (0..=entries)
+            .map(|k| I1F15::saturating_from_num(bipolar_sigmoid(k as f64 * step)).to_bits())
+            .collect();
+        let table_saturated = table[entries] == i16::MAX;
+
+        let sample_frac = formats.sample_frac_bits;
+        let input_frac = formats.input_frac_bits;
+        if rho.0.len() < dofs {
+            return Err(Error::invalid(
+                "deployment",
+                "rho",
+                format!("{} entries for {dofs} DOFs", rho.0.len()),
+            ));
+        }
+        let mut modules = Vec::new();
+        for dof in 0..dofs {
+            for quantity in Quantity::ALL {
+                let r = rho.0[dof].get(quantity);
+                modules.push(module_plan(
+                    dof,
+                    quantity,
+                    r,
+                    period,
+                    sample_frac,
+                    input_frac,
+                )?);
+            }
+        }
+        Ok(FixedPlan {
+            layers,
+            table,
+            table_step_log2,
+            table_saturated,
+            modules,
+            sample_frac,
+            input_frac,
+            overflow: spec.overflow,
+            rounding: spec.rounding,
+            notes,
+        })
+    }
+
+    /// Largest table index (`entries`).
+    pub fn table_entries(&self) -> usize {
+        self.table.len() - 1
+    }
+
+    /// The precision, in a few words, for reports.
+    pub fn describe(&self) -> String {
+        let layers: Vec<String> = self
+            .layers
+            .iter()
+            .map(|l| format!("Q{}xQ{}>>{}", l.input_frac, l.weight_frac, -l.product_shift))
+            .collect();
+        format!(
+            "16-bit, 32-bit accumulator ({:?}, {:?}); samples Q{}, layers {}; sigmoid table {} entries step 2^-{}",
+            self.overflow,
+            self.rounding,
+            self.sample_frac,
+            layers.join(" "),
+            self.table_entries(),
+            self.table_step_log2
+        )
+    }
+}
+
+fn quantise_layer(
+    layer: &crate::net::Layer,
+    k: usize,
+    frac: i32,
+    saturate: bool,
+    source: &str,
+) -> Result<LayerPlan> {
+    let limit = 32767.0 / (frac as f64).exp2();
+    let q = |v: f64, what: String| -> Result<i16> {
+        match quantise(v, frac) {
+            Some(x) => Ok(x),
+            None if saturate => Ok(if v > 0.0 { i16::MAX } else { i16::MIN }),
+            None => Err(Error::invalid(
+                source,
+                "dsp.formats.weight_frac_bits",
+                format!(
+                    "layer {} {what} = {v:.6} does not fit Q{frac} (largest {limit:.6}): over by {:.6}; use fewer fraction bits or set saturate_weights",
+                    k + 1,
+                    v.abs() - limit
+                ),
+            )),
+        }
+    };
+    let mut weights = Vec::with_capacity(layer.inputs() * layer.outputs());
+    let mut biases = Vec::with_capacity(layer.outputs());
+    for i in 0..layer.outputs() {
+        for j in 0..layer.inputs() {
+            weights.push(q(layer.weight(i, j), format!("weight [{i}][{j}]"))?);
+        }
+        biases.push(q(layer.bias(i), format!("bias [{i}]"))?);
+    }
+    Ok(LayerPlan {
+        inputs: layer.inputs(),
+        outputs: layer.outputs(),
+        weights,
+        biases,
+        input_frac: 0,
+        weight_frac: frac as u32,
+        product_shift: 0,
+        acc_frac: 0,
+        bias_shift: 0,
+        index_shift: 0,
+        headroom_used: 0.0,
+    })
+}
+
+/// The largest |partial sum| any input in the format can give.
+fn sum_bound(l: &LayerPlan, bias_shift: u32, shift: i32) -> f64 {
+    let mut worst: f64 = 0.0;
+    for i in 0..l.outputs {
+        let mut s = (l.biases[i] as f64).abs() * (bias_shift as f64).exp2();
+        for j in 0..l.inputs {
+            s += (l.weight(i, j) as f64).abs() * 32768.0 * (shift as f64).exp2();
+        }
+        worst = worst.max(s);
+    }
+    worst
+}
+
+fn module_plan(
+    dof: usize,
+    quantity: Quantity,
+    rho: f64,
+    period: f64,
+    sample_frac: u32,
+    input_frac: u32,
+) -> Result<ModulePlan> {
+    let unsupported = |what: &str| {
+        Error::Unsupported(format!(
+            "DOF {dof} {}: rho = {rho} with samples Q{sample_frac} and inputs Q{input_frac}: {what}",
+            quantity.name()
+        ))
+    };
+    // D16 must hold the whole input range |x| < 2^(15 - input_frac).
+    let diff_shift = (sample_frac as f64 - input_frac as f64 + rho.log2()).ceil() as i32;
+    if !(-7..=31).contains(&diff_shift) {
+        return Err(unsupported("the difference shift is outside -7..=31"));
+    }
+    let c = ((diff_shift - sample_frac as i32 + input_frac as i32) as f64).exp2() / rho;
+    let scale_frac = best_frac(c);
+    let scale = quantise(c, scale_frac).ok_or_else(|| unsupported("1/rho does not fit"))?;
+    if !(1..=31).contains(&scale_frac) {
+        return Err(unsupported("the 1/rho scale format is outside Q1..Q31"));
+    }
+    let rho_frac = best_frac(rho);
+    let rho_q = quantise(rho, rho_frac).ok_or_else(|| unsupported("rho does not fit"))?;
+    let post_shift = 15 + rho_frac - sample_frac as i32;
+    if !(0..=31).contains(&post_shift) {
+        return Err(unsupported("the rho product shift is outside 0..=31"));
+    }
+    let (recip, recip_frac, out_frac) = match quantity {
+        Quantity::Position => (0, 0, sample_frac as i32),
+        q => {
+            let r = if q == Quantity::Velocity {
+                1.0 / period
+            } else {
+                1.0 / (period * period)
+            };
+            let f = best_frac(r);
+            let rq = quantise(r, f)
+                .filter(|&v| v > 0)
+                .ok_or_else(|| unsupported("1/T or 1/T^2 does not fit a positive word"))?;
+            (rq, f, sample_frac as i32 + f - 16)
+        }
+    };
+    Ok(ModulePlan {
+        dof,
+        quantity,
+        diff_shift,
+        scale,
+        scale_frac,
+        rho: rho_q,
+        rho_frac,
+        post_shift,
+        recip,
+        recip_frac,
+        out_frac,
+    })
+}
