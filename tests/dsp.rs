@@ -188,13 +188,158 @@ fn emulator_and_direct_evaluator_agree_on_the_default_deployment() {
     }
 }
 
-fn kat_core(ops: &[Op], data: &[(u16, i16)]) -> (Core, OnChip) {
+fn chip_text_with(replacements: &[(&str, &str)]) -> String {
+    let mut text = std::fs::read_to_string(chip_path("ti-tms320c25.ron")).unwrap();
+    for (a, b) in replacements {
+        assert!(text.contains(a), "{a}");
+        text = text.replace(a, b);
+    }
+    text
+}
+
+fn validated(replacements: &[(&str, &str)]) -> anticipator::Result<ChipFile> {
+    let text = chip_text_with(replacements);
+    let chip = ChipFile::parse(&text, Path::new("test.ron"))?;
+    chip.validate("test.ron")?;
+    Ok(chip)
+}
+
+#[test]
+fn bad_chip_files_are_refused_with_their_field_path() {
+    for (from, to, field) in [
+        ("word_bits: 16", "word_bits: 24", "dsp.word_bits"),
+        (
+            "accumulator_bits: 32",
+            "accumulator_bits: 0",
+            "dsp.accumulator_bits",
+        ),
+        (
+            "accumulator_bits: 32",
+            "accumulator_bits: 65",
+            "dsp.accumulator_bits",
+        ),
+        (
+            "accumulator_bits: 32",
+            "accumulator_bits: 40",
+            "dsp.accumulator_bits",
+        ),
+        ("cycle_ns: 100.0", "cycle_ns: 0.0", "dsp.cycle_ns"),
+        ("entries: 256", "entries: 200", "dsp.sigmoid.entries"),
+        (
+            "input_frac_bits: 14",
+            "input_frac_bits: 16",
+            "dsp.formats.input_frac_bits",
+        ),
+        (
+            "product_shifts: [0, 1, 4, -6]",
+            "product_shifts: [0, 2]",
+            "dsp.product_shifts[1]",
+        ),
+    ] {
+        let e = validated(&[(from, to)]).unwrap_err().to_string();
+        assert!(e.contains(field), "{to}: {e}");
+    }
+}
+
+#[test]
+fn weights_too_large_for_the_format_are_named_or_saturated_if_asked() {
+    let (_, network) = default_model().unwrap();
+    let chip = validated(&[(
+        "weight_frac_bits: None",
+        "weight_frac_bits: Some([15, 15, 15])",
+    )])
+    .unwrap();
+    let e = match build(&chip, None, &deployment(network.clone())) {
+        Err(e) => e.to_string(),
+        Ok(_) => panic!("Q15 cannot hold weights of 1.8"),
+    };
+    assert!(
+        e.contains("layer 1") && e.contains("over by") && e.contains("weight ["),
+        "{e}"
+    );
+    let chip = validated(&[
+        (
+            "weight_frac_bits: None",
+            "weight_frac_bits: Some([15, 15, 15])",
+        ),
+        ("saturate_weights: false", "saturate_weights: true"),
+    ])
+    .unwrap();
+    assert!(build(&chip, None, &deployment(network)).is_ok());
+}
+
+#[test]
+fn a_program_too_large_for_memory_says_what_does_not_fit() {
+    let (_, network) = default_model().unwrap();
+    for (from, to, what) in [
+        (
+            "program_words: 4096",
+            "program_words: 1000",
+            "program words",
+        ),
+        ("data_words: 544", "data_words: 100", "data words"),
+    ] {
+        let chip = validated(&[(from, to)]).unwrap();
+        let e = match build(&chip, None, &deployment(network.clone())) {
+            Err(e) => e.to_string(),
+            Ok(_) => panic!("{to} should not fit"),
+        };
+        assert!(e.contains(what) && e.contains("too many"), "{e}");
+    }
+}
+
+#[test]
+fn parallel_dsps_split_the_modules_and_take_the_slowest_time() {
+    let (_, network) = default_model().unwrap();
+    let one = validated(&[]).unwrap();
+    let mut three = one.clone();
+    three.parts = anticipator::hardware::chip_file::Parts::Exactly(3);
+    let mut a = build(&one, None, &deployment(network.clone())).unwrap();
+    let mut b = build(&three, None, &deployment(network.clone())).unwrap();
+    assert_eq!(b.info().parts, 3);
+    let mut w = Window::new(ObjectKind::Planar);
+    for k in 0..6 {
+        w.push(&circle(k)).unwrap();
+    }
+    let (mut pa, mut pb) = (Prediction::new(3), Prediction::new(3));
+    let ca = a.predict(&w, &mut pa).unwrap();
+    let cb = b.predict(&w, &mut pb).unwrap();
+    assert_eq!(pa, pb);
+    assert!(
+        cb.cycles() * 2 < ca.cycles() && cb.cycles() * 4 > ca.cycles(),
+        "{} vs {}",
+        cb.cycles(),
+        ca.cycles()
+    );
+}
+
+#[test]
+fn subc_division_is_refused_clearly_in_this_build() {
+    let (_, network) = default_model().unwrap();
+    let chip = validated(&[("division: Reciprocal", "division: Subc")]).unwrap();
+    let e = match build(&chip, None, &deployment(network)) {
+        Err(e) => e.to_string(),
+        Ok(_) => panic!("Subc is not compiled"),
+    };
+    assert!(e.contains("Subc"), "{e}");
+}
+
+// ---- Known answers of the instructions (C25 documented behaviour) ----
+
+fn kat(ops: &[Op], data: &[(u16, i16)]) -> (Core, OnChip) {
+    kat_with_program(ops, data, &[])
+}
+
+fn kat_with_program(ops: &[Op], data: &[(u16, i16)], pm: &[(u16, i16)]) -> (Core, OnChip) {
     let costs = CycleTable {
         by_class: [1, 2, 2, 2, 3, 3, 1, 0],
     };
     let mut bus = OnChip::new(costs);
     for &(a, v) in data {
         bus.data[a as usize] = v;
+    }
+    for &(a, v) in pm {
+        bus.program[a as usize] = v;
     }
     let mut core = Core::new();
     let mut prog = ops.to_vec();
@@ -203,15 +348,315 @@ fn kat_core(ops: &[Op], data: &[(u16, i16)]) -> (Core, OnChip) {
     (core, bus)
 }
 
+const fn d(a: u16) -> Addr {
+    Addr::Direct(a)
+}
+
 #[test]
-fn tiny_network_compiles() {
-    let l1 = Layer::from_rows(&[vec![0.5, -0.25, 0.125]], &[0.1]).unwrap();
-    let net = Network::from_layers(vec![l1]).unwrap();
-    let chip = load("ti-tms320c25.ron");
-    let spec = dsp_spec(&chip);
-    let plan = FixedPlan::new(&spec, "c25", &net, &circle_rho(), 3, PERIOD).unwrap();
-    let mut emu = Emulator::new(plan, &spec, 3, 2).unwrap();
-    let s = vec![[1000, 900, 700, 400, 0, -500]; 3];
-    assert_eq!(emu.run(&s).unwrap().outputs, emu.run_direct(&s).outputs);
-    let _ = kat_core(&[Op::Lac(Addr::Direct(0), 0)], &[]);
+fn kat_loads_sign_extend_and_shift() {
+    let (c, _) = kat(&[Op::Lac(d(0), 4)], &[(0, -32767)]);
+    assert_eq!(c.acc as u32, 0xFFF8_0010);
+    let (c, _) = kat(&[Op::Zalh(d(0)), Op::Adds(d(1))], &[(0, 0x1234), (1, -1)]);
+    assert_eq!(c.acc as u32, 0x1234_FFFF, "ADDS zero-extends");
+    let (c, _) = kat(&[Op::Zalr(d(0))], &[(0, 0x1234)]);
+    assert_eq!(c.acc as u32, 0x1234_8000, "ZALR loads the rounding half");
+    let (c, _) = kat(&[Op::Lack(200), Op::Subk(201), Op::Addh(d(0))], &[(0, 2)]);
+    assert_eq!(c.acc, (2 << 16) - 1);
+    let (c, _) = kat(&[Op::Lac(d(0), 0), Op::Andk(0x0F0F)], &[(0, -1)]);
+    assert_eq!(c.acc, 0x0F0F, "ANDK clears the high word");
+}
+
+#[test]
+fn kat_stores_shift_left_and_take_a_half() {
+    let (_, bus) = kat(
+        &[
+            Op::Zalh(d(0)),
+            Op::Adds(d(1)),
+            Op::Sach(d(2), 4, false),
+            Op::Sacl(d(3), 4, false),
+            Op::Sach(d(4), 0, false),
+        ],
+        &[(0, 0x1234), (1, 0x5678)],
+    );
+    assert_eq!(bus.data[2] as u16, 0x2345);
+    assert_eq!(bus.data[3] as u16, 0x6780);
+    assert_eq!(bus.data[4] as u16, 0x1234);
+}
+
+#[test]
+fn kat_overflow_mode_saturates_or_wraps_and_sets_ov() {
+    let prog = |ovm: Op| vec![ovm, Op::Zalh(d(0)), Op::Adds(d(1)), Op::Addk(1)];
+    let data = [(0, 0x7FFF), (1, -1)];
+    let (c, _) = kat(&prog(Op::Sovm), &data);
+    assert_eq!((c.acc, c.ov), (i32::MAX, true));
+    assert_eq!(c.counters[0].saturations, 1);
+    let (c, _) = kat(&prog(Op::Rovm), &data);
+    assert_eq!((c.acc, c.ov), (i32::MIN, true));
+    assert_eq!(c.counters[0].wraps, 1);
+    // ABS and NEG of the most negative value.
+    let min = [Op::Zalh(d(0))];
+    let data = [(0, i16::MIN)];
+    let (c, _) = kat(&[&[Op::Sovm], &min[..], &[Op::Abs]].concat(), &data);
+    assert_eq!(c.acc, i32::MAX);
+    let (c, _) = kat(&[&[Op::Rovm], &min[..], &[Op::Neg]].concat(), &data);
+    assert_eq!(c.acc, i32::MIN);
+}
+
+#[test]
+fn kat_product_shift_modes() {
+    let data = [(0, 0x4000)];
+    let expect = [
+        (0u8, 0x1000_0000u32),
+        (1, 0x2000_0000),
+        (2, 0x0000_0000),
+        (3, 0x0040_0000),
+    ];
+    for (pm, want) in expect {
+        let (c, _) = kat(&[Op::Lt(d(0)), Op::Mpy(d(0)), Op::Spm(pm), Op::Pac], &data);
+        assert_eq!(c.acc as u32, want, "PM {pm}");
+        // <<4 loses set bits: counted as a wrap.
+        assert_eq!(c.counters[0].wraps, u64::from(pm == 2));
+    }
+    let (c, _) = kat(&[Op::Lt(d(0)), Op::Mpyk(-5)], &[(0, 3)]);
+    assert_eq!(c.p, -15);
+    let (c, _) = kat(&[Op::Lt(d(0)), Op::Mpyu(d(0))], &[(0, -1)]);
+    assert_eq!(c.p as u32, 0xFFFE_0001, "MPYU is unsigned");
+    let (c, _) = kat(
+        &[Op::Lt(d(0)), Op::Mpy(d(0)), Op::Spm(3), Op::Spac],
+        &[(0, -128)],
+    );
+    assert_eq!(c.acc, -(16384 >> 6));
+}
+
+#[test]
+fn kat_repeated_mac_is_a_dot_product_at_one_cycle_per_tap() {
+    // x = [1, 2, 3, 4] in data 10.., w = [5, 6, 7, 8] in program 100..
+    let data: Vec<(u16, i16)> = (0..4).map(|k| (10 + k, 1 + k as i16)).collect();
+    let pm: Vec<(u16, i16)> = (0..4).map(|k| (100 + k, 5 + k as i16)).collect();
+    let ops = [
+        Op::Zac,
+        Op::Mpyk(0),
+        Op::Lrlk(1, 10),
+        Op::Larp(1),
+        Op::Rptk(3),
+        Op::Mac(100, Addr::IndInc),
+        Op::Apac,
+    ];
+    let (c, _) = kat_with_program(&ops, &data, &pm);
+    assert_eq!(c.acc, 5 + 12 + 21 + 32);
+    // ZAC 1, MPYK 1, LRLK 2, LARP 1, RPTK 1, MAC x4 = 3 + 3, APAC 1, IDLE 1
+    assert_eq!(c.cycles[0], 1 + 1 + 2 + 1 + 1 + 6 + 1 + 1);
+    assert_eq!(c.ar[1], 14);
+    // MACD also moves each word one address up (the delay line of a FIR).
+    let ops = [
+        Op::Zac,
+        Op::Mpyk(0),
+        Op::Lrlk(1, 13),
+        Op::Larp(1),
+        Op::Rptk(3),
+        Op::Macd(100, Addr::IndDec),
+        Op::Apac,
+    ];
+    let (c, bus) = kat_with_program(&ops, &data, &pm);
+    assert_eq!(c.acc, 4 * 5 + 3 * 6 + 2 * 7 + 8);
+    assert_eq!(&bus.data[10..15], &[1, 1, 2, 3, 4]);
+}
+
+#[test]
+fn kat_subc_divides_in_sixteen_steps() {
+    let (c, _) = kat(
+        &[Op::Lac(d(0), 0), Op::Rptk(15), Op::Subc(d(1))],
+        &[(0, 1000), (1, 7)],
+    );
+    assert_eq!(c.acc & 0xFFFF, 142, "quotient in the low word");
+    assert_eq!(c.acc >> 16, 6, "remainder in the high word");
+    assert_eq!(c.cycles[0], 1 + 1 + 16 + 1);
+}
+
+#[test]
+fn kat_shifts_branches_loops_and_table_reads() {
+    let (c, _) = kat(&[Op::Lac(d(0), 0), Op::Sfr], &[(0, -3)]);
+    assert_eq!(c.acc, -2, "SFR is arithmetic (SXM = 1)");
+    let (c, _) = kat(&[Op::Zalh(d(0)), Op::Sfl], &[(0, 0x4000)]);
+    assert_eq!(c.acc, i32::MIN, "SFL drops the top bit without overflow");
+    // BANZ: a loop of AR1 + 1 = 4 passes adding 5 each.
+    let ops = [
+        Op::Zac,
+        Op::Lark(1, 3),
+        Op::Larp(1),
+        Op::Addk(5),
+        Op::Banz(3),
+    ];
+    let (c, _) = kat(&ops, &[]);
+    assert_eq!(c.acc, 20);
+    // TBLR reads program memory at the accumulator's low word; RPT takes its count from data.
+    let ops = [Op::Lack(42), Op::Tblr(d(5)), Op::Rpt(d(6)), Op::Sfr];
+    let (c, bus) = kat_with_program(&ops, &[(6, 2)], &[(42, -1234)]);
+    assert_eq!(bus.data[5], -1234);
+    assert_eq!(c.acc, 42 >> 3);
+    assert_eq!(c.cycles[0], 1 + 3 + 1 + 3 + 1);
+    // CALL / RET and conditional branches.
+    let ops = [
+        Op::Call(4),
+        Op::Lack(1),
+        Op::Bz(7),
+        Op::B(8),
+        Op::Zac,
+        Op::Bgez(6),
+        Op::Lack(99),
+        Op::Ret,
+        Op::Addk(10),
+    ];
+    let (c, _) = kat(&ops, &[]);
+    assert_eq!(c.acc, 11);
+}
+
+mod properties {
+    use super::*;
+    use anticipator::hardware::dsp::{Overflow, Rounding};
+    use proptest::prelude::*;
+
+    fn random_network(seed: u64, hidden: usize, wmax: f64) -> Network {
+        let mut rng = anticipator::net::SplitMix64::new(seed);
+        let mut u = move || rng.next_symmetric(1.0);
+        let mut layer = |n_in: usize, n_out: usize| {
+            let rows: Vec<Vec<f64>> = (0..n_out)
+                .map(|_| (0..n_in).map(|_| u() * wmax).collect())
+                .collect();
+            let b: Vec<f64> = (0..n_out).map(|_| u() * wmax).collect();
+            Layer::from_rows(&rows, &b).unwrap()
+        };
+        let l1 = layer(3, hidden);
+        let l2 = layer(hidden, hidden);
+        let l3 = layer(hidden, 1);
+        Network::from_layers(vec![l1, l2, l3]).unwrap()
+    }
+
+    #[derive(Debug, Clone)]
+    struct Case {
+        seed: u64,
+        hidden: usize,
+        wmax: f64,
+        forced: Option<(u32, i32)>,
+        saturate: bool,
+        round: bool,
+        sample_frac: u32,
+        input_frac: u32,
+        table: (u32, f64),
+        rho: f64,
+        big: bool,
+    }
+
+    fn case() -> impl Strategy<Value = Case> {
+        (
+            any::<u64>(),
+            1usize..6,
+            prop_oneof![Just(0.5), Just(2.0), Just(6.0), Just(30.0)],
+            prop_oneof![
+                Just(None),
+                (10u32..=15, prop_oneof![Just(0), Just(1), Just(4), Just(-6)]).prop_map(Some)
+            ],
+            any::<bool>(),
+            any::<bool>(),
+            4u32..=16,
+            10u32..=15,
+            prop_oneof![
+                Just((256u32, 16.0)),
+                Just((64, 8.0)),
+                Just((512, 32.0)),
+                Just((32, 4.0))
+            ],
+            prop_oneof![Just(0.5), Just(2.0), Just(7.85), Just(22.5), Just(300.0)],
+            any::<bool>(),
+        )
+            .prop_map(
+                |(
+                    seed,
+                    hidden,
+                    wmax,
+                    forced,
+                    saturate,
+                    round,
+                    sample_frac,
+                    input_frac,
+                    table,
+                    rho,
+                    big,
+                )| Case {
+                    seed,
+                    hidden,
+                    wmax,
+                    forced,
+                    saturate,
+                    round,
+                    sample_frac,
+                    input_frac,
+                    table,
+                    rho,
+                    big,
+                },
+            )
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 96, .. ProptestConfig::default() })]
+        #[test]
+        fn instruction_level_model_matches_the_direct_evaluator(c in case(), samples in prop::collection::vec(any::<i32>(), 18)) {
+            let network = random_network(c.seed, c.hidden, c.wmax);
+            let mut spec = dsp_spec(&load("ti-tms320c25.ron"));
+            spec.overflow = if c.saturate { Overflow::Saturate } else { Overflow::Wrap };
+            spec.rounding = if c.round { Rounding::RoundHalfUp } else { Rounding::Truncate };
+            let f = spec.formats.as_mut().unwrap();
+            f.sample_frac_bits = c.sample_frac;
+            f.input_frac_bits = c.input_frac;
+            if let Some((wf, ps)) = c.forced {
+                f.weight_frac_bits = Some(vec![wf; 3]);
+                // Layers after the first take Q15 inputs: only 0 and -6 keep the bias shift <= 15.
+                let rest = if ps > 0 { 0 } else { ps };
+                f.product_shift = Some(vec![ps, rest, rest]);
+                f.saturate_weights = true;
+            }
+            spec.sigmoid = Some(anticipator::hardware::dsp::SigmoidTable { entries: c.table.0, range: c.table.1 });
+            let rho = RhoTable(vec![Rho::uniform(c.rho), Rho { position: c.rho * 3.0, velocity: c.rho, acceleration: c.rho / 4.0 }, Rho::uniform(c.rho)]);
+            let plan = match FixedPlan::new(&spec, "prop", &network, &rho, 3, 0.01) {
+                Ok(p) => p,
+                Err(_) => return Ok(()),
+            };
+            let mut emu = Emulator::new(plan, &spec, 3, 2).unwrap();
+            let s: Vec<[i32; 6]> = (0..3).map(|i| std::array::from_fn(|k| {
+                let v = samples[i * 6 + k];
+                if c.big { v } else { v >> 12 }
+            })).collect();
+            let a = emu.run(&s).unwrap();
+            let b = emu.run_direct(&s);
+            prop_assert_eq!(&a.outputs, &b.outputs);
+            prop_assert_eq!(&a.counters, &b.counters);
+        }
+    }
+
+    #[test]
+    fn saturation_and_wrap_paths_are_exercised_and_agree() {
+        let network = random_network(7, 5, 30.0);
+        for overflow in [Overflow::Saturate, Overflow::Wrap] {
+            let mut spec = dsp_spec(&load("ti-tms320c25.ron"));
+            spec.overflow = overflow;
+            let f = spec.formats.as_mut().unwrap();
+            f.weight_frac_bits = Some(vec![15; 3]);
+            f.product_shift = Some(vec![0; 3]);
+            f.saturate_weights = true;
+            let plan = FixedPlan::new(&spec, "sat", &network, &circle_rho(), 3, PERIOD).unwrap();
+            let mut emu = Emulator::new(plan, &spec, 3, 1).unwrap();
+            let s = vec![[i32::MAX, 0, i32::MIN, 5, -5, 1 << 30]; 3];
+            let a = emu.run(&s).unwrap();
+            let b = emu.run_direct(&s);
+            assert_eq!(a.outputs, b.outputs);
+            assert_eq!(a.counters, b.counters);
+            let total: u64 = a.counters.iter().map(|c| c.overflows()).sum();
+            assert!(total > 10, "{overflow:?}: {:?}", a.counters);
+            match overflow {
+                Overflow::Saturate => assert!(a.counters.iter().any(|c| c.saturations > 0)),
+                Overflow::Wrap => assert!(a.counters.iter().all(|c| c.saturations == 0)),
+            }
+        }
+    }
 }
