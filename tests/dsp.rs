@@ -660,3 +660,86 @@ mod properties {
         }
     }
 }
+
+#[test]
+fn golden_vectors_verify_fresh_and_fail_on_one_corrupted_value() {
+    let (_, network) = default_model().unwrap();
+    let chip = ChipFile::load(&chip_path("ti-tms320c25.ron")).unwrap();
+    let (samples, period, rho) = anticipator::hardware::dsp::default_path(12);
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("c25");
+    let summary =
+        anticipator::hardware::dsp::write_vectors(&chip, &network, &samples, period, &rho, &out)
+            .unwrap();
+    assert!(summary.values > 1000, "{summary:?}");
+    let header = std::fs::read_to_string(out.join("vectors.h")).unwrap();
+    assert!(
+        header.contains("static const int16_t weights_l2[1200]"),
+        "{}",
+        &header[..400]
+    );
+    assert!(header.contains("static const int32_t outputs["));
+    let ok = anticipator::hardware::vectors::verify(&out).unwrap();
+    assert_eq!(ok.tables, summary.tables);
+
+    // One layer-2 output of one module changed by one LSB.
+    let file = out.join("layer_2.csv");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let mut cells: Vec<i64> = lines[3].split(',').map(|c| c.parse().unwrap()).collect();
+    let original = cells[4];
+    cells[4] += 1;
+    lines[3] = cells
+        .iter()
+        .map(i64::to_string)
+        .collect::<Vec<_>>()
+        .join(",");
+    std::fs::write(&file, lines.join("\n") + "\n").unwrap();
+    let e = anticipator::hardware::vectors::verify(&out)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("layer_2.csv") && e.contains("row 3") && e.contains("y2"),
+        "{e}"
+    );
+    assert!(
+        e.contains(&format!(
+            "the file has {}, recomputed {original}",
+            original + 1
+        )),
+        "{e}"
+    );
+    std::fs::write(&file, text).unwrap();
+    anticipator::hardware::vectors::verify(&out).unwrap();
+
+    // The C header is checked too.
+    let h = out.join("vectors.h");
+    std::fs::write(
+        &h,
+        header.replacen(
+            "static const int16_t sigmoid_table",
+            "static const int16_t sigmoid_tab1e",
+            1,
+        ),
+    )
+    .unwrap();
+    let e = anticipator::hardware::vectors::verify(&out)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("vectors.h") && e.contains("line"), "{e}");
+    std::fs::write(&h, &header).unwrap();
+
+    // A damaged directory is an error, not a panic.
+    std::fs::write(out.join("outputs.csv"), "step,module,value\n1,x,3\n").unwrap();
+    let e = anticipator::hardware::vectors::verify(&out)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("outputs.csv"), "{e}");
+    std::fs::remove_file(out.join("outputs.csv")).unwrap();
+    let e = anticipator::hardware::vectors::verify(&out)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("outputs.csv"), "{e}");
+    std::fs::write(out.join("manifest.json"), "{").unwrap();
+    assert!(anticipator::hardware::vectors::verify(&out).is_err());
+}

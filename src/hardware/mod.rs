@@ -19,6 +19,7 @@ pub mod dsp;
 pub mod host;
 pub mod planner;
 pub mod reference;
+pub mod vectors;
 
 use std::path::PathBuf;
 

@@ -17,6 +17,7 @@ pub mod direct;
 pub mod float;
 pub mod model;
 pub mod plan;
+pub mod vectors;
 
 use std::path::Path;
 
@@ -30,6 +31,7 @@ use crate::{Error, Result};
 pub use arith::{Overflow, Rounding};
 pub use model::{DspModel, FloatDspModel};
 pub use plan::FixedPlan;
+pub use vectors::{default_path, write_vectors};
 
 /// Fixed point (TMS320C2x/C5x) or 32-bit float (TMS320C3x/C4x).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

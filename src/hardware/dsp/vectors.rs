@@ -1,0 +1,346 @@
+//! Golden vectors of a fixed-point DSP deployment (see
+//! [`crate::hardware::vectors`] for the files): formats, quantised weights
+//! and biases, the sigmoid table, per-module constants, the 32-bit samples,
+//! the preconditioned differences and network inputs, every layer's
+//! outputs, the module outputs, and the emulated program's cycles and
+//! counters per stage, for every step of a path.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::direct::{self, ModuleTrace};
+use super::model::{Emulator, window_samples};
+use super::plan::{FixedPlan, stage_names};
+use super::{Arithmetic, DspSpec};
+use crate::hardware::chip_file::{ChipFile, LoadedChip, Part};
+use crate::hardware::cost::CounterSet;
+use crate::hardware::vectors::{self, CType, Table, VectorModel, VectorsSummary};
+use crate::net::{ModelFile, Network, PAPER_RHO};
+use crate::predict::{ObjectKind, Rho, RhoTable, Window};
+use crate::{Error, Result};
+
+/// Everything the vectors are computed from (stored in the manifest).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DspVectors {
+    /// The chip file.
+    pub chip: ChipFile,
+    /// The network, as a model file.
+    pub model: ModelFile,
+    /// Samples, one row per sampling instant, one value per DOF.
+    pub samples: Vec<Vec<f64>>,
+    /// Sampling period, seconds.
+    pub period: f64,
+    /// Normalisation factors.
+    pub rho: RhoTable,
+}
+
+/// The built-in path: a circle of radius 100 mm sampled every 0.04 s (one
+/// turn in 4 s) with theta turning at 45 deg/s, and `rho = 22.5 max|D1| / 18`.
+pub fn default_path(steps: usize) -> (Vec<Vec<f64>>, f64, RhoTable) {
+    let period = 0.04;
+    let omega = std::f64::consts::TAU / 4.0;
+    let samples = (0..steps)
+        .map(|k| {
+            let t = k as f64 * period;
+            vec![
+                100.0 * (omega * t).cos(),
+                100.0 * (omega * t).sin(),
+                45.0 * t,
+            ]
+        })
+        .collect();
+    let r = |d: f64| Rho::uniform(PAPER_RHO * d / 18.0);
+    let d_xy = 100.0 * omega * period;
+    (
+        samples,
+        period,
+        RhoTable(vec![r(d_xy), r(d_xy), r(45.0 * period)]),
+    )
+}
+
+/// Writes the golden vectors of `network` on the fixed-point part `chip`
+/// over `samples` (rows of 3 or 6 DOF values) into `out`.
+pub fn write_vectors(
+    chip: &LoadedChip,
+    network: &Network,
+    samples: &[Vec<f64>],
+    period: f64,
+    rho: &RhoTable,
+    out: &Path,
+) -> Result<VectorsSummary> {
+    let v = DspVectors {
+        chip: chip.chip.clone(),
+        model: ModelFile::new(network, PAPER_RHO, None),
+        samples: samples.to_vec(),
+        period,
+        rho: rho.clone(),
+    };
+    vectors::write(&v, out)
+}
+
+impl DspVectors {
+    /// From a manifest's configuration.
+    pub fn from_config(config: &serde_json::Value) -> Result<Self> {
+        serde_json::from_value(config.clone()).map_err(|e| {
+            Error::invalid(
+                "vectors manifest",
+                "config",
+                format!("not a DSP configuration: {e}"),
+            )
+        })
+    }
+
+    fn spec(&self) -> Result<&DspSpec> {
+        match &self.chip.part {
+            Part::Dsp(s) if s.arithmetic == Arithmetic::Fixed => Ok(s),
+            Part::Dsp(_) => Err(Error::Unsupported(format!(
+                "{}: golden vectors are integer tables; a float part has none",
+                self.chip.name
+            ))),
+            _ => Err(Error::Unsupported(format!("{}: not a DSP", self.chip.name))),
+        }
+    }
+
+    fn kind(&self) -> Result<ObjectKind> {
+        match self.samples.first().map(Vec::len) {
+            Some(3) => Ok(ObjectKind::Planar),
+            Some(6) => Ok(ObjectKind::Spatial),
+            n => Err(Error::invalid(
+                "vectors",
+                "samples",
+                format!("{n:?} values per sample: 3 (planar) or 6 (spatial) are needed"),
+            )),
+        }
+    }
+}
+
+impl VectorModel for DspVectors {
+    fn kind(&self) -> &'static str {
+        "dsp"
+    }
+
+    fn name(&self) -> String {
+        self.chip.name.clone()
+    }
+
+    fn config(&self) -> Result<serde_json::Value> {
+        serde_json::to_value(self).map_err(|e| Error::Unsupported(e.to_string()))
+    }
+
+    fn tables(&self) -> Result<Vec<Table>> {
+        self.chip.validate(&self.chip.name)?;
+        let spec = self.spec()?;
+        let kind = self.kind()?;
+        let dofs = kind.dofs().len();
+        let network = self.model.network("vectors model")?;
+        let plan = FixedPlan::new(
+            spec,
+            &self.chip.name,
+            &network,
+            &self.rho,
+            dofs,
+            self.period,
+        )?;
+        let mut emu = Emulator::new(plan.clone(), spec, dofs, self.chip.parts.max() as usize)?;
+        let stages = stage_names(plan.layers.len());
+
+        let mut tables = Vec::new();
+        let mut t = Table::new(
+            "formats",
+            CType::Int32,
+            &[
+                "layer",
+                "inputs",
+                "outputs",
+                "input_frac",
+                "weight_frac",
+                "product_shift",
+                "bias_shift",
+                "acc_frac",
+                "index_shift",
+            ],
+        );
+        for (k, l) in plan.layers.iter().enumerate() {
+            t.push(vec![
+                k as i64 + 1,
+                l.inputs as i64,
+                l.outputs as i64,
+                l.input_frac as i64,
+                l.weight_frac as i64,
+                l.product_shift as i64,
+                l.bias_shift as i64,
+                l.acc_frac as i64,
+                l.index_shift as i64,
+            ]);
+        }
+        tables.push(t);
+        for (k, l) in plan.layers.iter().enumerate() {
+            let mut w = Table::new(
+                &format!("weights_l{}", k + 1),
+                CType::Int16,
+                &["unit", "input", "weight"],
+            );
+            let mut b = Table::new(
+                &format!("biases_l{}", k + 1),
+                CType::Int16,
+                &["unit", "bias"],
+            );
+            for i in 0..l.outputs {
+                for j in 0..l.inputs {
+                    w.push(vec![i as i64, j as i64, l.weight(i, j) as i64]);
+                }
+                b.push(vec![i as i64, l.biases[i] as i64]);
+            }
+            tables.push(w);
+            tables.push(b);
+        }
+        let mut t = Table::new("sigmoid_table", CType::Int16, &["index", "value"]);
+        for (k, &v) in plan.table.iter().enumerate() {
+            t.push(vec![k as i64, v as i64]);
+        }
+        tables.push(t);
+        let mut t = Table::new(
+            "modules",
+            CType::Int32,
+            &[
+                "module",
+                "dof",
+                "quantity",
+                "diff_shift",
+                "scale",
+                "scale_frac",
+                "rho",
+                "rho_frac",
+                "post_shift",
+                "recip",
+                "recip_frac",
+                "out_frac",
+            ],
+        );
+        for (k, m) in plan.modules.iter().enumerate() {
+            let q = crate::predict::Quantity::ALL
+                .iter()
+                .position(|&q| q == m.quantity)
+                .unwrap_or(0);
+            t.push(vec![
+                k as i64,
+                m.dof as i64,
+                q as i64,
+                m.diff_shift as i64,
+                m.scale as i64,
+                m.scale_frac as i64,
+                m.rho as i64,
+                m.rho_frac as i64,
+                m.post_shift as i64,
+                m.recip as i64,
+                m.recip_frac as i64,
+                m.out_frac as i64,
+            ]);
+        }
+        tables.push(t);
+
+        let mut samples_t = Table::new(
+            "samples",
+            CType::Int32,
+            &["step", "dof", "s0", "s1", "s2", "s3", "s4", "s5"],
+        );
+        let mut pre_t = Table::new(
+            "precondition",
+            CType::Int16,
+            &["step", "module", "d0", "d1", "d2", "x0", "x1", "x2"],
+        );
+        let mut layer_t: Vec<Table> = plan
+            .layers
+            .iter()
+            .enumerate()
+            .map(|(k, l)| {
+                let mut cols = vec!["step".to_string(), "module".to_string()];
+                cols.extend((0..l.outputs).map(|i| format!("y{i}")));
+                let cols: Vec<&str> = cols.iter().map(String::as_str).collect();
+                Table::new(&format!("layer_{}", k + 1), CType::Int16, &cols)
+            })
+            .collect();
+        let mut out_t = Table::new("outputs", CType::Int32, &["step", "module", "value"]);
+        let mut cyc_cols = vec!["step".to_string()];
+        cyc_cols.extend(stages.iter().map(|s| s.replace(' ', "_")));
+        cyc_cols.push("total".into());
+        let cyc_cols: Vec<&str> = cyc_cols.iter().map(String::as_str).collect();
+        let mut cyc_t = Table::new("cycles", CType::Int32, &cyc_cols);
+        let mut cnt_t = Table::new(
+            "counters",
+            CType::Int32,
+            &["step", "stage", "saturations", "wraps", "clipped"],
+        );
+
+        let mut window = Window::new(kind);
+        let mut trace = ModuleTrace::default();
+        for (step, row) in self.samples.iter().enumerate() {
+            window.push(row)?;
+            if !window.is_full() {
+                continue;
+            }
+            let mut host = CounterSet::default();
+            let s = window_samples(&window, dofs, plan.sample_frac, &mut host);
+            let step_i = step as i64;
+            for (i, si) in s.iter().enumerate() {
+                let mut r = vec![step_i, i as i64];
+                r.extend(si.iter().map(|&v| v as i64));
+                samples_t.push(r);
+            }
+            let mut counters = vec![CounterSet::default(); stages.len()];
+            counters[0].add(&host);
+            let emulated = emu.run(&s)?;
+            for (k, m) in plan.modules.iter().enumerate() {
+                let o = direct::run_module(&plan, m, &s[m.dof], &mut counters, &mut trace);
+                if o != emulated.outputs[k] {
+                    return Err(Error::Unsupported(format!(
+                        "internal: step {step} module {k}: the emulated program gives {}, the direct evaluator {o}",
+                        emulated.outputs[k]
+                    )));
+                }
+                let mut r = vec![step_i, k as i64];
+                r.extend(trace.differences.iter().map(|&v| v as i64));
+                r.extend(trace.inputs.iter().map(|&v| v as i64));
+                pre_t.push(r);
+                for (l, y) in trace.layers.iter().enumerate() {
+                    let mut r = vec![step_i, k as i64];
+                    r.extend(y.iter().map(|&v| v as i64));
+                    layer_t[l].push(r);
+                }
+                out_t.push(vec![step_i, k as i64, o as i64]);
+            }
+            let mut r = vec![step_i];
+            r.extend(emulated.cycles.iter().map(|&c| c as i64));
+            r.push(emulated.cycles.iter().sum::<u64>() as i64);
+            cyc_t.push(r);
+            for (k, c) in counters.iter().enumerate() {
+                let mut e = emulated.counters[k];
+                if k == 0 {
+                    e.add(&host);
+                }
+                if e != *c {
+                    return Err(Error::Unsupported(format!(
+                        "internal: step {step} stage {}: counters differ between the program and the direct evaluator",
+                        stages[k]
+                    )));
+                }
+                cnt_t.push(vec![
+                    step_i,
+                    k as i64,
+                    c.saturations as i64,
+                    c.wraps as i64,
+                    c.clipped as i64,
+                ]);
+            }
+        }
+        tables.push(samples_t);
+        tables.push(pre_t);
+        tables.extend(layer_t);
+        tables.push(out_t);
+        tables.push(cyc_t);
+        tables.push(cnt_t);
+        Ok(tables)
+    }
+}

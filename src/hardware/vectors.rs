@@ -1,0 +1,434 @@
+//! Golden vectors for firmware regression tests, for any integer model (the
+//! fixed-point DSP, the digital neural unit): a set of named integer tables
+//! (quantised weights, activation tables, inputs, per-layer intermediates,
+//! outputs, cycle counts), written as one CSV file per table, one C header
+//! with an `int16_t`/`int32_t` array per table, and a `manifest.json` that
+//! records the model's kind and its configuration (chip file, network,
+//! inputs), so that [`verify`] can rebuild the model, recompute every table
+//! and compare, failing at the first mismatch with the file, row, column and
+//! both values.
+//!
+//! A model takes part by implementing [`VectorModel`] and adding its kind to
+//! [`rebuild`].
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::{Error, Result};
+
+/// The C type of a table's values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CType {
+    /// `int16_t`.
+    Int16,
+    /// `int32_t`.
+    Int32,
+}
+
+impl CType {
+    fn name(self) -> &'static str {
+        match self {
+            CType::Int16 => "int16_t",
+            CType::Int32 => "int32_t",
+        }
+    }
+
+    fn holds(self, v: i64) -> bool {
+        match self {
+            CType::Int16 => i16::try_from(v).is_ok(),
+            CType::Int32 => i32::try_from(v).is_ok(),
+        }
+    }
+}
+
+/// One named integer table.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Table {
+    /// Name: a C identifier, also the CSV file's stem.
+    pub name: String,
+    /// The C type of every value.
+    pub c_type: CType,
+    /// Column names.
+    pub columns: Vec<String>,
+    /// Rows, each as wide as `columns`.
+    pub rows: Vec<Vec<i64>>,
+}
+
+impl Table {
+    /// An empty table.
+    pub fn new(name: &str, c_type: CType, columns: &[&str]) -> Self {
+        Table {
+            name: name.to_string(),
+            c_type,
+            columns: columns.iter().map(|c| c.to_string()).collect(),
+            rows: Vec::new(),
+        }
+    }
+
+    /// Appends a row (must be as wide as the columns).
+    pub fn push(&mut self, row: Vec<i64>) {
+        debug_assert_eq!(row.len(), self.columns.len());
+        self.rows.push(row);
+    }
+
+    fn file(&self) -> String {
+        format!("{}.csv", self.name)
+    }
+}
+
+/// A model whose computation can be written as golden vectors and recomputed.
+pub trait VectorModel {
+    /// The kind recorded in the manifest (`dsp`, `digital`), used by [`rebuild`].
+    fn kind(&self) -> &'static str;
+    /// A display name for summaries.
+    fn name(&self) -> String;
+    /// Everything needed to rebuild the model (chip file, network, inputs).
+    fn config(&self) -> Result<serde_json::Value>;
+    /// Computes every table, inputs first.
+    fn tables(&self) -> Result<Vec<Table>>;
+}
+
+/// The manifest of a vectors directory.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Manifest {
+    /// Always `anticipator-vectors`.
+    pub format: String,
+    /// Always 1.
+    pub version: u32,
+    /// The model's kind.
+    pub kind: String,
+    /// The model's name.
+    pub name: String,
+    /// The C header's file name.
+    pub header: String,
+    /// The tables in order: name, file, type, columns, rows.
+    pub tables: Vec<TableEntry>,
+    /// The model's configuration.
+    pub config: serde_json::Value,
+}
+
+/// One table as the manifest lists it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TableEntry {
+    /// Table name.
+    pub name: String,
+    /// CSV file.
+    pub file: String,
+    /// C type.
+    pub c_type: CType,
+    /// Column names.
+    pub columns: Vec<String>,
+    /// Number of rows.
+    pub rows: usize,
+}
+
+/// What was written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VectorsSummary {
+    /// The directory.
+    pub dir: PathBuf,
+    /// Tables written.
+    pub tables: usize,
+    /// Values over all tables.
+    pub values: usize,
+    /// Files written (CSV, header, manifest).
+    pub files: Vec<PathBuf>,
+}
+
+/// What was checked.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VerifySummary {
+    /// The model's name.
+    pub name: String,
+    /// Tables checked.
+    pub tables: usize,
+    /// Values checked.
+    pub values: usize,
+}
+
+const FORMAT: &str = "anticipator-vectors";
+const HEADER: &str = "vectors.h";
+const MANIFEST: &str = "manifest.json";
+
+/// Writes the tables of `model` into `dir` (created if needed).
+pub fn write(model: &dyn VectorModel, dir: &Path) -> Result<VectorsSummary> {
+    let tables = model.tables()?;
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let mut files = Vec::new();
+    let mut values = 0;
+    for t in &tables {
+        for (r, row) in t.rows.iter().enumerate() {
+            if let Some((c, v)) = row.iter().enumerate().find(|(_, v)| !t.c_type.holds(**v)) {
+                return Err(Error::Unsupported(format!(
+                    "vectors table {} row {} column {}: {v} does not fit {}",
+                    t.name,
+                    r + 1,
+                    t.columns[c],
+                    t.c_type.name()
+                )));
+            }
+        }
+        let path = dir.join(t.file());
+        std::fs::write(&path, csv_text(t)).map_err(|e| Error::io(&path, e))?;
+        values += t.rows.len() * t.columns.len();
+        files.push(path);
+    }
+    let header = dir.join(HEADER);
+    std::fs::write(&header, header_text(&model.name(), &tables))
+        .map_err(|e| Error::io(&header, e))?;
+    files.push(header);
+    let manifest = Manifest {
+        format: FORMAT.into(),
+        version: 1,
+        kind: model.kind().into(),
+        name: model.name(),
+        header: HEADER.into(),
+        tables: tables
+            .iter()
+            .map(|t| TableEntry {
+                name: t.name.clone(),
+                file: t.file(),
+                c_type: t.c_type,
+                columns: t.columns.clone(),
+                rows: t.rows.len(),
+            })
+            .collect(),
+        config: model.config()?,
+    };
+    let path = dir.join(MANIFEST);
+    let text = serde_json::to_string_pretty(&manifest)
+        .map_err(|e| Error::Unsupported(format!("{}: {e}", path.display())))?;
+    std::fs::write(&path, text + "\n").map_err(|e| Error::io(&path, e))?;
+    files.push(path);
+    Ok(VectorsSummary {
+        dir: dir.to_path_buf(),
+        tables: tables.len(),
+        values,
+        files,
+    })
+}
+
+fn csv_text(t: &Table) -> String {
+    let mut s = t.columns.join(",");
+    s.push('\n');
+    for row in &t.rows {
+        let cells: Vec<String> = row.iter().map(i64::to_string).collect();
+        s.push_str(&cells.join(","));
+        s.push('\n');
+    }
+    s
+}
+
+fn header_text(name: &str, tables: &[Table]) -> String {
+    let mut s = String::new();
+    s.push_str(&format!(
+        "/* Golden vectors of {name}, written by anticipator. Each array is its CSV\n   table row-major (columns as in the CSV header). Do not edit: regenerate. */\n"
+    ));
+    s.push_str(
+        "#ifndef ANTICIPATOR_VECTORS_H\n#define ANTICIPATOR_VECTORS_H\n#include <stdint.h>\n\n",
+    );
+    for t in tables {
+        let upper = t.name.to_uppercase();
+        s.push_str(&format!("/* {}: {} */\n", t.name, t.columns.join(", ")));
+        s.push_str(&format!("#define {upper}_ROWS {}\n", t.rows.len()));
+        s.push_str(&format!("#define {upper}_COLS {}\n", t.columns.len()));
+        s.push_str(&format!(
+            "static const {} {}[{}] = {{\n",
+            t.c_type.name(),
+            t.name,
+            (t.rows.len() * t.columns.len()).max(1)
+        ));
+        for row in &t.rows {
+            let cells: Vec<String> = row.iter().map(i64::to_string).collect();
+            s.push_str(&format!("    {},\n", cells.join(", ")));
+        }
+        if t.rows.is_empty() {
+            s.push_str("    0\n");
+        }
+        s.push_str("};\n\n");
+    }
+    s.push_str("#endif\n");
+    s
+}
+
+/// Reads a table's CSV file, checked against its manifest entry.
+fn read_table(dir: &Path, e: &TableEntry) -> Result<Table> {
+    let path = dir.join(&e.file);
+    let src = path.display().to_string();
+    let text = std::fs::read_to_string(&path).map_err(|err| Error::io(&path, err))?;
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .unwrap_or("")
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    if header != e.columns {
+        return Err(Error::invalid(
+            &src,
+            "row 0 (header)",
+            format!("columns {header:?}, the manifest says {:?}", e.columns),
+        ));
+    }
+    let mut rows = Vec::new();
+    for (r, line) in lines.enumerate() {
+        let mut row = Vec::with_capacity(header.len());
+        for (c, cell) in line.split(',').enumerate() {
+            let v: i64 = cell.trim().parse().map_err(|_| {
+                Error::invalid(
+                    &src,
+                    format!("row {}, column {}", r + 1, header.get(c).map_or("?", |s| s)),
+                    format!("{cell:?} is not an integer"),
+                )
+            })?;
+            row.push(v);
+        }
+        if row.len() != header.len() {
+            return Err(Error::invalid(
+                &src,
+                format!("row {}", r + 1),
+                format!("{} values, {} columns", row.len(), header.len()),
+            ));
+        }
+        rows.push(row);
+    }
+    if rows.len() != e.rows {
+        return Err(Error::invalid(
+            &src,
+            "rows",
+            format!("{} rows, the manifest says {}", rows.len(), e.rows),
+        ));
+    }
+    Ok(Table {
+        name: e.name.clone(),
+        c_type: e.c_type,
+        columns: e.columns.clone(),
+        rows,
+    })
+}
+
+/// Reads a vectors directory's manifest.
+pub fn read_manifest(dir: &Path) -> Result<Manifest> {
+    let path = dir.join(MANIFEST);
+    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+    let m: Manifest = serde_json::from_str(&text).map_err(|e| Error::Parse {
+        path: path.clone(),
+        location: format!("{}:{}", e.line(), e.column()),
+        message: e.to_string(),
+    })?;
+    if m.format != FORMAT || m.version != 1 {
+        return Err(Error::invalid(
+            path.display().to_string(),
+            "format",
+            format!(
+                "{:?} version {}, expected {FORMAT:?} version 1",
+                m.format, m.version
+            ),
+        ));
+    }
+    Ok(m)
+}
+
+/// Rebuilds the model a manifest describes (one arm per model kind).
+pub fn rebuild(manifest: &Manifest) -> Result<Box<dyn VectorModel>> {
+    match manifest.kind.as_str() {
+        "dsp" => Ok(Box::new(super::dsp::vectors::DspVectors::from_config(
+            &manifest.config,
+        )?)),
+        other => Err(Error::Unsupported(format!(
+            "vectors of kind {other:?}: this build knows \"dsp\""
+        ))),
+    }
+}
+
+/// Recomputes every table of the vectors in `dir` and compares them with
+/// the files; fails at the first mismatch, naming file, row, column and both
+/// values (rows count from 1 after the CSV header).
+pub fn verify(dir: &Path) -> Result<VerifySummary> {
+    verify_with(dir, rebuild)
+}
+
+/// [`verify`] with a given way of rebuilding the model.
+pub fn verify_with(
+    dir: &Path,
+    rebuild: impl Fn(&Manifest) -> Result<Box<dyn VectorModel>>,
+) -> Result<VerifySummary> {
+    let manifest = read_manifest(dir)?;
+    let model = rebuild(&manifest)?;
+    let fresh = model.tables()?;
+    if fresh.len() != manifest.tables.len() {
+        return Err(Error::invalid(
+            dir.join(MANIFEST).display().to_string(),
+            "tables",
+            format!(
+                "{} tables listed, the model computes {}",
+                manifest.tables.len(),
+                fresh.len()
+            ),
+        ));
+    }
+    let mut values = 0;
+    let mut loaded = Vec::new();
+    for (e, f) in manifest.tables.iter().zip(&fresh) {
+        let src = dir.join(&e.file).display().to_string();
+        if e.name != f.name || e.columns != f.columns {
+            return Err(Error::invalid(
+                &src,
+                "table",
+                format!(
+                    "{} {:?} listed, the model computes {} {:?}",
+                    e.name, e.columns, f.name, f.columns
+                ),
+            ));
+        }
+        let t = read_table(dir, e)?;
+        if t.rows.len() != f.rows.len() {
+            return Err(Error::invalid(
+                &src,
+                "rows",
+                format!(
+                    "{} rows in the file, {} recomputed",
+                    t.rows.len(),
+                    f.rows.len()
+                ),
+            ));
+        }
+        for (r, (a, b)) in t.rows.iter().zip(&f.rows).enumerate() {
+            if let Some(c) = (0..a.len()).find(|&c| a[c] != b[c]) {
+                return Err(Error::invalid(
+                    &src,
+                    format!("row {}, column {}", r + 1, e.columns[c]),
+                    format!("the file has {}, recomputed {}", a[c], b[c]),
+                ));
+            }
+        }
+        values += t.rows.len() * t.columns.len();
+        loaded.push(t);
+    }
+    let header = dir.join(&manifest.header);
+    let text = std::fs::read_to_string(&header).map_err(|e| Error::io(&header, e))?;
+    let expected = header_text(&manifest.name, &fresh);
+    if text != expected {
+        let line = text
+            .lines()
+            .zip(expected.lines())
+            .position(|(a, b)| a != b)
+            .unwrap_or(text.lines().count().min(expected.lines().count()));
+        let got = text.lines().nth(line).unwrap_or("<end of file>");
+        let want = expected.lines().nth(line).unwrap_or("<end of file>");
+        return Err(Error::invalid(
+            header.display().to_string(),
+            format!("line {}", line + 1),
+            format!("the file has {got:?}, recomputed {want:?}"),
+        ));
+    }
+    Ok(VerifySummary {
+        name: manifest.name,
+        tables: loaded.len(),
+        values,
+    })
+}
