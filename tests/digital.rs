@@ -719,3 +719,55 @@ fn narrower_words_declare_a_wider_tolerance_and_keep_it() {
     .unwrap();
     assert_eq!(imp.info().tolerance, paper);
 }
+
+#[test]
+fn golden_vectors_are_written_and_verified_and_a_changed_value_is_found() {
+    use anticipator::hardware::digital::vectors::{verify, write_vectors};
+    let chip = chip();
+    let path = circle(ObjectKind::Planar, 10);
+    let dir = tempfile::tempdir().unwrap();
+    let network = default_model().unwrap().1;
+    let written = write_vectors(&chip, &network, &path, 0.04, &rho_for(&path), dir.path()).unwrap();
+    assert!(written.tables >= 12, "{written:?}");
+    let checked = verify(dir.path()).unwrap();
+    assert_eq!(checked.tables, written.tables);
+    assert_eq!(checked.values, written.values);
+    for file in [
+        "manifest.json",
+        "vectors.h",
+        "layer_2.csv",
+        "unit_weights.csv",
+        "cycles.csv",
+    ] {
+        assert!(dir.path().join(file).exists(), "{file}");
+    }
+    // 5 full windows x 9 modules of input words; the cycles of every stage.
+    let inputs = std::fs::read_to_string(dir.path().join("input_words.csv")).unwrap();
+    assert_eq!(inputs.lines().count(), 1 + 5 * 9);
+    let cycles = std::fs::read_to_string(dir.path().join("cycles.csv")).unwrap();
+    assert!(
+        cycles
+            .lines()
+            .nth(1)
+            .unwrap()
+            .contains(",27,256,180,256,180,521,9,"),
+        "{cycles}"
+    );
+    // One output word changed: verify names the file, row and column.
+    let layer3 = dir.path().join("layer_3.csv");
+    let text = std::fs::read_to_string(&layer3).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let mut cells: Vec<i64> = lines[2].split(',').map(|c| c.parse().unwrap()).collect();
+    cells[2] += 1;
+    lines[2] = cells
+        .iter()
+        .map(i64::to_string)
+        .collect::<Vec<_>>()
+        .join(",");
+    std::fs::write(&layer3, lines.join("\n") + "\n").unwrap();
+    let e = verify(dir.path()).unwrap_err().to_string();
+    assert!(
+        e.contains("layer_3.csv") && e.contains("row 2") && e.contains("y0"),
+        "{e}"
+    );
+}

@@ -338,6 +338,21 @@ impl CnuArray {
         self.info.tolerance = tolerance;
     }
 
+    /// The words on the bus in front of layer `k + 1` at the last step
+    /// (`k = 0`: the input words; `k = layers`: the output words), module by
+    /// module.
+    pub fn bus_words(&self, k: usize) -> &[i64] {
+        self.buses.get(k).map_or(&[], Vec::as_slice)
+    }
+
+    /// The weight array of unit `unit`, `[node_slot * unit_inputs + slot]`
+    /// (empty for an unknown unit).
+    pub fn unit_weights(&self, unit: usize) -> &[i64] {
+        self.programs
+            .get(unit)
+            .map_or(&[], |p| p.weights.as_slice())
+    }
+
     /// Runs one step on input words: `inputs[m * I + j]` is input `j` of
     /// module `m`; the outputs come out the same way (`outputs[m * O + i]`).
     pub fn run_words(&mut self, inputs: &[i64], outputs: &mut Vec<i64>) -> Result<()> {

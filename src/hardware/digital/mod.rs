@@ -5,7 +5,9 @@
 //! ([`mapping`]), the simulation of the mapped, cascaded array with its
 //! timing ([`array`]), and a direct evaluator of the same integer network
 //! written without the mapping ([`direct`]), against which the array is
-//! checked bit for bit. [`mapping_report`] sums a mapping up for reports.
+//! checked bit for bit. [`mapping_report`] sums a mapping up for reports;
+//! [`vectors`] writes and verifies golden vectors through the shared
+//! mechanism of [`crate::hardware::vectors`].
 //!
 //! No data sheet of the Neural Semiconductor CNU3232S was found: the paper
 //! gives 32 inputs, 1,024 weights, 32 nodes, several activation functions,
@@ -20,6 +22,7 @@ pub mod direct;
 pub mod mapping;
 pub mod program;
 pub mod report;
+pub mod vectors;
 
 use std::path::Path;
 
