@@ -723,7 +723,7 @@ fn narrower_words_declare_a_wider_tolerance_and_keep_it() {
 #[test]
 fn golden_vectors_are_written_and_verified_and_a_changed_value_is_found() {
     use anticipator::hardware::digital::vectors::{verify, write_vectors};
-    let chip = chip();
+    let chip = ChipFile::load(Path::new(CHIP)).unwrap();
     let path = circle(ObjectKind::Planar, 10);
     let dir = tempfile::tempdir().unwrap();
     let network = default_model().unwrap().1;

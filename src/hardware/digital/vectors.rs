@@ -16,7 +16,7 @@ use super::DigitalUnitSpec;
 use super::array::CnuArray;
 use super::direct::DirectEvaluator;
 use crate::hardware::Implementation;
-use crate::hardware::chip_file::{ChipFile, Part};
+use crate::hardware::chip_file::{ChipFile, LoadedChip, Part};
 use crate::hardware::cost::Counters;
 use crate::hardware::host::{Hosted, NeuralAccelerator};
 use crate::hardware::planner::Deployment;
@@ -47,9 +47,10 @@ pub struct CnuVectors {
 }
 
 /// Writes the golden vectors of `network` on the CNU part `chip` over
-/// `samples` into `out`.
+/// `samples` (rows of 3 or 6 DOF values) into `out` (the same signature as
+/// the DSP's, for the CLI).
 pub fn write_vectors(
-    chip: &ChipFile,
+    chip: &LoadedChip,
     network: &Network,
     samples: &[Vec<f64>],
     period: f64,
@@ -57,7 +58,7 @@ pub fn write_vectors(
     out: &Path,
 ) -> Result<VectorsSummary> {
     let v = CnuVectors {
-        chip: chip.clone(),
+        chip: chip.chip.clone(),
         model: ModelFile::new(network, PAPER_RHO, None),
         samples: samples.to_vec(),
         period,
