@@ -771,3 +771,38 @@ fn golden_vectors_are_written_and_verified_and_a_changed_value_is_found() {
         "{e}"
     );
 }
+
+#[test]
+fn timing_options_of_the_file_change_the_model_as_they_say() {
+    let chip = chip();
+    let network = default_model().unwrap().1;
+    let base = spec_of(&chip);
+    // A fixed per-pattern overhead adds to every unit.
+    let mut s = base.clone();
+    s.timing.pattern_overhead_cycles = 16;
+    assert!((s.rated_patterns_per_second() - 25e6 / 272.0).abs() < 1e-6);
+    // A sequencer that skips unused slots: layer 1's units (9 of 32 slots
+    // used by 3 modules) take 72 clocks; layer 2's (20 slots) 160.
+    let mut s = base.clone();
+    s.timing.sequence_all_inputs = false;
+    let a = CnuArray::with_network(&s, &network, 9, chip.parts).unwrap();
+    assert_eq!(a.timing().layer_cycles[0], 9 * 8);
+    assert_eq!(a.timing().layer_cycles[1], 20 * 8);
+    // Word-parallel at 3.2 MHz: a unit takes 32 clocks, so the 180-word
+    // buses limit the pipeline.
+    let mut s = base.clone();
+    s.timing.accumulation = Accumulation::WordParallel;
+    s.timing.clock_hz = 3.2e6;
+    let a = CnuArray::with_network(&s, &network, 9, chip.parts).unwrap();
+    assert_eq!(a.timing().interval_cycles, 180);
+    assert!(a.timing().bottleneck.contains("bus"));
+    assert_eq!(
+        a.timing().latency_cycles(),
+        27 + 32 + 180 + 32 + 180 + (2 * 32 + 9) + 9
+    );
+    // Slower partial-sum links lengthen the chained layer only.
+    let mut s = base.clone();
+    s.timing.partial_sum_word_cycles = 10;
+    let a = CnuArray::with_network(&s, &network, 9, chip.parts).unwrap();
+    assert_eq!(a.timing().layer_cycles, [256, 256, 2 * 256 + 3 * 10]);
+}
