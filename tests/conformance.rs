@@ -168,9 +168,22 @@ fn every_implementation_fails_its_tolerance_when_a_weight_is_wrong() {
     // weight changed, the reference the right one. If a comparator or a
     // declared tolerance let this through, the suite would prove nothing.
     let (_, net) = default_model().unwrap();
+    // The output layer's largest weight, sign flipped: one wrong weight that
+    // any usable implementation must notice.
     let mut wrong = net.clone();
-    let w = wrong.layers()[1].weight(3, 7);
-    wrong.layers_mut()[1].set_weight(3, 7, w + 1.5);
+    let last = wrong.layers().len() - 1;
+    let inputs = wrong.layers()[last].inputs();
+    let j = (0..inputs)
+        .max_by(|&a, &b| {
+            let (wa, wb) = (
+                wrong.layers()[last].weight(0, a),
+                wrong.layers()[last].weight(0, b),
+            );
+            wa.abs().total_cmp(&wb.abs())
+        })
+        .unwrap();
+    let w = wrong.layers()[last].weight(0, j);
+    wrong.layers_mut()[last].set_weight(0, j, -w);
     let s = Scenario::builtin("modulated-circle").unwrap();
     for c in candidates() {
         let mut imp = (c.build)(&s, &wrong).unwrap_or_else(|e| panic!("{}: {e}", c.name));
