@@ -168,7 +168,7 @@ enum Source {
     NetworkReference,
     PaperCubic,
     ExactCubic,
-    Chip(LoadedChip),
+    Chip(Box<LoadedChip>),
 }
 
 impl HarnessConfig {
@@ -234,14 +234,20 @@ pub fn run(config: &HarnessConfig) -> Result<Report> {
     let mut failures = Vec::new();
     for path in &config.chips {
         match ChipFile::load(path) {
-            Ok(c) => sources.push(Source::Chip(c)),
+            Ok(c) => sources.push(Source::Chip(Box::new(c))),
             Err(e) => failures.push(Failure {
                 chip_file: path.clone(),
                 error: e.to_string(),
             }),
         }
     }
-    sources.extend(config.loaded_chips.iter().cloned().map(Source::Chip));
+    sources.extend(
+        config
+            .loaded_chips
+            .iter()
+            .cloned()
+            .map(|c| Source::Chip(Box::new(c))),
+    );
     let pairs: Vec<(usize, usize)> = (0..sources.len())
         .flat_map(|i| (0..scenarios.len()).map(move |j| (i, j)))
         .collect();
