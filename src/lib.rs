@@ -35,9 +35,11 @@
 
 pub mod app;
 pub mod error;
+pub mod experiments;
 pub mod hardware;
 pub mod motion;
 pub mod net;
+pub mod plot;
 pub mod predict;
 
 pub use error::{Error, Result};

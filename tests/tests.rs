@@ -4,3 +4,4 @@
 mod analog;
 mod digital;
 mod dsp;
+mod experiments;

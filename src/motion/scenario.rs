@@ -24,6 +24,7 @@ const TRAINING_STEP_MAX: f64 = 1.0 / 22.5;
 
 /// A generated motion.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Trajectory {
     /// An object sliding down a slightly tilted plane: constant velocity
     /// along the slide, a slight lateral acceleration that curves the path,
