@@ -519,9 +519,12 @@ fn regenerate_docs() {
     for f in &r.files {
         println!("wrote {}", f.display());
     }
+    for (step, seconds) in &r.timings {
+        println!("{step}: {seconds:.2} s");
+    }
     println!(
-        "retrained model matches the default: {}; {:.1} s",
-        r.retrained_matches_default,
+        "retrained model vs the default: largest weight difference {:e}; {:.1} s",
+        r.retrained_max_weight_difference,
         start.elapsed().as_secs_f64()
     );
 }

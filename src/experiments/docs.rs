@@ -33,8 +33,13 @@ pub struct Regenerated {
     pub uniform: Table1,
     /// Table I with Gaussian noise.
     pub gaussian: Table1,
-    /// Whether retraining reproduced the shipped default model bit for bit.
-    pub retrained_matches_default: bool,
+    /// Largest difference between a weight or bias of the retrained network
+    /// and of the shipped default model (the model file's JSON keeps about
+    /// 17 significant digits, so a few ulps are expected).
+    pub retrained_max_weight_difference: f64,
+    /// Host wall-clock seconds of each step (printed, never written to the
+    /// document: they depend on the machine).
+    pub timings: Vec<(&'static str, f64)>,
 }
 
 fn write(path: &Path, text: &str, files: &mut Vec<PathBuf>) -> Result<()> {
@@ -121,6 +126,24 @@ fn sweep_csv(points: &[SweepPoint]) -> String {
     out
 }
 
+/// The largest absolute difference between corresponding weights and
+/// biases (infinite if the shapes differ).
+pub fn max_weight_difference(a: &crate::net::Network, b: &crate::net::Network) -> f64 {
+    if a.shape() != b.shape() {
+        return f64::INFINITY;
+    }
+    let mut worst: f64 = 0.0;
+    for (la, lb) in a.layers().iter().zip(b.layers()) {
+        for (x, y) in la.weights_by_input().iter().zip(lb.weights_by_input()) {
+            worst = worst.max((x - y).abs());
+        }
+        for (x, y) in la.biases().iter().zip(lb.biases()) {
+            worst = worst.max((x - y).abs());
+        }
+    }
+    worst
+}
+
 /// Replaces the block `<!-- generated:name -->` ... `<!-- end:name -->` of
 /// `doc` with `body`; an error names the missing marker.
 pub fn splice(doc: &str, name: &str, body: &str, source: &str) -> Result<String> {
@@ -144,8 +167,14 @@ pub fn regenerate(docs_dir: &Path) -> Result<Regenerated> {
     let doc_path = docs_dir.join("reproduction.md");
     let mut doc = std::fs::read_to_string(&doc_path).map_err(|e| Error::io(&doc_path, e))?;
     let source = doc_path.display().to_string();
-    let (default_file, net) = crate::net::default_model()?;
+    let (_, net) = crate::net::default_model()?;
     let mut files = Vec::new();
+    let mut timings = Vec::new();
+    let mut clock = std::time::Instant::now();
+    let mut lap = |name: &'static str| {
+        timings.push((name, clock.elapsed().as_secs_f64()));
+        clock = std::time::Instant::now();
+    };
 
     let uniform = table1_with(&Table1Config::default(), &net)?;
     let gaussian = table1_with(
@@ -155,6 +184,7 @@ pub fn regenerate(docs_dir: &Path) -> Result<Regenerated> {
         },
         &net,
     )?;
+    lap("table1, uniform and gaussian, 200 runs each");
     write(
         &figures_dir.join("table1_uniform.json"),
         &uniform.render(super::Table1Format::Json)?,
@@ -171,13 +201,16 @@ pub fn regenerate(docs_dir: &Path) -> Result<Regenerated> {
         &mut files,
     )?;
 
+    lap("writing table data");
     files.extend(write_figures_with(&figures_dir, FigureFormat::Png, &net)?);
+    lap("figures 5-10 (PNG)");
 
     // Retrain the paper's network with the default configuration: the
     // curve, and a check that it is the shipped model.
     let config = TrainConfig::default();
-    let (model, outcome) = train_paper_network(&config, |_: &EpochStats| {})?;
-    let retrained_matches_default = model.layers == default_file.layers;
+    let (_, outcome) = train_paper_network(&config, |_: &EpochStats| {})?;
+    let retrained_max_weight_difference = max_weight_difference(&outcome.network, &net);
+    lap("training 3-20-20-1 (default config)");
     let mut curve = String::from("epoch,rms,max\n");
     for s in outcome
         .curve
@@ -194,7 +227,9 @@ pub fn regenerate(docs_dir: &Path) -> Result<Regenerated> {
         FigureFormat::Png,
     )?);
 
+    lap("training curve");
     let (noise, scaled) = figures::sweeps(SWEEP_RUNS, &net)?;
+    lap("sweeps");
     write(
         &figures_dir.join("sweep_noise.csv"),
         &sweep_csv(&noise),
@@ -214,7 +249,7 @@ pub fn regenerate(docs_dir: &Path) -> Result<Regenerated> {
 
     let training = format!(
         "{} epochs, final maximum error {} and RMS error {} (normalised); target {} {}; \
-         the retrained network {} the shipped default model bit for bit.\n",
+         retraining {} the shipped default model (largest weight difference {:e}, the JSON file's rounding).\n",
         outcome.epochs,
         sig(outcome.max_error, 3),
         sig(outcome.rms_error, 3),
@@ -224,11 +259,12 @@ pub fn regenerate(docs_dir: &Path) -> Result<Regenerated> {
         } else {
             "not reached within the epoch cap"
         },
-        if retrained_matches_default {
-            "is"
+        if retrained_max_weight_difference < 1e-12 {
+            "reproduces"
         } else {
-            "is NOT"
+            "does NOT reproduce"
         },
+        retrained_max_weight_difference,
     );
     for (name, body) in [
         ("comparison", comparison_markdown(&uniform)),
@@ -245,6 +281,7 @@ pub fn regenerate(docs_dir: &Path) -> Result<Regenerated> {
         files,
         uniform,
         gaussian,
-        retrained_matches_default,
+        retrained_max_weight_difference,
+        timings,
     })
 }
