@@ -86,6 +86,16 @@ fn generators_match_their_formulas_at_sample_points() {
             "straight-line",
             Box::new(|t| vec![-200.0 + 40.0 * t, -150.0 + 30.0 * t, 30.0 * t]),
         ),
+        (
+            "parabola",
+            Box::new(|t| {
+                vec![
+                    -150.0 + 30.0 * t,
+                    -200.0 + 100.0 * t - 10.0 * t * t,
+                    30.0 * t,
+                ]
+            }),
+        ),
     ];
     for (name, f) in cases {
         let s = builtin(name);

@@ -32,6 +32,19 @@ impl NoiseDistribution {
         }
     }
 
+    /// Parses `uniform` or `gaussian` (as `--noise` gives it).
+    pub fn parse(name: &str) -> crate::Result<Self> {
+        match name.to_ascii_lowercase().as_str() {
+            "uniform" => Ok(NoiseDistribution::Uniform),
+            "gaussian" | "normal" => Ok(NoiseDistribution::Gaussian),
+            other => Err(crate::Error::invalid(
+                "--noise",
+                other,
+                "unknown noise distribution: uniform or gaussian",
+            )),
+        }
+    }
+
     /// The variance of one draw for maximum `a`.
     ///
     /// Uniform: `a^2 / 3`. Gaussian with `sigma = a / 3` clipped (not
@@ -105,6 +118,18 @@ impl NoiseSource {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn distributions_parse_by_name() {
+        for d in [NoiseDistribution::Uniform, NoiseDistribution::Gaussian] {
+            assert_eq!(NoiseDistribution::parse(d.name()).unwrap(), d);
+        }
+        let e = NoiseDistribution::parse("pink").unwrap_err().to_string();
+        assert!(
+            e.contains("pink") && e.contains("uniform or gaussian"),
+            "{e}"
+        );
+    }
 
     #[test]
     fn clipped_gaussian_variance_is_a_little_below_sigma_squared() {
