@@ -156,7 +156,12 @@ pub fn splice(doc: &str, name: &str, body: &str, source: &str) -> Result<String>
         .find(&close)
         .map(|e| start + e)
         .ok_or_else(|| Error::invalid(source, name, format!("marker {close} not found")))?;
-    Ok(format!("{}{open}\n{body}{}", &doc[..start], &doc[end..]))
+    // Blank lines around the body keep Markdown tables apart from the markers.
+    Ok(format!(
+        "{}{open}\n\n{body}\n{}",
+        &doc[..start],
+        &doc[end..]
+    ))
 }
 
 /// Regenerates data, figures and the generated blocks of
@@ -284,4 +289,23 @@ pub fn regenerate(docs_dir: &Path) -> Result<Regenerated> {
         retrained_max_weight_difference,
         timings,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn splice_replaces_only_the_named_block() {
+        let doc = "intro\n<!-- generated:a -->\nold\n<!-- end:a -->\nmiddle\n<!-- generated:b -->\n<!-- end:b -->\n";
+        let out = splice(doc, "a", "new\n", "doc.md").unwrap();
+        assert_eq!(
+            out,
+            "intro\n<!-- generated:a -->\n\nnew\n\n<!-- end:a -->\nmiddle\n<!-- generated:b -->\n<!-- end:b -->\n"
+        );
+        // Splicing again gives the same document (regeneration is idempotent).
+        assert_eq!(splice(&out, "a", "new\n", "doc.md").unwrap(), out);
+        let e = splice(doc, "c", "x", "doc.md").unwrap_err().to_string();
+        assert!(e.contains("doc.md") && e.contains("generated:c"), "{e}");
+    }
 }
