@@ -9,6 +9,24 @@
 //!
 //! Line styles follow the paper: real path dotted, cubic prediction dashed,
 //! network solid; [`LineStyle::Points`] draws markers only (noisy samples).
+//!
+//! # Example
+//! ```
+//! use anticipator::plot::{colors, Figure, FigureFormat, LineStyle, Panel, Series};
+//! let points: Vec<(f64, f64)> = (0..50).map(|k| (k as f64 * 0.1, (k as f64 * 0.1).sin())).collect();
+//! let panel = Panel::chart(
+//!     "a sine",
+//!     "time (s)",
+//!     "position (mm)",
+//!     vec![Series::line("sin t", points, LineStyle::Solid, colors::NETWORK)],
+//! );
+//! let figure = Figure::new("Example", vec![panel], 1, (640, 400));
+//! let dir = std::env::temp_dir().join("anticipator-plot-doc");
+//! let png = figure.save(&dir.join("sine"), FigureFormat::Png)?; // writes sine.png
+//! assert!(png.ends_with("sine.png"));
+//! # std::fs::remove_dir_all(dir).ok();
+//! # Ok::<(), anticipator::Error>(())
+//! ```
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
