@@ -35,10 +35,12 @@
 
 pub mod app;
 pub mod error;
+pub mod experiments;
 pub mod hardware;
 pub mod harness;
 pub mod motion;
 pub mod net;
+pub mod plot;
 pub mod predict;
 
 pub use error::{Error, Result};

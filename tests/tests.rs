@@ -10,5 +10,6 @@ mod conformance;
 mod decisions;
 mod digital;
 mod dsp;
+mod experiments;
 mod network;
 mod predictor;
