@@ -36,6 +36,79 @@ enum Command {
     Budget(BudgetArgs),
     /// Vary one chip-file parameter and report accuracy loss and latency.
     Sweep(SweepArgs),
+    /// Accuracy loss against latency for every implementation, with the Pareto front.
+    Compare(CompareArgs),
+    /// The paper's experiments.
+    #[command(subcommand)]
+    Experiment(ExperimentCommand),
+    /// Figures 5-10 of the paper, redrawn from our runs.
+    Figures(FiguresArgs),
+}
+
+#[derive(Subcommand, Debug)]
+enum ExperimentCommand {
+    /// Table I: mean error and variance of CP, NN and the exact cubic under noise.
+    Table1(Table1Args),
+    /// Regenerate docs/reproduction.md's tables, data and figures.
+    Docs(DocsArgs),
+}
+
+#[derive(clap::Args, Debug)]
+struct Table1Args {
+    /// Noise distribution.
+    #[arg(long, default_value = "uniform")]
+    noise: String,
+    /// Seed of the noise.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Noisy runs per row.
+    #[arg(long, default_value_t = 200)]
+    runs: usize,
+    /// Output format: md, json or csv.
+    #[arg(long, default_value = "md")]
+    format: String,
+}
+
+#[derive(clap::Args, Debug)]
+struct DocsArgs {
+    /// The docs directory.
+    #[arg(long, default_value = "docs")]
+    dir: PathBuf,
+}
+
+#[derive(clap::Args, Debug)]
+struct FiguresArgs {
+    /// Directory to write the figures to.
+    #[arg(long)]
+    out: PathBuf,
+    /// png or svg.
+    #[arg(long, default_value = "png")]
+    format: String,
+}
+
+#[derive(clap::Args, Debug)]
+struct CompareArgs {
+    /// Chip files or directories of them (default: every file in chips/).
+    #[arg(long, num_args = 1..)]
+    chips: Vec<PathBuf>,
+    /// Built-in scenario names or scenario RON files (default: the object's default set).
+    #[arg(long, num_args = 1..)]
+    scenario: Vec<String>,
+    /// Object kind of the default scenarios.
+    #[arg(long, value_enum, default_value = "planar")]
+    object: ObjectArg,
+    /// Write compare.png and compare.svg here.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Output format of the table.
+    #[arg(long, value_enum, default_value = "md")]
+    format: FormatArg,
+    /// Time the vision system takes per sample, in seconds.
+    #[arg(long, default_value_t = 0.02)]
+    vision_latency: f64,
+    /// Seed of chip instances.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
 }
 
 #[derive(clap::Args, Debug)]
@@ -68,6 +141,9 @@ struct BudgetArgs {
 
 #[derive(clap::Args, Debug)]
 struct SweepArgs {
+    /// Write sweep.png and sweep.svg here.
+    #[arg(long)]
+    out: Option<PathBuf>,
     /// The chip file to vary.
     #[arg(long)]
     chip: PathBuf,
@@ -462,6 +538,106 @@ fn sweep(args: SweepArgs) -> Result<bool> {
     Ok(true)
 }
 
+fn compare(args: CompareArgs) -> Result<bool> {
+    use anticipator::harness;
+    let chips = if args.chips.is_empty() {
+        harness::expand_chip_paths(&[harness::default_chip_dir()])?
+    } else {
+        harness::expand_chip_paths(&args.chips)?
+    };
+    let config = harness::HarnessConfig {
+        chips,
+        loaded_chips: vec![],
+        scenarios: scenarios_for(&args.scenario, args.object)?,
+        network: anticipator::net::default_model()?.1,
+        period: None,
+        vision_latency: args.vision_latency,
+        seed: args.seed,
+        noise: None,
+        include_cubic_references: true,
+    };
+    let bar = progress_bar(1, "running implementations");
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    let report = harness::run(&config)?;
+    bar.finish_and_clear();
+    let mut comparison = app::compare::compare(&report);
+    if let Some(dir) = &args.out {
+        comparison.write_plots(dir)?;
+    }
+    match args.format {
+        FormatArg::Json => println!("{}", serde_json::to_string_pretty(&comparison)?),
+        FormatArg::Md => print!("{}", comparison.to_markdown()),
+        FormatArg::Csv => {
+            let mut w = csv::Writer::from_writer(std::io::stdout().lock());
+            w.write_record([
+                "name",
+                "chip_file",
+                "parts",
+                "accuracy_loss_pct",
+                "error_vs_truth_pct",
+                "latency_seconds",
+                "pareto",
+                "fits",
+            ])?;
+            for r in &comparison.rows {
+                w.write_record([
+                    r.name.clone(),
+                    r.chip_file
+                        .as_ref()
+                        .map(|p| p.display().to_string())
+                        .unwrap_or_default(),
+                    r.parts.to_string(),
+                    r.accuracy_loss_pct.to_string(),
+                    r.error_vs_truth_pct.to_string(),
+                    r.latency_seconds.map(|v| v.to_string()).unwrap_or_default(),
+                    r.pareto.to_string(),
+                    r.fits.map(|v| v.to_string()).unwrap_or_default(),
+                ])?;
+            }
+            w.flush()?;
+        }
+    }
+    for f in &report.failures {
+        eprintln!("error: {}: {}", f.chip_file.display(), f.error);
+    }
+    Ok(report.failures.is_empty())
+}
+
+fn experiment(cmd: ExperimentCommand) -> Result<bool> {
+    use anticipator::experiments;
+    match cmd {
+        ExperimentCommand::Table1(a) => {
+            let config = experiments::table1::Table1Config {
+                distribution: anticipator::motion::NoiseDistribution::parse(&a.noise)?,
+                seed: a.seed,
+                runs: a.runs,
+            };
+            let format = experiments::table1::Table1Format::parse(&a.format)?;
+            let bar = progress_bar(1, "table 1");
+            bar.enable_steady_tick(std::time::Duration::from_millis(200));
+            let table = experiments::table1::table1(&config)?;
+            bar.finish_and_clear();
+            print!("{}", table.render(format)?);
+        }
+        ExperimentCommand::Docs(a) => {
+            let bar = progress_bar(1, "regenerating docs");
+            bar.enable_steady_tick(std::time::Duration::from_millis(200));
+            let done = experiments::docs::regenerate(&a.dir)?;
+            bar.finish_and_clear();
+            println!("{done:?}");
+        }
+    }
+    Ok(true)
+}
+
+fn figures(args: FiguresArgs) -> Result<bool> {
+    let format = anticipator::plot::FigureFormat::parse(&args.format)?;
+    for f in anticipator::experiments::write_figures(&args.out, format)? {
+        println!("{}", f.display());
+    }
+    Ok(true)
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -470,6 +646,9 @@ fn main() -> ExitCode {
         Command::Report(a) => report(a),
         Command::Budget(a) => budget(a),
         Command::Sweep(a) => sweep(a),
+        Command::Compare(a) => compare(a),
+        Command::Experiment(c) => experiment(c),
+        Command::Figures(a) => figures(a),
     };
     let result = match result {
         Ok(true) => Ok(()),

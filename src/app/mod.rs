@@ -1,5 +1,6 @@
 //! The commands of the command-line tool, as library functions that take a
 //! validated configuration: the binary only parses flags into these.
 
+pub mod compare;
 pub mod predict;
 pub mod train;
