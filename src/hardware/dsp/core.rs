@@ -235,13 +235,14 @@ impl CycleTable {
 }
 
 /// Zero-wait-state on-chip memory: the whole 64K data and program spaces
-/// (the compiler checks that its layout fits the chip file's sizes).
+/// (the compiler checks that its layout fits the chip file's sizes; a
+/// 16-bit address always indexes in bounds).
 #[derive(Clone)]
 pub struct OnChip {
     /// Data memory.
-    pub data: Box<[i16]>,
+    pub data: Box<[i16; 65536]>,
     /// Program memory (the data part: coefficients and tables).
-    pub program: Box<[i16]>,
+    pub program: Box<[i16; 65536]>,
     /// Cycle table.
     pub costs: CycleTable,
 }
@@ -250,8 +251,8 @@ impl OnChip {
     /// Empty memory with `costs`.
     pub fn new(costs: CycleTable) -> Self {
         OnChip {
-            data: vec![0; 65536].into_boxed_slice(),
-            program: vec![0; 65536].into_boxed_slice(),
+            data: Box::new([0; 65536]),
+            program: Box::new([0; 65536]),
             costs,
         }
     }
@@ -396,81 +397,119 @@ impl Core {
         start: u16,
         max_instructions: u64,
     ) -> Result<()> {
-        self.pc = start;
-        let limit = self.instructions + max_instructions;
-        loop {
-            let Some(&op) = program.get(self.pc as usize) else {
-                return Err(Error::Unsupported(format!(
-                    "DSP program ran off its end at instruction {}",
-                    self.pc
+        // The program counter and the tallies of the current stage live in
+        // locals (registers) and are written back at stage marks and at the end.
+        let mut pc = start;
+        let mut cycles = 0u64;
+        let mut executed = 0u64;
+        let result = loop {
+            let Some(&op) = program.get(pc as usize) else {
+                break Err(Error::Unsupported(format!(
+                    "DSP program ran off its end at instruction {pc}"
                 )));
             };
-            self.pc = self.pc.wrapping_add(1);
-            let mut repeat = 1u32;
-            let mut op = op;
-            if matches!(op, Op::Rptk(_) | Op::Rpt(_)) {
-                repeat = match op {
-                    Op::Rptk(k) => k as u32 + 1,
-                    Op::Rpt(a) => {
-                        let a = self.address(a);
-                        (bus.read(a) as u16 & 0xFF) as u32 + 1
-                    }
-                    _ => 1,
-                };
-                self.cycles[self.stage] += bus.cycles(Class::Basic) as u64;
-                self.instructions += 1;
-                let Some(&next) = program.get(self.pc as usize) else {
-                    return Err(Error::Unsupported("RPT at the end of the program".into()));
-                };
-                self.pc = self.pc.wrapping_add(1);
-                op = next;
-            }
+            pc = pc.wrapping_add(1);
             match op {
-                Op::Idle => {
-                    self.instructions += 1;
-                    self.cycles[self.stage] += bus.cycles(Class::Basic) as u64;
-                    return Ok(());
-                }
-                Op::Mac(pma, a) | Op::Macd(pma, a) => {
-                    let first = bus.cycles(Class::MacFirst) as u64;
-                    let more = bus.cycles(Class::MacRepeat) as u64;
-                    self.cycles[self.stage] += first + more * (repeat as u64 - 1);
-                    self.instructions += repeat as u64;
-                    let data_move = matches!(op, Op::Macd(..));
-                    for r in 0..repeat {
-                        let sp = self.shifted_p() as i64;
-                        self.alu_add(sp);
-                        let addr = self.address(a);
-                        let w = bus.read(addr);
-                        self.t = w;
-                        self.p = w as i32 * bus.program(pma.wrapping_add(r as u16)) as i32;
-                        if data_move {
-                            bus.write(addr.wrapping_add(1), w);
+                Op::Rptk(_) | Op::Rpt(_) => {
+                    let repeat = match op {
+                        Op::Rptk(k) => k as u32 + 1,
+                        Op::Rpt(a) => {
+                            let a = self.address(a);
+                            (bus.read(a) as u16 & 0xFF) as u32 + 1
+                        }
+                        _ => 1,
+                    };
+                    cycles += bus.cycles(Class::Basic) as u64;
+                    executed += 1;
+                    let Some(&next) = program.get(pc as usize) else {
+                        break Err(Error::Unsupported("RPT at the end of the program".into()));
+                    };
+                    pc = pc.wrapping_add(1);
+                    match next {
+                        Op::Mac(..) | Op::Macd(..) => {
+                            cycles += self.mac(next, repeat, bus);
+                        }
+                        Op::Sfr | Op::Sfl => {
+                            // A repeated shift in one go (the same as `repeat` single shifts).
+                            cycles += bus.cycles(Class::Basic) as u64 * repeat as u64;
+                            let n = repeat.min(32);
+                            self.acc = if next == Op::Sfr {
+                                ((self.acc as i64) >> n) as i32
+                            } else {
+                                ((self.acc as u32 as u64) << n) as u32 as i32
+                            };
+                        }
+                        _ => {
+                            cycles += bus.cycles(next.class()) as u64 * repeat as u64;
+                            for _ in 0..repeat {
+                                if let Err(e) = self.step(next, bus, &mut pc) {
+                                    return Err(e);
+                                }
+                            }
                         }
                     }
+                    executed += repeat as u64;
                 }
+                Op::Idle => {
+                    executed += 1;
+                    cycles += bus.cycles(Class::Basic) as u64;
+                    break Ok(());
+                }
+                Op::Mac(..) | Op::Macd(..) => {
+                    cycles += self.mac(op, 1, bus);
+                    executed += 1;
+                }
+                Op::Mark(k) => {
+                    self.cycles[self.stage] += cycles;
+                    cycles = 0;
+                    self.stage = (k as usize).min(MAX_STAGES - 1);
+                }
+                Op::CountClip => self.counters[self.stage].clipped += 1,
                 _ => {
-                    let class = op.class();
-                    self.cycles[self.stage] += bus.cycles(class) as u64 * repeat as u64;
-                    if class != Class::Free {
-                        self.instructions += repeat as u64;
+                    cycles += bus.cycles(op.class()) as u64;
+                    executed += 1;
+                    if let Err(e) = self.step(op, bus, &mut pc) {
+                        break Err(e);
                     }
-                    for _ in 0..repeat {
-                        self.step(op, bus)?;
+                    if executed > max_instructions {
+                        break Err(Error::Unsupported(format!(
+                            "DSP program did not reach IDLE within {max_instructions} instructions"
+                        )));
                     }
                 }
             }
-            if self.instructions > limit {
-                return Err(Error::Unsupported(format!(
-                    "DSP program did not reach IDLE within {max_instructions} instructions"
-                )));
+        };
+        self.pc = pc;
+        self.cycles[self.stage] += cycles;
+        self.instructions += executed;
+        result
+    }
+
+    /// `repeat` executions of a MAC or MACD; returns their cycles.
+    #[inline(always)]
+    fn mac<B: Bus>(&mut self, op: Op, repeat: u32, bus: &mut B) -> u64 {
+        let (Op::Mac(pma, a) | Op::Macd(pma, a)) = op else {
+            return 0;
+        };
+        let data_move = matches!(op, Op::Macd(..));
+        for r in 0..repeat {
+            let sp = self.shifted_p() as i64;
+            self.alu_add(sp);
+            let addr = self.address(a);
+            let w = bus.read(addr);
+            self.t = w;
+            self.p = w as i32 * bus.program(pma.wrapping_add(r as u16)) as i32;
+            if data_move {
+                bus.write(addr.wrapping_add(1), w);
             }
         }
+        bus.cycles(Class::MacFirst) as u64
+            + bus.cycles(Class::MacRepeat) as u64 * (repeat as u64 - 1)
     }
 
     /// Executes one (non-repeat, non-MAC) instruction.
     #[inline(always)]
-    fn step<B: Bus>(&mut self, op: Op, bus: &mut B) -> Result<()> {
+    fn step<B: Bus>(&mut self, op: Op, bus: &mut B, pc: &mut u16) -> Result<()> {
         match op {
             Op::Lac(a, s) => {
                 let a = self.address(a);
@@ -582,33 +621,33 @@ impl Core {
                 let v = bus.program(self.acc as u16);
                 bus.write(a, v);
             }
-            Op::B(t) => self.pc = t,
+            Op::B(t) => *pc = t,
             Op::Banz(t) => {
                 let r = self.arp as usize & 7;
                 let v = self.ar[r];
                 self.ar[r] = v.wrapping_sub(1);
                 if v != 0 {
-                    self.pc = t;
+                    *pc = t;
                 }
             }
             Op::Bgez(t) => {
                 if self.acc >= 0 {
-                    self.pc = t
+                    *pc = t
                 }
             }
             Op::Blz(t) => {
                 if self.acc < 0 {
-                    self.pc = t
+                    *pc = t
                 }
             }
             Op::Bz(t) => {
                 if self.acc == 0 {
-                    self.pc = t
+                    *pc = t
                 }
             }
             Op::Bnz(t) => {
                 if self.acc != 0 {
-                    self.pc = t
+                    *pc = t
                 }
             }
             Op::Call(t) => {
@@ -617,11 +656,11 @@ impl Core {
                         "DSP hardware stack overflow (8 levels)".into(),
                     ));
                 }
-                self.stack.push(self.pc);
-                self.pc = t;
+                self.stack.push(*pc);
+                *pc = t;
             }
             Op::Ret => {
-                self.pc = self
+                *pc = self
                     .stack
                     .pop()
                     .ok_or_else(|| Error::Unsupported("DSP RET with an empty stack".into()))?;
