@@ -402,7 +402,7 @@ impl Core {
         let mut pc = start;
         let mut cycles = 0u64;
         let mut executed = 0u64;
-        let result = loop {
+        let result = 'run: loop {
             let Some(&op) = program.get(pc as usize) else {
                 break Err(Error::Unsupported(format!(
                     "DSP program ran off its end at instruction {pc}"
@@ -443,7 +443,7 @@ impl Core {
                             cycles += bus.cycles(next.class()) as u64 * repeat as u64;
                             for _ in 0..repeat {
                                 if let Err(e) = self.step(next, bus, &mut pc) {
-                                    return Err(e);
+                                    break 'run Err(e);
                                 }
                             }
                         }
