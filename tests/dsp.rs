@@ -88,6 +88,11 @@ fn accuracy(imp: &mut dyn Implementation, network: &Network, steps: usize) -> Ac
         reference.predict(&w, &mut a).unwrap();
         let cost = imp.predict(&w, &mut b).unwrap();
         cycles = cost.cycles();
+        if k == steps - 1 {
+            for st in &cost.stages {
+                eprintln!("  stage {:>14}: {:>6} cycles", st.name, st.cycles);
+            }
+        }
         seconds = cost.seconds();
         for i in 0..2 {
             let e = (a.position[i] - b.position[i]) / (2.0 * RADIUS) * 100.0;
@@ -142,6 +147,10 @@ fn c25_deployment_is_within_a_hundredth_of_a_percent_and_saturates_nowhere() {
     assert!(total.is_clean(), "{:?}", imp.counters());
     assert_eq!(imp.counters().stages.len(), 5);
     assert!((a.seconds - a.cycles as f64 * 100e-9).abs() < 1e-12);
+    eprintln!("{}", imp.info().precision);
+    for n in &imp.info().notes {
+        eprintln!("note: {n}");
+    }
 }
 
 #[test]

@@ -192,7 +192,8 @@ pub fn compile(
     let diffs = d.alloc(10);
     let d16 = d.alloc(3);
     let abs_hi = d.alloc(2);
-    let [sign, y0, y1, frac, diff, tmp, yabs, yres, nh, nl] = std::array::from_fn(|_| d.alloc(1));
+    let [sign, y0, y1, frac, diff, tmp, yabs, yres, nh, nl, idx] =
+        std::array::from_fn(|_| d.alloc(1));
 
     // Program memory: the sigmoid table, then the weights.
     let mut program_init = Vec::new();
@@ -302,19 +303,50 @@ pub fn compile(
         c.push(Op::Sach(Addr::Direct(sign), 0, false));
         c.push(Op::Abs);
         c.store_double(abs_hi);
-        c.sfr(l.index_shift);
-        let blz = c.here();
-        c.push(Op::Blz(0));
-        c.push(Op::Sub(Addr::Direct(n_tab), 0));
-        let bgez = c.here();
-        c.push(Op::Bgez(0));
-        c.push(Op::Add(Addr::Direct(n_tab), 0));
-        c.push(Op::Add(Addr::Direct(t_base), 0));
-        c.push(Op::Tblr(Addr::Direct(y0)));
-        c.push(Op::Addk(1));
-        c.push(Op::Tblr(Addr::Direct(y1)));
-        c.load_double(abs_hi);
-        c.narrow(frac, l.index_shift - 15, false);
+        // Index and fraction of |s|: index = |s| >> sh, frac = low 15 bits
+        // of |s| >> (sh - 15). |s| < 0 only where ABS wrapped the most
+        // negative sum. Both paths give the same bits (docs/dsp.md).
+        let sh = l.index_shift;
+        let blz;
+        let mut bgez = None;
+        if sh >= 15 {
+            // Compare |s| with entries << sh in 32 bits, then one shift by
+            // sh - 15 leaves the index above bit 15 and the fraction below.
+            blz = c.here();
+            c.push(Op::Blz(0));
+            let threshold = (plan.table_entries() as i64) << sh;
+            if threshold <= i32::MAX as i64 {
+                let t_hi = d.constant((threshold >> 16) as i16);
+                let t_lo = d.constant((threshold & 0xFFFF) as u16 as i16);
+                c.push(Op::Subh(Addr::Direct(t_hi)));
+                c.push(Op::Subs(Addr::Direct(t_lo)));
+                bgez = Some(c.here());
+                c.push(Op::Bgez(0));
+                c.load_double(abs_hi);
+            }
+            c.sfr(sh - 15);
+            c.push(Op::Sach(Addr::Direct(idx), 1, false));
+            c.push(Op::Sacl(Addr::Direct(frac), 0, false));
+            c.push(Op::Lac(Addr::Direct(idx), 0));
+            c.push(Op::Add(Addr::Direct(t_base), 0));
+            c.push(Op::Tblr(Addr::Direct(y0)));
+            c.push(Op::Addk(1));
+            c.push(Op::Tblr(Addr::Direct(y1)));
+        } else {
+            c.sfr(sh);
+            blz = c.here();
+            c.push(Op::Blz(0));
+            c.push(Op::Sub(Addr::Direct(n_tab), 0));
+            bgez = Some(c.here());
+            c.push(Op::Bgez(0));
+            c.push(Op::Add(Addr::Direct(n_tab), 0));
+            c.push(Op::Add(Addr::Direct(t_base), 0));
+            c.push(Op::Tblr(Addr::Direct(y0)));
+            c.push(Op::Addk(1));
+            c.push(Op::Tblr(Addr::Direct(y1)));
+            c.load_double(abs_hi);
+            c.narrow(frac, sh - 15, false);
+        }
         c.push(Op::Lac(Addr::Direct(frac), 0));
         c.push(Op::Andk(0x7FFF));
         c.push(Op::Sacl(Addr::Direct(frac), 0, false));
@@ -351,7 +383,9 @@ pub fn compile(
         c.push(Op::Sacl(Addr::Direct(yres), 0, false));
         c.push(Op::Ret);
         c.ops[blz as usize] = Op::Blz(clamp);
-        c.ops[bgez as usize] = Op::Bgez(clamp);
+        if let Some(at) = bgez {
+            c.ops[at as usize] = Op::Bgez(clamp);
+        }
         c.ops[b_fix as usize] = Op::B(fix);
         c.ops[bpos as usize] = Op::Bgez(pos);
         c.ops[bdone as usize] = Op::B(done);
