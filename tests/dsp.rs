@@ -323,14 +323,47 @@ fn parallel_dsps_split_the_modules_and_take_the_slowest_time() {
 }
 
 #[test]
-fn subc_division_is_refused_clearly_in_this_build() {
+fn subc_division_matches_the_reciprocal_and_costs_more() {
     let (_, network) = default_model().unwrap();
-    let chip = validated(&[("division: Reciprocal", "division: Subc")]).unwrap();
-    let e = match build(&chip, None, &deployment(network)) {
-        Err(e) => e.to_string(),
-        Ok(_) => panic!("Subc is not compiled"),
-    };
-    assert!(e.contains("Subc"), "{e}");
+    let recip = validated(&[]).unwrap();
+    let subc = validated(&[("division: Reciprocal", "division: Subc")]).unwrap();
+    let mut a = build(&recip, None, &deployment(network.clone())).unwrap();
+    let mut b = build(&subc, None, &deployment(network.clone())).unwrap();
+    let mut w = Window::new(ObjectKind::Planar);
+    let reference = FloatPredictor::new(network, circle_rho(), PERIOD).unwrap();
+    for k in 0..40 {
+        w.push(&circle(k)).unwrap();
+        if !w.is_full() {
+            continue;
+        }
+        let (mut pa, mut pb, mut pr) = (Prediction::new(3), Prediction::new(3), Prediction::new(3));
+        let ca = a.predict(&w, &mut pa).unwrap();
+        let cb = b.predict(&w, &mut pb).unwrap();
+        reference.predict(&w, &mut pr).unwrap();
+        assert_eq!(pa.position, pb.position);
+        for i in 0..3 {
+            // SUBC keeps more quotient bits: at least as close to the reference.
+            let (ea, eb) = (
+                (pa.velocity[i] - pr.velocity[i]).abs(),
+                (pb.velocity[i] - pr.velocity[i]).abs(),
+            );
+            assert!(eb <= ea + 0.02, "velocity {i}: {eb} vs {ea}");
+            // Acceleration: within the reciprocal's error plus its LSB (0.5 mm/s^2 in Q1).
+            let (fa, fb) = (
+                (pa.acceleration[i] - pr.acceleration[i]).abs(),
+                (pb.acceleration[i] - pr.acceleration[i]).abs(),
+            );
+            assert!(fb <= fa + 0.5, "acceleration {i}: {fb} vs {fa}");
+        }
+        let post = |c: &anticipator::hardware::StepCost| c.stages.last().unwrap().cycles;
+        assert!(
+            post(&cb) > post(&ca) + 6 * 3 * 16,
+            "{} vs {}",
+            post(&cb),
+            post(&ca)
+        );
+    }
+    assert!(b.counters().total().is_clean());
 }
 
 // ---- Known answers of the instructions (C25 documented behaviour) ----
@@ -554,6 +587,7 @@ mod properties {
         table: (u32, f64),
         rho: f64,
         big: bool,
+        subc: bool,
     }
 
     fn case() -> impl Strategy<Value = Case> {
@@ -577,6 +611,7 @@ mod properties {
             ],
             prop_oneof![Just(0.5), Just(2.0), Just(7.85), Just(22.5), Just(300.0)],
             any::<bool>(),
+            any::<bool>(),
         )
             .prop_map(
                 |(
@@ -591,6 +626,7 @@ mod properties {
                     table,
                     rho,
                     big,
+                    subc,
                 )| Case {
                     seed,
                     hidden,
@@ -603,6 +639,7 @@ mod properties {
                     table,
                     rho,
                     big,
+                    subc,
                 },
             )
     }
@@ -615,6 +652,9 @@ mod properties {
             let mut spec = dsp_spec(&load("ti-tms320c25.ron"));
             spec.overflow = if c.saturate { Overflow::Saturate } else { Overflow::Wrap };
             spec.rounding = if c.round { Rounding::RoundHalfUp } else { Rounding::Truncate };
+            if c.subc {
+                spec.division = anticipator::hardware::dsp::Division::Subc;
+            }
             let f = spec.formats.as_mut().unwrap();
             f.sample_frac_bits = c.sample_frac;
             f.input_frac_bits = c.input_frac;

@@ -194,6 +194,8 @@ pub fn compile(
     let abs_hi = d.alloc(2);
     let [sign, y0, y1, frac, diff, tmp, yabs, yres, nh, nl, idx] =
         std::array::from_fn(|_| d.alloc(1));
+    let [q2, q1, q0, rem, nsign] = std::array::from_fn(|_| d.alloc(1));
+    let quotient = d.alloc(2);
 
     // Program memory: the sigmoid table, then the weights.
     let mut program_init = Vec::new();
@@ -282,15 +284,69 @@ pub fn compile(
             }
         }
         if m.quantity != Quantity::Position {
-            c.push(Op::Sach(Addr::Direct(nh), 0, false));
-            c.push(Op::Sacl(Addr::Direct(nl), 0, false));
-            c.push(Op::Lt(Addr::Direct(recip)));
-            c.push(Op::Mpyu(Addr::Direct(nl)));
-            c.push(Op::Pac);
-            c.push(Op::Sach(Addr::Direct(tmp), 0, false));
-            c.push(Op::Lac(Addr::Direct(tmp), 0));
-            c.push(Op::Mpy(Addr::Direct(nh)));
-            c.push(Op::Apac);
+            match plan.division {
+                super::Division::Reciprocal => {
+                    c.push(Op::Sach(Addr::Direct(nh), 0, false));
+                    c.push(Op::Sacl(Addr::Direct(nl), 0, false));
+                    c.push(Op::Lt(Addr::Direct(recip)));
+                    c.push(Op::Mpyu(Addr::Direct(nl)));
+                    c.push(Op::Pac);
+                    c.push(Op::Sach(Addr::Direct(tmp), 0, false));
+                    c.push(Op::Lac(Addr::Direct(tmp), 0));
+                    c.push(Op::Mpy(Addr::Direct(nh)));
+                    c.push(Op::Apac);
+                }
+                super::Division::Subc => {
+                    let a = Addr::Direct;
+                    c.push(Op::Sach(a(nsign), 0, false));
+                    c.push(Op::Abs);
+                    c.push(Op::Sach(a(nh), 0, false));
+                    c.push(Op::Sacl(a(nl), 0, false));
+                    // Three 16-step passes over |N| << 16 (words nh, nl, 0).
+                    c.push(Op::Zac);
+                    c.push(Op::Adds(a(nh)));
+                    c.push(Op::Rptk(15));
+                    c.push(Op::Subc(a(recip)));
+                    c.push(Op::Sacl(a(q2), 0, false));
+                    c.push(Op::Sach(a(rem), 0, false));
+                    c.push(Op::Zalh(a(rem)));
+                    c.push(Op::Adds(a(nl)));
+                    c.push(Op::Rptk(15));
+                    c.push(Op::Subc(a(recip)));
+                    c.push(Op::Sacl(a(q1), 0, false));
+                    c.push(Op::Sach(a(rem), 0, false));
+                    c.push(Op::Zalh(a(rem)));
+                    c.push(Op::Rptk(15));
+                    c.push(Op::Subc(a(recip)));
+                    c.push(Op::Sacl(a(q0), 0, false));
+                    // The quotient must fit 31 bits.
+                    c.push(Op::Lac(a(q2), 0));
+                    let bnz = c.here();
+                    c.push(Op::Bnz(0));
+                    c.load_double(q1);
+                    let bok = c.here();
+                    c.push(Op::Bgez(0));
+                    let ovf = c.here();
+                    c.push(Op::CountWrap);
+                    let ok = c.here();
+                    c.ops[bnz as usize] = Op::Bnz(ovf);
+                    c.ops[bok as usize] = Op::Bgez(ok);
+                    c.load_double(q1);
+                    c.store_double(quotient);
+                    c.push(Op::Lac(a(nsign), 0));
+                    let bpos = c.here();
+                    c.push(Op::Bgez(0));
+                    c.load_double(quotient);
+                    c.push(Op::Neg);
+                    let bdone = c.here();
+                    c.push(Op::B(0));
+                    let pos = c.here();
+                    c.load_double(quotient);
+                    let done = c.here();
+                    c.ops[bpos as usize] = Op::Bgez(pos);
+                    c.ops[bdone as usize] = Op::B(done);
+                }
+            }
         }
         c.store_double(out);
     }

@@ -138,6 +138,9 @@ pub enum Op {
     Mark(u8),
     /// Annotation (no cycle): count a clipped table read.
     CountClip,
+    /// Annotation (no cycle): count a wrap the program detected (a quotient
+    /// too large for its word).
+    CountWrap,
 }
 
 /// Cost classes of the chip file's cycle table.
@@ -176,7 +179,7 @@ impl Op {
             | Op::Bz(_)
             | Op::Bnz(_)
             | Op::Call(_) => 2,
-            Op::Mark(_) | Op::CountClip => 0,
+            Op::Mark(_) | Op::CountClip | Op::CountWrap => 0,
             _ => 1,
         }
     }
@@ -191,7 +194,7 @@ impl Op {
             Op::Call(_) | Op::Ret => Class::Call,
             Op::Tblr(_) => Class::TableRead,
             Op::Mac(..) | Op::Macd(..) => Class::MacFirst,
-            Op::Mark(_) | Op::CountClip => Class::Free,
+            Op::Mark(_) | Op::CountClip | Op::CountWrap => Class::Free,
             _ => Class::Basic,
         }
     }
@@ -465,6 +468,7 @@ impl Core {
                     self.stage = (k as usize).min(MAX_STAGES - 1);
                 }
                 Op::CountClip => self.counters[self.stage].clipped += 1,
+                Op::CountWrap => self.counters[self.stage].wraps += 1,
                 _ => {
                     cycles += bus.cycles(op.class()) as u64;
                     executed += 1;
@@ -667,6 +671,7 @@ impl Core {
             }
             Op::Mark(k) => self.stage = (k as usize).min(MAX_STAGES - 1),
             Op::CountClip => self.counters[self.stage].clipped += 1,
+            Op::CountWrap => self.counters[self.stage].wraps += 1,
             Op::Rptk(_) | Op::Rpt(_) | Op::Mac(..) | Op::Macd(..) | Op::Idle => {}
         }
         Ok(())

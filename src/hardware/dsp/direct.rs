@@ -120,6 +120,36 @@ pub fn reciprocal_multiply(n: i32, r: i16, mode: Overflow, c: &mut CounterSet) -
     arith::add(tmp, high, mode, c)
 }
 
+/// `N / D` for the positive 16-bit divisor `d` by three 16-step SUBC passes
+/// over the 48-bit dividend `|N| << 16`: the low 32 bits of the quotient,
+/// negated back when `N < 0`. A quotient that does not fit 31 bits is
+/// counted as a wrap (the program checks it).
+pub fn subc_divide(n: i32, d: i16, mode: Overflow, c: &mut CounterSet) -> i32 {
+    let negative = n < 0;
+    let a = arith::abs(n, mode, c) as u32;
+    let d = d as u32;
+    let (hi, lo) = (a >> 16, a & 0xFFFF);
+    let q2 = hi / d;
+    let x1 = ((hi % d) << 16) | lo;
+    let q1 = x1 / d;
+    let x0 = (x1 % d) << 16;
+    let q0 = x0 / d;
+    let q = ((q1 & 0xFFFF) << 16) | (q0 & 0xFFFF);
+    if q2 != 0 || q > i32::MAX as u32 {
+        c.wraps += 1;
+    }
+    let q = q as i32;
+    if negative { arith::neg(q, mode, c) } else { q }
+}
+
+/// Divides the postconditioning numerator as the plan says.
+pub fn divide(plan: &FixedPlan, n: i32, m: &ModulePlan, c: &mut CounterSet) -> i32 {
+    match plan.division {
+        super::Division::Reciprocal => reciprocal_multiply(n, m.recip, plan.overflow, c),
+        super::Division::Subc => subc_divide(n, m.recip, plan.overflow, c),
+    }
+}
+
 /// Stage counters of one evaluation: `[precondition, layer 1.., postcondition]`.
 pub type StageCounters = Vec<CounterSet>;
 
@@ -160,12 +190,12 @@ pub fn run_module(
         Quantity::Position => arith::add_double(mapped, s[0], mode, post),
         Quantity::Velocity => {
             let n = arith::add_double(mapped, firsts[0], mode, post);
-            reciprocal_multiply(n, m.recip, mode, post)
+            divide(plan, n, m, post)
         }
         Quantity::Acceleration => {
             let n = arith::add_double(mapped, firsts[0], mode, post);
             let n = arith::sub_double(n, firsts[1], mode, post);
-            reciprocal_multiply(n, m.recip, mode, post)
+            divide(plan, n, m, post)
         }
     };
     trace.output = out;

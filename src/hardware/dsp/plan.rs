@@ -65,7 +65,8 @@ pub struct ModulePlan {
     pub rho_frac: i32,
     /// Right shift of `y * rho` to the sample format: `15 + rho_frac - sample_frac`.
     pub post_shift: i32,
-    /// `1/T` or `1/T^2` in Q`recip_frac` (0 for position).
+    /// `1/T` or `1/T^2` in Q`recip_frac` (reciprocal division), or `T` or
+    /// `T^2` in Q`recip_frac` (the SUBC divisor); 0 for position.
     pub recip: i16,
     /// Fraction bits of `recip`.
     pub recip_frac: i32,
@@ -95,6 +96,8 @@ pub struct FixedPlan {
     pub overflow: Overflow,
     /// Store rounding.
     pub rounding: Rounding,
+    /// Division by `T` and `T^2`.
+    pub division: Division,
     /// Warnings for the report (formats the file forces that lack headroom).
     pub notes: Vec<String>,
 }
@@ -113,9 +116,9 @@ fn quantise(v: f64, frac: i32) -> Option<i16> {
     (q >= i16::MIN as f64 && q <= i16::MAX as f64).then_some(q as i16)
 }
 
-/// Largest fraction bit count `<= 15` at which `v` (positive) rounds to at most 32767.
+/// Largest fraction bit count `<= 30` at which `v` (positive) rounds to at most 32767.
 fn best_frac(v: f64) -> i32 {
-    let mut f = 15;
+    let mut f = 30;
     while f > -30 && quantise(v, f).is_none() {
         f -= 1;
     }
@@ -141,11 +144,6 @@ impl FixedPlan {
             .sigmoid
             .as_ref()
             .ok_or_else(|| Error::invalid(source, "dsp.sigmoid", "missing"))?;
-        if spec.division == Division::Subc {
-            return Err(Error::Unsupported(format!(
-                "{source}: dsp.division: Subc is not available in this build of the fixed-point compiler (use Reciprocal)"
-            )));
-        }
         let n_layers = network.layers().len();
         for (name, given) in [
             (
@@ -277,6 +275,7 @@ impl FixedPlan {
                     period,
                     sample_frac,
                     input_frac,
+                    spec.division,
                 )?);
             }
         }
@@ -290,6 +289,7 @@ impl FixedPlan {
             input_frac,
             overflow: spec.overflow,
             rounding: spec.rounding,
+            division: spec.division,
             notes,
         })
     }
@@ -384,6 +384,7 @@ fn module_plan(
     period: f64,
     sample_frac: u32,
     input_frac: u32,
+    division: Division,
 ) -> Result<ModulePlan> {
     let unsupported = |what: &str| {
         Error::Unsupported(format!(
@@ -411,16 +412,30 @@ fn module_plan(
     let (recip, recip_frac, out_frac) = match quantity {
         Quantity::Position => (0, 0, sample_frac as i32),
         q => {
-            let r = if q == Quantity::Velocity {
-                1.0 / period
+            let t = if q == Quantity::Velocity {
+                period
             } else {
-                1.0 / (period * period)
+                period * period
             };
-            let f = best_frac(r);
-            let rq = quantise(r, f)
-                .filter(|&v| v > 0)
-                .ok_or_else(|| unsupported("1/T or 1/T^2 does not fit a positive word"))?;
-            (rq, f, sample_frac as i32 + f - 16)
+            match division {
+                Division::Reciprocal => {
+                    let r = 1.0 / t;
+                    let f = best_frac(r);
+                    let rq = quantise(r, f)
+                        .filter(|&v| v > 0)
+                        .ok_or_else(|| unsupported("1/T or 1/T^2 does not fit a positive word"))?;
+                    (rq, f, sample_frac as i32 + f - 16)
+                }
+                Division::Subc => {
+                    // The divisor T (or T^2) as a positive word; the 48-bit
+                    // dividend |N| << 16 gives the quotient in Q(sample + 16 - f).
+                    let f = best_frac(t);
+                    let tq = quantise(t, f)
+                        .filter(|&v| v > 0)
+                        .ok_or_else(|| unsupported("T or T^2 does not fit a positive word"))?;
+                    (tq, f, sample_frac as i32 + 16 - f)
+                }
+            }
         }
     };
     Ok(ModulePlan {
