@@ -119,6 +119,9 @@ fn every_dsp_chip_file_loads() {
     ] {
         let chip = load(f);
         assert!(matches!(chip.part, Part::Dsp(_)), "{f}");
+        let (_, network) = default_model().unwrap();
+        let imp = build(&chip, Some(&chip_path(f)), &deployment(network)).unwrap();
+        assert_eq!(imp.info().parts, 1, "{f}");
     }
 }
 
@@ -151,6 +154,28 @@ fn c25_deployment_is_within_a_hundredth_of_a_percent_and_saturates_nowhere() {
     for n in &imp.info().notes {
         eprintln!("note: {n}");
     }
+}
+
+#[test]
+fn c50_runs_the_same_program_twice_as_fast() {
+    let (_, network) = default_model().unwrap();
+    let mut a = build(
+        &load("ti-tms320c25.ron"),
+        None,
+        &deployment(network.clone()),
+    )
+    .unwrap();
+    let mut b = build(
+        &load("ti-tms320c50.ron"),
+        None,
+        &deployment(network.clone()),
+    )
+    .unwrap();
+    let ra = accuracy(a.as_mut(), &network, 50);
+    let rb = accuracy(b.as_mut(), &network, 50);
+    assert_eq!(ra.cycles, rb.cycles);
+    assert_eq!(ra.rms_pct, rb.rms_pct);
+    assert!((ra.seconds - 2.0 * rb.seconds).abs() < 1e-12);
 }
 
 #[test]
