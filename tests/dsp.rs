@@ -817,3 +817,64 @@ fn golden_vectors_verify_fresh_and_fail_on_one_corrupted_value() {
     std::fs::write(out.join("manifest.json"), "{").unwrap();
     assert!(anticipator::hardware::vectors::verify(&out).is_err());
 }
+
+#[test]
+fn spatial_objects_run_eighteen_modules_in_the_c25_memory() {
+    let (_, network) = default_model().unwrap();
+    let chip = load("ti-tms320c25.ron");
+    let d = Deployment {
+        network: network.clone(),
+        kind: ObjectKind::Spatial,
+        period: PERIOD,
+        rho: RhoTable(vec![Rho::uniform(7.85); 6]),
+        seed: 1,
+    };
+    let mut imp = build(&chip, None, &d).unwrap();
+    let reference = FloatPredictor::new(network, d.rho.clone(), PERIOD).unwrap();
+    let mut w = Window::new(ObjectKind::Spatial);
+    for k in 0..30 {
+        let [x, y, th] = circle(k);
+        w.push(&[x, y, 0.5 * x, th, -th, 0.0]).unwrap();
+        if !w.is_full() {
+            continue;
+        }
+        let (mut a, mut b) = (Prediction::new(6), Prediction::new(6));
+        reference.predict(&w, &mut a).unwrap();
+        let cost = imp.predict(&w, &mut b).unwrap();
+        assert_eq!(b.dofs, 6);
+        for i in 0..6 {
+            assert!((a.position[i] - b.position[i]).abs() < 0.01, "dof {i}");
+        }
+        assert!(cost.cycles() > 50_000);
+    }
+    assert!(imp.counters().total().is_clean());
+}
+
+#[test]
+fn a_design_without_headroom_saturates_and_the_counters_show_what_it_costs() {
+    let (_, network) = default_model().unwrap();
+    // Q14 weights with no product shift in the 20-input layers: the sums overflow.
+    let chip = validated(&[
+        (
+            "weight_frac_bits: None",
+            "weight_frac_bits: Some([14, 14, 14])",
+        ),
+        ("product_shift: None", "product_shift: Some([0, 0, 0])"),
+    ])
+    .unwrap();
+    let mut imp = build(&chip, None, &deployment(network.clone())).unwrap();
+    assert!(
+        imp.info().notes.iter().any(|n| n.contains("may overflow")),
+        "{:?}",
+        imp.info().notes
+    );
+    let a = accuracy(imp.as_mut(), &network, 120);
+    let c = imp.counters().clone();
+    let saturated: u64 = c.stages.values().map(|s| s.saturations).sum();
+    eprintln!(
+        "no headroom: RMS {:.4} %, counters {:?}",
+        a.rms_pct, c.stages
+    );
+    assert!(saturated > 0);
+    assert!(a.rms_pct > 0.01, "{}", a.rms_pct);
+}
