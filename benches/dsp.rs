@@ -31,7 +31,7 @@ fn emulated_core(c: &mut Criterion) {
     });
     g.throughput(Throughput::Elements(9));
     g.bench_function("c25 step direct evaluator (modules)", |b| {
-        b.iter(|| emu.run_direct(std::hint::black_box(&s)).outputs[0])
+        b.iter(|| emu.run_direct(std::hint::black_box(&s)).unwrap().outputs[0])
     });
     g.finish();
 }

@@ -216,7 +216,7 @@ fn emulator_and_direct_evaluator_agree_on_the_default_deployment() {
         let mut c = Default::default();
         let s = anticipator::hardware::dsp::model::window_samples(&w, 3, 12, &mut c);
         let a = emu.run(&s).unwrap();
-        let b = emu.run_direct(&s);
+        let b = emu.run_direct(&s).unwrap();
         assert_eq!(a.outputs, b.outputs, "step {k}");
         assert_eq!(a.counters, b.counters, "step {k}");
     }
@@ -702,7 +702,7 @@ mod properties {
                 if c.big { v } else { v >> 12 }
             })).collect();
             let a = emu.run(&s).unwrap();
-            let b = emu.run_direct(&s);
+            let b = emu.run_direct(&s).unwrap();
             prop_assert_eq!(&a.outputs, &b.outputs);
             prop_assert_eq!(&a.counters, &b.counters);
         }
@@ -722,7 +722,7 @@ mod properties {
             let mut emu = Emulator::new(plan, &spec, 3, 1).unwrap();
             let s = vec![[i32::MAX, 0, i32::MIN, 5, -5, 1 << 30]; 3];
             let a = emu.run(&s).unwrap();
-            let b = emu.run_direct(&s);
+            let b = emu.run_direct(&s).unwrap();
             assert_eq!(a.outputs, b.outputs);
             assert_eq!(a.counters, b.counters);
             let total: u64 = a.counters.iter().map(|c| c.overflows()).sum();

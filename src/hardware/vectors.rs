@@ -432,3 +432,85 @@ pub fn verify_with(
         values,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A model of another kind: squares of its inputs (as the CNU model would plug in).
+    struct Squares(Vec<i64>);
+
+    impl VectorModel for Squares {
+        fn kind(&self) -> &'static str {
+            "squares"
+        }
+        fn name(&self) -> String {
+            "squares".into()
+        }
+        fn config(&self) -> Result<serde_json::Value> {
+            Ok(serde_json::json!(self.0))
+        }
+        fn tables(&self) -> Result<Vec<Table>> {
+            let mut t = Table::new("squares", CType::Int32, &["x", "square"]);
+            for &x in &self.0 {
+                t.push(vec![x, x * x]);
+            }
+            Ok(vec![t])
+        }
+    }
+
+    fn rebuild_squares(m: &Manifest) -> Result<Box<dyn VectorModel>> {
+        let v: Vec<i64> = serde_json::from_value(m.config.clone())
+            .map_err(|e| Error::Unsupported(e.to_string()))?;
+        Ok(Box::new(Squares(v)))
+    }
+
+    #[test]
+    fn any_model_kind_writes_and_verifies() {
+        let dir = std::env::temp_dir().join(format!("anticipator-vectors-{}", std::process::id()));
+        let s = write(&Squares(vec![3, -4, 500]), &dir).unwrap();
+        assert_eq!((s.tables, s.values), (1, 6));
+        let h = std::fs::read_to_string(dir.join(HEADER)).unwrap();
+        assert!(h.contains("static const int32_t squares[6]"), "{h}");
+        verify_with(&dir, rebuild_squares).unwrap();
+        std::fs::write(
+            dir.join("squares.csv"),
+            "x,square\n3,9\n-4,16\n500,250001\n",
+        )
+        .unwrap();
+        let e = verify_with(&dir, rebuild_squares).unwrap_err().to_string();
+        assert!(
+            e.contains("squares.csv") && e.contains("row 3, column square"),
+            "{e}"
+        );
+        assert!(e.contains("the file has 250001, recomputed 250000"), "{e}");
+        // The built-in registry does not know this kind: a clear error.
+        assert!(verify(&dir).unwrap_err().to_string().contains("squares"));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn values_too_wide_for_their_c_type_are_refused() {
+        struct Wide;
+        impl VectorModel for Wide {
+            fn kind(&self) -> &'static str {
+                "wide"
+            }
+            fn name(&self) -> String {
+                "wide".into()
+            }
+            fn config(&self) -> Result<serde_json::Value> {
+                Ok(serde_json::Value::Null)
+            }
+            fn tables(&self) -> Result<Vec<Table>> {
+                let mut t = Table::new("w", CType::Int16, &["v"]);
+                t.push(vec![40000]);
+                Ok(vec![t])
+            }
+        }
+        let dir = std::env::temp_dir().join(format!("anticipator-wide-{}", std::process::id()));
+        let e = write(&Wide, &dir).unwrap_err().to_string();
+        assert!(e.contains("40000") && e.contains("int16_t"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

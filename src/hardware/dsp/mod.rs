@@ -194,14 +194,14 @@ impl DspSpec {
             &p("memory.data_words"),
             self.memory.data_words as u64,
             1,
-            1 << 24,
+            1 << 16,
         )?;
         check::int_in(
             source,
             &p("memory.program_words"),
             self.memory.program_words as u64,
             1,
-            1 << 24,
+            1 << 16,
         )?;
         match self.arithmetic {
             Arithmetic::Fixed => self.validate_fixed(source, prefix),

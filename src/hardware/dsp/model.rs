@@ -95,8 +95,24 @@ impl Emulator {
         Ok(Emulator { plan, units, dofs })
     }
 
+    fn check_samples(&self, samples: &[[i32; 6]]) -> Result<()> {
+        if samples.len() < self.dofs {
+            return Err(Error::invalid(
+                "dsp",
+                "samples",
+                format!(
+                    "{} DOFs given, the deployment has {}",
+                    samples.len(),
+                    self.dofs
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// Runs every DSP on the 32-bit samples of each DOF (latest first).
     pub fn run(&mut self, samples: &[[i32; 6]]) -> Result<EmulatedStep> {
+        self.check_samples(samples)?;
         let stages = self.plan.layers.len() + 2;
         let mut step = EmulatedStep {
             outputs: vec![0; self.plan.modules.len()],
@@ -136,7 +152,8 @@ impl Emulator {
     }
 
     /// The same step by the direct evaluator (no instructions, no cycles).
-    pub fn run_direct(&self, samples: &[[i32; 6]]) -> EmulatedStep {
+    pub fn run_direct(&self, samples: &[[i32; 6]]) -> Result<EmulatedStep> {
+        self.check_samples(samples)?;
         let stages = self.plan.layers.len() + 2;
         let mut step = EmulatedStep {
             outputs: vec![0; self.plan.modules.len()],
@@ -154,7 +171,7 @@ impl Emulator {
                 &mut trace,
             );
         }
-        step
+        Ok(step)
     }
 }
 

@@ -144,6 +144,14 @@ impl FixedPlan {
             .sigmoid
             .as_ref()
             .ok_or_else(|| Error::invalid(source, "dsp.sigmoid", "missing"))?;
+        rho.validate("deployment")?;
+        if !(period.is_finite() && period > 0.0) {
+            return Err(Error::invalid(
+                "deployment",
+                "period",
+                format!("{period} s is not a positive sampling period"),
+            ));
+        }
         let n_layers = network.layers().len();
         for (name, given) in [
             (
