@@ -878,3 +878,44 @@ fn a_design_without_headroom_saturates_and_the_counters_show_what_it_costs() {
     assert!(saturated > 0);
     assert!(a.rms_pct > 0.01, "{}", a.rms_pct);
 }
+
+#[test]
+fn slow_paths_with_a_small_rho_still_build_and_track() {
+    let (_, network) = default_model().unwrap();
+    let chip = load("ti-tms320c25.ron");
+    // 0.2 mm/s on a 1 mm circle: |D1| = 0.008 mm per period, rho = 0.01.
+    let rho = RhoTable(vec![
+        Rho::uniform(0.01),
+        Rho::uniform(0.01),
+        Rho::uniform(0.5),
+    ]);
+    let d = Deployment {
+        network: network.clone(),
+        kind: ObjectKind::Planar,
+        period: PERIOD,
+        rho: rho.clone(),
+        seed: 1,
+    };
+    let mut imp = build(&chip, None, &d).unwrap();
+    let reference = FloatPredictor::new(network, rho, PERIOD).unwrap();
+    let mut w = Window::new(ObjectKind::Planar);
+    for k in 0..40 {
+        let t = k as f64 * PERIOD;
+        w.push(&[(0.2 * t).cos(), (0.2 * t).sin(), 10.0 * t])
+            .unwrap();
+        if !w.is_full() {
+            continue;
+        }
+        let (mut a, mut b) = (Prediction::new(3), Prediction::new(3));
+        reference.predict(&w, &mut a).unwrap();
+        imp.predict(&w, &mut b).unwrap();
+        // Within a few sample LSBs (2^-12 mm).
+        assert!(
+            (a.position[0] - b.position[0]).abs() < 4e-3,
+            "{} vs {}",
+            a.position[0],
+            b.position[0]
+        );
+    }
+    assert!(imp.counters().total().is_clean(), "{:?}", imp.counters());
+}

@@ -400,10 +400,12 @@ fn module_plan(
             quantity.name()
         ))
     };
-    // D16 must hold the whole input range |x| < 2^(15 - input_frac).
-    let diff_shift = (sample_frac as f64 - input_frac as f64 + rho.log2()).ceil() as i32;
-    if !(-7..=31).contains(&diff_shift) {
-        return Err(unsupported("the difference shift is outside -7..=31"));
+    // D16 must hold the whole input range |x| < 2^(15 - input_frac). A store
+    // shifts left by at most 7: for a small rho the difference keeps 2^-(sf+7)
+    // units per LSB, still finer than the samples' own step relative to rho.
+    let diff_shift = ((sample_frac as f64 - input_frac as f64 + rho.log2()).ceil() as i32).max(-7);
+    if diff_shift > 31 {
+        return Err(unsupported("the difference shift is beyond 31"));
     }
     let c = ((diff_shift - sample_frac as i32 + input_frac as i32) as f64).exp2() / rho;
     let scale_frac = best_frac(c);
