@@ -753,6 +753,12 @@ fn golden_vectors_verify_fresh_and_fail_on_one_corrupted_value() {
         &header[..400]
     );
     assert!(header.contains("static const int32_t outputs["));
+    let asm = std::fs::read_to_string(out.join("program_0.asm")).unwrap();
+    assert!(
+        asm.contains("MAC   ") && asm.contains("RPTK  2") && asm.contains("TBLR"),
+        "{}",
+        &asm[..500]
+    );
     let ok = anticipator::hardware::vectors::verify(&out).unwrap();
     assert_eq!(ok.tables, summary.tables);
 

@@ -16,6 +16,39 @@ use super::plan::FixedPlan;
 use crate::predict::Quantity;
 use crate::{Error, Result};
 
+impl Program {
+    /// The program as TI-style assembly: one instruction per line, labels
+    /// `L<index>` where something branches or calls, stage marks as comments.
+    pub fn listing(&self) -> String {
+        let mut targets = std::collections::BTreeSet::new();
+        for op in &self.ops {
+            if let Op::B(t)
+            | Op::Banz(t)
+            | Op::Bgez(t)
+            | Op::Blz(t)
+            | Op::Bz(t)
+            | Op::Bnz(t)
+            | Op::Call(t) = op
+            {
+                targets.insert(*t);
+            }
+        }
+        let mut s = format!(
+            "; anticipator DSP program: {} code words, {} table words in program memory, {} data words\n",
+            self.layout.code_words, self.layout.table_words, self.layout.data_words
+        );
+        for (i, op) in self.ops.iter().enumerate() {
+            let label = if targets.contains(&(i as u16)) {
+                format!("L{i}")
+            } else {
+                String::new()
+            };
+            s.push_str(&format!("{label:<8}{op}\n"));
+        }
+        s
+    }
+}
+
 /// Where things are in data memory.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Layout {

@@ -677,3 +677,81 @@ impl Core {
         Ok(())
     }
 }
+
+impl std::fmt::Display for Addr {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Addr::Direct(a) => write!(f, "0x{a:04X}"),
+            Addr::Ind => write!(f, "*"),
+            Addr::IndInc => write!(f, "*+"),
+            Addr::IndDec => write!(f, "*-"),
+        }
+    }
+}
+
+impl std::fmt::Display for Op {
+    /// TI assembler syntax; branch targets as `L<index>`; annotations as comments.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let shift = |s: &u8| {
+            if *s == 0 {
+                String::new()
+            } else {
+                format!(",{s}")
+            }
+        };
+        match self {
+            Op::Lac(a, s) => write!(f, "LAC   {a}{}", shift(s)),
+            Op::Add(a, s) => write!(f, "ADD   {a}{}", shift(s)),
+            Op::Sub(a, s) => write!(f, "SUB   {a}{}", shift(s)),
+            Op::Addh(a) => write!(f, "ADDH  {a}"),
+            Op::Subh(a) => write!(f, "SUBH  {a}"),
+            Op::Adds(a) => write!(f, "ADDS  {a}"),
+            Op::Subs(a) => write!(f, "SUBS  {a}"),
+            Op::Zalh(a) => write!(f, "ZALH  {a}"),
+            Op::Zalr(a) => write!(f, "ZALR  {a}"),
+            Op::Sach(a, s, _) => write!(f, "SACH  {a}{}", shift(s)),
+            Op::Sacl(a, s, _) => write!(f, "SACL  {a}{}", shift(s)),
+            Op::Lack(k) => write!(f, "LACK  {k}"),
+            Op::Addk(k) => write!(f, "ADDK  {k}"),
+            Op::Subk(k) => write!(f, "SUBK  {k}"),
+            Op::Andk(k) => write!(f, "ANDK  0x{k:04X}"),
+            Op::Zac => write!(f, "ZAC"),
+            Op::Abs => write!(f, "ABS"),
+            Op::Neg => write!(f, "NEG"),
+            Op::Sfl => write!(f, "SFL"),
+            Op::Sfr => write!(f, "SFR"),
+            Op::Lt(a) => write!(f, "LT    {a}"),
+            Op::Lta(a) => write!(f, "LTA   {a}"),
+            Op::Mpy(a) => write!(f, "MPY   {a}"),
+            Op::Mpyk(k) => write!(f, "MPYK  {k}"),
+            Op::Mpyu(a) => write!(f, "MPYU  {a}"),
+            Op::Mac(p, a) => write!(f, "MAC   0x{p:04X},{a}"),
+            Op::Macd(p, a) => write!(f, "MACD  0x{p:04X},{a}"),
+            Op::Apac => write!(f, "APAC"),
+            Op::Pac => write!(f, "PAC"),
+            Op::Spac => write!(f, "SPAC"),
+            Op::Spm(k) => write!(f, "SPM   {k}"),
+            Op::Sovm => write!(f, "SOVM"),
+            Op::Rovm => write!(f, "ROVM"),
+            Op::Lark(r, k) => write!(f, "LARK  AR{r},{k}"),
+            Op::Lrlk(r, k) => write!(f, "LRLK  AR{r},0x{k:04X}"),
+            Op::Larp(k) => write!(f, "LARP  {k}"),
+            Op::Rptk(k) => write!(f, "RPTK  {k}"),
+            Op::Rpt(a) => write!(f, "RPT   {a}"),
+            Op::Subc(a) => write!(f, "SUBC  {a}"),
+            Op::Tblr(a) => write!(f, "TBLR  {a}"),
+            Op::B(t) => write!(f, "B     L{t}"),
+            Op::Banz(t) => write!(f, "BANZ  L{t},*-"),
+            Op::Bgez(t) => write!(f, "BGEZ  L{t}"),
+            Op::Blz(t) => write!(f, "BLZ   L{t}"),
+            Op::Bz(t) => write!(f, "BZ    L{t}"),
+            Op::Bnz(t) => write!(f, "BNZ   L{t}"),
+            Op::Call(t) => write!(f, "CALL  L{t}"),
+            Op::Ret => write!(f, "RET"),
+            Op::Idle => write!(f, "IDLE"),
+            Op::Mark(k) => write!(f, "; --- stage {k}"),
+            Op::CountClip => write!(f, "; (emulator: count a clipped table read)"),
+            Op::CountWrap => write!(f, "; (emulator: count a quotient overflow)"),
+        }
+    }
+}

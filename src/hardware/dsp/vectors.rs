@@ -61,7 +61,8 @@ pub fn default_path(steps: usize) -> (Vec<Vec<f64>>, f64, RhoTable) {
 }
 
 /// Writes the golden vectors of `network` on the fixed-point part `chip`
-/// over `samples` (rows of 3 or 6 DOF values) into `out`.
+/// over `samples` (rows of 3 or 6 DOF values) into `out`, and beside them,
+/// for reading (not verified), `program_<n>.asm`: the program of DSP `n`.
 pub fn write_vectors(
     chip: &LoadedChip,
     network: &Network,
@@ -77,7 +78,29 @@ pub fn write_vectors(
         period,
         rho: rho.clone(),
     };
-    vectors::write(&v, out)
+    let mut summary = vectors::write(&v, out)?;
+    let spec = v.spec()?;
+    let kind = v.kind()?;
+    let plan = FixedPlan::new(
+        spec,
+        &chip.chip.name,
+        network,
+        rho,
+        kind.dofs().len(),
+        period,
+    )?;
+    let emu = Emulator::new(
+        plan,
+        spec,
+        kind.dofs().len(),
+        chip.chip.parts.max() as usize,
+    )?;
+    for (n, unit) in emu.units.iter().enumerate() {
+        let path = out.join(format!("program_{n}.asm"));
+        std::fs::write(&path, unit.program.listing()).map_err(|e| Error::io(&path, e))?;
+        summary.files.push(path);
+    }
+    Ok(summary)
 }
 
 impl DspVectors {
