@@ -462,3 +462,36 @@ fn module_plan(
         out_frac,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fixed::types::{I1F15, I2F14, I3F13};
+
+    #[test]
+    fn runtime_quantisation_rounds_as_the_fixed_crate() {
+        // Layer formats are chosen at run time, so they cannot be `fixed`
+        // type parameters; the integer code must round as `from_num` does.
+        for k in -2000..2000 {
+            let v = k as f64 * 0.000_987_654_3 + 0.5 / 16384.0 * (k % 3) as f64;
+            assert_eq!(
+                quantise(v, 14),
+                I2F14::checked_from_num(v).map(|x| x.to_bits()),
+                "{v}"
+            );
+            assert_eq!(
+                quantise(v, 13),
+                I3F13::checked_from_num(v).map(|x| x.to_bits()),
+                "{v}"
+            );
+            assert_eq!(
+                quantise(v / 2.0, 15),
+                I1F15::checked_from_num(v / 2.0).map(|x| x.to_bits()),
+                "{v}"
+            );
+        }
+        // Ties go to even, as fixed does.
+        assert_eq!(quantise(1.5 / 16384.0, 14), Some(2));
+        assert_eq!(quantise(2.5 / 16384.0, 14), Some(2));
+    }
+}
