@@ -88,6 +88,11 @@ fn accuracy(imp: &mut dyn Implementation, network: &Network, steps: usize) -> Ac
         reference.predict(&w, &mut a).unwrap();
         let cost = imp.predict(&w, &mut b).unwrap();
         cycles = cost.cycles();
+        if k == steps - 1 {
+            for st in &cost.stages {
+                eprintln!("  stage {:>14}: {:>6} cycles", st.name, st.cycles);
+            }
+        }
         seconds = cost.seconds();
         for i in 0..2 {
             let e = (a.position[i] - b.position[i]) / (2.0 * RADIUS) * 100.0;
@@ -114,6 +119,9 @@ fn every_dsp_chip_file_loads() {
     ] {
         let chip = load(f);
         assert!(matches!(chip.part, Part::Dsp(_)), "{f}");
+        let (_, network) = default_model().unwrap();
+        let imp = build(&chip, Some(&chip_path(f)), &deployment(network)).unwrap();
+        assert_eq!(imp.info().parts, 1, "{f}");
     }
 }
 
@@ -142,6 +150,32 @@ fn c25_deployment_is_within_a_hundredth_of_a_percent_and_saturates_nowhere() {
     assert!(total.is_clean(), "{:?}", imp.counters());
     assert_eq!(imp.counters().stages.len(), 5);
     assert!((a.seconds - a.cycles as f64 * 100e-9).abs() < 1e-12);
+    eprintln!("{}", imp.info().precision);
+    for n in &imp.info().notes {
+        eprintln!("note: {n}");
+    }
+}
+
+#[test]
+fn c50_runs_the_same_program_twice_as_fast() {
+    let (_, network) = default_model().unwrap();
+    let mut a = build(
+        &load("ti-tms320c25.ron"),
+        None,
+        &deployment(network.clone()),
+    )
+    .unwrap();
+    let mut b = build(
+        &load("ti-tms320c50.ron"),
+        None,
+        &deployment(network.clone()),
+    )
+    .unwrap();
+    let ra = accuracy(a.as_mut(), &network, 50);
+    let rb = accuracy(b.as_mut(), &network, 50);
+    assert_eq!(ra.cycles, rb.cycles);
+    assert_eq!(ra.rms_pct, rb.rms_pct);
+    assert!((ra.seconds - 2.0 * rb.seconds).abs() < 1e-12);
 }
 
 #[test]
@@ -182,7 +216,7 @@ fn emulator_and_direct_evaluator_agree_on_the_default_deployment() {
         let mut c = Default::default();
         let s = anticipator::hardware::dsp::model::window_samples(&w, 3, 12, &mut c);
         let a = emu.run(&s).unwrap();
-        let b = emu.run_direct(&s);
+        let b = emu.run_direct(&s).unwrap();
         assert_eq!(a.outputs, b.outputs, "step {k}");
         assert_eq!(a.counters, b.counters, "step {k}");
     }
@@ -314,14 +348,47 @@ fn parallel_dsps_split_the_modules_and_take_the_slowest_time() {
 }
 
 #[test]
-fn subc_division_is_refused_clearly_in_this_build() {
+fn subc_division_matches_the_reciprocal_and_costs_more() {
     let (_, network) = default_model().unwrap();
-    let chip = validated(&[("division: Reciprocal", "division: Subc")]).unwrap();
-    let e = match build(&chip, None, &deployment(network)) {
-        Err(e) => e.to_string(),
-        Ok(_) => panic!("Subc is not compiled"),
-    };
-    assert!(e.contains("Subc"), "{e}");
+    let recip = validated(&[]).unwrap();
+    let subc = validated(&[("division: Reciprocal", "division: Subc")]).unwrap();
+    let mut a = build(&recip, None, &deployment(network.clone())).unwrap();
+    let mut b = build(&subc, None, &deployment(network.clone())).unwrap();
+    let mut w = Window::new(ObjectKind::Planar);
+    let reference = FloatPredictor::new(network, circle_rho(), PERIOD).unwrap();
+    for k in 0..40 {
+        w.push(&circle(k)).unwrap();
+        if !w.is_full() {
+            continue;
+        }
+        let (mut pa, mut pb, mut pr) = (Prediction::new(3), Prediction::new(3), Prediction::new(3));
+        let ca = a.predict(&w, &mut pa).unwrap();
+        let cb = b.predict(&w, &mut pb).unwrap();
+        reference.predict(&w, &mut pr).unwrap();
+        assert_eq!(pa.position, pb.position);
+        for i in 0..3 {
+            // SUBC keeps more quotient bits: at least as close to the reference.
+            let (ea, eb) = (
+                (pa.velocity[i] - pr.velocity[i]).abs(),
+                (pb.velocity[i] - pr.velocity[i]).abs(),
+            );
+            assert!(eb <= ea + 0.02, "velocity {i}: {eb} vs {ea}");
+            // Acceleration: within the reciprocal's error plus its LSB (0.5 mm/s^2 in Q1).
+            let (fa, fb) = (
+                (pa.acceleration[i] - pr.acceleration[i]).abs(),
+                (pb.acceleration[i] - pr.acceleration[i]).abs(),
+            );
+            assert!(fb <= fa + 0.5, "acceleration {i}: {fb} vs {fa}");
+        }
+        let post = |c: &anticipator::hardware::StepCost| c.stages.last().unwrap().cycles;
+        assert!(
+            post(&cb) > post(&ca) + 6 * 3 * 16,
+            "{} vs {}",
+            post(&cb),
+            post(&ca)
+        );
+    }
+    assert!(b.counters().total().is_clean());
 }
 
 // ---- Known answers of the instructions (C25 documented behaviour) ----
@@ -545,6 +612,7 @@ mod properties {
         table: (u32, f64),
         rho: f64,
         big: bool,
+        subc: bool,
     }
 
     fn case() -> impl Strategy<Value = Case> {
@@ -568,6 +636,7 @@ mod properties {
             ],
             prop_oneof![Just(0.5), Just(2.0), Just(7.85), Just(22.5), Just(300.0)],
             any::<bool>(),
+            any::<bool>(),
         )
             .prop_map(
                 |(
@@ -582,6 +651,7 @@ mod properties {
                     table,
                     rho,
                     big,
+                    subc,
                 )| Case {
                     seed,
                     hidden,
@@ -594,6 +664,7 @@ mod properties {
                     table,
                     rho,
                     big,
+                    subc,
                 },
             )
     }
@@ -606,6 +677,9 @@ mod properties {
             let mut spec = dsp_spec(&load("ti-tms320c25.ron"));
             spec.overflow = if c.saturate { Overflow::Saturate } else { Overflow::Wrap };
             spec.rounding = if c.round { Rounding::RoundHalfUp } else { Rounding::Truncate };
+            if c.subc {
+                spec.division = anticipator::hardware::dsp::Division::Subc;
+            }
             let f = spec.formats.as_mut().unwrap();
             f.sample_frac_bits = c.sample_frac;
             f.input_frac_bits = c.input_frac;
@@ -628,7 +702,7 @@ mod properties {
                 if c.big { v } else { v >> 12 }
             })).collect();
             let a = emu.run(&s).unwrap();
-            let b = emu.run_direct(&s);
+            let b = emu.run_direct(&s).unwrap();
             prop_assert_eq!(&a.outputs, &b.outputs);
             prop_assert_eq!(&a.counters, &b.counters);
         }
@@ -648,7 +722,7 @@ mod properties {
             let mut emu = Emulator::new(plan, &spec, 3, 1).unwrap();
             let s = vec![[i32::MAX, 0, i32::MIN, 5, -5, 1 << 30]; 3];
             let a = emu.run(&s).unwrap();
-            let b = emu.run_direct(&s);
+            let b = emu.run_direct(&s).unwrap();
             assert_eq!(a.outputs, b.outputs);
             assert_eq!(a.counters, b.counters);
             let total: u64 = a.counters.iter().map(|c| c.overflows()).sum();
@@ -679,6 +753,12 @@ fn golden_vectors_verify_fresh_and_fail_on_one_corrupted_value() {
         &header[..400]
     );
     assert!(header.contains("static const int32_t outputs["));
+    let asm = std::fs::read_to_string(out.join("program_0.asm")).unwrap();
+    assert!(
+        asm.contains("MAC   ") && asm.contains("RPTK  2") && asm.contains("TBLR"),
+        "{}",
+        &asm[..500]
+    );
     let ok = anticipator::hardware::vectors::verify(&out).unwrap();
     assert_eq!(ok.tables, summary.tables);
 
@@ -742,4 +822,106 @@ fn golden_vectors_verify_fresh_and_fail_on_one_corrupted_value() {
     assert!(e.contains("outputs.csv"), "{e}");
     std::fs::write(out.join("manifest.json"), "{").unwrap();
     assert!(anticipator::hardware::vectors::verify(&out).is_err());
+}
+
+#[test]
+fn spatial_objects_run_eighteen_modules_in_the_c25_memory() {
+    let (_, network) = default_model().unwrap();
+    let chip = load("ti-tms320c25.ron");
+    let d = Deployment {
+        network: network.clone(),
+        kind: ObjectKind::Spatial,
+        period: PERIOD,
+        rho: RhoTable(vec![Rho::uniform(7.85); 6]),
+        seed: 1,
+    };
+    let mut imp = build(&chip, None, &d).unwrap();
+    let reference = FloatPredictor::new(network, d.rho.clone(), PERIOD).unwrap();
+    let mut w = Window::new(ObjectKind::Spatial);
+    for k in 0..30 {
+        let [x, y, th] = circle(k);
+        w.push(&[x, y, 0.5 * x, th, -th, 0.0]).unwrap();
+        if !w.is_full() {
+            continue;
+        }
+        let (mut a, mut b) = (Prediction::new(6), Prediction::new(6));
+        reference.predict(&w, &mut a).unwrap();
+        let cost = imp.predict(&w, &mut b).unwrap();
+        assert_eq!(b.dofs, 6);
+        for i in 0..6 {
+            assert!((a.position[i] - b.position[i]).abs() < 0.01, "dof {i}");
+        }
+        assert!(cost.cycles() > 50_000);
+    }
+    assert!(imp.counters().total().is_clean());
+}
+
+#[test]
+fn a_design_without_headroom_saturates_and_the_counters_show_what_it_costs() {
+    let (_, network) = default_model().unwrap();
+    // Q14 weights with no product shift in the 20-input layers: the sums overflow.
+    let chip = validated(&[
+        (
+            "weight_frac_bits: None",
+            "weight_frac_bits: Some([14, 14, 14])",
+        ),
+        ("product_shift: None", "product_shift: Some([0, 0, 0])"),
+    ])
+    .unwrap();
+    let mut imp = build(&chip, None, &deployment(network.clone())).unwrap();
+    assert!(
+        imp.info().notes.iter().any(|n| n.contains("may overflow")),
+        "{:?}",
+        imp.info().notes
+    );
+    let a = accuracy(imp.as_mut(), &network, 120);
+    let c = imp.counters().clone();
+    let saturated: u64 = c.stages.values().map(|s| s.saturations).sum();
+    eprintln!(
+        "no headroom: RMS {:.4} %, counters {:?}",
+        a.rms_pct, c.stages
+    );
+    assert!(saturated > 0);
+    assert!(a.rms_pct > 0.01, "{}", a.rms_pct);
+}
+
+#[test]
+fn slow_paths_with_a_small_rho_still_build_and_track() {
+    let (_, network) = default_model().unwrap();
+    let chip = load("ti-tms320c25.ron");
+    // 0.2 mm/s on a 1 mm circle: |D1| = 0.008 mm per period, rho = 0.01.
+    let rho = RhoTable(vec![
+        Rho::uniform(0.01),
+        Rho::uniform(0.01),
+        Rho::uniform(0.5),
+    ]);
+    let d = Deployment {
+        network: network.clone(),
+        kind: ObjectKind::Planar,
+        period: PERIOD,
+        rho: rho.clone(),
+        seed: 1,
+    };
+    let mut imp = build(&chip, None, &d).unwrap();
+    let reference = FloatPredictor::new(network, rho, PERIOD).unwrap();
+    let mut w = Window::new(ObjectKind::Planar);
+    for k in 0..40 {
+        let t = k as f64 * PERIOD;
+        w.push(&[(0.2 * t).cos(), (0.2 * t).sin(), 10.0 * t])
+            .unwrap();
+        if !w.is_full() {
+            continue;
+        }
+        let (mut a, mut b) = (Prediction::new(3), Prediction::new(3));
+        reference.predict(&w, &mut a).unwrap();
+        imp.predict(&w, &mut b).unwrap();
+        // Within a few sample LSBs (2^-12 mm).
+        assert!(
+            (a.position[0] - b.position[0]).abs() < 4e-3,
+            "{} vs {}",
+            a.position[0],
+            b.position[0]
+        );
+    }
+    assert!(imp.counters().total().is_clean(), "{:?}", imp.counters());
 }

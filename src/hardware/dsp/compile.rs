@@ -16,6 +16,39 @@ use super::plan::FixedPlan;
 use crate::predict::Quantity;
 use crate::{Error, Result};
 
+impl Program {
+    /// The program as TI-style assembly: one instruction per line, labels
+    /// `L<index>` where something branches or calls, stage marks as comments.
+    pub fn listing(&self) -> String {
+        let mut targets = std::collections::BTreeSet::new();
+        for op in &self.ops {
+            if let Op::B(t)
+            | Op::Banz(t)
+            | Op::Bgez(t)
+            | Op::Blz(t)
+            | Op::Bz(t)
+            | Op::Bnz(t)
+            | Op::Call(t) = op
+            {
+                targets.insert(*t);
+            }
+        }
+        let mut s = format!(
+            "; anticipator DSP program: {} code words, {} table words in program memory, {} data words\n",
+            self.layout.code_words, self.layout.table_words, self.layout.data_words
+        );
+        for (i, op) in self.ops.iter().enumerate() {
+            let label = if targets.contains(&(i as u16)) {
+                format!("L{i}")
+            } else {
+                String::new()
+            };
+            s.push_str(&format!("{label:<8}{op}\n"));
+        }
+        s
+    }
+}
+
 /// Where things are in data memory.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Layout {
@@ -192,7 +225,10 @@ pub fn compile(
     let diffs = d.alloc(10);
     let d16 = d.alloc(3);
     let abs_hi = d.alloc(2);
-    let [sign, y0, y1, frac, diff, tmp, yabs, yres, nh, nl] = std::array::from_fn(|_| d.alloc(1));
+    let [sign, y0, y1, frac, diff, tmp, yabs, yres, nh, nl, idx] =
+        std::array::from_fn(|_| d.alloc(1));
+    let [q2, q1, q0, rem, nsign] = std::array::from_fn(|_| d.alloc(1));
+    let quotient = d.alloc(2);
 
     // Program memory: the sigmoid table, then the weights.
     let mut program_init = Vec::new();
@@ -281,15 +317,69 @@ pub fn compile(
             }
         }
         if m.quantity != Quantity::Position {
-            c.push(Op::Sach(Addr::Direct(nh), 0, false));
-            c.push(Op::Sacl(Addr::Direct(nl), 0, false));
-            c.push(Op::Lt(Addr::Direct(recip)));
-            c.push(Op::Mpyu(Addr::Direct(nl)));
-            c.push(Op::Pac);
-            c.push(Op::Sach(Addr::Direct(tmp), 0, false));
-            c.push(Op::Lac(Addr::Direct(tmp), 0));
-            c.push(Op::Mpy(Addr::Direct(nh)));
-            c.push(Op::Apac);
+            match plan.division {
+                super::Division::Reciprocal => {
+                    c.push(Op::Sach(Addr::Direct(nh), 0, false));
+                    c.push(Op::Sacl(Addr::Direct(nl), 0, false));
+                    c.push(Op::Lt(Addr::Direct(recip)));
+                    c.push(Op::Mpyu(Addr::Direct(nl)));
+                    c.push(Op::Pac);
+                    c.push(Op::Sach(Addr::Direct(tmp), 0, false));
+                    c.push(Op::Lac(Addr::Direct(tmp), 0));
+                    c.push(Op::Mpy(Addr::Direct(nh)));
+                    c.push(Op::Apac);
+                }
+                super::Division::Subc => {
+                    let a = Addr::Direct;
+                    c.push(Op::Sach(a(nsign), 0, false));
+                    c.push(Op::Abs);
+                    c.push(Op::Sach(a(nh), 0, false));
+                    c.push(Op::Sacl(a(nl), 0, false));
+                    // Three 16-step passes over |N| << 16 (words nh, nl, 0).
+                    c.push(Op::Zac);
+                    c.push(Op::Adds(a(nh)));
+                    c.push(Op::Rptk(15));
+                    c.push(Op::Subc(a(recip)));
+                    c.push(Op::Sacl(a(q2), 0, false));
+                    c.push(Op::Sach(a(rem), 0, false));
+                    c.push(Op::Zalh(a(rem)));
+                    c.push(Op::Adds(a(nl)));
+                    c.push(Op::Rptk(15));
+                    c.push(Op::Subc(a(recip)));
+                    c.push(Op::Sacl(a(q1), 0, false));
+                    c.push(Op::Sach(a(rem), 0, false));
+                    c.push(Op::Zalh(a(rem)));
+                    c.push(Op::Rptk(15));
+                    c.push(Op::Subc(a(recip)));
+                    c.push(Op::Sacl(a(q0), 0, false));
+                    // The quotient must fit 31 bits.
+                    c.push(Op::Lac(a(q2), 0));
+                    let bnz = c.here();
+                    c.push(Op::Bnz(0));
+                    c.load_double(q1);
+                    let bok = c.here();
+                    c.push(Op::Bgez(0));
+                    let ovf = c.here();
+                    c.push(Op::CountWrap);
+                    let ok = c.here();
+                    c.ops[bnz as usize] = Op::Bnz(ovf);
+                    c.ops[bok as usize] = Op::Bgez(ok);
+                    c.load_double(q1);
+                    c.store_double(quotient);
+                    c.push(Op::Lac(a(nsign), 0));
+                    let bpos = c.here();
+                    c.push(Op::Bgez(0));
+                    c.load_double(quotient);
+                    c.push(Op::Neg);
+                    let bdone = c.here();
+                    c.push(Op::B(0));
+                    let pos = c.here();
+                    c.load_double(quotient);
+                    let done = c.here();
+                    c.ops[bpos as usize] = Op::Bgez(pos);
+                    c.ops[bdone as usize] = Op::B(done);
+                }
+            }
         }
         c.store_double(out);
     }
@@ -302,19 +392,50 @@ pub fn compile(
         c.push(Op::Sach(Addr::Direct(sign), 0, false));
         c.push(Op::Abs);
         c.store_double(abs_hi);
-        c.sfr(l.index_shift);
-        let blz = c.here();
-        c.push(Op::Blz(0));
-        c.push(Op::Sub(Addr::Direct(n_tab), 0));
-        let bgez = c.here();
-        c.push(Op::Bgez(0));
-        c.push(Op::Add(Addr::Direct(n_tab), 0));
-        c.push(Op::Add(Addr::Direct(t_base), 0));
-        c.push(Op::Tblr(Addr::Direct(y0)));
-        c.push(Op::Addk(1));
-        c.push(Op::Tblr(Addr::Direct(y1)));
-        c.load_double(abs_hi);
-        c.narrow(frac, l.index_shift - 15, false);
+        // Index and fraction of |s|: index = |s| >> sh, frac = low 15 bits
+        // of |s| >> (sh - 15). |s| < 0 only where ABS wrapped the most
+        // negative sum. Both paths give the same bits (docs/dsp.md).
+        let sh = l.index_shift;
+        let blz;
+        let mut bgez = None;
+        if sh >= 15 {
+            // Compare |s| with entries << sh in 32 bits, then one shift by
+            // sh - 15 leaves the index above bit 15 and the fraction below.
+            blz = c.here();
+            c.push(Op::Blz(0));
+            let threshold = (plan.table_entries() as i64) << sh;
+            if threshold <= i32::MAX as i64 {
+                let t_hi = d.constant((threshold >> 16) as i16);
+                let t_lo = d.constant((threshold & 0xFFFF) as u16 as i16);
+                c.push(Op::Subh(Addr::Direct(t_hi)));
+                c.push(Op::Subs(Addr::Direct(t_lo)));
+                bgez = Some(c.here());
+                c.push(Op::Bgez(0));
+                c.load_double(abs_hi);
+            }
+            c.sfr(sh - 15);
+            c.push(Op::Sach(Addr::Direct(idx), 1, false));
+            c.push(Op::Sacl(Addr::Direct(frac), 0, false));
+            c.push(Op::Lac(Addr::Direct(idx), 0));
+            c.push(Op::Add(Addr::Direct(t_base), 0));
+            c.push(Op::Tblr(Addr::Direct(y0)));
+            c.push(Op::Addk(1));
+            c.push(Op::Tblr(Addr::Direct(y1)));
+        } else {
+            c.sfr(sh);
+            blz = c.here();
+            c.push(Op::Blz(0));
+            c.push(Op::Sub(Addr::Direct(n_tab), 0));
+            bgez = Some(c.here());
+            c.push(Op::Bgez(0));
+            c.push(Op::Add(Addr::Direct(n_tab), 0));
+            c.push(Op::Add(Addr::Direct(t_base), 0));
+            c.push(Op::Tblr(Addr::Direct(y0)));
+            c.push(Op::Addk(1));
+            c.push(Op::Tblr(Addr::Direct(y1)));
+            c.load_double(abs_hi);
+            c.narrow(frac, sh - 15, false);
+        }
         c.push(Op::Lac(Addr::Direct(frac), 0));
         c.push(Op::Andk(0x7FFF));
         c.push(Op::Sacl(Addr::Direct(frac), 0, false));
@@ -351,7 +472,9 @@ pub fn compile(
         c.push(Op::Sacl(Addr::Direct(yres), 0, false));
         c.push(Op::Ret);
         c.ops[blz as usize] = Op::Blz(clamp);
-        c.ops[bgez as usize] = Op::Bgez(clamp);
+        if let Some(at) = bgez {
+            c.ops[at as usize] = Op::Bgez(clamp);
+        }
         c.ops[b_fix as usize] = Op::B(fix);
         c.ops[bpos as usize] = Op::Bgez(pos);
         c.ops[bdone as usize] = Op::B(done);
