@@ -1,1 +1,616 @@
-//! Integration tests of the analog model.
+//! Integration tests of the analog model: the shipped chip files, agreement
+//! with the f64 predictor under ideal settings, quantisation and noise
+//! statistics, the mapping, timing, the studies, and bad input.
+
+use std::path::{Path, PathBuf};
+
+use anticipator::hardware::analog::circuit::{ChipInstance, FixedPattern};
+use anticipator::hardware::analog::mapping::{ArrayKind, Site, Synapse, plan};
+use anticipator::hardware::analog::studies::{self, RetrainSettings, Spread};
+use anticipator::hardware::analog::{AnalogArraySpec, build_board};
+use anticipator::hardware::chip_file::{ChipFile, Parts};
+use anticipator::hardware::{Deployment, Implementation, Part, build};
+use anticipator::net::{Layer, Network, default_model};
+use anticipator::predict::{FloatPredictor, ObjectKind, Prediction, Rho, RhoTable, Window};
+
+fn chip_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("chips")
+        .join(name)
+}
+
+fn etann() -> ChipFile {
+    ChipFile::load(&chip_path("intel-80170nx.ron"))
+        .expect("shipped chip file loads")
+        .chip
+}
+
+fn spec_mut(chip: &mut ChipFile) -> &mut AnalogArraySpec {
+    match &mut chip.part {
+        Part::AnalogArray(s) => s,
+        _ => panic!("not analog"),
+    }
+}
+
+fn spec(chip: &ChipFile) -> &AnalogArraySpec {
+    match &chip.part {
+        Part::AnalogArray(s) => s,
+        _ => panic!("not analog"),
+    }
+}
+
+/// No noise, no mismatch, no drift, 52-bit weights and converters.
+fn ideal() -> ChipFile {
+    let mut chip = etann();
+    let s = spec_mut(&mut chip);
+    s.weight_bits = 52;
+    s.programming_error_sigma_lsb = 0.0;
+    s.read_noise_sigma_lsb = 0.0;
+    s.neuron_gain_sigma = 0.0;
+    s.neuron_offset_sigma = 0.0;
+    s.dac.bits = 52;
+    s.adc.bits = 52;
+    chip
+}
+
+fn deployment(kind: ObjectKind, seed: u64) -> Deployment {
+    let (_, network) = default_model().unwrap();
+    Deployment {
+        network,
+        kind,
+        period: 0.04,
+        rho: RhoTable::uniform(kind.dofs().len(), Rho::uniform(22.5)),
+        seed,
+    }
+}
+
+fn path(kind: ObjectKind, steps: usize) -> Vec<Vec<f64>> {
+    studies::modulated_circle(kind, steps, 0.04)
+}
+
+#[test]
+fn both_chip_files_load_and_differ_only_in_layer_time() {
+    let derived = etann();
+    let paper = ChipFile::load(&chip_path("intel-80170nx-paper-timing.ron"))
+        .unwrap()
+        .chip;
+    assert_eq!(spec(&derived).layer_time_s, 3e-6);
+    assert_eq!(spec(&paper).layer_time_s, 3e-3);
+    let mut p = spec(&paper).clone();
+    p.layer_time_s = spec(&derived).layer_time_s;
+    assert_eq!(&p, spec(&derived));
+}
+
+#[test]
+fn ideal_settings_match_the_float_predictor_within_1e_9() {
+    for kind in [ObjectKind::Planar, ObjectKind::Spatial] {
+        let chip = ideal();
+        let d = deployment(kind, 3);
+        let mut imp = build(&chip, None, &d).unwrap();
+        let reference = FloatPredictor::new(&d.network, d.rho.clone(), d.period).unwrap();
+        let dofs = kind.dofs().len();
+        let mut w = Window::new(kind);
+        let (mut a, mut b) = (Prediction::new(dofs), Prediction::new(dofs));
+        let mut worst = 0.0f64;
+        for s in path(kind, 120) {
+            w.push(&s).unwrap();
+            if !w.is_full() {
+                continue;
+            }
+            imp.predict(&w, &mut a).unwrap();
+            reference.predict(&w, &mut b).unwrap();
+            for i in 0..dofs {
+                worst = worst
+                    .max((a.position[i] - b.position[i]).abs())
+                    .max((a.velocity[i] - b.velocity[i]).abs() * d.period)
+                    .max((a.acceleration[i] - b.acceleration[i]).abs() * d.period * d.period);
+            }
+        }
+        assert!(worst < 1e-9, "{kind:?}: {worst}");
+        assert!(imp.counters().total().is_clean(), "{:?}", imp.counters());
+    }
+}
+
+#[test]
+fn dac_and_adc_quantisation_give_step_over_sqrt_12() {
+    let chip = etann();
+    let s = spec(&chip);
+    let n = 20_000;
+    let (mut dac_sq, mut dac_max, mut adc_sq) = (0.0f64, 0.0f64, 0.0f64);
+    for k in 0..n {
+        // An irrational stride covers the steps uniformly.
+        let x = -0.9 + 1.8 * ((k as f64 * 0.618_033_988_75) % 1.0);
+        let (v, clip) = ChipInstance::dac(s, x);
+        assert!(!clip);
+        let e = v * s.dac.range / s.input_range - x;
+        dac_sq += e * e;
+        dac_max = dac_max.max(e.abs());
+        let u = (k as f64 * 0.618_033_988_75) % 1.0;
+        let e = ChipInstance::adc(s, u).0 - u;
+        adc_sq += e * e;
+    }
+    let dac_rms = (dac_sq / n as f64).sqrt();
+    let predicted = s.dac_step() / 12f64.sqrt();
+    assert!(
+        (dac_rms / predicted - 1.0).abs() < 0.03,
+        "{dac_rms} vs {predicted}"
+    );
+    assert!(dac_max <= 0.5 * s.dac_step() * (1.0 + 1e-9));
+    let adc_rms = (adc_sq / n as f64).sqrt();
+    let predicted = s.adc_step() / 12f64.sqrt();
+    assert!(
+        (adc_rms / predicted - 1.0).abs() < 0.03,
+        "{adc_rms} vs {predicted}"
+    );
+}
+
+/// Only weight quantisation on (converters and analog ideal).
+fn weights_only(bits: u32) -> ChipFile {
+    let mut chip = ideal();
+    spec_mut(&mut chip).weight_bits = bits;
+    chip
+}
+
+#[test]
+fn weight_quantisation_error_is_what_the_bit_count_predicts() {
+    let d = deployment(ObjectKind::Planar, 1);
+    let chip = weights_only(6);
+    let s = spec(&chip);
+    let mapping = plan(&d.network.shape(), 9, s, chip.parts).unwrap();
+    let inst = ChipInstance::new(s, &d.network, &mapping, 1).unwrap();
+    // Per weight: uniform error over one LSB, RMS lsb / sqrt(12), max lsb / 2.
+    let mut sq = 0.0;
+    let mut n = 0;
+    for (l, layer) in d.network.layers().iter().enumerate() {
+        let (a, _) = anticipator::hardware::analog::circuit::input_affine(s, l);
+        let (targets, _) = inst.targets(0, l);
+        for i in 0..layer.outputs() {
+            for j in 0..layer.inputs() {
+                let ideal = a * layer.weight(i, j) / s.sigmoid_gain;
+                let e = targets[i * layer.inputs() + j] - ideal;
+                assert!(e.abs() <= 0.5 * s.weight_lsb() + 1e-15);
+                sq += e * e;
+                n += 1;
+            }
+        }
+    }
+    let rms = (sq / n as f64).sqrt();
+    let predicted = s.weight_lsb() / 12f64.sqrt();
+    assert!(
+        (rms / predicted - 1.0).abs() < 0.15,
+        "{rms} vs {predicted} over {n} weights"
+    );
+    // At the output: the RMS error halves with every extra bit. The error of
+    // one network is one deterministic draw, so average the mean square over
+    // networks dithered by a random fraction of an LSB (which makes every
+    // weight's rounding error uniform and independent).
+    let mse = |bits: u32, net: &Network| {
+        let chip = weights_only(bits);
+        let s = spec(&chip);
+        let mut inst = ChipInstance::new(s, net, &mapping, 1).unwrap();
+        let set = anticipator::net::TrainingSet::paper();
+        set.patterns
+            .iter()
+            .map(|p| (inst.forward(0, p.inputs, None) - net.forward(p.inputs)).powi(2))
+            .sum::<f64>()
+            / set.len() as f64
+    };
+    let mut rng = anticipator::net::SplitMix64::new(99);
+    for bits in [7u32, 9, 11] {
+        let (mut coarse, mut fine) = (0.0, 0.0);
+        for _ in 0..24 {
+            let mut net = d.network.clone();
+            let lsb = spec(&weights_only(bits)).weight_lsb() * s.sigmoid_gain;
+            for layer in net.layers_mut() {
+                for w in layer.weights_by_input_mut() {
+                    *w += rng.next_symmetric(lsb);
+                }
+            }
+            coarse += mse(bits, &net);
+            fine += mse(bits + 1, &net);
+        }
+        let ratio = (coarse / fine).sqrt();
+        assert!(
+            (1.7..2.35).contains(&ratio),
+            "{bits} -> {} bits: RMS ratio {ratio}",
+            bits + 1
+        );
+    }
+}
+
+#[test]
+fn read_noise_matches_the_configured_sigma() {
+    let chip = etann();
+    let s = spec(&chip);
+    let d = deployment(ObjectKind::Planar, 11);
+    let mapping = plan(&d.network.shape(), 9, s, chip.parts).unwrap();
+    let mut inst = ChipInstance::new(s, &d.network, &mapping, 11).unwrap();
+    let v: Vec<f64> = (0..20).map(|k| 0.05 * k as f64).collect();
+    let sigma = inst.read_noise_sigma(2, 1, 5, &v);
+    let n = 4000;
+    let mut out = vec![0.0; 20];
+    let mut xs = Vec::with_capacity(n);
+    for _ in 0..n {
+        inst.summed_inputs(2, 1, &v, &mut out);
+        xs.push(out[5]);
+    }
+    let mean = xs.iter().sum::<f64>() / n as f64;
+    let sd = (xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
+    // The sample sd of 4000 normal draws is within 5 % of sigma with
+    // probability far above 99.9 %; the seed makes it deterministic.
+    assert!((sd / sigma - 1.0).abs() < 0.05, "{sd} vs {sigma}");
+    // And it is what the chip file says: 0.5 LSB per unit input, summed in power.
+    let power: f64 = v.iter().map(|x| x * x).sum::<f64>();
+    assert!(sigma >= s.read_noise_sigma_lsb * s.weight_lsb() * power.sqrt());
+}
+
+#[test]
+fn fixed_pattern_draws_over_seeds_match_the_configured_sigmas() {
+    let chip = etann();
+    let s = spec(&chip);
+    let n = 3000;
+    let (mut g, mut o, mut p) = (Vec::new(), Vec::new(), Vec::new());
+    for seed in 0..n as u64 {
+        let f = FixedPattern::new(seed);
+        g.push(s.neuron_gain_sigma * f.neuron_gain(0, 7));
+        o.push(s.neuron_offset_sigma * f.neuron_offset(0, 7));
+        p.push(
+            s.programming_error_sigma_lsb
+                * f.programming_error(Synapse {
+                    chip: 0,
+                    array: ArrayKind::Feedback,
+                    row: 3,
+                    column: 7,
+                }),
+        );
+    }
+    let sd = |xs: &[f64]| {
+        let m = xs.iter().sum::<f64>() / xs.len() as f64;
+        (xs.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (xs.len() - 1) as f64).sqrt()
+    };
+    for (name, xs, sigma) in [
+        ("gain", &g, s.neuron_gain_sigma),
+        ("offset", &o, s.neuron_offset_sigma),
+        ("programming", &p, s.programming_error_sigma_lsb),
+    ] {
+        let r = sd(xs) / sigma;
+        assert!((r - 1.0).abs() < 0.06, "{name}: {r}");
+    }
+}
+
+#[test]
+fn same_seed_same_bits_other_seed_other_chip() {
+    let chip = etann();
+    let run = |seed| {
+        let d = deployment(ObjectKind::Planar, seed);
+        studies::accuracy_loss(&chip, &d, &path(ObjectKind::Planar, 60)).unwrap()
+    };
+    let (a, b, c) = (run(5), run(5), run(6));
+    assert_eq!(a, b);
+    assert_ne!(a.position_rms_pct, c.position_rms_pct);
+}
+
+#[test]
+fn doubling_layer_time_doubles_the_layer_stages_only() {
+    let d = deployment(ObjectKind::Planar, 1);
+    let stages = |chip: &ChipFile| {
+        let mut imp = build(chip, None, &d).unwrap();
+        let mut w = Window::new(ObjectKind::Planar);
+        for s in path(ObjectKind::Planar, 6) {
+            w.push(&s).unwrap();
+        }
+        imp.predict(&w, &mut Prediction::new(3)).unwrap().stages
+    };
+    let chip = etann();
+    let mut slow = chip.clone();
+    spec_mut(&mut slow).layer_time_s *= 2.0;
+    let (a, b) = (stages(&chip), stages(&slow));
+    assert_eq!(a.len(), b.len());
+    let mut layers = 0;
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!(x.name, y.name);
+        if x.name.starts_with("layer ") {
+            layers += 1;
+            assert!((y.seconds - 2.0 * x.seconds).abs() < 1e-18, "{}", x.name);
+            assert!((x.seconds - 3e-6).abs() < 1e-18);
+        } else {
+            assert_eq!(x.seconds, y.seconds, "{}", x.name);
+        }
+    }
+    assert_eq!(
+        layers, 3,
+        "3-20-20-1: input array then two feedback settles"
+    );
+}
+
+#[test]
+fn planar_takes_3_chips_and_spatial_6() {
+    let chip = etann();
+    for (kind, chips) in [(ObjectKind::Planar, 3), (ObjectKind::Spatial, 6)] {
+        let imp = build(&chip, None, &deployment(kind, 1)).unwrap();
+        assert_eq!(imp.info().parts, chips, "{kind:?}");
+        assert!(
+            imp.info().notes[0].contains("3 array settles"),
+            "{:?}",
+            imp.info().notes
+        );
+    }
+}
+
+mod mapping_properties {
+    use super::*;
+    use proptest::prelude::*;
+    use std::collections::{BTreeMap, BTreeSet};
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(200))]
+        #[test]
+        fn never_exceeds_the_part_and_places_every_weight_once(
+            hidden in proptest::collection::vec(1usize..40, 0..4),
+            modules in 1usize..19,
+            neurons in 8u32..80,
+            rows in 8u32..80,
+            max_parts in 1u32..40,
+        ) {
+            let mut chip = etann();
+            let s = spec_mut(&mut chip);
+            s.neurons = neurons;
+            s.signal_rows = rows;
+            let s = s.clone();
+            let mut shape = vec![3];
+            shape.extend(&hidden);
+            shape.push(1);
+            match plan(&shape, modules, &s, Parts::AsNeeded(max_parts)) {
+                Err(e) => {
+                    // Refusals say why.
+                    let msg = e.to_string();
+                    prop_assert!(msg.contains("neuron") || msg.contains("rows") || msg.contains("chip"), "{}", msg);
+                }
+                Ok(m) => {
+                    prop_assert!(m.chips <= max_parts as usize);
+                    prop_assert_eq!(m.modules.len(), modules);
+                    prop_assert_eq!(m.phases, shape.len() - 1);
+                    let placed = m.placed_weights();
+                    // Every weight and bias of every module exactly once.
+                    let mut refs = BTreeSet::new();
+                    for (r, _) in &placed {
+                        prop_assert!(refs.insert(*r), "{:?} placed twice", r);
+                    }
+                    let expected: usize = shape.windows(2).map(|w| (w[0] + 1) * w[1]).sum::<usize>() * modules;
+                    prop_assert_eq!(refs.len(), expected);
+                    // No synapse holds two weights; rows and columns within the part.
+                    let mut sites = BTreeSet::new();
+                    let mut columns: BTreeMap<usize, BTreeSet<usize>> = BTreeMap::new();
+                    for (_, site) in &placed {
+                        prop_assert!(sites.insert(*site), "{:?} used twice", site);
+                        match *site {
+                            Site::Signal(sy) => {
+                                prop_assert!(sy.column < neurons as usize);
+                                prop_assert!(sy.row < rows as usize);
+                                prop_assert!(sy.chip < m.chips);
+                                columns.entry(sy.chip).or_default().insert(sy.column);
+                            }
+                            Site::Bias { chip, column, .. } => {
+                                prop_assert!(column < neurons as usize && chip < m.chips);
+                            }
+                        }
+                    }
+                    for cols in columns.values() {
+                        prop_assert!(cols.len() <= neurons as usize);
+                    }
+                    // A column carries at most one feedback layer: in every
+                    // feedback phase it reads rows of one layer only.
+                    let mut fb_layer: BTreeMap<(usize, usize), (usize, usize)> = BTreeMap::new();
+                    for (r, site) in &placed {
+                        if let Site::Signal(sy) = site
+                            && sy.array == ArrayKind::Feedback
+                        {
+                            let key = (sy.chip, sy.column);
+                            let v = (r.module, r.layer);
+                            let old = *fb_layer.entry(key).or_insert(v);
+                            prop_assert_eq!(old, v);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn monte_carlo_reports_mean_p95_worst_over_instances() {
+    let chip = etann();
+    let d = deployment(ObjectKind::Planar, 42);
+    let r = studies::monte_carlo(&chip, &d, &path(ObjectKind::Planar, 80), 12).unwrap();
+    assert_eq!(r.instances.len(), 12);
+    let seeds: std::collections::BTreeSet<u64> = r.instances.iter().map(|a| a.seed).collect();
+    assert_eq!(seeds.len(), 12, "each instance from its own seed");
+    let rms = &r.position_rms_pct;
+    assert!(rms.mean > 0.0 && rms.mean <= rms.p95 && rms.p95 <= rms.worst);
+    assert_eq!(r.chips_used, 3);
+    assert_eq!(r.passes_per_step, 3);
+    assert!(r.to_markdown().contains("| RMS |"));
+}
+
+#[test]
+fn drift_grows_with_age_and_gives_a_reprogramming_interval() {
+    let chip = etann();
+    let d = deployment(ObjectKind::Planar, 9);
+    let p = path(ObjectKind::Planar, 60);
+    let fresh = studies::monte_carlo(&chip, &d, &p, 3)
+        .unwrap()
+        .position_rms_pct
+        .worst;
+    let budget = 2.0 * fresh;
+    let r = studies::drift_study(&chip, &d, &p, &[0.0, 1.0, 10.0], budget, 3).unwrap();
+    let w: Vec<f64> = r.points.iter().map(|x| x.position_rms_pct.worst).collect();
+    assert!(w[2] > w[0], "{w:?}");
+    let interval = r
+        .reprogramming_interval_years
+        .expect("crosses within 100 years");
+    assert!(interval > 0.0 && interval < 100.0, "{interval}");
+    assert!(r.to_markdown().contains("Reprogram every"));
+}
+
+#[test]
+fn retraining_through_the_chip_improves_held_out_instances() {
+    let chip = etann();
+    let d = deployment(ObjectKind::Planar, 2024);
+    let settings = RetrainSettings {
+        tuning_chips: 3,
+        held_out_chips: 3,
+        epochs: 30,
+        learning_rate: 1.0,
+        ..RetrainSettings::default()
+    };
+    let p = path(ObjectKind::Planar, 40);
+    let (r, _net) = studies::retrain(&chip, &d, &p, &settings).unwrap();
+    assert!(
+        r.after.training_rms.mean < 0.85 * r.before.training_rms.mean,
+        "{}",
+        r.to_markdown()
+    );
+    let (r2, _) = studies::retrain(&chip, &d, &p, &settings).unwrap();
+    assert_eq!(r, r2, "seeded and deterministic");
+}
+
+#[test]
+fn spread_uses_nearest_rank() {
+    let v: Vec<f64> = (1..=20).map(f64::from).collect();
+    let s = Spread::of(&v);
+    assert_eq!((s.mean, s.p95, s.worst), (10.5, 19.0, 20.0));
+}
+
+mod bad_input {
+    use super::*;
+
+    fn text() -> String {
+        std::fs::read_to_string(chip_path("intel-80170nx.ron")).unwrap()
+    }
+
+    fn load_text(t: &str) -> anticipator::Result<ChipFile> {
+        let c = ChipFile::parse(t, Path::new("test.ron"))?;
+        c.validate("test.ron")?;
+        Ok(c)
+    }
+
+    #[test]
+    fn unknown_field_is_refused_with_its_location() {
+        let t = text().replace("neurons: 64,", "neurons: 64, synapses: 3,");
+        let e = load_text(&t).unwrap_err().to_string();
+        assert!(e.contains("test.ron:") && e.contains("synapses"), "{e}");
+    }
+
+    #[test]
+    fn negative_noise_is_refused_by_field() {
+        let t = text().replace("read_noise_sigma_lsb: 0.5", "read_noise_sigma_lsb: -0.5");
+        let e = load_text(&t).unwrap_err().to_string();
+        assert!(e.contains("analog.read_noise_sigma_lsb"), "{e}");
+    }
+
+    #[test]
+    fn zero_bits_are_refused_by_field() {
+        for (from, to, field) in [
+            ("weight_bits: 6", "weight_bits: 0", "analog.weight_bits"),
+            (
+                "bits: 12,\n            range",
+                "bits: 0,\n            range",
+                "analog.dac.bits",
+            ),
+        ] {
+            let t = text().replace(from, to);
+            assert_ne!(t, text());
+            let e = load_text(&t).unwrap_err().to_string();
+            assert!(e.contains(field), "{e}");
+        }
+    }
+
+    #[test]
+    fn a_number_without_source_is_refused() {
+        let t = text().replace("\"analog.hold_time_s\"", "\"analog.hold_time\"");
+        let e = load_text(&t).unwrap_err().to_string();
+        assert!(e.contains("analog.hold_time_s"), "{e}");
+    }
+
+    #[test]
+    fn small_dac_range_warns_and_counts_the_clipped_fraction() {
+        let mut chip = etann();
+        spec_mut(&mut chip).dac.range = 0.05;
+        let d = deployment(ObjectKind::Planar, 1);
+        let imp = build_board(spec(&chip), &chip, None, &d).unwrap();
+        assert!(
+            imp.info()
+                .notes
+                .iter()
+                .any(|n| n.contains("DAC range") && n.contains("clipped")),
+            "{:?}",
+            imp.info().notes
+        );
+        let a = studies::accuracy_loss(&chip, &d, &path(ObjectKind::Planar, 60)).unwrap();
+        assert!(
+            a.dac_clipped_fraction > 0.1 && a.dac_clipped_fraction < 1.0,
+            "{}",
+            a.dac_clipped_fraction
+        );
+        assert!(a.out_of_range_events > 0);
+    }
+
+    #[test]
+    fn networks_that_do_not_fit_are_refused_with_a_reason() {
+        let chip = etann();
+        let wide = Network::from_layers(vec![Layer::zeros(3, 70), Layer::zeros(70, 1)]).unwrap();
+        let mut d = deployment(ObjectKind::Planar, 1);
+        d.network = wide;
+        let e = build(&chip, None, &d).err().expect("refused").to_string();
+        assert!(e.contains("70 units") && e.contains("64 neurons"), "{e}");
+
+        let deep = Network::zeros(&[3, 40, 40, 1]).unwrap();
+        let mut d2 = deployment(ObjectKind::Planar, 1);
+        // 30 + 30 + 30 + 1 columns: more than one chip has.
+        d2.network = Network::zeros(&[3, 30, 30, 30, 30, 1]).unwrap();
+        let e = build(&chip, None, &d2).err().expect("refused").to_string();
+        assert!(
+            e.contains("needs 91 neuron columns") && e.contains("has 64"),
+            "{e}"
+        );
+        // 3-40-40-1 takes 41 columns: one network per chip, 9 chips > 8 allowed.
+        d2.network = deep;
+        let e = build(&chip, None, &d2).err().expect("refused").to_string();
+        assert!(e.contains("need 9 chips") && e.contains("at most 8"), "{e}");
+    }
+
+    #[test]
+    fn missing_host_is_refused() {
+        let mut chip = etann();
+        chip.host = None;
+        let e = build(&chip, None, &deployment(ObjectKind::Planar, 1))
+            .err()
+            .expect("refused")
+            .to_string();
+        assert!(e.contains("host"), "{e}");
+    }
+
+    #[test]
+    fn studies_refuse_bad_arguments() {
+        let chip = etann();
+        let d = deployment(ObjectKind::Planar, 1);
+        let p = path(ObjectKind::Planar, 30);
+        assert!(studies::monte_carlo(&chip, &d, &p, 0).is_err());
+        assert!(studies::monte_carlo(&chip, &d, &p[..3], 2).is_err());
+        assert!(studies::drift_study(&chip, &d, &p, &[-1.0], 1.0, 2).is_err());
+        assert!(studies::drift_study(&chip, &d, &p, &[1.0], -1.0, 2).is_err());
+        let bad_kind = path(ObjectKind::Spatial, 30);
+        assert!(studies::accuracy_loss(&chip, &d, &bad_kind).is_err());
+    }
+}
+
+#[test]
+#[ignore = "prints the measured figures of the report (run with --ignored --nocapture)"]
+fn print_figures() {
+    let chip = etann();
+    let d = deployment(ObjectKind::Planar, 1);
+    println!(
+        "{}",
+        studies::error_budget(&chip, &d).unwrap().to_markdown()
+    );
+}

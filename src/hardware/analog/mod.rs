@@ -1,35 +1,282 @@
-//! The ETANN-like analog neural array model (being built: see its issue).
+//! The ETANN-like analog neural array (Intel 80170NX): the part's parameters
+//! as the chip file gives them ([`AnalogArraySpec`]), the placement of the
+//! networks on neurons and synapse arrays ([`mapping`]), one emulated chip
+//! instance with its fixed-pattern effects, drift and read noise
+//! ([`circuit`]), the board with its DACs and ADCs that runs every module of
+//! a step ([`board`]), and the studies users ask for: accuracy loss over
+//! chip instances, over age, and after chip-in-the-loop retraining
+//! ([`studies`]).
+//!
+//! Units: inside the array everything is in normalised volts (signed inputs
+//! in `+-input_range`, unipolar neuron outputs in `output_low..output_high`,
+//! weights in `+-weight_max`); the network's own units (bipolar activations
+//! in -1..1) appear only at the DAC and ADC, and in the affine maps that the
+//! mapping folds into the next layer's weights and biases (see `docs/etann.md`).
+
+pub mod board;
+pub mod circuit;
+pub mod mapping;
+pub mod studies;
 
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
 use super::Implementation;
-use super::chip_file::ChipFile;
+use super::chip_file::{ChipFile, check};
 use super::planner::Deployment;
 use crate::{Error, Result};
+
+pub use board::{EtannBoard, build_board};
+pub use circuit::{ChipInstance, FixedPattern};
+pub use mapping::{Mapping, plan};
+pub use studies::{
+    AccuracyLoss, DriftReport, MonteCarloReport, RetrainReport, RetrainSettings, accuracy_loss,
+    drift_study, modulated_circle, monte_carlo, retrain,
+};
+
+/// How the programmed weights move with the time since programming.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum DriftLaw {
+    /// Shift proportional to the age.
+    Linear,
+    /// Shift proportional to the square root of the age (a random walk of
+    /// trapped charge).
+    SquareRoot,
+}
+
+/// Weight drift with age: a systematic loss of stored charge (every weight
+/// shrinks towards zero) plus a random per-synapse shift.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DriftSpec {
+    /// Shape of the shift over time.
+    pub law: DriftLaw,
+    /// Relative shrink of every weight after one year (0.005 = 0.5 %).
+    pub decay_per_year: f64,
+    /// Standard deviation of the random shift after one year, as a fraction
+    /// of the weight full scale `weight_max`.
+    pub random_sigma_per_year: f64,
+}
+
+/// The board's digital-to-analog converters driving the chip's inputs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DacSpec {
+    /// Resolution (signed, symmetric: `2^(bits-1) - 1` levels per side).
+    pub bits: u32,
+    /// The conditioned network input (already divided by `rho`) that maps to
+    /// the DAC's full scale, i.e. to `+-input_range` volts on the chip;
+    /// larger inputs are clipped and counted.
+    pub range: f64,
+    /// Converters working in parallel per chip.
+    pub channels: u32,
+    /// Settling time of one conversion, seconds.
+    pub conversion_time_s: f64,
+}
+
+/// The board's analog-to-digital converters reading the chip's outputs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AdcSpec {
+    /// Resolution (`2^bits - 1` steps over `low..high`).
+    pub bits: u32,
+    /// Lowest voltage converted (normalised volts); lower ones are clipped.
+    pub low: f64,
+    /// Highest voltage converted; higher ones are clipped.
+    pub high: f64,
+    /// Converters working in parallel per chip.
+    pub channels: u32,
+    /// Time of one conversion (sample and hold included), seconds.
+    pub conversion_time_s: f64,
+}
 
 /// Parameters of the part, as the chip file gives them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct AnalogArraySpec {}
+pub struct AnalogArraySpec {
+    /// Neurons (columns of each array), 64 on the 80170NX.
+    pub neurons: u32,
+    /// Signal rows of each array: external inputs of the input array, neuron
+    /// feedback of the feedback array (64 each).
+    pub signal_rows: u32,
+    /// Bias rows of each array (16 per neuron per array).
+    pub bias_rows: u32,
+    /// Effective weight resolution, signed (`2^(bits-1) - 1` levels per side).
+    pub weight_bits: u32,
+    /// Largest weight magnitude, normalised.
+    pub weight_max: f64,
+    /// Voltage that drives every bias row, normalised.
+    pub bias_input: f64,
+    /// Signed input range of the array, `+-input_range` normalised volts.
+    pub input_range: f64,
+    /// Neuron output at the bottom of the sigmoid, normalised volts.
+    pub output_low: f64,
+    /// Neuron output at the top of the sigmoid.
+    pub output_high: f64,
+    /// Slope of the sigmoid set by VGAIN: the neuron output is
+    /// `low + (high - low) / (1 + exp(-gain * s))` for the summed input `s`.
+    pub sigmoid_gain: f64,
+    /// Standard deviation of the weight programming error, in weight LSBs,
+    /// fixed per synapse of a chip instance.
+    pub programming_error_sigma_lsb: f64,
+    /// Standard deviation of each synapse's read noise, in weight LSBs per
+    /// unit input, drawn anew at every evaluation.
+    pub read_noise_sigma_lsb: f64,
+    /// Relative standard deviation of each neuron's sigmoid gain, fixed per
+    /// chip instance.
+    pub neuron_gain_sigma: f64,
+    /// Standard deviation of each neuron's output offset, as a fraction of
+    /// the output range, fixed per chip instance.
+    pub neuron_offset_sigma: f64,
+    /// Weight drift with age (boxed, as the converters, to keep
+    /// [`crate::hardware::Part`]'s variants of similar size).
+    pub drift: Box<DriftSpec>,
+    /// One analog settle of an array (a layer), seconds.
+    pub layer_time_s: f64,
+    /// Switching the neuron outputs into the sample-and-hold buffers that
+    /// feed the feedback array, seconds per phase change.
+    pub hold_time_s: f64,
+    /// Writing and verifying one synapse's weight, seconds (programming
+    /// time, reported, not part of a step).
+    pub weight_write_time_s: f64,
+    /// Input converters.
+    pub dac: Box<DacSpec>,
+    /// Output converters.
+    pub adc: Box<AdcSpec>,
+    /// Host cycles to write one DAC code or read one ADC result over the
+    /// board's bus.
+    pub host_io_cycles_per_word: u32,
+}
 
 impl AnalogArraySpec {
     /// Checks every field; `prefix` is the field path of the part.
-    pub fn validate(&self, _source: &str, _prefix: &str) -> Result<()> {
+    pub fn validate(&self, source: &str, prefix: &str) -> Result<()> {
+        let p = |f: &str| format!("{prefix}.{f}");
+        check::int_in(source, &p("neurons"), self.neurons as u64, 1, 4096)?;
+        check::int_in(source, &p("signal_rows"), self.signal_rows as u64, 1, 4096)?;
+        check::int_in(source, &p("bias_rows"), self.bias_rows as u64, 1, 4096)?;
+        // 2 bits is the least a signed symmetric quantiser can have (one
+        // level per side); 52 keeps the step above f64 resolution, which the
+        // "ideal" settings of the tests use.
+        check::int_in(source, &p("weight_bits"), self.weight_bits as u64, 2, 52)?;
+        check::positive(source, &p("weight_max"), self.weight_max)?;
+        check::positive(source, &p("bias_input"), self.bias_input)?;
+        check::positive(source, &p("input_range"), self.input_range)?;
+        check::float_in(source, &p("output_low"), self.output_low, -1e3, 1e3)?;
+        check::float_in(source, &p("output_high"), self.output_high, -1e3, 1e3)?;
+        if self.output_high <= self.output_low {
+            return Err(Error::invalid(
+                source,
+                p("output_high"),
+                format!(
+                    "{} must be above output_low {}",
+                    self.output_high, self.output_low
+                ),
+            ));
+        }
+        check::positive(source, &p("sigmoid_gain"), self.sigmoid_gain)?;
+        for (f, v) in [
+            (
+                "programming_error_sigma_lsb",
+                self.programming_error_sigma_lsb,
+            ),
+            ("read_noise_sigma_lsb", self.read_noise_sigma_lsb),
+            ("neuron_gain_sigma", self.neuron_gain_sigma),
+            ("neuron_offset_sigma", self.neuron_offset_sigma),
+            ("drift.decay_per_year", self.drift.decay_per_year),
+            (
+                "drift.random_sigma_per_year",
+                self.drift.random_sigma_per_year,
+            ),
+            ("hold_time_s", self.hold_time_s),
+        ] {
+            check::non_negative(source, &p(f), v)?;
+        }
+        check::float_in(
+            source,
+            &p("neuron_gain_sigma"),
+            self.neuron_gain_sigma,
+            0.0,
+            0.5,
+        )?;
+        check::positive(source, &p("layer_time_s"), self.layer_time_s)?;
+        check::positive(source, &p("weight_write_time_s"), self.weight_write_time_s)?;
+        check::int_in(source, &p("dac.bits"), self.dac.bits as u64, 2, 52)?;
+        check::positive(source, &p("dac.range"), self.dac.range)?;
+        check::int_in(
+            source,
+            &p("dac.channels"),
+            self.dac.channels as u64,
+            1,
+            4096,
+        )?;
+        check::positive(
+            source,
+            &p("dac.conversion_time_s"),
+            self.dac.conversion_time_s,
+        )?;
+        check::int_in(source, &p("adc.bits"), self.adc.bits as u64, 1, 52)?;
+        check::float_in(source, &p("adc.low"), self.adc.low, -1e3, 1e3)?;
+        check::float_in(source, &p("adc.high"), self.adc.high, -1e3, 1e3)?;
+        if self.adc.high <= self.adc.low {
+            return Err(Error::invalid(
+                source,
+                p("adc.high"),
+                format!("{} must be above adc.low {}", self.adc.high, self.adc.low),
+            ));
+        }
+        check::int_in(
+            source,
+            &p("adc.channels"),
+            self.adc.channels as u64,
+            1,
+            4096,
+        )?;
+        check::positive(
+            source,
+            &p("adc.conversion_time_s"),
+            self.adc.conversion_time_s,
+        )?;
+        check::int_in(
+            source,
+            &p("host_io_cycles_per_word"),
+            self.host_io_cycles_per_word as u64,
+            0,
+            1_000_000,
+        )?;
         Ok(())
+    }
+
+    /// One weight LSB, normalised: `weight_max / (2^(bits-1) - 1)`.
+    pub fn weight_lsb(&self) -> f64 {
+        self.weight_max / levels_per_side(self.weight_bits)
+    }
+
+    /// One DAC step in network input units.
+    pub fn dac_step(&self) -> f64 {
+        self.dac.range / levels_per_side(self.dac.bits)
+    }
+
+    /// One ADC step in normalised volts.
+    pub fn adc_step(&self) -> f64 {
+        (self.adc.high - self.adc.low) / ((2f64).powi(self.adc.bits as i32) - 1.0)
     }
 }
 
-/// Builds the implementation.
+/// `2^(bits-1) - 1`: the levels on each side of zero of a symmetric signed
+/// quantiser.
+pub(crate) fn levels_per_side(bits: u32) -> f64 {
+    (2f64).powi(bits as i32 - 1) - 1.0
+}
+
+/// Builds the implementation: the board of as many chips as the mapping
+/// needs, with the chip file's host doing the conditioning.
 pub fn build(
-    _spec: &AnalogArraySpec,
+    spec: &AnalogArraySpec,
     chip: &ChipFile,
-    _path: Option<&Path>,
-    _deployment: &Deployment,
+    path: Option<&Path>,
+    deployment: &Deployment,
 ) -> Result<Box<dyn Implementation>> {
-    Err(Error::Unsupported(format!(
-        "{}: the ETANN-like analog neural array model is not implemented in this build",
-        chip.name
-    )))
+    Ok(Box::new(build_board(spec, chip, path, deployment)?))
 }

@@ -1,0 +1,383 @@
+//! The board: the chips of a [`Mapping`] with their DACs and ADCs, as a
+//! [`NeuralAccelerator`] that the host adapter turns into an
+//! [`Implementation`](crate::hardware::Implementation).
+//!
+//! Timing of one step (every chip works in parallel, all in lockstep, so a
+//! stage lasts as long as on the busiest chip):
+//! ```text
+//! dac load   host writes every DAC code over the bus   words x host_io_cycles_per_word
+//! dac        conversions, dac.channels at a time        ceil(inputs/chip / channels) x conversion_time
+//! layer 1    input array settles                        layer_time
+//! hold 1     outputs into the sample-and-hold buffers   hold_time
+//! layer 2    feedback array settles                     layer_time
+//! ...        (one hold and one feedback settle per further layer)
+//! adc        conversions, adc.channels at a time        ceil(outputs/chip / channels) x conversion_time
+//! adc read   host reads every result over the bus       words x host_io_cycles_per_word
+//! ```
+//! The host's conditioning stages come before and after (see
+//! [`crate::hardware::host`]).
+
+use std::path::Path;
+
+use super::AnalogArraySpec;
+use super::circuit::ChipInstance;
+use super::mapping::{Mapping, plan};
+use crate::hardware::chip_file::ChipFile;
+use crate::hardware::cost::{Counters, Stage, StepCost};
+use crate::hardware::host::{HostSpec, Hosted, NeuralAccelerator};
+use crate::hardware::planner::Deployment;
+use crate::hardware::{ImplementationInfo, ImplementationKind, Tolerance};
+use crate::net::{Network, TrainingSet};
+use crate::{Error, Result};
+
+/// The chips of a deployment on their board.
+#[derive(Clone, Debug)]
+pub struct EtannBoard {
+    info: ImplementationInfo,
+    mapping: Mapping,
+    instance: ChipInstance,
+    stages: Vec<Stage>,
+    counters: Counters,
+}
+
+/// The stages of one step for `mapping` on `spec` with `host` moving the
+/// words (see the module documentation).
+pub fn step_stages(spec: &AnalogArraySpec, mapping: &Mapping, host: &HostSpec) -> Vec<Stage> {
+    let inputs: usize = mapping.input_rows_used.iter().sum();
+    let outputs: usize = mapping.outputs_read.iter().sum();
+    let max_in = mapping.input_rows_used.iter().copied().max().unwrap_or(0);
+    let max_out = mapping.outputs_read.iter().copied().max().unwrap_or(0);
+    let io = spec.host_io_cycles_per_word as u64;
+    let mut stages = vec![
+        Stage::from_cycles("dac load", "host", io * inputs as u64, host.clock_hz),
+        Stage::from_seconds(
+            "dac",
+            "board",
+            max_in.div_ceil(spec.dac.channels as usize) as f64 * spec.dac.conversion_time_s,
+            0,
+        ),
+    ];
+    for phase in 1..=mapping.phases {
+        if phase > 1 {
+            stages.push(Stage::from_seconds(
+                format!("hold {}", phase - 1),
+                "etann",
+                spec.hold_time_s,
+                0,
+            ));
+        }
+        stages.push(Stage::from_seconds(
+            format!("layer {phase}"),
+            "etann",
+            spec.layer_time_s,
+            0,
+        ));
+    }
+    stages.push(Stage::from_seconds(
+        "adc",
+        "board",
+        max_out.div_ceil(spec.adc.channels as usize) as f64 * spec.adc.conversion_time_s,
+        0,
+    ));
+    stages.push(Stage::from_cycles(
+        "adc read",
+        "host",
+        io * outputs as u64,
+        host.clock_hz,
+    ));
+    stages
+}
+
+/// The tolerance the model declares against the f64 reference on
+/// noise-free scenarios, from the chip file's precision and non-idealities.
+///
+/// The network's output error is estimated on the paper's 333 training
+/// inputs for this instance (quantisation, mismatch, read noise: the worst
+/// over three noise draws, then doubled); a position error is that output
+/// error times `rho`, and the conformance scenarios span at least `8 rho`
+/// (the training set's +-0.8 normalised displacement is 18 degrees, a
+/// scenario moves through many of them). So the declared RMS is
+/// `2 * rms_err * rho / (8 rho)` in %, the maximum `2 * max_err / 8` in %,
+/// with floors of 1e-6 % for the ideal settings.
+fn declared_tolerance(instance: &mut ChipInstance, network: &Network) -> Tolerance {
+    let set = TrainingSet::paper();
+    let (mut sum_sq, mut max, mut n) = (0.0f64, 0.0f64, 0usize);
+    for draw in 0..3u64 {
+        instance.reseed_noise(0x7E57 + draw);
+        for p in &set.patterns {
+            let e = (instance.forward(0, p.inputs, None) - network.forward(p.inputs)).abs();
+            sum_sq += e * e;
+            max = max.max(e);
+            n += 1;
+        }
+    }
+    instance.reset_noise();
+    instance.reset_counters();
+    let rms = (sum_sq / n as f64).sqrt();
+    const MIN_RANGE_IN_RHO: f64 = 8.0;
+    Tolerance {
+        position_rms_pct: (2.0 * rms / MIN_RANGE_IN_RHO * 100.0).max(1e-6),
+        position_max_pct: (2.0 * max / MIN_RANGE_IN_RHO * 100.0).max(1e-6),
+        exact: false,
+    }
+}
+
+impl EtannBoard {
+    /// Plans, draws the instance of `seed` and programs `network` for
+    /// `modules` modules.
+    pub fn new(
+        spec: &AnalogArraySpec,
+        chip: &ChipFile,
+        path: Option<&Path>,
+        network: &Network,
+        modules: usize,
+        seed: u64,
+        host: &HostSpec,
+    ) -> Result<Self> {
+        let mapping = plan(&network.shape(), modules, spec, chip.parts)?;
+        let mut instance = ChipInstance::new(spec, network, &mapping, seed)?;
+        let tolerance = declared_tolerance(&mut instance, network);
+        let mut notes = vec![mapping.summary()];
+        let synapses = network
+            .layers()
+            .iter()
+            .map(|l| l.inputs() * l.outputs())
+            .sum::<usize>()
+            * modules;
+        notes.push(format!(
+            "programming {synapses} signal synapses takes {:.3} s at {} s per write/verify (not part of a step)",
+            synapses as f64 * spec.weight_write_time_s,
+            spec.weight_write_time_s
+        ));
+        if instance.program_clipped() > 0 {
+            notes.push(format!(
+                "warning: {} weights or biases exceed the array's range (weight_max {}, sigmoid gain {}) and were clipped when programmed",
+                instance.program_clipped(),
+                spec.weight_max,
+                spec.sigmoid_gain
+            ));
+        }
+        let trained_range = TrainingSet::paper()
+            .patterns
+            .iter()
+            .flat_map(|p| p.inputs)
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        if spec.dac.range < trained_range {
+            notes.push(format!(
+                "warning: the DAC range +-{} is smaller than the +-{trained_range} the network was trained on: larger conditioned inputs are clipped (counted under 'dac'; the studies report the clipped fraction)",
+                spec.dac.range
+            ));
+        }
+        let info = ImplementationInfo {
+            name: chip.name.clone(),
+            chip_file: path.map(Path::to_path_buf),
+            kind: ImplementationKind::AnalogArray,
+            parts: mapping.chips,
+            precision: format!(
+                "analog sums; {}-bit weights (+-{}), {}-bit DAC (+-{}), {}-bit ADC ({}..{}), read noise {} LSB, programming error {} LSB, gain sigma {}, offset sigma {}",
+                spec.weight_bits,
+                spec.weight_max,
+                spec.dac.bits,
+                spec.dac.range,
+                spec.adc.bits,
+                spec.adc.low,
+                spec.adc.high,
+                spec.read_noise_sigma_lsb,
+                spec.programming_error_sigma_lsb,
+                spec.neuron_gain_sigma,
+                spec.neuron_offset_sigma
+            ),
+            tolerance,
+            notes,
+        };
+        let stages = step_stages(spec, &mapping, host);
+        Ok(EtannBoard {
+            info,
+            mapping,
+            instance,
+            stages,
+            counters: Counters::default(),
+        })
+    }
+
+    /// The placement.
+    pub fn mapping(&self) -> &Mapping {
+        &self.mapping
+    }
+
+    /// The emulated chips.
+    pub fn instance(&self) -> &ChipInstance {
+        &self.instance
+    }
+
+    /// Mutable access to the emulated chips (age, re-programming).
+    pub fn instance_mut(&mut self) -> &mut ChipInstance {
+        &mut self.instance
+    }
+
+    /// The fraction of DAC conversions clipped since the last reset.
+    pub fn dac_clipped_fraction(&self) -> f64 {
+        let (n, c) = self.instance.dac_clipping();
+        if n == 0 { 0.0 } else { c as f64 / n as f64 }
+    }
+
+    /// The stages of one step.
+    pub fn stages(&self) -> &[Stage] {
+        &self.stages
+    }
+}
+
+impl NeuralAccelerator for EtannBoard {
+    fn info(&self) -> &ImplementationInfo {
+        &self.info
+    }
+
+    fn evaluate(
+        &mut self,
+        inputs: &[[f64; 3]],
+        outputs: &mut [f64],
+        cost: &mut StepCost,
+    ) -> Result<()> {
+        if inputs.len() != self.instance.modules() || outputs.len() != inputs.len() {
+            return Err(Error::invalid(
+                "analog board",
+                "inputs",
+                format!(
+                    "{} input triplets for {} programmed modules",
+                    inputs.len(),
+                    self.instance.modules()
+                ),
+            ));
+        }
+        for (m, (x, y)) in inputs.iter().zip(outputs.iter_mut()).enumerate() {
+            *y = self.instance.forward(m, *x, None);
+        }
+        for s in &self.stages {
+            cost.push(s.clone());
+        }
+        self.counters = self.instance.counters();
+        Ok(())
+    }
+
+    fn counters(&self) -> &Counters {
+        &self.counters
+    }
+
+    fn reset_counters(&mut self) {
+        self.instance.reset_counters();
+        self.counters = self.instance.counters();
+    }
+}
+
+/// The board for `deployment` with the chip file's host doing the
+/// conditioning; the instance is drawn from `deployment.seed`.
+pub fn build_board(
+    spec: &AnalogArraySpec,
+    chip: &ChipFile,
+    path: Option<&Path>,
+    deployment: &Deployment,
+) -> Result<Hosted<EtannBoard>> {
+    let host = chip.host.clone().ok_or_else(|| {
+        Error::invalid(
+            path.map_or(chip.name.clone(), |p| p.display().to_string()),
+            "host",
+            "the analog array needs a host processor for the conditioning modules: add `host: Some((...))`",
+        )
+    })?;
+    let board = EtannBoard::new(
+        spec,
+        chip,
+        path,
+        &deployment.network,
+        deployment.kind.modules(),
+        deployment.seed,
+        &host,
+    )?;
+    Hosted::new(
+        board,
+        host,
+        deployment.kind,
+        deployment.rho.clone(),
+        deployment.period,
+    )
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::super::{AdcSpec, DacSpec, DriftLaw, DriftSpec};
+    use super::*;
+
+    /// The shipped chip file's numbers, for unit tests.
+    pub(crate) fn spec() -> AnalogArraySpec {
+        AnalogArraySpec {
+            neurons: 64,
+            signal_rows: 64,
+            bias_rows: 16,
+            weight_bits: 6,
+            weight_max: 1.0,
+            bias_input: 1.0,
+            input_range: 1.0,
+            output_low: 0.0,
+            output_high: 1.0,
+            sigmoid_gain: 4.0,
+            programming_error_sigma_lsb: 0.25,
+            read_noise_sigma_lsb: 0.5,
+            neuron_gain_sigma: 0.05,
+            neuron_offset_sigma: 0.01,
+            drift: Box::new(DriftSpec {
+                law: DriftLaw::Linear,
+                decay_per_year: 0.005,
+                random_sigma_per_year: 0.01,
+            }),
+            layer_time_s: 3e-6,
+            hold_time_s: 0.5e-6,
+            weight_write_time_s: 300e-6,
+            dac: Box::new(DacSpec {
+                bits: 12,
+                range: 1.0,
+                channels: 16,
+                conversion_time_s: 1e-6,
+            }),
+            adc: Box::new(AdcSpec {
+                bits: 12,
+                low: 0.0,
+                high: 1.0,
+                channels: 1,
+                conversion_time_s: 10e-6,
+            }),
+            host_io_cycles_per_word: 33,
+        }
+    }
+
+    #[test]
+    fn stages_follow_the_mapping() {
+        let s = spec();
+        let m = plan(
+            &[3, 20, 20, 1],
+            9,
+            &s,
+            crate::hardware::chip_file::Parts::AsNeeded(8),
+        )
+        .unwrap();
+        let host = HostSpec {
+            name: "h".into(),
+            clock_hz: 33e6,
+            add_cycles: 10,
+            mul_cycles: 16,
+            memory_cycles: 4,
+            module_overhead_cycles: 30,
+        };
+        let st = step_stages(&s, &m, &host);
+        let names: Vec<&str> = st.iter().map(|s| s.name.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "dac load", "dac", "layer 1", "hold 1", "layer 2", "hold 2", "layer 3", "adc",
+                "adc read"
+            ]
+        );
+        assert_eq!(m.chips, 3);
+        // 3 outputs per chip through one ADC.
+        assert!((st[7].seconds - 30e-6).abs() < 1e-15);
+    }
+}
