@@ -279,6 +279,41 @@ fn fixed_pattern_draws_over_seeds_match_the_configured_sigmas() {
 }
 
 #[test]
+fn drift_moves_weights_by_the_configured_sigma_per_year() {
+    let chip = etann();
+    let s = spec(&chip);
+    let d = deployment(ObjectKind::Spatial, 77);
+    let mapping = plan(&d.network.shape(), 18, s, chip.parts).unwrap();
+    let mut inst = ChipInstance::new(s, &d.network, &mapping, 77).unwrap();
+    let age = 2.0;
+    let mut shifts = Vec::new();
+    for m in 0..18 {
+        for l in 0..3 {
+            let (a, _) = anticipator::hardware::analog::circuit::input_affine(s, l);
+            let to_chip = a / s.sigmoid_gain;
+            inst.set_age(0.0);
+            let w0 = inst.network_weights(m, l);
+            inst.set_age(age);
+            let w1 = inst.network_weights(m, l);
+            for (x0, x1) in w0.iter().zip(&w1) {
+                // Remove the systematic shrink, keep the random part, in chip units.
+                let random = (x1 - x0 * (1.0 - s.drift.decay_per_year * age)) * to_chip;
+                shifts.push(random);
+            }
+        }
+    }
+    let n = shifts.len() as f64;
+    let mean = shifts.iter().sum::<f64>() / n;
+    let sd = (shifts.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    let expected = s.drift.random_sigma_per_year * age * s.weight_max;
+    assert!(
+        (sd / expected - 1.0).abs() < 0.05,
+        "{sd} vs {expected} over {n} weights"
+    );
+    assert!(mean.abs() < 4.0 * expected / n.sqrt(), "{mean}");
+}
+
+#[test]
 fn same_seed_same_bits_other_seed_other_chip() {
     let chip = etann();
     let run = |seed| {
@@ -324,6 +359,21 @@ fn doubling_layer_time_doubles_the_layer_stages_only() {
 }
 
 #[test]
+fn step_latency_of_both_chip_files() {
+    let paper = ChipFile::load(&chip_path("intel-80170nx-paper-timing.ron"))
+        .unwrap()
+        .chip;
+    let d = deployment(ObjectKind::Planar, 1);
+    let fast = studies::step_latency(&etann(), &d).unwrap();
+    let slow = studies::step_latency(&paper, &d).unwrap();
+    // Three settles of 3 us vs 3 ms, all else equal.
+    let diff = slow.step_seconds - fast.step_seconds;
+    assert!((diff - 3.0 * (3e-3 - 3e-6)).abs() < 1e-12, "{diff}");
+    assert!(fast.step_seconds < 1e-3 && slow.step_seconds > 9e-3);
+    assert!(fast.to_markdown().contains("| layer 3 | etann |"));
+}
+
+#[test]
 fn planar_takes_3_chips_and_spatial_6() {
     let chip = etann();
     for (kind, chips) in [(ObjectKind::Planar, 3), (ObjectKind::Spatial, 6)] {
@@ -351,6 +401,7 @@ mod mapping_properties {
             neurons in 8u32..80,
             rows in 8u32..80,
             max_parts in 1u32..40,
+            exactly in proptest::bool::ANY,
         ) {
             let mut chip = etann();
             let s = spec_mut(&mut chip);
@@ -360,7 +411,8 @@ mod mapping_properties {
             let mut shape = vec![3];
             shape.extend(&hidden);
             shape.push(1);
-            match plan(&shape, modules, &s, Parts::AsNeeded(max_parts)) {
+            let parts = if exactly { Parts::Exactly(max_parts) } else { Parts::AsNeeded(max_parts) };
+            match plan(&shape, modules, &s, parts) {
                 Err(e) => {
                     // Refusals say why.
                     let msg = e.to_string();
@@ -368,6 +420,9 @@ mod mapping_properties {
                 }
                 Ok(m) => {
                     prop_assert!(m.chips <= max_parts as usize);
+                    if exactly {
+                        prop_assert_eq!(m.chips, max_parts as usize);
+                    }
                     prop_assert_eq!(m.modules.len(), modules);
                     prop_assert_eq!(m.phases, shape.len() - 1);
                     let placed = m.placed_weights();
@@ -608,9 +663,38 @@ mod bad_input {
 #[ignore = "prints the measured figures of the report (run with --ignored --nocapture)"]
 fn print_figures() {
     let chip = etann();
+    let paper = ChipFile::load(&chip_path("intel-80170nx-paper-timing.ron"))
+        .unwrap()
+        .chip;
+    // 25 s of the modulated circle at 0.04 s.
+    for kind in [ObjectKind::Planar, ObjectKind::Spatial] {
+        let d = deployment(kind, 1);
+        let p = path(kind, 625);
+        let t = std::time::Instant::now();
+        println!(
+            "{}",
+            studies::error_budget(&chip, &d).unwrap().to_markdown()
+        );
+        for c in [&chip, &paper] {
+            let r = studies::monte_carlo(c, &d, &p, 100).unwrap();
+            println!("{}", r.to_markdown());
+        }
+        let imp = build(&chip, None, &d).unwrap();
+        println!(
+            "declared tolerance {:?}\nnotes {:?}",
+            imp.info().tolerance,
+            imp.info().notes
+        );
+        println!("(host time {:?})", t.elapsed());
+    }
     let d = deployment(ObjectKind::Planar, 1);
-    println!(
-        "{}",
-        studies::error_budget(&chip, &d).unwrap().to_markdown()
-    );
+    let p = path(ObjectKind::Planar, 625);
+    let t = std::time::Instant::now();
+    let fresh = studies::monte_carlo(&chip, &d, &p, 20).unwrap();
+    let budget = 1.5 * fresh.position_rms_pct.worst;
+    let r = studies::drift_study(&chip, &d, &p, &[0.0, 0.1, 1.0, 5.0, 10.0], budget, 20).unwrap();
+    println!("{}\n(host time {:?})", r.to_markdown(), t.elapsed());
+    let t = std::time::Instant::now();
+    let (r, _) = studies::retrain(&chip, &d, &p, &RetrainSettings::default()).unwrap();
+    println!("{}\n(host time {:?})", r.to_markdown(), t.elapsed());
 }

@@ -31,8 +31,9 @@ pub use board::{EtannBoard, build_board};
 pub use circuit::{ChipInstance, FixedPattern};
 pub use mapping::{Mapping, plan};
 pub use studies::{
-    AccuracyLoss, DriftReport, MonteCarloReport, RetrainReport, RetrainSettings, accuracy_loss,
-    drift_study, modulated_circle, monte_carlo, retrain,
+    AccuracyLoss, DriftReport, ErrorBudget, LatencyReport, MonteCarloReport, RetrainReport,
+    RetrainSettings, accuracy_loss, drift_study, error_budget, modulated_circle, monte_carlo,
+    retrain, step_latency,
 };
 
 /// How the programmed weights move with the time since programming.

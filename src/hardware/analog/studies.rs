@@ -915,3 +915,68 @@ pub fn error_budget(chip: &ChipFile, deployment: &Deployment) -> Result<ErrorBud
         effects,
     })
 }
+
+/// What one prediction step costs on a chip file, and how the networks map.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LatencyReport {
+    /// Part name.
+    pub chip: String,
+    /// Planar or spatial.
+    pub kind: ObjectKind,
+    /// Chips used.
+    pub chips_used: usize,
+    /// Array settles per step.
+    pub passes_per_step: usize,
+    /// The mapping in one line.
+    pub mapping: String,
+    /// The stages of one step.
+    pub stages: Vec<Stage>,
+    /// Their sum, seconds.
+    pub step_seconds: f64,
+}
+
+impl LatencyReport {
+    /// The report as Markdown.
+    pub fn to_markdown(&self) -> String {
+        let mut s = format!(
+            "## {}: one {} step\n\n{}.\n\n| stage | unit | cycles | seconds |\n|---|---|---|---|\n",
+            self.chip,
+            self.kind.name(),
+            self.mapping
+        );
+        for st in &self.stages {
+            s += &format!(
+                "| {} | {} | {} | {:.3e} |\n",
+                st.name, st.unit, st.cycles, st.seconds
+            );
+        }
+        s += &format!(
+            "| total | | | {:.3e} ({:.1} us) |\n",
+            self.step_seconds,
+            self.step_seconds * 1e6
+        );
+        s
+    }
+}
+
+/// The modelled cost of one step of `deployment` on `chip` (from the chip
+/// file, not measured on this machine).
+pub fn step_latency(chip: &ChipFile, deployment: &Deployment) -> Result<LatencyReport> {
+    let mut board = board_for(chip, deployment, deployment.seed)?;
+    let kind = deployment.kind;
+    let mut window = Window::new(kind);
+    for s in modulated_circle(kind, crate::predict::WINDOW_LEN, deployment.period) {
+        window.push(&s)?;
+    }
+    let cost = board.predict(&window, &mut Prediction::new(kind.dofs().len()))?;
+    let mapping = board.accelerator().mapping();
+    Ok(LatencyReport {
+        chip: chip.name.clone(),
+        kind,
+        chips_used: mapping.chips,
+        passes_per_step: mapping.phases,
+        mapping: mapping.summary(),
+        step_seconds: cost.seconds(),
+        stages: cost.stages,
+    })
+}
