@@ -485,6 +485,9 @@ fn monte_carlo_reports_mean_p95_worst_over_instances() {
     assert_eq!(r.chips_used, 3);
     assert_eq!(r.passes_per_step, 3);
     assert!(r.to_markdown().contains("| RMS |"));
+    let json = serde_json::to_string(&r).unwrap();
+    assert!(json.contains("\"position_rms_pct\""));
+    assert!(r.instances[0].to_markdown().contains("% RMS"));
 }
 
 #[test]
@@ -505,6 +508,11 @@ fn drift_grows_with_age_and_gives_a_reprogramming_interval() {
         .expect("crosses within 100 years");
     assert!(interval > 0.0 && interval < 100.0, "{interval}");
     assert!(r.to_markdown().contains("Reprogram every"));
+    assert!(
+        serde_json::to_string(&r)
+            .unwrap()
+            .contains("reprogramming_interval_years")
+    );
 }
 
 #[test]
@@ -525,6 +533,7 @@ fn retraining_through_the_chip_improves_held_out_instances() {
         "{}",
         r.to_markdown()
     );
+    assert!(serde_json::to_string(&r).unwrap().contains("\"after\""));
     let (r2, _) = studies::retrain(&chip, &d, &p, &settings).unwrap();
     assert_eq!(r, r2, "seeded and deterministic");
 }
@@ -608,6 +617,7 @@ mod bad_input {
             a.dac_clipped_fraction
         );
         assert!(a.out_of_range_events > 0);
+        assert!(a.to_markdown().contains("DAC conversions clipped"));
     }
 
     #[test]

@@ -108,6 +108,30 @@ pub struct AccuracyLoss {
     pub out_of_range_events: u64,
 }
 
+impl AccuracyLoss {
+    /// The figures as Markdown.
+    pub fn to_markdown(&self) -> String {
+        let mut s = format!(
+            "Instance {}: {} steps, position loss vs f64 {:.4} % RMS (worst DOF), {:.4} % max of the range; per DOF RMS {:?} %.\n",
+            self.seed,
+            self.steps,
+            self.position_rms_pct,
+            self.position_max_pct,
+            self.per_dof_rms_pct
+                .iter()
+                .map(|x| (x * 1e4).round() / 1e4)
+                .collect::<Vec<_>>()
+        );
+        if self.dac_clipped_fraction > 0.0 {
+            s += &format!(
+                "Warning: {:.2} % of DAC conversions clipped (conditioned inputs past the DAC range).\n",
+                self.dac_clipped_fraction * 100.0
+            );
+        }
+        s
+    }
+}
+
 /// A path prepared for repeated measurement: its windows and the float
 /// predictor's predictions on them.
 struct PreparedPath {
