@@ -332,6 +332,7 @@ pub(crate) mod tests {
             layer_time_s: 3e-6,
             hold_time_s: 0.5e-6,
             weight_write_time_s: 300e-6,
+            write_endurance_cycles: 10_000,
             dac: Box::new(DacSpec {
                 bits: 12,
                 range: 1.0,

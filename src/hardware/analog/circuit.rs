@@ -172,11 +172,6 @@ struct CircuitLayer {
     bias: Vec<f64>,
     gain: Vec<f64>,
     offset: Vec<f64>,
-    /// Placement, kept for re-programming.
-    chip: usize,
-    array: ArrayKind,
-    columns: Vec<usize>,
-    rows: Vec<usize>,
 }
 
 /// Out-of-range events, counted without string look-ups in the hot loop.
@@ -314,10 +309,6 @@ impl ChipInstance {
                     bias: Vec::new(),
                     gain,
                     offset,
-                    chip: p.chip,
-                    array: pl.array,
-                    columns: pl.columns.clone(),
-                    rows: pl.rows.clone(),
                 });
             }
             modules.push(layers);

@@ -141,6 +141,10 @@ pub struct AnalogArraySpec {
     /// Writing and verifying one synapse's weight, seconds (programming
     /// time, reported, not part of a step).
     pub weight_write_time_s: f64,
+    /// Write cycles a synapse survives (chip-in-the-loop training wears the
+    /// floating gates; the retraining report compares its re-programmings
+    /// with this).
+    pub write_endurance_cycles: u64,
     /// Input converters.
     pub dac: Box<DacSpec>,
     /// Output converters.
@@ -203,6 +207,13 @@ impl AnalogArraySpec {
         )?;
         check::positive(source, &p("layer_time_s"), self.layer_time_s)?;
         check::positive(source, &p("weight_write_time_s"), self.weight_write_time_s)?;
+        check::int_in(
+            source,
+            &p("write_endurance_cycles"),
+            self.write_endurance_cycles,
+            1,
+            u64::MAX,
+        )?;
         check::int_in(source, &p("dac.bits"), self.dac.bits as u64, 2, 52)?;
         check::positive(source, &p("dac.range"), self.dac.range)?;
         check::int_in(

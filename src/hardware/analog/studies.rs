@@ -608,8 +608,10 @@ pub struct RetrainReport {
     pub before: HeldOut,
     /// The retrained network on the same held-out instances.
     pub after: HeldOut,
-    /// Times every tuning chip was re-programmed (write endurance).
+    /// Times every tuning chip was re-programmed.
     pub reprogrammings: usize,
+    /// Those re-programmings as a share of the chip file's write endurance, %.
+    pub endurance_used_pct: f64,
 }
 
 impl RetrainReport {
@@ -617,13 +619,14 @@ impl RetrainReport {
     pub fn to_markdown(&self) -> String {
         let s = &self.settings;
         let mut m = format!(
-            "## {}: chip-in-the-loop retraining\n\nTuned through {} instances for {} epochs (batch {}, learning rate {}, {} re-programmings per chip); measured on {} other instances. The f64 network's RMS training error is {:.5}.\n\n| held-out instances | training RMS mean | p95 | worst | path RMS loss % mean | p95 | worst |\n|---|---|---|---|---|---|---|\n",
+            "## {}: chip-in-the-loop retraining\n\nTuned through {} instances for {} epochs (batch {}, learning rate {}, {} re-programmings per chip, {:.1} % of the write endurance); measured on {} other instances. The f64 network's RMS training error is {:.5}.\n\n| held-out instances | training RMS mean | p95 | worst | path RMS loss % mean | p95 | worst |\n|---|---|---|---|---|---|---|\n",
             self.chip,
             s.tuning_chips,
             s.epochs,
             s.batch,
             s.learning_rate,
             self.reprogrammings,
+            self.endurance_used_pct,
             s.held_out_chips,
             self.float_training_rms
         );
@@ -817,6 +820,7 @@ pub fn retrain(
             before,
             after,
             reprogrammings,
+            endurance_used_pct: 100.0 * reprogrammings as f64 / spec.write_endurance_cycles as f64,
         },
         net,
     ))
