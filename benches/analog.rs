@@ -36,7 +36,7 @@ fn bench(c: &mut Criterion) {
     });
     let path = studies::modulated_circle(ObjectKind::Planar, 256, 0.04);
     c.bench_function("analog monte carlo, 1 instance x 250 steps", |b| {
-        b.iter(|| studies::monte_carlo(&chip, &d, black_box(&path), 1).expect("runs"))
+        b.iter(|| studies::monte_carlo(&chip, &d, black_box(&path), None, 1).expect("runs"))
     });
 }
 

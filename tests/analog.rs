@@ -318,7 +318,7 @@ fn same_seed_same_bits_other_seed_other_chip() {
     let chip = etann();
     let run = |seed| {
         let d = deployment(ObjectKind::Planar, seed);
-        studies::accuracy_loss(&chip, &d, &path(ObjectKind::Planar, 60)).unwrap()
+        studies::accuracy_loss(&chip, &d, &path(ObjectKind::Planar, 60), None).unwrap()
     };
     let (a, b, c) = (run(5), run(5), run(6));
     assert_eq!(a, b);
@@ -476,7 +476,7 @@ mod mapping_properties {
 fn monte_carlo_reports_mean_p95_worst_over_instances() {
     let chip = etann();
     let d = deployment(ObjectKind::Planar, 42);
-    let r = studies::monte_carlo(&chip, &d, &path(ObjectKind::Planar, 80), 12).unwrap();
+    let r = studies::monte_carlo(&chip, &d, &path(ObjectKind::Planar, 80), None, 12).unwrap();
     assert_eq!(r.instances.len(), 12);
     let seeds: std::collections::BTreeSet<u64> = r.instances.iter().map(|a| a.seed).collect();
     assert_eq!(seeds.len(), 12, "each instance from its own seed");
@@ -484,7 +484,7 @@ fn monte_carlo_reports_mean_p95_worst_over_instances() {
     assert!(rms.mean > 0.0 && rms.mean <= rms.p95 && rms.p95 <= rms.worst);
     assert_eq!(r.chips_used, 3);
     assert_eq!(r.passes_per_step, 3);
-    assert!(r.to_markdown().contains("| RMS |"));
+    assert!(r.to_markdown().contains("| RMS (worst DOF) |"));
     let json = serde_json::to_string(&r).unwrap();
     assert!(json.contains("\"position_rms_pct\""));
     assert!(r.instances[0].to_markdown().contains("% RMS"));
@@ -495,12 +495,12 @@ fn drift_grows_with_age_and_gives_a_reprogramming_interval() {
     let chip = etann();
     let d = deployment(ObjectKind::Planar, 9);
     let p = path(ObjectKind::Planar, 60);
-    let fresh = studies::monte_carlo(&chip, &d, &p, 3)
+    let fresh = studies::monte_carlo(&chip, &d, &p, None, 3)
         .unwrap()
         .position_rms_pct
         .worst;
     let budget = 2.0 * fresh;
-    let r = studies::drift_study(&chip, &d, &p, &[0.0, 1.0, 10.0], budget, 3).unwrap();
+    let r = studies::drift_study(&chip, &d, &p, None, &[0.0, 1.0, 10.0], budget, 3).unwrap();
     let w: Vec<f64> = r.points.iter().map(|x| x.position_rms_pct.worst).collect();
     assert!(w[2] > w[0], "{w:?}");
     let interval = r
@@ -527,15 +527,31 @@ fn retraining_through_the_chip_improves_held_out_instances() {
         ..RetrainSettings::default()
     };
     let p = path(ObjectKind::Planar, 40);
-    let (r, _net) = studies::retrain(&chip, &d, &p, &settings).unwrap();
+    let (r, _net) = studies::retrain(&chip, &d, &p, None, &settings).unwrap();
     assert!(
         r.after.training_rms.mean < 0.85 * r.before.training_rms.mean,
         "{}",
         r.to_markdown()
     );
     assert!(serde_json::to_string(&r).unwrap().contains("\"after\""));
-    let (r2, _) = studies::retrain(&chip, &d, &p, &settings).unwrap();
+    let (r2, _) = studies::retrain(&chip, &d, &p, None, &settings).unwrap();
     assert_eq!(r, r2, "seeded and deterministic");
+}
+
+#[test]
+fn working_range_sets_the_percentages() {
+    let chip = etann();
+    let d = deployment(ObjectKind::Planar, 4);
+    let p = path(ObjectKind::Planar, 60);
+    let span = studies::accuracy_loss(&chip, &d, &p, None).unwrap();
+    let wide = studies::accuracy_loss(&chip, &d, &p, Some(&[4000.0, 4000.0, 3600.0])).unwrap();
+    let narrow = studies::accuracy_loss(&chip, &d, &p, Some(&[400.0, 400.0, 360.0])).unwrap();
+    assert!((narrow.position_max_pct / wide.position_max_pct - 10.0).abs() < 1e-9);
+    assert!(
+        span.position_rms_pct > narrow.position_rms_pct,
+        "a 2.4 s path spans less than the working range"
+    );
+    assert!(narrow.position_rms_pooled_pct <= narrow.position_rms_pct);
 }
 
 #[test]
@@ -610,7 +626,7 @@ mod bad_input {
             "{:?}",
             imp.info().notes
         );
-        let a = studies::accuracy_loss(&chip, &d, &path(ObjectKind::Planar, 60)).unwrap();
+        let a = studies::accuracy_loss(&chip, &d, &path(ObjectKind::Planar, 60), None).unwrap();
         assert!(
             a.dac_clipped_fraction > 0.1 && a.dac_clipped_fraction < 1.0,
             "{}",
@@ -660,12 +676,14 @@ mod bad_input {
         let chip = etann();
         let d = deployment(ObjectKind::Planar, 1);
         let p = path(ObjectKind::Planar, 30);
-        assert!(studies::monte_carlo(&chip, &d, &p, 0).is_err());
-        assert!(studies::monte_carlo(&chip, &d, &p[..3], 2).is_err());
-        assert!(studies::drift_study(&chip, &d, &p, &[-1.0], 1.0, 2).is_err());
-        assert!(studies::drift_study(&chip, &d, &p, &[1.0], -1.0, 2).is_err());
+        assert!(studies::monte_carlo(&chip, &d, &p, None, 0).is_err());
+        assert!(studies::monte_carlo(&chip, &d, &p[..3], None, 2).is_err());
+        assert!(studies::drift_study(&chip, &d, &p, None, &[-1.0], 1.0, 2).is_err());
+        assert!(studies::drift_study(&chip, &d, &p, None, &[1.0], -1.0, 2).is_err());
         let bad_kind = path(ObjectKind::Spatial, 30);
-        assert!(studies::accuracy_loss(&chip, &d, &bad_kind).is_err());
+        assert!(studies::accuracy_loss(&chip, &d, &bad_kind, None).is_err());
+        assert!(studies::accuracy_loss(&chip, &d, &p, Some(&[400.0, 400.0])).is_err());
+        assert!(studies::accuracy_loss(&chip, &d, &p, Some(&[400.0, 0.0, 360.0])).is_err());
     }
 }
 
@@ -686,7 +704,7 @@ fn print_figures() {
             studies::error_budget(&chip, &d).unwrap().to_markdown()
         );
         for c in [&chip, &paper] {
-            let r = studies::monte_carlo(c, &d, &p, 100).unwrap();
+            let r = studies::monte_carlo(c, &d, &p, None, 100).unwrap();
             println!("{}", r.to_markdown());
         }
         let imp = build(&chip, None, &d).unwrap();
@@ -700,11 +718,12 @@ fn print_figures() {
     let d = deployment(ObjectKind::Planar, 1);
     let p = path(ObjectKind::Planar, 625);
     let t = std::time::Instant::now();
-    let fresh = studies::monte_carlo(&chip, &d, &p, 20).unwrap();
+    let fresh = studies::monte_carlo(&chip, &d, &p, None, 20).unwrap();
     let budget = 1.5 * fresh.position_rms_pct.worst;
-    let r = studies::drift_study(&chip, &d, &p, &[0.0, 0.1, 1.0, 5.0, 10.0], budget, 20).unwrap();
+    let r =
+        studies::drift_study(&chip, &d, &p, None, &[0.0, 0.1, 1.0, 5.0, 10.0], budget, 20).unwrap();
     println!("{}\n(host time {:?})", r.to_markdown(), t.elapsed());
     let t = std::time::Instant::now();
-    let (r, _) = studies::retrain(&chip, &d, &p, &RetrainSettings::default()).unwrap();
+    let (r, _) = studies::retrain(&chip, &d, &p, None, &RetrainSettings::default()).unwrap();
     println!("{}\n(host time {:?})", r.to_markdown(), t.elapsed());
 }

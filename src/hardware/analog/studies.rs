@@ -6,10 +6,12 @@
 //!
 //! Accuracy loss is measured against the f64 predictor with the same
 //! network on the same windows: the RMS and the largest difference of the
-//! position predictions, in % of each DOF's working range (its span over the
-//! path), worst DOF. Paths are given as samples (one `Vec` per instant, in
-//! [`ObjectKind::dofs`] order) so that any scenario can be passed;
-//! [`modulated_circle`] generates the paper's generic path.
+//! position predictions, in % of each DOF's working range (a scenario's
+//! `working_range` when given, else the DOF's span over the path), worst DOF
+//! and pooled over DOFs. Paths are given as samples (one `Vec` per instant,
+//! in [`ObjectKind::dofs`] order, `deployment.period` apart) so that any
+//! scenario can be passed; [`modulated_circle`] generates the paper's
+//! generic path.
 
 use serde::Serialize;
 
@@ -99,6 +101,9 @@ pub struct AccuracyLoss {
     pub position_rms_pct: f64,
     /// Largest position difference, % of the working range, any DOF.
     pub position_max_pct: f64,
+    /// RMS position difference pooled over every DOF, % of each one's
+    /// range (as the conformance suite measures).
+    pub position_rms_pooled_pct: f64,
     /// RMS position difference per DOF, % of its working range.
     pub per_dof_rms_pct: Vec<f64>,
     /// Fraction of DAC conversions clipped (conditioned inputs past the
@@ -140,7 +145,11 @@ struct PreparedPath {
     ranges: Vec<f64>,
 }
 
-fn prepare(deployment: &Deployment, samples: &[Vec<f64>]) -> Result<PreparedPath> {
+fn prepare(
+    deployment: &Deployment,
+    samples: &[Vec<f64>],
+    working_range: Option<&[f64]>,
+) -> Result<PreparedPath> {
     let kind = deployment.kind;
     let dofs = kind.dofs().len();
     if samples.len() < crate::predict::WINDOW_LEN + 1 {
@@ -177,7 +186,30 @@ fn prepare(deployment: &Deployment, samples: &[Vec<f64>]) -> Result<PreparedPath
             reference.push(p);
         }
     }
-    let ranges = lo.iter().zip(&hi).map(|(l, h)| h - l).collect();
+    let ranges = match working_range {
+        Some(r) if r.len() == dofs => {
+            if let Some((i, v)) = r
+                .iter()
+                .enumerate()
+                .find(|(_, v)| !(v.is_finite() && **v > 0.0))
+            {
+                return Err(Error::invalid(
+                    "path",
+                    format!("working_range[{i}]"),
+                    format!("{v} is not a positive range"),
+                ));
+            }
+            r.to_vec()
+        }
+        Some(r) => {
+            return Err(Error::invalid(
+                "path",
+                "working_range",
+                format!("{} ranges for {dofs} DOFs", r.len()),
+            ));
+        }
+        None => lo.iter().zip(&hi).map(|(l, h)| h - l).collect(),
+    };
     Ok(PreparedPath {
         windows,
         reference,
@@ -203,7 +235,9 @@ fn measure(board: &mut Hosted<EtannBoard>, path: &PreparedPath, seed: u64) -> Re
     }
     let n = path.windows.len() as f64;
     let per_dof: Vec<f64> = sum_sq.iter().map(|s| (s / n).sqrt()).collect();
+    let pooled = (sum_sq.iter().sum::<f64>() / (n * dofs as f64)).sqrt();
     Ok(AccuracyLoss {
+        position_rms_pooled_pct: pooled,
         seed,
         steps: path.windows.len(),
         position_rms_pct: per_dof.iter().copied().fold(0.0, f64::max),
@@ -245,8 +279,9 @@ pub fn accuracy_loss(
     chip: &ChipFile,
     deployment: &Deployment,
     samples: &[Vec<f64>],
+    working_range: Option<&[f64]>,
 ) -> Result<AccuracyLoss> {
-    let path = prepare(deployment, samples)?;
+    let path = prepare(deployment, samples, working_range)?;
     let mut board = board_for(chip, deployment, deployment.seed)?;
     measure(&mut board, &path, deployment.seed)
 }
@@ -278,6 +313,8 @@ pub struct MonteCarloReport {
     pub position_rms_pct: Spread,
     /// Largest position loss over instances, % of range.
     pub position_max_pct: Spread,
+    /// RMS position loss pooled over DOFs, over instances, % of range.
+    pub position_rms_pooled_pct: Spread,
     /// Largest DAC clipped fraction over instances.
     pub dac_clipped_fraction: f64,
     /// Every instance.
@@ -290,6 +327,7 @@ pub fn monte_carlo(
     chip: &ChipFile,
     deployment: &Deployment,
     samples: &[Vec<f64>],
+    working_range: Option<&[f64]>,
     chips_sampled: usize,
 ) -> Result<MonteCarloReport> {
     if chips_sampled == 0 {
@@ -299,7 +337,7 @@ pub fn monte_carlo(
             "0 instances: sample at least one chip",
         ));
     }
-    let path = prepare(deployment, samples)?;
+    let path = prepare(deployment, samples, working_range)?;
     let mut instances = Vec::with_capacity(chips_sampled);
     let mut stages = Vec::new();
     let mut chips_used = 0;
@@ -316,6 +354,10 @@ pub fn monte_carlo(
     }
     let rms: Vec<f64> = instances.iter().map(|a| a.position_rms_pct).collect();
     let max: Vec<f64> = instances.iter().map(|a| a.position_max_pct).collect();
+    let pooled: Vec<f64> = instances
+        .iter()
+        .map(|a| a.position_rms_pooled_pct)
+        .collect();
     Ok(MonteCarloReport {
         chip: chip.name.clone(),
         kind: deployment.kind,
@@ -326,6 +368,7 @@ pub fn monte_carlo(
         stages,
         position_rms_pct: Spread::of(&rms),
         position_max_pct: Spread::of(&max),
+        position_rms_pooled_pct: Spread::of(&pooled),
         dac_clipped_fraction: instances
             .iter()
             .map(|a| a.dac_clipped_fraction)
@@ -351,7 +394,8 @@ impl MonteCarloReport {
         );
         s += "| position loss vs f64, % of range | mean | p95 | worst |\n|---|---|---|---|\n";
         for (name, sp) in [
-            ("RMS", &self.position_rms_pct),
+            ("RMS (worst DOF)", &self.position_rms_pct),
+            ("RMS (pooled over DOFs)", &self.position_rms_pooled_pct),
             ("max", &self.position_max_pct),
         ] {
             s += &format!(
@@ -422,6 +466,7 @@ pub fn drift_study(
     chip: &ChipFile,
     deployment: &Deployment,
     samples: &[Vec<f64>],
+    working_range: Option<&[f64]>,
     ages_years: &[f64],
     budget_pct: f64,
     chips_sampled: usize,
@@ -448,7 +493,7 @@ pub fn drift_study(
         ));
     }
     let spec = spec_of(chip)?;
-    let path = prepare(deployment, samples)?;
+    let path = prepare(deployment, samples, working_range)?;
     let mut boards = instance_seeds(deployment.seed, chips_sampled)
         .into_iter()
         .map(|s| board_for(chip, deployment, s))
@@ -695,6 +740,7 @@ pub fn retrain(
     chip: &ChipFile,
     deployment: &Deployment,
     samples: &[Vec<f64>],
+    working_range: Option<&[f64]>,
     settings: &RetrainSettings,
 ) -> Result<(RetrainReport, Network)> {
     let bad = |f: &str, m: &str| Err(Error::invalid("retraining", f, m.to_string()));
@@ -712,7 +758,7 @@ pub fn retrain(
     }
     let spec = spec_of(chip)?;
     let set = TrainingSet::paper();
-    let path = prepare(deployment, samples)?;
+    let path = prepare(deployment, samples, working_range)?;
     let modules = deployment.kind.modules();
     let mapping = plan(&deployment.network.shape(), modules, spec, chip.parts)?;
     let seeds = instance_seeds(
