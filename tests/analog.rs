@@ -694,8 +694,15 @@ fn print_figures() {
     let paper = ChipFile::load(&chip_path("intel-80170nx-paper-timing.ron"))
         .unwrap()
         .chip;
-    // 25 s of the modulated circle at 0.04 s.
-    for kind in [ObjectKind::Planar, ObjectKind::Spatial] {
+    // 25 s of the modulated circle at 0.04 s; percentages of the working
+    // ranges of the project's modulated-circle scenarios (400 mm, 360 deg).
+    for (kind, range) in [
+        (ObjectKind::Planar, vec![400.0, 400.0, 360.0]),
+        (
+            ObjectKind::Spatial,
+            vec![400.0, 400.0, 400.0, 360.0, 360.0, 360.0],
+        ),
+    ] {
         let d = deployment(kind, 1);
         let p = path(kind, 625);
         let t = std::time::Instant::now();
@@ -703,9 +710,10 @@ fn print_figures() {
             "{}",
             studies::error_budget(&chip, &d).unwrap().to_markdown()
         );
+        let r = studies::monte_carlo(&chip, &d, &p, Some(&range), 100).unwrap();
+        println!("{}", r.to_markdown());
         for c in [&chip, &paper] {
-            let r = studies::monte_carlo(c, &d, &p, None, 100).unwrap();
-            println!("{}", r.to_markdown());
+            println!("{}", studies::step_latency(c, &d).unwrap().to_markdown());
         }
         let imp = build(&chip, None, &d).unwrap();
         println!(
@@ -715,15 +723,25 @@ fn print_figures() {
         );
         println!("(host time {:?})", t.elapsed());
     }
+    let range = [400.0, 400.0, 360.0];
     let d = deployment(ObjectKind::Planar, 1);
     let p = path(ObjectKind::Planar, 625);
     let t = std::time::Instant::now();
-    let fresh = studies::monte_carlo(&chip, &d, &p, None, 20).unwrap();
+    let fresh = studies::monte_carlo(&chip, &d, &p, Some(&range), 20).unwrap();
     let budget = 1.5 * fresh.position_rms_pct.worst;
-    let r =
-        studies::drift_study(&chip, &d, &p, None, &[0.0, 0.1, 1.0, 5.0, 10.0], budget, 20).unwrap();
+    let r = studies::drift_study(
+        &chip,
+        &d,
+        &p,
+        Some(&range),
+        &[0.0, 0.1, 1.0, 5.0, 10.0],
+        budget,
+        20,
+    )
+    .unwrap();
     println!("{}\n(host time {:?})", r.to_markdown(), t.elapsed());
     let t = std::time::Instant::now();
-    let (r, _) = studies::retrain(&chip, &d, &p, None, &RetrainSettings::default()).unwrap();
+    let (r, _) =
+        studies::retrain(&chip, &d, &p, Some(&range), &RetrainSettings::default()).unwrap();
     println!("{}\n(host time {:?})", r.to_markdown(), t.elapsed());
 }

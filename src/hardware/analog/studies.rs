@@ -581,17 +581,17 @@ impl DriftReport {
         }
         s += &match self.reprogramming_interval_years {
             Some(0.0) => format!(
-                "\nAlready over the {} % budget when freshly programmed.\n",
+                "\nAlready over the {:.3} % budget when freshly programmed.\n",
                 self.budget_pct
             ),
             Some(a) => format!(
-                "\nReprogram every {:.3} years ({:.1} days): the worst instance's RMS loss first exceeds {} % then.\n",
+                "\nReprogram every {:.3} years ({:.1} days): the worst instance's RMS loss first exceeds {:.3} % then.\n",
                 a,
                 a * 365.25,
                 self.budget_pct
             ),
             None => format!(
-                "\nThe worst instance stays within {} % for 100 years.\n",
+                "\nThe worst instance stays within {:.3} % for 100 years.\n",
                 self.budget_pct
             ),
         };
