@@ -196,9 +196,10 @@ fn weight_quantisation_error_is_what_the_bit_count_predicts() {
             / set.len() as f64
     };
     let mut rng = anticipator::net::SplitMix64::new(99);
+    let mut log_ratios = 0.0;
     for bits in [7u32, 9, 11] {
         let (mut coarse, mut fine) = (0.0, 0.0);
-        for _ in 0..24 {
+        for _ in 0..64 {
             let mut net = d.network.clone();
             let lsb = spec(&weights_only(bits)).weight_lsb() * s.sigmoid_gain;
             for layer in net.layers_mut() {
@@ -211,11 +212,18 @@ fn weight_quantisation_error_is_what_the_bit_count_predicts() {
         }
         let ratio = (coarse / fine).sqrt();
         assert!(
-            (1.7..2.35).contains(&ratio),
+            (1.6..2.5).contains(&ratio),
             "{bits} -> {} bits: RMS ratio {ratio}",
             bits + 1
         );
+        log_ratios += ratio.ln();
     }
+    // Pooled over the three pairs the estimate is much tighter.
+    let mean_ratio = (log_ratios / 3.0).exp();
+    assert!(
+        (1.85..2.15).contains(&mean_ratio),
+        "mean RMS ratio per bit {mean_ratio}"
+    );
 }
 
 #[test]

@@ -25,7 +25,7 @@
 use super::mapping::{ArrayKind, Mapping, Synapse};
 use super::{AnalogArraySpec, DriftLaw, levels_per_side};
 use crate::hardware::cost::Counters;
-use crate::net::{Network, SplitMix64};
+use crate::net::{Network, SplitMix64, TrainingSet};
 use crate::{Error, Result};
 
 /// A standard normal from a seeded generator (Box-Muller, cosine branch).
@@ -225,6 +225,33 @@ pub struct ChipInstance {
     scratch_out: Vec<f64>,
 }
 
+/// The mean of every layer's inputs over the paper's 333 training inputs
+/// with the f64 network: `means[l][j]` for input `j` of layer `l`.
+fn input_means(network: &Network) -> Vec<Vec<f64>> {
+    let set = TrainingSet::paper();
+    let mut sums: Vec<Vec<f64>> = network
+        .layers()
+        .iter()
+        .map(|l| vec![0.0; l.inputs()])
+        .collect();
+    for p in &set.patterns {
+        let trace = network.forward_trace(p.inputs);
+        for (l, sum) in sums.iter_mut().enumerate() {
+            let input: &[f64] = if l == 0 { &p.inputs } else { &trace[l - 1] };
+            for (s, x) in sum.iter_mut().zip(input) {
+                *s += x;
+            }
+        }
+    }
+    let n = set.len() as f64;
+    for sum in &mut sums {
+        for s in sum.iter_mut() {
+            *s /= n;
+        }
+    }
+    sums
+}
+
 /// The affine map `y = a v + c` from a layer's chip-side inputs to the
 /// network's activations: the DAC scaling for layer 1, the unipolar-to-
 /// bipolar map of the sigmoid after.
@@ -360,6 +387,7 @@ impl ChipInstance {
         let lsb = spec.weight_lsb();
         let levels = levels_per_side(spec.weight_bits);
         let mut clipped = 0u64;
+        let means = input_means(network);
         for layers in &mut self.modules {
             for (l, (cl, nl)) in layers.iter_mut().zip(network.layers()).enumerate() {
                 if cl.inputs != nl.inputs() || cl.outputs != nl.outputs() {
@@ -376,12 +404,18 @@ impl ChipInstance {
                 let g = spec.sigmoid_gain;
                 cl.cells.clear();
                 cl.bias_cells.clear();
+                let m = &means[l];
                 for i in 0..cl.outputs {
-                    let mut weight_sum = 0.0;
-                    for j in 0..cl.inputs {
+                    // The bias cancels `c` times the weights as programmed
+                    // and the rounding errors' effect at the inputs' mean
+                    // (see `docs/etann.md` section 2): `correction` is
+                    // `c sum_j w_q - sum_j (w_q - w) m_j`, in network units.
+                    let mut correction = 0.0;
+                    for (j, &mean) in m.iter().enumerate().take(cl.inputs) {
                         let w = nl.weight(i, j);
-                        weight_sum += w;
                         let (target, clip) = quantise_symmetric(a * w / g, lsb, levels);
+                        let programmed = target * g / a;
+                        correction += c * programmed - (programmed - w) * mean;
                         clipped += clip as u64;
                         let (programming_z, drift_z) = cl.signal_z[i * cl.inputs + j];
                         cl.cells.push(Cell {
@@ -392,7 +426,7 @@ impl ChipInstance {
                     }
                     // The bias, split over bias rows: full-scale rows, then
                     // the remainder, so quantisation touches one row only.
-                    let bias = (nl.bias(i) + c * weight_sum) / g / spec.bias_input;
+                    let bias = (nl.bias(i) + correction) / g / spec.bias_input;
                     let full = spec.weight_max;
                     let mut rest = bias;
                     let mut cells = Vec::new();
