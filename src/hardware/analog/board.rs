@@ -91,14 +91,15 @@ pub fn step_stages(spec: &AnalogArraySpec, mapping: &Mapping, host: &HostSpec) -
 /// The tolerance the model declares against the f64 reference on
 /// noise-free scenarios, from the chip file's precision and non-idealities.
 ///
-/// The network's output error is estimated on the paper's 333 training
-/// inputs for this instance (quantisation, mismatch, read noise: the worst
-/// over three noise draws, then doubled); a position error is that output
-/// error times `rho`, and the conformance scenarios span at least `8 rho`
-/// (the training set's +-0.8 normalised displacement is 18 degrees, a
-/// scenario moves through many of them). So the declared RMS is
-/// `2 * rms_err * rho / (8 rho)` in %, the maximum `2 * max_err / 8` in %,
-/// with floors of 1e-6 % for the ideal settings.
+/// The network's output error is measured on the paper's 333 training
+/// inputs for this instance (quantisation, mismatch, read noise; RMS and
+/// maximum over three noise draws) and doubled. A position error is that
+/// output error times `rho`; in % of a working range of at least
+/// `MIN_RANGE_IN_RHO = 16` times `rho` it is at most
+/// `2 * err * 100 / 16`. The assumption holds with room to spare for the
+/// project's scenarios (their working ranges are 28 to 720 times the
+/// position `rho` their inputs need); a scenario spanning less can exceed
+/// the tolerance. Floors of 1e-6 % cover the ideal settings.
 fn declared_tolerance(instance: &mut ChipInstance, network: &Network) -> Tolerance {
     let set = TrainingSet::paper();
     let (mut sum_sq, mut max, mut n) = (0.0f64, 0.0f64, 0usize);
@@ -114,7 +115,7 @@ fn declared_tolerance(instance: &mut ChipInstance, network: &Network) -> Toleran
     instance.reset_noise();
     instance.reset_counters();
     let rms = (sum_sq / n as f64).sqrt();
-    const MIN_RANGE_IN_RHO: f64 = 8.0;
+    const MIN_RANGE_IN_RHO: f64 = 16.0;
     Tolerance {
         position_rms_pct: (2.0 * rms / MIN_RANGE_IN_RHO * 100.0).max(1e-6),
         position_max_pct: (2.0 * max / MIN_RANGE_IN_RHO * 100.0).max(1e-6),
