@@ -563,6 +563,21 @@ fn working_range_sets_the_percentages() {
 }
 
 #[test]
+fn error_budget_names_each_effect_and_all_is_largest() {
+    let chip = etann();
+    let b = studies::error_budget(&chip, &deployment(ObjectKind::Planar, 1)).unwrap();
+    let names: Vec<&str> = b.effects.iter().map(|e| e.0.as_str()).collect();
+    assert_eq!(names.len(), 8);
+    assert_eq!(names[7], "all");
+    let all = b.effects[7].1;
+    for (name, rms, _) in &b.effects[..7] {
+        assert!(*rms > 0.0 && *rms < all, "{name}: {rms} vs all {all}");
+    }
+    // 12-bit converters are far below 6-bit weights.
+    assert!(b.effects[5].1 < 0.01 * b.effects[0].1);
+}
+
+#[test]
 fn spread_uses_nearest_rank() {
     let v: Vec<f64> = (1..=20).map(f64::from).collect();
     let s = Spread::of(&v);

@@ -931,10 +931,8 @@ pub fn error_budget(chip: &ChipFile, deployment: &Deployment) -> Result<ErrorBud
         f(&mut s);
         s
     };
-    let real_lsb_scale = |s: &mut AnalogArraySpec, f: fn(&mut AnalogArraySpec, f64)| {
-        let ratio = spec.weight_lsb() / s.weight_lsb();
-        f(s, ratio);
-    };
+    // Programming error and read noise are given in LSBs of the real grid.
+    let lsb_ratio = spec.weight_lsb() / ideal.weight_lsb();
     let cases: Vec<(&str, AnalogArraySpec)> = vec![
         (
             "weight quantisation",
@@ -942,17 +940,11 @@ pub fn error_budget(chip: &ChipFile, deployment: &Deployment) -> Result<ErrorBud
         ),
         (
             "programming error",
-            with(&|s| {
-                real_lsb_scale(s, |s, r| s.programming_error_sigma_lsb = r);
-                s.programming_error_sigma_lsb *= spec.programming_error_sigma_lsb;
-            }),
+            with(&|s| s.programming_error_sigma_lsb = spec.programming_error_sigma_lsb * lsb_ratio),
         ),
         (
             "read noise",
-            with(&|s| {
-                real_lsb_scale(s, |s, r| s.read_noise_sigma_lsb = r);
-                s.read_noise_sigma_lsb *= spec.read_noise_sigma_lsb;
-            }),
+            with(&|s| s.read_noise_sigma_lsb = spec.read_noise_sigma_lsb * lsb_ratio),
         ),
         (
             "neuron gain",
