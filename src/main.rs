@@ -43,6 +43,105 @@ enum Command {
     Experiment(ExperimentCommand),
     /// Figures 5-10 of the paper, redrawn from our runs.
     Figures(FiguresArgs),
+    /// Golden vectors of a bit-exact part (fixed-point DSP, digital neural unit) for firmware tests.
+    Vectors(VectorsArgs),
+    /// Recompute a vectors directory and fail at the first mismatch.
+    Verify(VerifyArgs),
+    /// Studies of an analog array: chip-to-chip spread, drift, retraining, error budget.
+    #[command(subcommand)]
+    Analog(AnalogCommand),
+}
+
+#[derive(clap::Args, Debug)]
+struct VectorsArgs {
+    /// The chip file of a bit-exact part.
+    #[arg(long)]
+    chip: PathBuf,
+    /// Trained model (default: the built-in model).
+    #[arg(long)]
+    model: Option<PathBuf>,
+    /// Built-in scenario name or scenario RON file whose clean samples are the inputs.
+    #[arg(long, default_value = "modulated-circle")]
+    scenario: String,
+    /// How many samples of the scenario (at least 6).
+    #[arg(long, default_value_t = 32)]
+    samples: usize,
+    /// Directory to write the vectors to.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+#[derive(clap::Args, Debug)]
+struct VerifyArgs {
+    /// A directory written by `vectors`.
+    dir: PathBuf,
+}
+
+#[derive(clap::Args, Debug)]
+struct AnalogArgs {
+    /// The analog array's chip file.
+    #[arg(long, default_value = "chips/intel-80170nx.ron")]
+    chip: PathBuf,
+    /// Trained model (default: the built-in model).
+    #[arg(long)]
+    model: Option<PathBuf>,
+    /// Built-in scenario name or scenario RON file.
+    #[arg(long, default_value = "modulated-circle")]
+    scenario: String,
+    /// Seed from which every instance's seed is drawn.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Output format: md or json.
+    #[arg(long, value_enum, default_value = "md")]
+    format: FormatArg,
+}
+
+#[derive(Subcommand, Debug)]
+enum AnalogCommand {
+    /// Accuracy loss over emulated chip instances: mean, p95, worst.
+    MonteCarlo {
+        #[command(flatten)]
+        common: AnalogArgs,
+        /// Emulated chip instances, each from its own seed.
+        #[arg(long, default_value_t = 100)]
+        chips_sampled: usize,
+    },
+    /// Accuracy loss at given ages, and the reprogramming interval.
+    Drift {
+        #[command(flatten)]
+        common: AnalogArgs,
+        /// Ages in years, comma separated.
+        #[arg(long, value_delimiter = ',', default_value = "0,0.25,0.5,1,2,5,10")]
+        ages: Vec<f64>,
+        /// Accuracy budget: largest position RMS loss of the worst instance, % of range.
+        #[arg(long, default_value_t = 3.0)]
+        budget: f64,
+        /// Emulated chip instances.
+        #[arg(long, default_value_t = 20)]
+        chips_sampled: usize,
+    },
+    /// Chip-in-the-loop retraining, measured on instances not used for it.
+    Retrain {
+        #[command(flatten)]
+        common: AnalogArgs,
+        /// Instances the tuning runs through.
+        #[arg(long, default_value_t = 4)]
+        tuning_chips: usize,
+        /// Other instances the result is measured on.
+        #[arg(long, default_value_t = 8)]
+        held_out_chips: usize,
+        /// Passes over the 333 training patterns.
+        #[arg(long, default_value_t = 40)]
+        epochs: usize,
+        /// Write the retrained model here (.ron or .json).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// The error each non-ideal effect causes alone.
+    ErrorBudget {
+        #[command(flatten)]
+        common: AnalogArgs,
+    },
 }
 
 #[derive(Subcommand, Debug)]
@@ -638,6 +737,102 @@ fn figures(args: FiguresArgs) -> Result<bool> {
     Ok(true)
 }
 
+fn vectors(args: VectorsArgs) -> Result<bool> {
+    let network = match &args.model {
+        Some(path) => ModelFile::load(path)?.1,
+        None => anticipator::net::default_model()?.1,
+    };
+    let job = app::vectors::VectorsJob {
+        chip: args.chip,
+        network,
+        scenario: anticipator::motion::Scenario::resolve(&args.scenario)?,
+        samples: args.samples,
+        out: args.out,
+    };
+    let summary = app::vectors::write(&job)?;
+    println!("{}", serde_json::to_string_pretty(&summary)?);
+    Ok(true)
+}
+
+fn verify(args: VerifyArgs) -> Result<bool> {
+    let summary = app::vectors::verify(&args.dir)?;
+    println!("{}", serde_json::to_string_pretty(&summary)?);
+    Ok(true)
+}
+
+fn analog(cmd: AnalogCommand) -> Result<bool> {
+    let setup = |c: &AnalogArgs| -> Result<app::analog::AnalogSetup> {
+        Ok(app::analog::AnalogSetup {
+            chip: c.chip.clone(),
+            network: match &c.model {
+                Some(path) => ModelFile::load(path)?.1,
+                None => anticipator::net::default_model()?.1,
+            },
+            scenario: anticipator::motion::Scenario::resolve(&c.scenario)?,
+            seed: c.seed,
+        })
+    };
+    fn emit<T: serde::Serialize>(format: FormatArg, value: &T, markdown: String) -> Result<()> {
+        match format {
+            FormatArg::Json => println!("{}", serde_json::to_string_pretty(value)?),
+            FormatArg::Md => print!("{markdown}"),
+            FormatArg::Csv => anyhow::bail!("analog studies are written as md or json"),
+        }
+        Ok(())
+    }
+    let bar = progress_bar(1, "emulating chip instances");
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    let result = match cmd {
+        AnalogCommand::MonteCarlo {
+            common,
+            chips_sampled,
+        } => {
+            let r = app::analog::monte_carlo(&setup(&common)?, chips_sampled)?;
+            bar.finish_and_clear();
+            emit(common.format, &r, r.to_markdown())
+        }
+        AnalogCommand::Drift {
+            common,
+            ages,
+            budget,
+            chips_sampled,
+        } => {
+            let r = app::analog::drift(&setup(&common)?, &ages, budget, chips_sampled)?;
+            bar.finish_and_clear();
+            emit(common.format, &r, r.to_markdown())
+        }
+        AnalogCommand::Retrain {
+            common,
+            tuning_chips,
+            held_out_chips,
+            epochs,
+            out,
+        } => {
+            let settings = anticipator::hardware::analog::studies::RetrainSettings {
+                tuning_chips,
+                held_out_chips,
+                epochs,
+                seed: common.seed,
+                ..Default::default()
+            };
+            let s = setup(&common)?;
+            let (r, net) = app::analog::retrain(&s, &settings)?;
+            bar.finish_and_clear();
+            if let Some(path) = &out {
+                ModelFile::new(&net, anticipator::net::PAPER_RHO, None).save(path)?;
+                eprintln!("retrained model written to {}", path.display());
+            }
+            emit(common.format, &r, r.to_markdown())
+        }
+        AnalogCommand::ErrorBudget { common } => {
+            let r = app::analog::error_budget(&setup(&common)?)?;
+            bar.finish_and_clear();
+            emit(common.format, &r, r.to_markdown())
+        }
+    };
+    result.map(|()| true)
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -649,6 +844,9 @@ fn main() -> ExitCode {
         Command::Compare(a) => compare(a),
         Command::Experiment(c) => experiment(c),
         Command::Figures(a) => figures(a),
+        Command::Vectors(a) => vectors(a),
+        Command::Verify(a) => verify(a),
+        Command::Analog(c) => analog(c),
     };
     let result = match result {
         Ok(true) => Ok(()),

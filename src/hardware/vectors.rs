@@ -127,7 +127,7 @@ pub struct TableEntry {
 }
 
 /// What was written.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct VectorsSummary {
     /// The directory.
     pub dir: PathBuf,
@@ -140,7 +140,7 @@ pub struct VectorsSummary {
 }
 
 /// What was checked.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct VerifySummary {
     /// The model's name.
     pub name: String,
@@ -339,8 +339,11 @@ pub fn rebuild(manifest: &Manifest) -> Result<Box<dyn VectorModel>> {
         "dsp" => Ok(Box::new(super::dsp::vectors::DspVectors::from_config(
             &manifest.config,
         )?)),
+        "digital" => Ok(Box::new(super::digital::vectors::CnuVectors::from_config(
+            &manifest.config,
+        )?)),
         other => Err(Error::Unsupported(format!(
-            "vectors of kind {other:?}: this build knows \"dsp\""
+            "vectors of kind {other:?}: this build knows \"dsp\" and \"digital\""
         ))),
     }
 }

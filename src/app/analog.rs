@@ -1,0 +1,118 @@
+//! `anticipator analog ...`: the studies only an analog array needs:
+//! accuracy spread over emulated chip instances (Monte Carlo), weight drift
+//! with age and the reprogramming interval, chip-in-the-loop retraining,
+//! and the error budget of each non-ideal effect.
+
+use std::path::PathBuf;
+
+use crate::hardware::Deployment;
+use crate::hardware::analog::studies;
+use crate::hardware::chip_file::{ChipFile, Part};
+use crate::motion::{NoiseDistribution, NoiseLevel, Scenario};
+use crate::net::Network;
+use crate::{Error, Result};
+
+/// The part, the model and the path every study runs on.
+#[derive(Clone, Debug)]
+pub struct AnalogSetup {
+    /// The chip file (an analog array).
+    pub chip: PathBuf,
+    /// The network.
+    pub network: Network,
+    /// The path.
+    pub scenario: Scenario,
+    /// Seed from which each instance's seed is drawn.
+    pub seed: u64,
+}
+
+/// What a study needs: the chip, the deployment, the clean samples.
+pub struct Prepared {
+    /// The chip file.
+    pub chip: ChipFile,
+    /// The deployment on the scenario.
+    pub deployment: Deployment,
+    /// The clean samples.
+    pub samples: Vec<Vec<f64>>,
+    /// The scenario's working range.
+    pub working_range: Vec<f64>,
+}
+
+impl AnalogSetup {
+    /// Loads the chip file (refusing other kinds) and samples the scenario.
+    pub fn prepare(&self) -> Result<Prepared> {
+        let loaded = ChipFile::load(&self.chip)?;
+        if !matches!(loaded.chip.part, Part::AnalogArray(_)) {
+            return Err(Error::invalid(
+                self.chip.display().to_string(),
+                "part",
+                "these studies are for an analog array (AnalogArray)",
+            ));
+        }
+        let s = &self.scenario;
+        let sampled = s.sample(NoiseLevel::default(), NoiseDistribution::Uniform, 0);
+        Ok(Prepared {
+            chip: loaded.chip,
+            deployment: Deployment {
+                network: self.network.clone(),
+                kind: s.object,
+                period: s.period,
+                rho: s.rho_table(),
+                seed: self.seed,
+            },
+            samples: sampled.measured,
+            working_range: s.working_range.clone(),
+        })
+    }
+}
+
+/// Monte Carlo over `chips_sampled` instances.
+pub fn monte_carlo(setup: &AnalogSetup, chips_sampled: usize) -> Result<studies::MonteCarloReport> {
+    let p = setup.prepare()?;
+    studies::monte_carlo(
+        &p.chip,
+        &p.deployment,
+        &p.samples,
+        Some(&p.working_range),
+        chips_sampled,
+    )
+}
+
+/// Accuracy at `ages_years` and the reprogramming interval for `budget_pct`.
+pub fn drift(
+    setup: &AnalogSetup,
+    ages_years: &[f64],
+    budget_pct: f64,
+    chips_sampled: usize,
+) -> Result<studies::DriftReport> {
+    let p = setup.prepare()?;
+    studies::drift_study(
+        &p.chip,
+        &p.deployment,
+        &p.samples,
+        Some(&p.working_range),
+        ages_years,
+        budget_pct,
+        chips_sampled,
+    )
+}
+
+/// Chip-in-the-loop retraining.
+pub fn retrain(
+    setup: &AnalogSetup,
+    settings: &studies::RetrainSettings,
+) -> Result<(studies::RetrainReport, Network)> {
+    let p = setup.prepare()?;
+    studies::retrain(
+        &p.chip,
+        &p.deployment,
+        &p.samples,
+        Some(&p.working_range),
+        settings,
+    )
+}
+
+/// The error of each non-ideal effect alone.
+pub fn error_budget(setup: &AnalogSetup) -> Result<studies::ErrorBudget> {
+    let p = setup.prepare()?;
+    studies::error_budget(&p.chip, &p.deployment)
+}
