@@ -1,7 +1,7 @@
 #!/bin/sh
 # Regenerates the tables, data and figures of docs/reproduction.md (the
-# prose between the generated blocks is kept). Takes about a minute: it
-# retrains the network to draw its training curve.
+# prose between the generated blocks is kept). It retrains the network to
+# draw its training curve, so it takes a little while.
 set -e
 cd "$(dirname "$0")/.."
-cargo test --release --test tests experiments::regenerate_docs -- --ignored --nocapture
+cargo run --release -- experiment docs --dir docs

@@ -254,7 +254,7 @@ pub fn regenerate(docs_dir: &Path) -> Result<Regenerated> {
 
     let training = format!(
         "{} epochs, final maximum error {} and RMS error {} (normalised); target {} {}; \
-         retraining {} the shipped default model (largest weight difference {:e}, the JSON file's rounding).\n",
+         retraining {} the shipped default model (largest weight difference {:e}).\n",
         outcome.epochs,
         sig(outcome.max_error, 3),
         sig(outcome.rms_error, 3),
