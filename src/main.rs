@@ -453,10 +453,7 @@ fn train(args: TrainArgs) -> Result<()> {
 }
 
 fn predict(args: PredictArgs) -> Result<()> {
-    let (file, network) = match &args.model {
-        Some(path) => ModelFile::load(path)?,
-        None => anticipator::net::default_model()?,
-    };
+    let (file, network) = anticipator::net::load_model(args.model.as_deref())?;
     let rho = Rho {
         position: args.rho_position.unwrap_or(file.rho),
         velocity: args.rho_velocity.unwrap_or(file.rho),
@@ -491,10 +488,7 @@ fn report(args: ReportArgs) -> Result<bool> {
     use anticipator::harness;
     use anticipator::motion::{NoiseDistribution, Scenario};
     use anticipator::predict::ObjectKind;
-    let network = match &args.model {
-        Some(path) => ModelFile::load(path)?.1,
-        None => anticipator::net::default_model()?.1,
-    };
+    let network = anticipator::net::load_model(args.model.as_deref())?.1;
     let object = match args.object {
         ObjectArg::Planar => ObjectKind::Planar,
         ObjectArg::Spatial => ObjectKind::Spatial,
@@ -507,11 +501,7 @@ fn report(args: ReportArgs) -> Result<bool> {
             .map(|s| Scenario::resolve(s))
             .collect::<anticipator::Result<Vec<_>>>()?
     };
-    let chips = if args.chips.is_empty() {
-        harness::expand_chip_paths(&[harness::default_chip_dir()])?
-    } else {
-        harness::expand_chip_paths(&args.chips)?
-    };
+    let chips = harness::chip_paths_or_default(&args.chips)?;
     let config = harness::HarnessConfig {
         chips,
         loaded_chips: vec![],
@@ -639,11 +629,7 @@ fn sweep(args: SweepArgs) -> Result<bool> {
 
 fn compare(args: CompareArgs) -> Result<bool> {
     use anticipator::harness;
-    let chips = if args.chips.is_empty() {
-        harness::expand_chip_paths(&[harness::default_chip_dir()])?
-    } else {
-        harness::expand_chip_paths(&args.chips)?
-    };
+    let chips = harness::chip_paths_or_default(&args.chips)?;
     let config = harness::HarnessConfig {
         chips,
         loaded_chips: vec![],
@@ -738,10 +724,7 @@ fn figures(args: FiguresArgs) -> Result<bool> {
 }
 
 fn vectors(args: VectorsArgs) -> Result<bool> {
-    let network = match &args.model {
-        Some(path) => ModelFile::load(path)?.1,
-        None => anticipator::net::default_model()?.1,
-    };
+    let network = anticipator::net::load_model(args.model.as_deref())?.1;
     let job = app::vectors::VectorsJob {
         chip: args.chip,
         network,
@@ -764,10 +747,7 @@ fn analog(cmd: AnalogCommand) -> Result<bool> {
     let setup = |c: &AnalogArgs| -> Result<app::analog::AnalogSetup> {
         Ok(app::analog::AnalogSetup {
             chip: c.chip.clone(),
-            network: match &c.model {
-                Some(path) => ModelFile::load(path)?.1,
-                None => anticipator::net::default_model()?.1,
-            },
+            network: anticipator::net::load_model(c.model.as_deref())?.1,
             scenario: anticipator::motion::Scenario::resolve(&c.scenario)?,
             seed: c.seed,
         })

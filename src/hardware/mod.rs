@@ -17,6 +17,7 @@ pub mod cost;
 pub mod digital;
 pub mod dsp;
 pub mod host;
+pub mod overflow;
 pub mod planner;
 pub mod reference;
 pub mod vectors;

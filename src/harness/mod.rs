@@ -477,3 +477,13 @@ pub fn default_chip_dir() -> PathBuf {
     }
     Path::new(env!("CARGO_MANIFEST_DIR")).join("chips")
 }
+
+/// The chip files named (directories expanded), or every file in the
+/// default chip directory when none is named.
+pub fn chip_paths_or_default(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
+    if paths.is_empty() {
+        expand_chip_paths(&[default_chip_dir()])
+    } else {
+        expand_chip_paths(paths)
+    }
+}

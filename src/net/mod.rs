@@ -30,3 +30,11 @@ pub fn default_model() -> crate::Result<(ModelFile, Network)> {
     let network = file.network("built-in default model")?;
     Ok((file, network))
 }
+
+/// The model file at `path`, or the shipped default model when `None`.
+pub fn load_model(path: Option<&std::path::Path>) -> crate::Result<(ModelFile, Network)> {
+    match path {
+        Some(p) => ModelFile::load(p),
+        None => default_model(),
+    }
+}

@@ -9,14 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::hardware::cost::CounterSet;
 
-/// What a register does when a result leaves its range.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Overflow {
-    /// Clamp to the most positive or most negative value.
-    Saturate,
-    /// Keep the low bits (two's complement wrap-around).
-    Wrap,
-}
+pub use crate::hardware::overflow::Overflow;
 
 /// How low bits are dropped when the accumulator is shifted to an index.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

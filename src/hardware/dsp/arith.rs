@@ -11,14 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::hardware::cost::CounterSet;
 
-/// What the accumulator does on overflow (the C25's OVM bit).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Overflow {
-    /// OVM = 1: clamp to `0x7FFFFFFF` / `0x80000000`.
-    Saturate,
-    /// OVM = 0: two's-complement wrap-around.
-    Wrap,
-}
+pub use crate::hardware::overflow::Overflow;
 
 /// Rounding of a narrowing store.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
