@@ -61,7 +61,7 @@ pub struct StepCost {
 impl StepCost {
     /// Total seconds of the step.
     pub fn seconds(&self) -> f64 {
-        self.stages.iter().map(|s| s.seconds).sum()
+        self.stages.iter().fold(0.0, |t, s| t + s.seconds)
     }
 
     /// Total cycles over every stage (of possibly different clocks).

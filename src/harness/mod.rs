@@ -443,7 +443,12 @@ fn latency_of(costs: &[&StepCost]) -> Latency {
         s.cycles /= n;
         s.seconds /= n;
     }
-    let seconds = costs.iter().map(|c| c.seconds()).sum::<f64>() / n;
+    // (An empty float sum is -0.0; a reference without a cost model takes 0.)
+    let seconds = if modelled {
+        costs.iter().map(|c| c.seconds()).sum::<f64>() / n
+    } else {
+        0.0
+    };
     let worst_seconds = costs.iter().map(|c| c.seconds()).fold(0.0, f64::max);
     Latency {
         seconds,
