@@ -11,8 +11,8 @@ pub enum Error {
     Io {
         /// The file.
         path: PathBuf,
-        /// The operating system's reason.
-        #[source]
+        /// The operating system's reason (shown in the message itself, so not
+        /// also given as the error's source: that would print it twice).
         source: std::io::Error,
     },
     /// A file does not parse (syntax, types or unknown fields); `location` is

@@ -79,9 +79,9 @@ struct VerifyArgs {
 
 #[derive(clap::Args, Debug)]
 struct AnalogArgs {
-    /// The analog array's chip file.
-    #[arg(long, default_value = "chips/intel-80170nx.ron")]
-    chip: PathBuf,
+    /// The analog array's chip file (default: chips/intel-80170nx.ron).
+    #[arg(long)]
+    chip: Option<PathBuf>,
     /// Trained model (default: the built-in model).
     #[arg(long)]
     model: Option<PathBuf>,
@@ -91,9 +91,9 @@ struct AnalogArgs {
     /// Seed from which every instance's seed is drawn.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Output format: md or json.
+    /// Output format.
     #[arg(long, value_enum, default_value = "md")]
-    format: FormatArg,
+    format: TextFormatArg,
 }
 
 #[derive(Subcommand, Debug)]
@@ -193,9 +193,9 @@ struct CompareArgs {
     /// Built-in scenario names or scenario RON files (default: the object's default set).
     #[arg(long, num_args = 1..)]
     scenario: Vec<String>,
-    /// Object kind of the default scenarios.
-    #[arg(long, value_enum, default_value = "planar")]
-    object: ObjectArg,
+    /// Object kind (default planar; with --scenario, the scenarios' own, checked against this).
+    #[arg(long, value_enum)]
+    object: Option<ObjectArg>,
     /// Write compare.png and compare.svg here.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -223,10 +223,10 @@ struct BudgetArgs {
     vision_latency: f64,
     /// Output format.
     #[arg(long, value_enum, default_value = "md")]
-    format: FormatArg,
-    /// Object kind of the default scenarios.
-    #[arg(long, value_enum, default_value = "planar")]
-    object: ObjectArg,
+    format: TextFormatArg,
+    /// Object kind (default planar; with --scenario, the scenarios' own, checked against this).
+    #[arg(long, value_enum)]
+    object: Option<ObjectArg>,
     /// Built-in scenario names or scenario RON files.
     #[arg(long, num_args = 1..)]
     scenario: Vec<String>,
@@ -255,9 +255,9 @@ struct SweepArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "md")]
     format: FormatArg,
-    /// Object kind of the default scenarios.
-    #[arg(long, value_enum, default_value = "planar")]
-    object: ObjectArg,
+    /// Object kind (default planar; with --scenario, the scenarios' own, checked against this).
+    #[arg(long, value_enum)]
+    object: Option<ObjectArg>,
     /// Built-in scenario names or scenario RON files.
     #[arg(long, num_args = 1..)]
     scenario: Vec<String>,
@@ -285,6 +285,13 @@ enum FormatArg {
     Csv,
 }
 
+/// Formats of reports that have no single table to put in CSV.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum TextFormatArg {
+    Md,
+    Json,
+}
+
 #[derive(clap::Args, Debug)]
 struct ReportArgs {
     /// Chip files or directories of them (default: every file in chips/).
@@ -293,9 +300,9 @@ struct ReportArgs {
     /// Built-in scenario names or scenario RON files (default: the object's default set).
     #[arg(long, num_args = 1..)]
     scenario: Vec<String>,
-    /// Object kind of the default scenarios.
-    #[arg(long, value_enum, default_value = "planar")]
-    object: ObjectArg,
+    /// Object kind (default planar; with --scenario, the scenarios' own, checked against this).
+    #[arg(long, value_enum)]
+    object: Option<ObjectArg>,
     /// Sampling period in seconds (default: each scenario's own, 0.04 s for the built-ins).
     #[arg(long)]
     period: Option<f64>,
@@ -486,21 +493,9 @@ fn predict(args: PredictArgs) -> Result<()> {
 
 fn report(args: ReportArgs) -> Result<bool> {
     use anticipator::harness;
-    use anticipator::motion::{NoiseDistribution, Scenario};
-    use anticipator::predict::ObjectKind;
+    use anticipator::motion::NoiseDistribution;
     let network = anticipator::net::load_model(args.model.as_deref())?.1;
-    let object = match args.object {
-        ObjectArg::Planar => ObjectKind::Planar,
-        ObjectArg::Spatial => ObjectKind::Spatial,
-    };
-    let scenarios = if args.scenario.is_empty() {
-        Scenario::default_set(object)
-    } else {
-        args.scenario
-            .iter()
-            .map(|s| Scenario::resolve(s))
-            .collect::<anticipator::Result<Vec<_>>>()?
-    };
+    let scenarios = scenarios_for(&args.scenario, args.object)?;
     let chips = harness::chip_paths_or_default(&args.chips)?;
     let config = harness::HarnessConfig {
         chips,
@@ -534,21 +529,33 @@ fn report(args: ReportArgs) -> Result<bool> {
 
 fn scenarios_for(
     names: &[String],
-    object: ObjectArg,
+    object: Option<ObjectArg>,
 ) -> Result<Vec<anticipator::motion::Scenario>> {
     use anticipator::motion::Scenario;
-    let kind = match object {
+    let kind = object.map(|o| match o {
         ObjectArg::Planar => anticipator::predict::ObjectKind::Planar,
         ObjectArg::Spatial => anticipator::predict::ObjectKind::Spatial,
-    };
-    Ok(if names.is_empty() {
-        Scenario::default_set(kind)
-    } else {
-        names
-            .iter()
-            .map(|s| Scenario::resolve(s))
-            .collect::<anticipator::Result<Vec<_>>>()?
-    })
+    });
+    if names.is_empty() {
+        return Ok(Scenario::default_set(
+            kind.unwrap_or(anticipator::predict::ObjectKind::Planar),
+        ));
+    }
+    let scenarios = names
+        .iter()
+        .map(|s| Scenario::resolve(s))
+        .collect::<anticipator::Result<Vec<_>>>()?;
+    if let Some(k) = kind
+        && let Some(s) = scenarios.iter().find(|s| s.object != k)
+    {
+        anyhow::bail!(
+            "--object {} but scenario {} is {}",
+            k.name(),
+            s.name,
+            s.object.name()
+        );
+    }
+    Ok(scenarios)
 }
 
 fn budget(args: BudgetArgs) -> Result<bool> {
@@ -571,9 +578,8 @@ fn budget(args: BudgetArgs) -> Result<bool> {
     let report = harness::run(&config)?;
     let budgets = budget::budgets(&report);
     match args.format {
-        FormatArg::Json => println!("{}", serde_json::to_string_pretty(&budgets)?),
-        FormatArg::Md => print!("{}", budget::to_markdown(&budgets)),
-        FormatArg::Csv => anyhow::bail!("budget is written as md or json"),
+        TextFormatArg::Json => println!("{}", serde_json::to_string_pretty(&budgets)?),
+        TextFormatArg::Md => print!("{}", budget::to_markdown(&budgets)),
     }
     for f in &report.failures {
         eprintln!("error: {}: {}", f.chip_file.display(), f.error);
@@ -613,6 +619,16 @@ fn sweep(args: SweepArgs) -> Result<bool> {
         bar.set_position(k as u64)
     })?;
     bar.finish_and_clear();
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        for f in [
+            anticipator::plot::FigureFormat::Png,
+            anticipator::plot::FigureFormat::Svg,
+        ] {
+            let p = app::compare::write_sweep_plot(&result, &dir.join("sweep"), f)?;
+            eprintln!("wrote {}", p.display());
+        }
+    }
     match args.format {
         FormatArg::Json => println!("{}", serde_json::to_string_pretty(&result)?),
         FormatArg::Md => print!("{}", result.to_markdown()),
@@ -623,6 +639,14 @@ fn sweep(args: SweepArgs) -> Result<bool> {
             }
             w.flush()?;
         }
+    }
+    let failed = result.points.iter().filter(|p| p.error.is_some()).count();
+    if failed == result.points.len() {
+        eprintln!(
+            "error: no value of {} could be built or run",
+            result.parameter
+        );
+        return Ok(false);
     }
     Ok(true)
 }
@@ -746,17 +770,18 @@ fn verify(args: VerifyArgs) -> Result<bool> {
 fn analog(cmd: AnalogCommand) -> Result<bool> {
     let setup = |c: &AnalogArgs| -> Result<app::analog::AnalogSetup> {
         Ok(app::analog::AnalogSetup {
-            chip: c.chip.clone(),
+            chip: c.chip.clone().unwrap_or_else(|| {
+                anticipator::harness::default_chip_dir().join("intel-80170nx.ron")
+            }),
             network: anticipator::net::load_model(c.model.as_deref())?.1,
             scenario: anticipator::motion::Scenario::resolve(&c.scenario)?,
             seed: c.seed,
         })
     };
-    fn emit<T: serde::Serialize>(format: FormatArg, value: &T, markdown: String) -> Result<()> {
+    fn emit<T: serde::Serialize>(format: TextFormatArg, value: &T, markdown: String) -> Result<()> {
         match format {
-            FormatArg::Json => println!("{}", serde_json::to_string_pretty(value)?),
-            FormatArg::Md => print!("{markdown}"),
-            FormatArg::Csv => anyhow::bail!("analog studies are written as md or json"),
+            TextFormatArg::Json => println!("{}", serde_json::to_string_pretty(value)?),
+            TextFormatArg::Md => print!("{markdown}"),
         }
         Ok(())
     }

@@ -116,3 +116,19 @@ fn report_lists_a_broken_chip_file_and_still_reports_the_others() {
     );
     assert_eq!(v["failures"][0]["chip_file"], broken.to_str().unwrap());
 }
+
+#[test]
+fn chip_names_that_would_break_a_c_header_or_a_table_are_refused() {
+    let path = std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/chips/ti-tms320c25.ron"
+    ));
+    let text = std::fs::read_to_string(path).unwrap();
+    let chip = ChipFile::parse(&text, path).unwrap();
+    for bad in ["C25 */ #error boom /*", "a | b", "two\nlines"] {
+        let mut c = chip.clone();
+        c.name = bad.into();
+        let e = c.validate("x").unwrap_err().to_string();
+        assert!(e.contains("name"), "{e}");
+    }
+}

@@ -224,3 +224,86 @@ fn train_refuses_bad_flags_before_training() {
     assert!(!o.status.success());
     assert!(stderr(&o).contains(".ron or .json"));
 }
+
+#[test]
+fn predict_refuses_horizon_zero_and_overflowing_measurements() {
+    let dir = temp_dir();
+    let input = write(&dir, "path.csv", &modulated_circle_csv(10));
+    let o = run_cli(&[
+        "predict",
+        "--input",
+        input.to_str().unwrap(),
+        "--horizon",
+        "0",
+    ]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("--horizon"), "{}", stderr(&o));
+    let mut big = String::from("t,x,y,theta\n");
+    for k in 0..10 {
+        let v = if k == 7 { 1e308 } else { 0.0 };
+        big.push_str(&format!("{},{v},0,0\n", k as f64 * 0.04));
+    }
+    let input = write(&dir, "big.csv", &big);
+    let o = run_cli(&[
+        "predict",
+        "--input",
+        input.to_str().unwrap(),
+        "--method",
+        "cubic",
+    ]);
+    assert!(!o.status.success(), "{}", stdout(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("big.csv") && e.contains("row 9") && e.contains("inf"),
+        "{e}"
+    );
+}
+
+#[test]
+fn report_refuses_a_period_that_would_sample_without_end() {
+    let o = run_cli(&["report", "--period", "1e-9", "--no-cubic"]);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(e.contains("period") && e.contains("at most"), "{e}");
+    let o = run_cli(&["report", "--period", "100"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("fewer than"), "{}", stderr(&o));
+}
+
+#[test]
+fn report_refuses_an_object_kind_its_scenarios_do_not_have_and_an_empty_chip_directory() {
+    let o = run_cli(&["report", "--object", "spatial", "--scenario", "circle"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("spatial"), "{}", stderr(&o));
+    let dir = temp_dir();
+    let o = run_cli(&["report", "--chips", dir.path().to_str().unwrap()]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("no .ron chip file"), "{}", stderr(&o));
+}
+
+#[test]
+fn scenario_files_with_endless_samples_or_absurd_ranges_are_refused() {
+    let dir = temp_dir();
+    let base = r#"Scenario(name: "mine", description: "test", object: planar,
+    trajectory: Circle(radius: 200.0, phase0: 0.0, angular_rate: 36.0, rotation_rate: 30.0),
+    period: 0.04, samples: SAMPLES, working_range: [RANGE, 400.0, 360.0],
+    noise: (position_pct: NOISE, orientation_pct: 2.8),)"#;
+    for (samples, range, noise, field) in [
+        ("18446744073709551615", "400.0", "3.1", "samples"),
+        ("250", "1e-300", "3.1", "working_range[0]"),
+        ("250", "400.0", "1e300", "noise.position_pct"),
+    ] {
+        let text = base
+            .replace("SAMPLES", samples)
+            .replace("RANGE", range)
+            .replace("NOISE", noise);
+        let path = write(&dir, "s.ron", &text);
+        let o = run_cli(&["report", "--scenario", path.to_str().unwrap(), "--no-cubic"]);
+        assert!(!o.status.success());
+        let e = stderr(&o);
+        assert!(
+            e.contains("s.ron") && e.contains(field) && !e.contains("panicked"),
+            "{e}"
+        );
+    }
+}

@@ -3,6 +3,10 @@
 use std::path::PathBuf;
 
 use crate::Result;
+use crate::predict::Quantity;
+
+/// The furthest `predict` iterates ahead.
+pub const MAX_HORIZON: usize = 10_000;
 use crate::motion::{Measurements, read_csv};
 use crate::net::Network;
 use crate::predict::{
@@ -43,12 +47,33 @@ pub fn predict_measurements(
     rho: Rho,
     horizon: usize,
 ) -> Result<Vec<(f64, Prediction)>> {
+    if !(1..=MAX_HORIZON).contains(&horizon) {
+        return Err(crate::Error::invalid(
+            "predict",
+            "--horizon",
+            format!("{horizon} periods: between 1 and {MAX_HORIZON}"),
+        ));
+    }
     let predictor =
         FloatPredictor::new(map, RhoTable::uniform(m.kind.dofs().len(), rho), m.period)?;
     let mut stream = StreamingPredictor::new(predictor, m.kind, horizon);
     let mut rows = Vec::new();
-    for (t, s) in m.times.iter().zip(&m.samples) {
+    for (k, (t, s)) in m.times.iter().zip(&m.samples).enumerate() {
         if let Some(p) = stream.push(s)? {
+            for q in Quantity::ALL {
+                if let Some(i) = p.get(q).iter().position(|v| !v.is_finite()) {
+                    return Err(crate::Error::invalid(
+                        "predict",
+                        format!("row {}", k + 2),
+                        format!(
+                            "the predicted {} of {} is {}: the measurements are too large for double precision at this period",
+                            q.name(),
+                            m.kind.dofs()[i].name(),
+                            p.get(q)[i]
+                        ),
+                    ));
+                }
+            }
             rows.push((t + horizon as f64 * m.period, p));
         }
     }
@@ -58,9 +83,20 @@ pub fn predict_measurements(
 /// Runs the job.
 pub fn run(job: &PredictJob) -> Result<(Measurements, Vec<(f64, Prediction)>)> {
     let m = read_csv(&job.input)?;
+    // Errors of the prediction name the input file.
+    let named = |e: crate::Error| match e {
+        crate::Error::Invalid { field, message, .. } => {
+            crate::Error::invalid(job.input.display().to_string(), field, message)
+        }
+        other => other,
+    };
     let rows = match job.method {
-        Method::Cubic => predict_measurements(&m, PaperCubic, job.rho, job.horizon)?,
-        Method::ExactCubic => predict_measurements(&m, ExactCubic, job.rho, job.horizon)?,
+        Method::Cubic => {
+            predict_measurements(&m, PaperCubic, job.rho, job.horizon).map_err(named)?
+        }
+        Method::ExactCubic => {
+            predict_measurements(&m, ExactCubic, job.rho, job.horizon).map_err(named)?
+        }
         Method::Network => {
             let net = job.network.as_ref().ok_or_else(|| {
                 crate::Error::invalid(
@@ -69,7 +105,7 @@ pub fn run(job: &PredictJob) -> Result<(Measurements, Vec<(f64, Prediction)>)> {
                     "the network method needs a model file",
                 )
             })?;
-            predict_measurements(&m, net, job.rho, job.horizon)?
+            predict_measurements(&m, net, job.rho, job.horizon).map_err(named)?
         }
     };
     Ok((m, rows))

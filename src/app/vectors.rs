@@ -31,7 +31,17 @@ pub fn write(job: &VectorsJob) -> Result<VectorsSummary> {
     let sampled = job
         .scenario
         .sample(NoiseLevel::default(), NoiseDistribution::Uniform, 0);
-    let n = job.samples.clamp(6, sampled.measured.len());
+    let n = job.samples;
+    if n < 6 || n > sampled.measured.len() {
+        return Err(Error::invalid(
+            "vectors",
+            "--samples",
+            format!(
+                "{n}: between 6 and the scenario's {} samples",
+                sampled.measured.len()
+            ),
+        ));
+    }
     let samples = &sampled.measured[..n];
     let rho = job.scenario.rho_table();
     let period = job.scenario.period;

@@ -131,7 +131,7 @@ fn outline(x: f64, y: f64, theta: f64) -> Vec<(f64, f64)> {
 /// overlap), the object's outline at each sample: real dotted, NN solid
 /// (from the fifth sample: the position module needs four), CP dashed.
 fn figure5(net: &Network) -> Result<Figure> {
-    let s = builtin("packaging")?.with_period(0.16);
+    let s = builtin("packaging")?.with_period(0.16)?;
     let tr = run(&s, NoiseLevel::default(), 0, net);
     let n = tr.sampled.times.len();
     let real: Vec<_> = (0..n)

@@ -405,11 +405,11 @@ pub fn evaluate_row(
     row: usize,
     network: &Network,
 ) -> Result<Row> {
-    if config.runs == 0 {
+    if config.runs == 0 || config.runs > MAX_RUNS {
         return Err(Error::invalid(
             "table1",
             "runs",
-            "0: at least one run per row is needed",
+            format!("{}: between 1 and {MAX_RUNS} runs per row", config.runs),
         ));
     }
     if scenario.object.dofs().len() != 3 {
@@ -443,6 +443,9 @@ pub fn table1(config: &Table1Config) -> Result<Table1> {
     let (_, network) = crate::net::default_model()?;
     table1_with(config, &network)
 }
+
+/// The most runs per row `table1` accepts (its memory grows with them).
+pub const MAX_RUNS: usize = 100_000;
 
 /// Computes Table I with `network`.
 pub fn table1_with(config: &Table1Config, network: &Network) -> Result<Table1> {

@@ -164,6 +164,20 @@ impl ChipFile {
         if self.name.trim().is_empty() {
             return Err(Error::invalid(source, "name", "empty"));
         }
+        // Names end up in C headers, CSV and Markdown tables: one plain line.
+        for (field, text) in [
+            ("name", &self.name),
+            ("vendor", &self.vendor),
+            ("summary", &self.summary),
+        ] {
+            if text.chars().any(char::is_control) || text.contains("*/") || text.contains('|') {
+                return Err(Error::invalid(
+                    source,
+                    field,
+                    format!("{text:?}: one line without control characters, `*/` or `|`"),
+                ));
+            }
+        }
         if self.parts.max() == 0 {
             return Err(Error::invalid(
                 source,

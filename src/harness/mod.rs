@@ -223,9 +223,9 @@ pub fn run(config: &HarnessConfig) -> Result<Report> {
         .map(|s| {
             config
                 .period
-                .map_or_else(|| s.clone(), |p| s.with_period(p))
+                .map_or_else(|| Ok(s.clone()), |p| s.with_period(p))
         })
-        .collect();
+        .collect::<Result<_>>()?;
     let mut sources = vec![Source::NetworkReference];
     if config.include_cubic_references {
         sources.push(Source::PaperCubic);
@@ -315,8 +315,16 @@ fn build(
                 rho,
                 seed: config.seed,
             };
-            hardware::build(&c.chip, Some(&c.path), &deployment)
-                .map_err(|e| Error::Unsupported(format!("{}: {e}", c.path.display())))?
+            hardware::build(&c.chip, Some(&c.path), &deployment).map_err(|e| {
+                // Name the file once: most models' errors already start with it.
+                let path = c.path.display().to_string();
+                let text = e.to_string();
+                if text.contains(&path) {
+                    e
+                } else {
+                    Error::Unsupported(format!("{path}: {text}"))
+                }
+            })?
         }
     })
 }
@@ -465,7 +473,15 @@ pub fn expand_chip_paths(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
     let mut out = Vec::new();
     for p in paths {
         if p.is_dir() {
-            out.extend(crate::hardware::chip_file::chip_files_in(p)?);
+            let files = crate::hardware::chip_file::chip_files_in(p)?;
+            if files.is_empty() {
+                return Err(Error::invalid(
+                    p.display().to_string(),
+                    "directory",
+                    "holds no .ron chip file",
+                ));
+            }
+            out.extend(files);
         } else {
             out.push(p.clone());
         }

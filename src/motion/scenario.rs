@@ -17,6 +17,12 @@ use super::noise::{NoiseDistribution, NoiseSource};
 use crate::predict::{ObjectKind, Quantity, Rho, RhoTable, WINDOW_LEN};
 use crate::{Error, Result};
 
+/// The most samples a scenario may have (a million: 11 hours at 40 ms).
+pub const MAX_SAMPLES: usize = 1_000_000;
+/// Smallest and largest working range of a DOF (mm or degrees).
+const MIN_RANGE: f64 = 1e-6;
+const MAX_RANGE: f64 = 1e9;
+
 /// The largest normalised input of the training set (18 / 22.5).
 const TRAINING_INPUT_MAX: f64 = 0.8;
 /// The largest normalised change between successive inputs (1 / 22.5).
@@ -427,10 +433,14 @@ impl Scenario {
         if !(self.period.is_finite() && self.period > 0.0) {
             return bad("period", format!("{} s: must be positive", self.period));
         }
-        if self.samples < WINDOW_LEN + 1 {
+        if self.samples < WINDOW_LEN + 1 || self.samples > MAX_SAMPLES {
             return bad(
                 "samples",
-                format!("{}: at least {} are needed", self.samples, WINDOW_LEN + 1),
+                format!(
+                    "{}: between {} and {MAX_SAMPLES} are needed",
+                    self.samples,
+                    WINDOW_LEN + 1
+                ),
             );
         }
         let dofs = self.object.dofs().len();
@@ -446,10 +456,10 @@ impl Scenario {
             );
         }
         for (i, r) in self.working_range.iter().enumerate() {
-            if !(r.is_finite() && *r > 0.0) {
+            if !(r.is_finite() && (MIN_RANGE..=MAX_RANGE).contains(r)) {
                 return bad(
                     &format!("working_range[{i}]"),
-                    format!("{r}: must be positive"),
+                    format!("{r}: must be between {MIN_RANGE:e} and {MAX_RANGE:e} (mm or degrees)"),
                 );
             }
         }
@@ -457,8 +467,11 @@ impl Scenario {
             ("noise.position_pct", self.noise.position_pct),
             ("noise.orientation_pct", self.noise.orientation_pct),
         ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return bad(f, format!("{v}: noise must be >= 0"));
+            if !(v.is_finite() && (0.0..=100.0).contains(&v)) {
+                return bad(
+                    f,
+                    format!("{v}: noise must be 0 to 100 % of the working range"),
+                );
             }
         }
         if let Some(rho) = &self.rho {
@@ -482,14 +495,32 @@ impl Scenario {
         Ok(())
     }
 
-    /// The same scenario sampled every `period` seconds over the same duration.
-    pub fn with_period(&self, period: f64) -> Scenario {
+    /// The same scenario sampled every `period` seconds over the same
+    /// duration; refused when that gives fewer than seven samples or more
+    /// than [`MAX_SAMPLES`].
+    pub fn with_period(&self, period: f64) -> Result<Scenario> {
         let duration = self.period * (self.samples - 1) as f64;
-        Scenario {
-            period,
-            samples: ((duration / period).round() as usize + 1).max(WINDOW_LEN + 1),
-            ..self.clone()
+        let bad = |m: String| Error::invalid(&self.name, "period", m);
+        if !(period.is_finite() && period > 0.0) {
+            return Err(bad(format!("{period} s: must be positive")));
         }
+        let samples = (duration / period).round() + 1.0;
+        if samples < (WINDOW_LEN + 1) as f64 {
+            return Err(bad(format!(
+                "{period} s leaves fewer than {} samples in the scenario's {duration} s",
+                WINDOW_LEN + 1
+            )));
+        }
+        if samples > MAX_SAMPLES as f64 {
+            return Err(bad(format!(
+                "{period} s gives {samples:.0} samples over {duration} s; at most {MAX_SAMPLES}"
+            )));
+        }
+        Ok(Scenario {
+            period,
+            samples: samples as usize,
+            ..self.clone()
+        })
     }
 
     /// The pose of the object's DOFs at `t`.

@@ -11,6 +11,9 @@ use super::activation::bipolar_sigmoid;
 use crate::predict::DisplacementMap;
 use crate::{Error, Result};
 
+/// Widest layer a network may have (the paper's are 20 wide).
+pub const MAX_LAYER_WIDTH: usize = 4096;
+
 /// Widest layer the allocation-free forward pass handles on the stack.
 const STACK_WIDTH: usize = 64;
 
@@ -348,6 +351,13 @@ fn check_shape(shape: &[usize]) -> Result<()> {
             "network",
             format!("shape[{k}]"),
             "a layer of 0 units",
+        ));
+    }
+    if let Some(k) = shape.iter().position(|&n| n > MAX_LAYER_WIDTH) {
+        return Err(Error::invalid(
+            "network",
+            format!("shape[{k}]"),
+            format!("{} units: at most {MAX_LAYER_WIDTH} per layer", shape[k]),
         ));
     }
     Ok(())

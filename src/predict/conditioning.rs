@@ -89,6 +89,12 @@ impl Quantity {
     }
 }
 
+/// Smallest normalisation factor accepted: below it the network sees only
+/// saturated inputs.
+pub const RHO_MIN: f64 = 1e-9;
+/// Largest normalisation factor accepted: above it every input rounds to 0.
+pub const RHO_MAX: f64 = 1e9;
+
 /// Normalisation factors of one degree of freedom, one per quantity.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -136,11 +142,11 @@ impl RhoTable {
         for (i, r) in self.0.iter().enumerate() {
             for q in Quantity::ALL {
                 let v = r.get(q);
-                if !(v.is_finite() && v > 0.0) {
+                if !(v.is_finite() && (RHO_MIN..=RHO_MAX).contains(&v)) {
                     return Err(crate::Error::invalid(
                         source,
                         format!("rho[{i}].{}", q.name()),
-                        format!("{v} is not a positive finite number"),
+                        format!("{v}: must be between {RHO_MIN:e} and {RHO_MAX:e}"),
                     ));
                 }
             }

@@ -165,7 +165,7 @@ impl<M: DisplacementMap> StreamingPredictor<M> {
         StreamingPredictor {
             predictor,
             window: Window::new(kind),
-            horizon: horizon.max(1),
+            horizon,
         }
     }
 

@@ -286,6 +286,9 @@ pub fn accuracy_loss(
     measure(&mut board, &path, deployment.seed)
 }
 
+/// The most emulated chip instances a study takes.
+pub const MAX_INSTANCES: usize = 100_000;
+
 /// The seeds of `n` instances drawn from `seed` (each its own stream).
 pub fn instance_seeds(seed: u64, n: usize) -> Vec<u64> {
     let mut r = SplitMix64::new(seed);
@@ -330,11 +333,11 @@ pub fn monte_carlo(
     working_range: Option<&[f64]>,
     chips_sampled: usize,
 ) -> Result<MonteCarloReport> {
-    if chips_sampled == 0 {
+    if chips_sampled == 0 || chips_sampled > MAX_INSTANCES {
         return Err(Error::invalid(
             "monte carlo",
             "chips_sampled",
-            "0 instances: sample at least one chip",
+            format!("{chips_sampled} instances: between 1 and {MAX_INSTANCES}"),
         ));
     }
     let path = prepare(deployment, samples, working_range)?;
@@ -471,11 +474,11 @@ pub fn drift_study(
     budget_pct: f64,
     chips_sampled: usize,
 ) -> Result<DriftReport> {
-    if chips_sampled == 0 {
+    if chips_sampled == 0 || chips_sampled > MAX_INSTANCES {
         return Err(Error::invalid(
             "drift study",
             "chips_sampled",
-            "0 instances",
+            format!("{chips_sampled} instances: between 1 and {MAX_INSTANCES}"),
         ));
     }
     if !(budget_pct.is_finite() && budget_pct > 0.0) {
@@ -749,6 +752,9 @@ pub fn retrain(
     }
     if settings.held_out_chips == 0 {
         return bad("held_out_chips", "0: measure on at least one instance");
+    }
+    if settings.tuning_chips > MAX_INSTANCES || settings.held_out_chips > MAX_INSTANCES {
+        return bad("tuning_chips", "too many instances: at most 100000 each");
     }
     if settings.batch == 0 {
         return bad("batch", "0 patterns per batch");

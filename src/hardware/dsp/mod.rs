@@ -384,19 +384,20 @@ impl DspSpec {
                 "missing: a float part needs its operation cycles",
             )
         })?;
-        for (name, v) in [
-            ("mac", c.mac),
-            ("unit_overhead", c.unit_overhead),
-            ("sigmoid", c.sigmoid),
-            ("op", c.op),
-            ("memory", c.memory),
-            ("module_overhead", c.module_overhead),
+        // Every operation takes at least a cycle; only overheads may be 0.
+        for (name, v, min) in [
+            ("mac", c.mac, 1),
+            ("unit_overhead", c.unit_overhead, 0),
+            ("sigmoid", c.sigmoid, 1),
+            ("op", c.op, 1),
+            ("memory", c.memory, 1),
+            ("module_overhead", c.module_overhead, 0),
         ] {
             check::int_in(
                 source,
                 &format!("{prefix}.float_cycles.{name}"),
                 v as u64,
-                0,
+                min,
                 100_000,
             )?;
         }
@@ -414,6 +415,33 @@ pub fn build(
 ) -> Result<Box<dyn Implementation>> {
     match spec.arithmetic {
         Arithmetic::Fixed => Ok(Box::new(DspModel::new(spec, chip, path, deployment)?)),
-        Arithmetic::Float32 => Ok(Box::new(FloatDspModel::new(spec, chip, path, deployment)?)),
+        Arithmetic::Float32 => {
+            // The float model has no program image; check at least that its
+            // data (one copy of the weights, every DOF's six samples, two
+            // layer buffers, one result per module) fits the data memory.
+            let net = &deployment.network;
+            let params: usize = net
+                .layers()
+                .iter()
+                .map(|l| l.inputs() * l.outputs() + l.outputs())
+                .sum();
+            let dofs = deployment.kind.dofs().len();
+            let per_part = deployment
+                .kind
+                .modules()
+                .div_ceil(chip.parts.max().max(1) as usize);
+            let needed = params + 6 * dofs + 2 * net.max_width() + 3 * per_part;
+            if needed > spec.memory.data_words as usize {
+                return Err(Error::Unsupported(format!(
+                    "{}: the float model needs {needed} data words (weights {params}, samples {}, buffers {}, results {}), dsp.memory.data_words is {}",
+                    chip.name,
+                    6 * dofs,
+                    2 * net.max_width(),
+                    3 * per_part,
+                    spec.memory.data_words
+                )));
+            }
+            Ok(Box::new(FloatDspModel::new(spec, chip, path, deployment)?))
+        }
     }
 }
