@@ -62,14 +62,42 @@ impl SweepRange {
     }
 }
 
-/// The chip file as JSON, with the part's variant lowered to its path prefix:
-/// `{"dsp": {...}, "host": ..., "parts": ...}` for path lookup.
-fn leaves(v: &Value, path: String, out: &mut Vec<(String, Vec<String>)>, raw: Vec<String>) {
+/// One step of the way to a value inside the chip file's JSON form.
+#[derive(Clone, Debug, PartialEq)]
+enum Step {
+    Key(String),
+    Index(usize),
+}
+
+/// What a sweepable field holds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Slot {
+    /// A number.
+    Number,
+    /// A list of numbers (one per layer, say): a sweep value sets them all.
+    List,
+    /// An optional field left unset (`None`): a sweep value sets it, as a
+    /// number or, when the field is a list, as one value per layer.
+    Unset,
+}
+
+/// A sweepable field: its dotted path as the chip file spells it, the way to
+/// it in the JSON form, and what it holds.
+#[derive(Clone, Debug)]
+struct Field {
+    path: String,
+    raw: Vec<Step>,
+    slot: Slot,
+}
+
+/// Collects the sweepable fields under `v`. Enum variant names (capitalised
+/// keys such as `Dsp`) are not part of the chip file's paths.
+fn leaves(v: &Value, path: String, raw: Vec<Step>, out: &mut Vec<Field>) {
     match v {
         Value::Object(m) => {
             for (k, x) in m {
                 let mut r = raw.clone();
-                r.push(k.clone());
+                r.push(Step::Key(k.clone()));
                 let child = if k.chars().next().is_some_and(char::is_uppercase) {
                     path.clone()
                 } else if path.is_empty() {
@@ -77,44 +105,101 @@ fn leaves(v: &Value, path: String, out: &mut Vec<(String, Vec<String>)>, raw: Ve
                 } else {
                     format!("{path}.{k}")
                 };
-                leaves(x, child, out, r);
+                leaves(x, child, r, out);
             }
         }
-        Value::Number(_) => out.push((path, raw)),
+        Value::Array(items) if !items.is_empty() && items.iter().all(Value::is_number) => {
+            out.push(Field {
+                path: path.clone(),
+                raw: raw.clone(),
+                slot: Slot::List,
+            });
+            for i in 0..items.len() {
+                let mut r = raw.clone();
+                r.push(Step::Index(i));
+                out.push(Field {
+                    path: format!("{path}[{i}]"),
+                    raw: r,
+                    slot: Slot::Number,
+                });
+            }
+        }
+        Value::Number(_) => out.push(Field {
+            path,
+            raw,
+            slot: Slot::Number,
+        }),
+        Value::Null => out.push(Field {
+            path,
+            raw,
+            slot: Slot::Unset,
+        }),
         _ => {}
     }
 }
 
-/// Every numeric field of the chip file by its dotted path (`dsp.word_bits`,
-/// `host.clock_hz`), with the raw JSON path to reach it.
-fn numeric_fields(chip: &ChipFile) -> Result<Vec<(String, Vec<String>)>> {
-    let mut v = serde_json::to_value(chip).map_err(|e| Error::Unsupported(e.to_string()))?;
+/// Every sweepable field of the chip file's part and host by its dotted path
+/// (`dsp.word_bits`, `host.clock_hz`, `dsp.formats.weight_frac_bits`).
+fn sweepable_fields(chip: &ChipFile) -> Result<Vec<Field>> {
+    let v = serde_json::to_value(chip).map_err(|e| Error::Unsupported(e.to_string()))?;
     let mut out = Vec::new();
-    if let Some(part) = v.get_mut("part") {
+    if let Some(part) = v.get("part") {
         leaves(
             part,
             chip.part.path_prefix().to_string(),
+            vec![Step::Key("part".into())],
             &mut out,
-            vec!["part".into()],
         );
     }
-    if let Some(host) = v.get("host") {
-        leaves(host, "host".into(), &mut out, vec!["host".into()]);
+    if let Some(host) = v.get("host")
+        && !host.is_null()
+    {
+        leaves(
+            host,
+            "host".into(),
+            vec![Step::Key("host".into())],
+            &mut out,
+        );
     }
     Ok(out)
 }
 
-/// Resolves `name` to a field path: an exact dotted path, or a bare field
-/// name that appears once.
+fn field_list(fields: &[Field]) -> String {
+    fields
+        .iter()
+        .filter(|f| !f.path.ends_with(']'))
+        .map(|f| match f.slot {
+            Slot::Number => f.path.clone(),
+            Slot::List => format!("{} (list)", f.path),
+            Slot::Unset => format!("{} (unset)", f.path),
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Resolves `name` to a field path: an exact dotted path (`dsp.word_bits`,
+/// `dsp.formats.weight_frac_bits[0]`), or a bare field name that appears
+/// once (`weight_bits`).
 pub fn resolve_field(chip: &ChipFile, name: &str) -> Result<String> {
-    let fields = numeric_fields(chip)?;
-    if fields.iter().any(|(p, _)| p == name) {
+    let fields = sweepable_fields(chip)?;
+    if name.is_empty() {
+        return Err(Error::invalid(
+            "--param",
+            name,
+            format!(
+                "no field named; fields of {}: {}",
+                chip.name,
+                field_list(&fields)
+            ),
+        ));
+    }
+    if fields.iter().any(|f| f.path == name) {
         return Ok(name.to_string());
     }
     let matches: Vec<&String> = fields
         .iter()
-        .map(|(p, _)| p)
-        .filter(|p| p.rsplit('.').next() == Some(name) || p.ends_with(&format!(".{name}")))
+        .map(|f| &f.path)
+        .filter(|p| p.ends_with(&format!(".{name}")))
         .collect();
     match matches.as_slice() {
         [one] => Ok((*one).clone()),
@@ -124,11 +209,7 @@ pub fn resolve_field(chip: &ChipFile, name: &str) -> Result<String> {
             format!(
                 "no numeric field of that name in {}; fields: {}",
                 chip.name,
-                fields
-                    .iter()
-                    .map(|(p, _)| p.as_str())
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                field_list(&fields)
             ),
         )),
         many => Err(Error::invalid(
@@ -145,38 +226,105 @@ pub fn resolve_field(chip: &ChipFile, name: &str) -> Result<String> {
     }
 }
 
-/// The chip file with the field at `path` set to `value` (validated).
-pub fn with_value(chip: &ChipFile, path: &str, value: f64, integer: bool) -> Result<ChipFile> {
-    let fields = numeric_fields(chip)?;
-    let raw = fields
-        .iter()
-        .find(|(p, _)| p == path)
-        .map(|(_, r)| r.clone())
-        .ok_or_else(|| Error::invalid("--param", path, "no such numeric field"))?;
-    let mut v = serde_json::to_value(chip).map_err(|e| Error::Unsupported(e.to_string()))?;
-    let mut slot = &mut v;
-    for k in &raw {
-        slot = slot
-            .get_mut(k.as_str())
-            .ok_or_else(|| Error::invalid("--param", path, "no such field"))?;
+/// The JSON number for `value` in a field that held `old`: whole-number
+/// fields refuse fractions; the chip file's types refuse the rest (a
+/// negative count, say) when it is read back.
+fn number_like(old: Option<&Value>, value: f64, integer: bool, path: &str) -> Result<Value> {
+    let was_whole = old.is_some_and(|v| v.is_i64() || v.is_u64());
+    if was_whole && !integer {
+        return Err(Error::invalid(
+            "--param",
+            path,
+            format!("{value}: this field takes whole numbers"),
+        ));
     }
-    let was_integer = slot.is_i64() || slot.is_u64();
-    *slot = if was_integer {
-        if !integer || value < 0.0 {
-            return Err(Error::invalid(
-                "--param",
-                path,
-                format!("{value}: this field takes whole numbers >= 0"),
-            ));
+    // An unset field takes whole values as integers too (an integer field
+    // would refuse 4.0).
+    Ok(if integer && (was_whole || old.is_none()) {
+        if value < 0.0 {
+            Value::from(value as i64)
+        } else {
+            Value::from(value as u64)
         }
-        Value::from(value as u64)
     } else {
         Value::from(value)
-    };
-    let out: ChipFile = serde_json::from_value(v)
-        .map_err(|e| Error::invalid("--param", path, format!("{value}: {e}")))?;
-    out.validate(&format!("{} with {path} = {value}", chip.name))?;
-    Ok(out)
+    })
+}
+
+fn slot_mut<'a>(v: &'a mut Value, raw: &[Step], path: &str) -> Result<&'a mut Value> {
+    let mut slot = v;
+    for step in raw {
+        slot = match step {
+            Step::Key(k) => slot.get_mut(k.as_str()),
+            Step::Index(i) => slot.get_mut(*i),
+        }
+        .ok_or_else(|| Error::invalid("--param", path, "no such field"))?;
+    }
+    Ok(slot)
+}
+
+/// The chip file with the field at `path` set to `value` (validated). A list
+/// field gets `value` in every entry; an unset optional field is set to the
+/// number or, if it is a list, to `list_len` copies of it (one per layer).
+pub fn with_value(
+    chip: &ChipFile,
+    path: &str,
+    value: f64,
+    integer: bool,
+    list_len: usize,
+) -> Result<ChipFile> {
+    let field = sweepable_fields(chip)?
+        .into_iter()
+        .find(|f| f.path == path)
+        .ok_or_else(|| Error::invalid("--param", path, "no such numeric field"))?;
+    let base = serde_json::to_value(chip).map_err(|e| Error::Unsupported(e.to_string()))?;
+    let mut candidates = Vec::new();
+    match field.slot {
+        Slot::Number => {
+            let mut v = base.clone();
+            let slot = slot_mut(&mut v, &field.raw, path)?;
+            *slot = number_like(Some(slot), value, integer, path)?;
+            candidates.push(v);
+        }
+        Slot::List => {
+            let mut v = base.clone();
+            let slot = slot_mut(&mut v, &field.raw, path)?;
+            if let Value::Array(items) = slot {
+                for item in items.iter_mut() {
+                    *item = number_like(Some(item), value, integer, path)?;
+                }
+            }
+            candidates.push(v);
+        }
+        Slot::Unset => {
+            let n = number_like(None, value, integer, path)?;
+            for set in [n.clone(), Value::Array(vec![n; list_len.max(1)])] {
+                let mut v = base.clone();
+                *slot_mut(&mut v, &field.raw, path)? = set;
+                candidates.push(v);
+            }
+        }
+    }
+    let mut first_error = None;
+    for v in candidates {
+        match serde_json::from_value::<ChipFile>(v) {
+            Ok(out) => {
+                out.validate(&format!("{} with {path} = {value}", chip.name))?;
+                return Ok(out);
+            }
+            Err(e) => {
+                first_error.get_or_insert(e);
+            }
+        }
+    }
+    Err(Error::invalid(
+        "--param",
+        path,
+        format!(
+            "{value}: {}",
+            first_error.map_or("not accepted".to_string(), |e| e.to_string())
+        ),
+    ))
 }
 
 #[cfg(test)]
@@ -235,12 +383,41 @@ pub struct Sweep {
     pub points: Vec<SweepPoint>,
     /// The accuracy budget (position RMS loss, % of range), if given.
     pub budget_pct: Option<f64>,
-    /// The smallest value whose position RMS loss is within the budget.
+    /// The latency budget: the sampling period less the vision system's
+    /// time (s), from the first point that ran.
+    pub latency_budget_seconds: Option<f64>,
+    /// Whether the largest value is the cheapest (times, cycle counts, noise)
+    /// rather than the smallest (bits, entries, clock rates).
+    pub larger_is_cheaper: bool,
+    /// The cheapest value whose position RMS loss is within the budget and
+    /// whose latency meets the deadline.
     pub cheapest_within_budget: Option<f64>,
+}
+
+/// Whether a larger value of the field is the cheaper setting: times, cycle
+/// counts and error magnitudes (a slower clock or a noisier part is the
+/// cheaper one); for everything else (bits, table entries, clock rates,
+/// parts) the smaller value is.
+pub fn larger_is_cheaper(path: &str) -> bool {
+    let leaf = path.rsplit('.').next().unwrap_or(path);
+    let leaf = leaf.split('[').next().unwrap_or(leaf);
+    leaf.ends_with("_ns")
+        || leaf.ends_with("_s")
+        || leaf.contains("cycles")
+        || leaf.contains("sigma")
+        || leaf.contains("noise")
+        || leaf.contains("error")
+        || leaf.contains("decay")
 }
 
 /// Runs `base` with the harness configuration `config` (its chip lists are
 /// replaced) at every value of `range`.
+///
+/// Every value is first written into the chip file and validated: a value
+/// the chip file refuses (out of its range, a fraction for a whole-number
+/// field) is an error before anything runs. A valid value that the model
+/// cannot build or run becomes a point with its `error`; if no value runs at
+/// all, that is an error too.
 pub fn run_sweep(
     base: &crate::hardware::chip_file::LoadedChip,
     range: &SweepRange,
@@ -248,59 +425,86 @@ pub fn run_sweep(
     config: &super::HarnessConfig,
     mut progress: impl FnMut(usize),
 ) -> Result<Sweep> {
+    if let Some(b) = budget_pct
+        && !(b.is_finite() && b >= 0.0)
+    {
+        return Err(Error::invalid(
+            "sweep",
+            "--budget",
+            format!("{b}: an accuracy budget is a percentage >= 0"),
+        ));
+    }
     let path = resolve_field(&base.chip, &range.name)?;
+    let layers = config.network.layers().len();
+    let variants: Vec<ChipFile> = range
+        .values
+        .iter()
+        .map(|&v| with_value(&base.chip, &path, v, range.integers, layers))
+        .collect::<Result<_>>()?;
     let mut points = Vec::with_capacity(range.values.len());
-    for (k, &value) in range.values.iter().enumerate() {
-        let point = match with_value(&base.chip, &path, value, range.integers) {
-            Err(e) => failed(value, e.to_string()),
-            Ok(chip) => {
-                let cfg = super::HarnessConfig {
-                    chips: vec![],
-                    loaded_chips: vec![crate::hardware::chip_file::LoadedChip {
-                        path: base.path.clone(),
-                        chip,
-                    }],
-                    include_cubic_references: false,
-                    ..config.clone()
-                };
-                let report = super::run(&cfg)?;
-                match (report.implementations.get(1), report.failures.first()) {
-                    (Some(r), _) => {
-                        let t = r.counters.total();
-                        SweepPoint {
-                            value,
-                            position_rms_pct: r.accuracy_loss.position.rms_pct,
-                            position_max_pct: r.accuracy_loss.position.max_pct,
-                            velocity_rms_pct: r.accuracy_loss.velocity.rms_pct,
-                            acceleration_rms_pct: r.accuracy_loss.acceleration.rms_pct,
-                            latency_seconds: r.latency.seconds,
-                            parts: r.parts,
-                            overflows: t.overflows(),
-                            clipped: t.clipped,
-                            fits: r.budget.fits,
-                            error: None,
-                        }
-                    }
-                    (None, Some(f)) => failed(value, f.error.clone()),
-                    (None, None) => failed(value, "no result".into()),
+    let mut latency_budget_seconds = None;
+    for (k, (&value, chip)) in range.values.iter().zip(variants).enumerate() {
+        let cfg = super::HarnessConfig {
+            chips: vec![],
+            loaded_chips: vec![crate::hardware::chip_file::LoadedChip {
+                path: base.path.clone(),
+                chip,
+            }],
+            include_cubic_references: false,
+            ..config.clone()
+        };
+        let report = super::run(&cfg)?;
+        let point = match (report.implementations.get(1), report.failures.first()) {
+            (Some(r), _) => {
+                let t = r.counters.total();
+                latency_budget_seconds.get_or_insert(r.budget.period - r.budget.vision_latency);
+                SweepPoint {
+                    value,
+                    position_rms_pct: r.accuracy_loss.position.rms_pct,
+                    position_max_pct: r.accuracy_loss.position.max_pct,
+                    velocity_rms_pct: r.accuracy_loss.velocity.rms_pct,
+                    acceleration_rms_pct: r.accuracy_loss.acceleration.rms_pct,
+                    latency_seconds: r.latency.seconds,
+                    parts: r.parts,
+                    overflows: t.overflows(),
+                    clipped: t.clipped,
+                    fits: r.budget.fits,
+                    error: None,
                 }
             }
+            (None, Some(f)) => failed(value, f.error.clone()),
+            (None, None) => failed(value, "no result".into()),
         };
         points.push(point);
         progress(k + 1);
     }
+    if points.iter().all(|p| p.error.is_some()) {
+        return Err(Error::Unsupported(format!(
+            "no value of {path} in {}..{} could be run; first: {}",
+            range.values[0],
+            range.values[range.values.len() - 1],
+            points[0].error.as_deref().unwrap_or("")
+        )));
+    }
+    let larger_cheaper = larger_is_cheaper(&path);
     let cheapest_within_budget = budget_pct.and_then(|b| {
-        points
+        let ok = points
             .iter()
-            .filter(|p| p.error.is_none() && p.position_rms_pct <= b)
-            .map(|p| p.value)
-            .reduce(f64::min)
+            .filter(|p| p.error.is_none() && p.fits && p.position_rms_pct <= b)
+            .map(|p| p.value);
+        if larger_cheaper {
+            ok.reduce(f64::max)
+        } else {
+            ok.reduce(f64::min)
+        }
     });
     Ok(Sweep {
         chip: base.chip.name.clone(),
         parameter: path,
         points,
         budget_pct,
+        latency_budget_seconds,
+        larger_is_cheaper: larger_cheaper,
         cheapest_within_budget,
     })
 }
@@ -348,7 +552,12 @@ impl Sweep {
         if let Some(b) = self.budget_pct {
             let _ = writeln!(
                 s,
-                "\nBudget: position RMS loss at most {b} % of the working range. Cheapest setting: {}.",
+                "\nBudget: position RMS loss at most {b} % of the working range, within the latency budget. Cheapest setting ({} value): {}.",
+                if self.larger_is_cheaper {
+                    "largest"
+                } else {
+                    "smallest"
+                },
                 self.cheapest_within_budget.map_or(
                     "none of the values meets it".to_string(),
                     |v| format!("`{} = {v}`", self.parameter)
