@@ -6,6 +6,7 @@ mod common;
 mod analog;
 mod chip_files;
 mod cli;
+mod commands;
 mod conformance;
 mod decisions;
 mod digital;

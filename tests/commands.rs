@@ -1,0 +1,599 @@
+//! End to end: the deployment commands (compare, sweep, budget) and the
+//! others (vectors, verify, analog, experiment, figures) run through the
+//! binary with their documented flags, and refuse bad input with a clear
+//! error and a non-zero exit, never a panic. Off a terminal no progress bar
+//! is drawn, so a command that succeeds leaves standard error empty.
+
+use std::process::Output;
+
+use crate::common::{run_cli, stderr, stdout, temp_dir, write};
+
+fn ok(args: &[&str]) -> Output {
+    let o = run_cli(args);
+    assert!(o.status.success(), "{args:?} failed: {}", stderr(&o));
+    assert_eq!(
+        stderr(&o),
+        "",
+        "{args:?}: nothing on stderr (no progress bar off a terminal)"
+    );
+    o
+}
+
+/// Runs `args`, expects a non-zero exit, an `error:` naming every one of
+/// `expect`, and no panic.
+fn refused(args: &[&str], expect: &[&str]) -> String {
+    let o = run_cli(args);
+    let e = stderr(&o);
+    assert!(
+        !o.status.success(),
+        "{args:?} must fail; stdout: {}",
+        stdout(&o)
+    );
+    assert!(!e.contains("panicked"), "{args:?} panicked: {e}");
+    assert!(e.contains("error"), "{args:?}: {e}");
+    for x in expect {
+        assert!(e.contains(x), "{args:?}: {x:?} not in {e}");
+    }
+    e
+}
+
+fn json(o: &Output) -> serde_json::Value {
+    serde_json::from_str(&stdout(o)).expect("JSON on stdout")
+}
+
+const C25: &str = "chips/ti-tms320c25.ron";
+const CNU: &str = "chips/ns-cnu3232s.ron";
+
+#[test]
+fn compare_writes_table_plots_and_formats() {
+    let dir = temp_dir();
+    let out = dir.path().join("plots");
+    let o = ok(&[
+        "compare",
+        "--chips",
+        C25,
+        CNU,
+        "--scenario",
+        "packaging",
+        "--out",
+        out.to_str().unwrap(),
+        "--vision-latency",
+        "0.02",
+        "--seed",
+        "3",
+    ]);
+    let md = stdout(&o);
+    for x in [
+        "| TI TMS320C25 | 1 |",
+        "Neural Semiconductor CNU3232S",
+        "paper's cubic",
+        "Scenarios: packaging",
+    ] {
+        assert!(md.contains(x), "{x}: {md}");
+    }
+    for f in ["compare.png", "compare.svg"] {
+        assert!(std::fs::metadata(out.join(f)).unwrap().len() > 5000, "{f}");
+    }
+    let j = json(&ok(&[
+        "compare", "--chips", "chips", "--format", "json", "--object", "spatial",
+    ]));
+    let rows = j["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 3 + 7, "three references and every chip file");
+    assert!(rows.iter().any(|r| r["pareto"] == true));
+    assert!(!j["scenarios"].as_array().unwrap().is_empty());
+    let csv = stdout(&ok(&[
+        "compare",
+        "--chips",
+        C25,
+        "--scenario",
+        "circle",
+        "--format",
+        "csv",
+    ]));
+    assert!(
+        csv.starts_with("name,chip_file,parts,accuracy_loss_pct"),
+        "{csv}"
+    );
+    assert_eq!(csv.lines().count(), 1 + 4);
+    // A vision system that eats the whole period: nothing fits.
+    let md = stdout(&ok(&[
+        "compare",
+        "--chips",
+        C25,
+        "--scenario",
+        "packaging",
+        "--vision-latency",
+        "0.04",
+    ]));
+    assert!(md.contains("| NO |"), "{md}");
+}
+
+#[test]
+fn compare_refuses_bad_input() {
+    refused(
+        &["compare", "--chips", "chips/nope.ron"],
+        &["chips/nope.ron"],
+    );
+    refused(
+        &["compare", "--scenario", "no-such-scenario"],
+        &["no-such-scenario"],
+    );
+    refused(&["compare", "--object", "cubic"], &["cubic"]);
+    let dir = temp_dir();
+    let bad = write(&dir, "bad.ron", "ChipFile(name: \"x\")");
+    refused(&["compare", "--chips", bad.to_str().unwrap()], &["bad.ron"]);
+}
+
+#[test]
+fn sweep_prints_table_json_and_csv_with_the_budget() {
+    let common = [
+        "--scenario",
+        "packaging",
+        "--period",
+        "0.04",
+        "--vision-latency",
+        "0.02",
+        "--seed",
+        "1",
+    ];
+    let mut args = vec![
+        "sweep",
+        "--chip",
+        CNU,
+        "--param",
+        "weight_bits=4..10:2",
+        "--budget",
+        "0.05",
+    ];
+    args.extend(common);
+    let md = stdout(&ok(&args));
+    assert!(
+        md.contains("# Sweep of Neural Semiconductor CNU3232S over `digital.weight_bits`"),
+        "{md}"
+    );
+    assert_eq!(
+        md.lines()
+            .filter(|l| l.starts_with("| ") && !l.starts_with("| digital"))
+            .count(),
+        4
+    );
+    assert!(
+        md.contains("Cheapest setting (smallest value): `digital.weight_bits = "),
+        "{md}"
+    );
+    args.extend(["--format", "json"]);
+    let j = json(&ok(&args));
+    assert_eq!(j["parameter"], "digital.weight_bits");
+    assert_eq!(j["points"].as_array().unwrap().len(), 4);
+    assert!(j["cheapest_within_budget"].as_f64().unwrap() >= 4.0);
+    // A dotted path, an unset per-layer field, CSV.
+    let csv = stdout(&ok(&[
+        "sweep",
+        "--chip",
+        C25,
+        "--param",
+        "dsp.formats.weight_frac_bits=8..12:2",
+        "--scenario",
+        "circle",
+        "--format",
+        "csv",
+    ]));
+    assert!(csv.starts_with("value,position_rms_pct"), "{csv}");
+    assert_eq!(csv.lines().count(), 1 + 3);
+    // The default scenarios, a clock sweep.
+    let md = stdout(&ok(&[
+        "sweep",
+        "--chip",
+        C25,
+        "--param",
+        "cycle_ns=100..200:50",
+        "--object",
+        "planar",
+    ]));
+    assert!(md.contains("| 200 |"), "{md}");
+}
+
+#[test]
+fn sweep_refuses_bad_input_clearly() {
+    let sweep = |param: &str, expect: &[&str]| {
+        refused(
+            &[
+                "sweep",
+                "--chip",
+                C25,
+                "--param",
+                param,
+                "--scenario",
+                "packaging",
+            ],
+            expect,
+        )
+    };
+    sweep("word_bits", &["--param", "NAME=FROM..TO"]);
+    sweep("word_bits=4-16", &["FROM..TO"]);
+    sweep("word_bits=16..4", &["FROM <= TO"]);
+    sweep("word_bits=4..16:0", &["STEP > 0"]);
+    sweep("word_bits=a..16", &["\"a\" is not a number"]);
+    sweep("word_bits=0..1000000", &["at most"]);
+    // An unknown field lists the real ones.
+    let e = sweep(
+        "weight_bits=4..8",
+        &[
+            "weight_bits",
+            "dsp.word_bits",
+            "dsp.formats.weight_frac_bits",
+        ],
+    );
+    assert!(e.contains("fields:"), "{e}");
+    // Values the file refuses.
+    sweep("word_bits=8..16:8", &["dsp.word_bits", "16-bit"]);
+    sweep("word_bits=15.5..16.5", &["whole numbers"]);
+    sweep("entries=100..101", &["sigmoid.entries"]);
+    refused(
+        &["sweep", "--chip", CNU, "--param", "clock_hz=1e6..2e6:1e6"],
+        &["ambiguous", "host.clock_hz"],
+    );
+    refused(
+        &["sweep", "--chip", CNU, "--param", "weight_bits=0..2"],
+        &["weight_bits"],
+    );
+    refused(
+        &[
+            "sweep",
+            "--chip",
+            "chips/missing.ron",
+            "--param",
+            "word_bits=16..16",
+        ],
+        &["chips/missing.ron"],
+    );
+    refused(
+        &[
+            "sweep",
+            "--chip",
+            C25,
+            "--param",
+            "word_bits=16..16",
+            "--budget=-1",
+        ],
+        &["--budget"],
+    );
+    refused(&["sweep", "--chip", C25], &["--param"]);
+}
+
+#[test]
+fn budget_reports_stages_and_strict_fails_ci() {
+    let md = stdout(&ok(&[
+        "budget",
+        "--chip",
+        C25,
+        "--period",
+        "0.04",
+        "--vision-latency",
+        "0.02",
+        "--scenario",
+        "packaging",
+    ]));
+    for x in [
+        "## Latency budget: TI TMS320C25",
+        "| sensor and vision | vision system | 20.000 ms",
+        "| layer 1 | dsp |",
+        "**slack**",
+        "meets the deadline",
+    ] {
+        assert!(md.contains(x), "{x}: {md}");
+    }
+    let j = json(&ok(&[
+        "budget",
+        "--period",
+        "0.04",
+        "--vision-latency",
+        "0.02",
+        "--format",
+        "json",
+        "--object",
+        "spatial",
+    ]));
+    let all = j.as_array().unwrap();
+    assert_eq!(all.len(), 7, "every chip file");
+    for b in all {
+        let sum: f64 = b["lines"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|l| l["worst_seconds"].as_f64().unwrap())
+            .sum();
+        assert!((sum - b["total_worst"].as_f64().unwrap()).abs() < 1e-12);
+    }
+    // Too short: says so; only --strict makes it fail.
+    let short = [
+        "budget",
+        "--chip",
+        C25,
+        "--period",
+        "0.004",
+        "--vision-latency",
+        "0.0035",
+        "--scenario",
+        "packaging",
+    ];
+    let o = ok(&short);
+    assert!(
+        stdout(&o).contains("the worst case misses the deadline by"),
+        "{}",
+        stdout(&o)
+    );
+    let mut strict = short.to_vec();
+    strict.push("--strict");
+    let o = run_cli(&strict);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("budget not met: TI TMS320C25"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(stdout(&o).contains("misses the deadline"));
+    let mut strict_ok = strict.clone();
+    strict_ok[4] = "0.04";
+    ok(&strict_ok);
+}
+
+#[test]
+fn budget_refuses_bad_input() {
+    refused(
+        &[
+            "budget",
+            "--chip",
+            "chips/missing.ron",
+            "--period",
+            "0.04",
+            "--vision-latency",
+            "0.02",
+        ],
+        &["chips/missing.ron"],
+    );
+    refused(
+        &[
+            "budget",
+            "--chip",
+            C25,
+            "--period=-1",
+            "--vision-latency",
+            "0.02",
+        ],
+        &["--period"],
+    );
+    refused(
+        &[
+            "budget",
+            "--chip",
+            C25,
+            "--period",
+            "0.04",
+            "--vision-latency=-0.02",
+        ],
+        &["--vision-latency"],
+    );
+    refused(
+        &[
+            "budget",
+            "--chip",
+            C25,
+            "--period",
+            "0.04",
+            "--vision-latency",
+            "0.02",
+            "--format",
+            "csv",
+        ],
+        &["md or json"],
+    );
+    refused(
+        &["budget", "--chip", C25, "--vision-latency", "0.02"],
+        &["--period"],
+    );
+}
+
+#[test]
+fn vectors_and_verify_round_trip_and_catch_a_change() {
+    let dir = temp_dir();
+    let out = dir.path().join("c25");
+    let o = ok(&[
+        "vectors",
+        "--chip",
+        C25,
+        "--scenario",
+        "circle",
+        "--samples",
+        "12",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(json(&o).is_object());
+    ok(&["verify", out.to_str().unwrap()]);
+    let cnu = dir.path().join("cnu");
+    ok(&[
+        "vectors",
+        "--chip",
+        CNU,
+        "--samples",
+        "8",
+        "--out",
+        cnu.to_str().unwrap(),
+    ]);
+    ok(&["verify", cnu.to_str().unwrap()]);
+    // One changed bias: verify fails.
+    let f = out.join("biases_l1.csv");
+    let text = std::fs::read_to_string(&f).unwrap();
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let (unit, bias) = lines[1].split_once(',').unwrap();
+    let changed = format!("{unit},{}", bias.parse::<i64>().unwrap() + 1);
+    lines[1] = changed;
+    std::fs::write(&f, lines.join("\n") + "\n").unwrap();
+    refused(&["verify", out.to_str().unwrap()], &[]);
+    refused(
+        &["verify", dir.path().join("none").to_str().unwrap()],
+        &["none"],
+    );
+    refused(
+        &[
+            "vectors",
+            "--chip",
+            "chips/intel-80170nx.ron",
+            "--out",
+            dir.path().join("a").to_str().unwrap(),
+        ],
+        &["bit-exact"],
+    );
+    refused(
+        &[
+            "vectors",
+            "--chip",
+            C25,
+            "--scenario",
+            "nope",
+            "--out",
+            dir.path().join("b").to_str().unwrap(),
+        ],
+        &["nope"],
+    );
+}
+
+#[test]
+fn analog_studies_run_with_their_flags_and_refuse_bad_input() {
+    let j = json(&ok(&[
+        "analog",
+        "monte-carlo",
+        "--chips-sampled",
+        "3",
+        "--seed",
+        "2",
+        "--format",
+        "json",
+        "--scenario",
+        "circle",
+    ]));
+    assert!(j.is_object());
+    let md = stdout(&ok(&[
+        "analog",
+        "drift",
+        "--ages",
+        "0,1",
+        "--chips-sampled",
+        "2",
+        "--budget",
+        "3",
+        "--scenario",
+        "circle",
+    ]));
+    assert!(!md.is_empty());
+    ok(&[
+        "analog",
+        "error-budget",
+        "--chip",
+        "chips/intel-80170nx.ron",
+        "--scenario",
+        "circle",
+    ]);
+    let dir = temp_dir();
+    let model = dir.path().join("retrained.json");
+    let o = run_cli(&[
+        "analog",
+        "retrain",
+        "--tuning-chips",
+        "1",
+        "--held-out-chips",
+        "1",
+        "--epochs",
+        "1",
+        "--scenario",
+        "circle",
+        "--out",
+        model.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(model.exists());
+    refused(
+        &[
+            "analog",
+            "monte-carlo",
+            "--chip",
+            C25,
+            "--chips-sampled",
+            "2",
+        ],
+        &[],
+    );
+    refused(
+        &["analog", "error-budget", "--chip", "chips/missing.ron"],
+        &["chips/missing.ron"],
+    );
+    refused(
+        &[
+            "analog",
+            "monte-carlo",
+            "--chips-sampled",
+            "2",
+            "--format",
+            "csv",
+        ],
+        &["md or json"],
+    );
+    refused(&["analog", "drift", "--ages", "x"], &["x"]);
+}
+
+#[test]
+fn experiment_and_figures_run_and_refuse_bad_input() {
+    let csv = stdout(&ok(&[
+        "experiment",
+        "table1",
+        "--runs",
+        "3",
+        "--seed",
+        "4",
+        "--format",
+        "csv",
+        "--noise",
+        "gaussian",
+    ]));
+    assert!(csv.starts_with("trajectory,"), "{csv}");
+    let j = serde_json::from_str::<serde_json::Value>(&stdout(&ok(&[
+        "experiment",
+        "table1",
+        "--runs",
+        "2",
+        "--format",
+        "json",
+    ])));
+    assert!(j.is_ok());
+    refused(&["experiment", "table1", "--noise", "pink"], &["pink"]);
+    refused(&["experiment", "table1", "--format", "xml"], &["xml"]);
+    let dir = temp_dir();
+    let o = ok(&[
+        "figures",
+        "--out",
+        dir.path().to_str().unwrap(),
+        "--format",
+        "png",
+    ]);
+    // PNG: `figures --format svg` in a fresh process fails with
+    // FontUnavailable (src/plot/mod.rs registers the font for PNG only).
+    let files: Vec<String> = stdout(&o).lines().map(String::from).collect();
+    assert!(files.len() >= 6, "{files:?}");
+    for f in &files {
+        assert!(
+            f.ends_with(".png") && std::path::Path::new(f).exists(),
+            "{f}"
+        );
+    }
+    refused(
+        &[
+            "figures",
+            "--out",
+            dir.path().to_str().unwrap(),
+            "--format",
+            "gif",
+        ],
+        &["gif"],
+    );
+}
