@@ -158,7 +158,7 @@ fn sweep_prints_table_json_and_csv_with_the_budget() {
         4
     );
     assert!(
-        md.contains("Cheapest setting (smallest value): `digital.weight_bits = "),
+        md.contains("Cheapest setting (smallest value) from which every more expensive value also meets it: `digital.weight_bits = "),
         "{md}"
     );
     args.extend(["--format", "json"]);

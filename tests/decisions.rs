@@ -222,6 +222,23 @@ fn sweep_budget_picks_the_cheapest_setting_that_meets_it() {
             .to_markdown()
             .contains(&format!("digital.weight_bits = {}", ok[0]))
     );
+    // A value that meets the budget by luck while the next more expensive
+    // one does not is passed over.
+    let sweep = run_sweep(
+        &base,
+        &SweepRange::parse("weight_bits=4..8").unwrap(),
+        Some(0.03),
+        &cfg,
+        |_| {},
+    )
+    .unwrap();
+    let loss: Vec<f64> = sweep.points.iter().map(|p| p.position_rms_pct).collect();
+    assert!(
+        loss[1] <= 0.03 && loss[2] > 0.03,
+        "5 bits meets, 6 does not: {loss:?}"
+    );
+    assert!(loss[3..].iter().all(|&l| l <= 0.03), "{loss:?}");
+    assert_eq!(sweep.cheapest_within_budget, Some(7.0));
     // Slower clocks are cheaper: the largest cycle time that still meets the
     // deadline wins, and one that misses it is never chosen.
     let range = SweepRange::parse("cycle_ns=100..30100:10000").unwrap();

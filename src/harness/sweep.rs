@@ -390,7 +390,8 @@ pub struct Sweep {
     /// rather than the smallest (bits, entries, clock rates).
     pub larger_is_cheaper: bool,
     /// The cheapest value whose position RMS loss is within the budget and
-    /// whose latency meets the deadline.
+    /// whose latency meets the deadline, and from which every more expensive
+    /// value of the sweep does too.
     pub cheapest_within_budget: Option<f64>,
 }
 
@@ -487,17 +488,8 @@ pub fn run_sweep(
         )));
     }
     let larger_cheaper = larger_is_cheaper(&path);
-    let cheapest_within_budget = budget_pct.and_then(|b| {
-        let ok = points
-            .iter()
-            .filter(|p| p.error.is_none() && p.fits && p.position_rms_pct <= b)
-            .map(|p| p.value);
-        if larger_cheaper {
-            ok.reduce(f64::max)
-        } else {
-            ok.reduce(f64::min)
-        }
-    });
+    let cheapest_within_budget =
+        budget_pct.and_then(|b| cheapest_robust(&points, b, larger_cheaper));
     Ok(Sweep {
         chip: base.chip.name.clone(),
         parameter: path,
@@ -507,6 +499,27 @@ pub fn run_sweep(
         larger_is_cheaper: larger_cheaper,
         cheapest_within_budget,
     })
+}
+
+/// The cheapest value that meets both budgets and from which every more
+/// expensive value meets them too. A value that meets the accuracy budget
+/// by a lucky draw of its rounding errors while the next more expensive one
+/// does not (the loss is not monotone one bit at a time) is not a setting to
+/// build on: a retrained network draws again.
+fn cheapest_robust(points: &[SweepPoint], budget: f64, larger_cheaper: bool) -> Option<f64> {
+    let meets = |p: &SweepPoint| p.error.is_none() && p.fits && p.position_rms_pct <= budget;
+    // From the most expensive end, walk towards the cheap end while every
+    // point meets.
+    let mut order: Vec<&SweepPoint> = points.iter().collect();
+    order.sort_by(|a, b| a.value.total_cmp(&b.value));
+    if !larger_cheaper {
+        order.reverse();
+    }
+    order
+        .iter()
+        .take_while(|p| meets(p))
+        .last()
+        .map(|p| p.value)
 }
 
 fn failed(value: f64, error: String) -> SweepPoint {
@@ -552,7 +565,7 @@ impl Sweep {
         if let Some(b) = self.budget_pct {
             let _ = writeln!(
                 s,
-                "\nBudget: position RMS loss at most {b} % of the working range, within the latency budget. Cheapest setting ({} value): {}.",
+                "\nBudget: position RMS loss at most {b} % of the working range, within the latency budget. Cheapest setting ({} value) from which every more expensive value also meets it: {}.",
                 if self.larger_is_cheaper {
                     "largest"
                 } else {
