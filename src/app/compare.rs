@@ -269,20 +269,28 @@ fn scatter_panel(
     budget_us: Option<f64>,
     front: bool,
 ) -> Panel {
-    // Zero (a bit-exact part, or the network against itself) cannot sit on
-    // a log axis: it is drawn at a third of the smallest positive value.
-    let smallest = points
+    // Zero (the network against itself) cannot sit on a log axis, and a
+    // reference far below every chip (the exact cubic's error on clean data,
+    // about 1e-14) would squash them: such values are drawn at the left
+    // edge, a third of the smallest chip value, and their label says so.
+    let smallest_chip = points
         .iter()
         .map(|p| p.0)
-        .chain(references.iter().map(|r| r.1))
         .filter(|v| *v > 0.0)
         .fold(f64::INFINITY, f64::min);
-    let floor = if smallest.is_finite() {
+    let smallest = references
+        .iter()
+        .map(|r| r.1)
+        .filter(|v| *v > 0.0)
+        .fold(smallest_chip, f64::min);
+    let floor = if smallest_chip.is_finite() {
+        smallest.max(smallest_chip / 100.0) / 3.0
+    } else if smallest.is_finite() {
         smallest / 3.0
     } else {
         1e-6
     };
-    let at_floor = |v: f64| if v > 0.0 { v } else { floor };
+    let at_floor = |v: f64| if v > floor { v } else { floor };
     let (y_lo, y_hi, _) = log_span(points.iter().map(|p| p.1).chain(budget_us));
     // Headroom above the data for the legend (upper right): the reference
     // lines reach up to it.
@@ -358,8 +366,10 @@ fn scatter_panel(
         } else {
             (LineStyle::Dotted, colors::EXACT)
         };
-        let label = if x > 0.0 {
+        let label = if x > floor {
             format!("{name}: reference, no latency model")
+        } else if x > 0.0 {
+            format!("{name}: reference, {x:.1e} (drawn at the left edge)")
         } else {
             format!("{name}: reference, zero (drawn at the left edge)")
         };
