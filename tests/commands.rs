@@ -194,6 +194,44 @@ fn sweep_prints_table_json_and_csv_with_the_budget() {
 }
 
 #[test]
+fn sweep_takes_a_factor_step_for_table_sizes() {
+    let csv = stdout(&ok(&[
+        "sweep",
+        "--chip",
+        C25,
+        "--param",
+        "entries=64..1024:x2",
+        "--scenario",
+        "packaging",
+        "--format",
+        "csv",
+    ]));
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    let values: Vec<f64> = rows.iter().map(|r| r[0].parse().unwrap()).collect();
+    assert_eq!(values, vec![64.0, 128.0, 256.0, 512.0, 1024.0]);
+    // A finer sigmoid table never loses accuracy.
+    let loss: Vec<f64> = rows.iter().map(|r| r[1].parse().unwrap()).collect();
+    assert!(loss.windows(2).all(|w| w[1] <= w[0]), "{loss:?}");
+    // Without the factor, 64..1024:320 lands on 384, which the file refuses.
+    refused(
+        &[
+            "sweep",
+            "--chip",
+            C25,
+            "--param",
+            "entries=64..1024:320",
+            "--scenario",
+            "packaging",
+        ],
+        &["dsp.sigmoid.entries", "power of two"],
+    );
+}
+
+#[test]
 fn sweep_refuses_bad_input_clearly() {
     let sweep = |param: &str, expect: &[&str]| {
         refused(

@@ -7,7 +7,8 @@ use serde_json::Value;
 use crate::hardware::chip_file::ChipFile;
 use crate::{Error, Result};
 
-/// `FROM..TO[:STEP]`, inclusive of `TO` when the steps land on it.
+/// `FROM..TO[:STEP]`, inclusive of `TO` when the steps land on it; a step
+/// `xF` (or `*F`) multiplies by `F` instead (`entries=64..1024:x2`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepRange {
     /// The field, as given.
@@ -22,7 +23,7 @@ pub struct SweepRange {
 pub const MAX_POINTS: usize = 10_000;
 
 impl SweepRange {
-    /// Parses `NAME=FROM..TO[:STEP]` (step 1 by default).
+    /// Parses `NAME=FROM..TO[:STEP]` (step 1 by default; `:xF` for a factor).
     pub fn parse(spec: &str) -> Result<SweepRange> {
         let bad = |m: String| Error::invalid("--param", spec, m);
         let (name, range) = spec
@@ -41,11 +42,39 @@ impl SweepRange {
                 .map_err(|_| bad(format!("{s:?} is not a number")))
         };
         let (from, to) = (num(from)?, num(to)?);
+        if !(from.is_finite() && to.is_finite()) || to < from {
+            return Err(bad("FROM <= TO and STEP > 0 are needed".into()));
+        }
+        // `:x2` (or `:*2`) multiplies instead of adding: power-of-two table
+        // sizes, clock rates by decades.
+        if let Some(factor) = step.and_then(|s| s.trim().strip_prefix(['x', '*'])) {
+            let factor = num(factor)?;
+            if !(factor.is_finite() && factor > 1.0 && from > 0.0) {
+                return Err(bad("a factor step :xF needs F > 1 and FROM > 0".into()));
+            }
+            let mut values = vec![from];
+            while let Some(&last) = values.last() {
+                let next = last * factor;
+                if next > to * (1.0 + 1e-9) {
+                    break;
+                }
+                if values.len() >= MAX_POINTS {
+                    return Err(bad(format!("more than {MAX_POINTS} points")));
+                }
+                values.push(next);
+            }
+            let integers = values.iter().all(|v| v.fract() == 0.0);
+            return Ok(SweepRange {
+                name: name.trim().to_string(),
+                values,
+                integers,
+            });
+        }
         let step = match step {
             Some(s) => num(s)?,
             None => 1.0,
         };
-        if !(from.is_finite() && to.is_finite() && step.is_finite()) || step <= 0.0 || to < from {
+        if !step.is_finite() || step <= 0.0 {
             return Err(bad("FROM <= TO and STEP > 0 are needed".into()));
         }
         let n = ((to - from) / step + 1e-9).floor() as usize + 1;
@@ -339,7 +368,21 @@ mod tests {
         let r = SweepRange::parse("noise=0..0.1:0.025").unwrap();
         assert_eq!(r.values.len(), 5);
         assert!(!r.integers);
-        for bad in ["x", "x=1", "x=3..1", "x=1..2:0", "x=a..2"] {
+        let r = SweepRange::parse("entries=64..1024:x2").unwrap();
+        assert_eq!(r.values, vec![64.0, 128.0, 256.0, 512.0, 1024.0]);
+        assert!(r.integers);
+        let r = SweepRange::parse("clock_hz=1e6..1e8:*10").unwrap();
+        assert_eq!(r.values, vec![1e6, 1e7, 1e8]);
+        for bad in [
+            "x",
+            "x=1",
+            "x=3..1",
+            "x=1..2:0",
+            "x=a..2",
+            "x=0..8:x2",
+            "x=1..8:x1",
+            "x=1..8:xq",
+        ] {
             assert!(SweepRange::parse(bad).is_err(), "{bad}");
         }
     }
