@@ -7,13 +7,14 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// A file could not be read or written.
-    #[error("{path}: {source}")]
+    #[error("{path}: {reason}")]
     Io {
         /// The file.
         path: PathBuf,
-        /// The operating system's reason (shown in the message itself, so not
-        /// also given as the error's source: that would print it twice).
-        source: std::io::Error,
+        /// The operating system's reason (shown in the message itself; not
+        /// named `source`, which would make it the error's source too and
+        /// print it twice).
+        reason: std::io::Error,
     },
     /// A file does not parse (syntax, types or unknown fields); `location` is
     /// `line:col` where the parser knows it.
@@ -61,7 +62,7 @@ impl Error {
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         Error::Io {
             path: path.into(),
-            source,
+            reason: source,
         }
     }
 }

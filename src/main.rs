@@ -522,7 +522,7 @@ fn report(args: ReportArgs) -> Result<bool> {
     };
     print!("{}", harness::render::render(&report, format)?);
     for f in &report.failures {
-        eprintln!("error: {}: {}", f.chip_file.display(), f.error);
+        eprintln!("error: {}", failure_text(f));
     }
     Ok(report.failures.is_empty())
 }
@@ -582,7 +582,7 @@ fn budget(args: BudgetArgs) -> Result<bool> {
         TextFormatArg::Md => print!("{}", budget::to_markdown(&budgets)),
     }
     for f in &report.failures {
-        eprintln!("error: {}: {}", f.chip_file.display(), f.error);
+        eprintln!("error: {}", failure_text(f));
     }
     if budgets.is_empty() && report.failures.is_empty() {
         anyhow::bail!("no chip file with a cost model to budget");
@@ -707,7 +707,7 @@ fn compare(args: CompareArgs) -> Result<bool> {
         }
     }
     for f in &report.failures {
-        eprintln!("error: {}: {}", f.chip_file.display(), f.error);
+        eprintln!("error: {}", failure_text(f));
     }
     Ok(report.failures.is_empty())
 }
@@ -836,6 +836,16 @@ fn analog(cmd: AnalogCommand) -> Result<bool> {
         }
     };
     result.map(|()| true)
+}
+
+/// A failed chip file's message, naming the file once.
+fn failure_text(f: &anticipator::harness::Failure) -> String {
+    let path = f.chip_file.display().to_string();
+    if f.error.contains(&path) {
+        f.error.clone()
+    } else {
+        format!("{path}: {}", f.error)
+    }
 }
 
 fn main() -> ExitCode {

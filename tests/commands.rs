@@ -424,7 +424,7 @@ fn budget_refuses_bad_input() {
             "--format",
             "csv",
         ],
-        &["md or json"],
+        &["possible values: md, json"],
     );
     refused(
         &["budget", "--chip", C25, "--vision-latency", "0.02"],
@@ -575,7 +575,7 @@ fn analog_studies_run_with_their_flags_and_refuse_bad_input() {
             "--format",
             "csv",
         ],
-        &["md or json"],
+        &["possible values: md, json"],
     );
     refused(&["analog", "drift", "--ages", "x"], &["x"]);
 }

@@ -177,11 +177,11 @@ impl HarnessConfig {
         let first = self
             .scenarios
             .first()
-            .ok_or_else(|| Error::invalid("report", "--scenario", "no scenario to run"))?;
+            .ok_or_else(|| Error::invalid("options", "--scenario", "no scenario to run"))?;
         for s in &self.scenarios {
             if s.object != first.object {
                 return Err(Error::invalid(
-                    "report",
+                    "options",
                     "--scenario",
                     format!(
                         "{} is {} but {} is {}: one object kind per report",
@@ -197,14 +197,14 @@ impl HarnessConfig {
             && !(p.is_finite() && p > 0.0)
         {
             return Err(Error::invalid(
-                "report",
+                "options",
                 "--period",
                 format!("{p}: must be positive"),
             ));
         }
         if !(self.vision_latency.is_finite() && self.vision_latency >= 0.0) {
             return Err(Error::invalid(
-                "report",
+                "options",
                 "--vision-latency",
                 format!("{}: must be >= 0", self.vision_latency),
             ));

@@ -286,6 +286,9 @@ impl Figure {
                 root.present().map_err(|e| draw_error(&path, e))?;
             }
             FigureFormat::Svg => {
+                // The SVG backend writes text as text, but plotters still
+                // measures it with the registered font to lay out labels.
+                register_font_once()?;
                 let root = SVGBackend::new(&path, self.size).into_drawing_area();
                 self.draw(&root).map_err(|e| draw_error(&path, e))?;
                 root.present().map_err(|e| draw_error(&path, e))?;
