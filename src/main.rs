@@ -187,6 +187,9 @@ struct FiguresArgs {
 
 #[derive(clap::Args, Debug)]
 struct CompareArgs {
+    /// Add measurement noise at the first scenario's Table I level.
+    #[arg(long)]
+    noise: Option<NoiseArg>,
     /// Chip files or directories of them (default: every file in chips/).
     #[arg(long, num_args = 1..)]
     chips: Vec<PathBuf>,
@@ -240,6 +243,9 @@ struct BudgetArgs {
 
 #[derive(clap::Args, Debug)]
 struct SweepArgs {
+    /// Add measurement noise at the first scenario's Table I level.
+    #[arg(long)]
+    noise: Option<NoiseArg>,
     /// Write sweep.png and sweep.svg here.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -398,6 +404,22 @@ struct PredictArgs {
     rho_acceleration: Option<f64>,
 }
 
+/// A spinner with the elapsed time, for work whose length is not known in
+/// steps; hidden when standard error is not a terminal.
+fn spinner(what: &str) -> indicatif::ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new_spinner();
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template(&format!("{{spinner}} {what} {{elapsed}}"))
+    {
+        bar.set_style(style);
+    }
+    bar.enable_steady_tick(std::time::Duration::from_millis(120));
+    bar
+}
+
 fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
     if !std::io::stderr().is_terminal() {
         return indicatif::ProgressBar::hidden();
@@ -493,20 +515,13 @@ fn predict(args: PredictArgs) -> Result<()> {
 
 fn report(args: ReportArgs) -> Result<bool> {
     use anticipator::harness;
-    use anticipator::motion::NoiseDistribution;
     let network = anticipator::net::load_model(args.model.as_deref())?.1;
-    let scenarios = scenarios_for(&args.scenario, args.object)?;
     let chips = harness::chip_paths_or_default(&args.chips)?;
+    let scenarios = scenarios_for(&args.scenario, args.object)?;
     let config = harness::HarnessConfig {
         chips,
         loaded_chips: vec![],
-        noise: args.noise.map(|n| {
-            let d = match n {
-                NoiseArg::Uniform => NoiseDistribution::Uniform,
-                NoiseArg::Gaussian => NoiseDistribution::Gaussian,
-            };
-            (scenarios[0].noise, d)
-        }),
+        noise: noise_for(args.noise, &scenarios),
         scenarios,
         network,
         period: args.period,
@@ -514,7 +529,9 @@ fn report(args: ReportArgs) -> Result<bool> {
         seed: args.seed,
         include_cubic_references: !args.no_cubic,
     };
+    let bar = spinner("running implementations");
     let report = harness::run(&config)?;
+    bar.finish_and_clear();
     let format = match args.format {
         FormatArg::Md => harness::render::Format::Markdown,
         FormatArg::Json => harness::render::Format::Json,
@@ -525,6 +542,22 @@ fn report(args: ReportArgs) -> Result<bool> {
         eprintln!("error: {}", failure_text(f));
     }
     Ok(report.failures.is_empty())
+}
+
+/// The noise of `--noise`, at the Table I level of the first scenario.
+fn noise_for(
+    noise: Option<NoiseArg>,
+    scenarios: &[anticipator::motion::Scenario],
+) -> Option<(
+    anticipator::motion::NoiseLevel,
+    anticipator::motion::NoiseDistribution,
+)> {
+    use anticipator::motion::NoiseDistribution;
+    let level = scenarios.first()?.noise;
+    noise.map(|n| match n {
+        NoiseArg::Uniform => (level, NoiseDistribution::Uniform),
+        NoiseArg::Gaussian => (level, NoiseDistribution::Gaussian),
+    })
 }
 
 fn scenarios_for(
@@ -568,14 +601,16 @@ fn budget(args: BudgetArgs) -> Result<bool> {
         chips,
         loaded_chips: vec![],
         scenarios: scenarios_for(&args.scenario, args.object)?,
+        noise: None,
         network: anticipator::net::default_model()?.1,
         period: Some(args.period),
         vision_latency: args.vision_latency,
         seed: args.seed,
-        noise: None,
         include_cubic_references: false,
     };
+    let bar = spinner("running implementations");
     let report = harness::run(&config)?;
+    bar.finish_and_clear();
     let budgets = budget::budgets(&report);
     match args.format {
         TextFormatArg::Json => println!("{}", serde_json::to_string_pretty(&budgets)?),
@@ -603,15 +638,16 @@ fn sweep(args: SweepArgs) -> Result<bool> {
     use anticipator::harness::{self, sweep};
     let base = anticipator::hardware::chip_file::ChipFile::load(&args.chip)?;
     let range = sweep::SweepRange::parse(&args.param)?;
+    let scenarios = scenarios_for(&args.scenario, args.object)?;
     let config = harness::HarnessConfig {
         chips: vec![],
         loaded_chips: vec![],
-        scenarios: scenarios_for(&args.scenario, args.object)?,
+        noise: noise_for(args.noise, &scenarios),
+        scenarios,
         network: anticipator::net::default_model()?.1,
         period: args.period,
         vision_latency: args.vision_latency,
         seed: args.seed,
-        noise: None,
         include_cubic_references: false,
     };
     let bar = progress_bar(range.values.len() as u64, "sweep");
@@ -654,19 +690,19 @@ fn sweep(args: SweepArgs) -> Result<bool> {
 fn compare(args: CompareArgs) -> Result<bool> {
     use anticipator::harness;
     let chips = harness::chip_paths_or_default(&args.chips)?;
+    let scenarios = scenarios_for(&args.scenario, args.object)?;
     let config = harness::HarnessConfig {
         chips,
         loaded_chips: vec![],
-        scenarios: scenarios_for(&args.scenario, args.object)?,
+        noise: noise_for(args.noise, &scenarios),
+        scenarios,
         network: anticipator::net::default_model()?.1,
         period: None,
         vision_latency: args.vision_latency,
         seed: args.seed,
-        noise: None,
         include_cubic_references: true,
     };
-    let bar = progress_bar(1, "running implementations");
-    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    let bar = spinner("running implementations");
     let report = harness::run(&config)?;
     bar.finish_and_clear();
     let mut comparison = app::compare::compare(&report);
@@ -722,15 +758,13 @@ fn experiment(cmd: ExperimentCommand) -> Result<bool> {
                 runs: a.runs,
             };
             let format = experiments::table1::Table1Format::parse(&a.format)?;
-            let bar = progress_bar(1, "table 1");
-            bar.enable_steady_tick(std::time::Duration::from_millis(200));
+            let bar = spinner("table 1");
             let table = experiments::table1::table1(&config)?;
             bar.finish_and_clear();
             print!("{}", table.render(format)?);
         }
         ExperimentCommand::Docs(a) => {
-            let bar = progress_bar(1, "regenerating docs");
-            bar.enable_steady_tick(std::time::Duration::from_millis(200));
+            let bar = spinner("regenerating docs");
             let done = experiments::docs::regenerate(&a.dir)?;
             bar.finish_and_clear();
             println!("{done:?}");
@@ -785,8 +819,7 @@ fn analog(cmd: AnalogCommand) -> Result<bool> {
         }
         Ok(())
     }
-    let bar = progress_bar(1, "emulating chip instances");
-    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    let bar = spinner("emulating chip instances");
     let result = match cmd {
         AnalogCommand::MonteCarlo {
             common,
