@@ -165,9 +165,11 @@ impl AnalogArraySpec {
         // level per side); 52 keeps the step above f64 resolution, which the
         // "ideal" settings of the tests use.
         check::int_in(source, &p("weight_bits"), self.weight_bits as u64, 2, 52)?;
-        check::positive(source, &p("weight_max"), self.weight_max)?;
-        check::positive(source, &p("bias_input"), self.bias_input)?;
-        check::positive(source, &p("input_range"), self.input_range)?;
+        // Upper bounds far beyond any real part, so that a typo is caught
+        // rather than quantising every weight to zero in silence.
+        check::float_in(source, &p("weight_max"), self.weight_max, 1e-6, 1e6)?;
+        check::float_in(source, &p("bias_input"), self.bias_input, 1e-6, 1e6)?;
+        check::float_in(source, &p("input_range"), self.input_range, 1e-6, 1e6)?;
         check::float_in(source, &p("output_low"), self.output_low, -1e3, 1e3)?;
         check::float_in(source, &p("output_high"), self.output_high, -1e3, 1e3)?;
         if self.output_high <= self.output_low {
@@ -180,7 +182,7 @@ impl AnalogArraySpec {
                 ),
             ));
         }
-        check::positive(source, &p("sigmoid_gain"), self.sigmoid_gain)?;
+        check::float_in(source, &p("sigmoid_gain"), self.sigmoid_gain, 1e-6, 1e6)?;
         for (f, v) in [
             (
                 "programming_error_sigma_lsb",
@@ -196,7 +198,7 @@ impl AnalogArraySpec {
             ),
             ("hold_time_s", self.hold_time_s),
         ] {
-            check::non_negative(source, &p(f), v)?;
+            check::float_in(source, &p(f), v, 0.0, 1e3)?;
         }
         check::float_in(
             source,
@@ -205,8 +207,14 @@ impl AnalogArraySpec {
             0.0,
             0.5,
         )?;
-        check::positive(source, &p("layer_time_s"), self.layer_time_s)?;
-        check::positive(source, &p("weight_write_time_s"), self.weight_write_time_s)?;
+        check::float_in(source, &p("layer_time_s"), self.layer_time_s, 1e-12, 10.0)?;
+        check::float_in(
+            source,
+            &p("weight_write_time_s"),
+            self.weight_write_time_s,
+            1e-12,
+            10.0,
+        )?;
         check::int_in(
             source,
             &p("write_endurance_cycles"),
@@ -215,7 +223,7 @@ impl AnalogArraySpec {
             u64::MAX,
         )?;
         check::int_in(source, &p("dac.bits"), self.dac.bits as u64, 2, 52)?;
-        check::positive(source, &p("dac.range"), self.dac.range)?;
+        check::float_in(source, &p("dac.range"), self.dac.range, 1e-6, 1e6)?;
         check::int_in(
             source,
             &p("dac.channels"),
@@ -223,10 +231,12 @@ impl AnalogArraySpec {
             1,
             4096,
         )?;
-        check::positive(
+        check::float_in(
             source,
             &p("dac.conversion_time_s"),
             self.dac.conversion_time_s,
+            1e-12,
+            10.0,
         )?;
         check::int_in(source, &p("adc.bits"), self.adc.bits as u64, 1, 52)?;
         check::float_in(source, &p("adc.low"), self.adc.low, -1e3, 1e3)?;
@@ -245,10 +255,12 @@ impl AnalogArraySpec {
             1,
             4096,
         )?;
-        check::positive(
+        check::float_in(
             source,
             &p("adc.conversion_time_s"),
             self.adc.conversion_time_s,
+            1e-12,
+            10.0,
         )?;
         check::int_in(
             source,
