@@ -925,3 +925,50 @@ fn slow_paths_with_a_small_rho_still_build_and_track() {
     }
     assert!(imp.counters().total().is_clean(), "{:?}", imp.counters());
 }
+
+/// Runs the shipped C25 file through the harness on `scenario` with its
+/// Table I noise level (uniform), as `report --noise uniform` does.
+fn noisy_c25_report(scenario: &str) -> anticipator::harness::ImplementationReport {
+    use anticipator::harness::{self, HarnessConfig};
+    use anticipator::motion::{NoiseDistribution, Scenario};
+    let scenario = Scenario::builtin(scenario).unwrap();
+    let cfg = HarnessConfig {
+        chips: vec![chip_path("ti-tms320c25.ron")],
+        loaded_chips: vec![],
+        noise: Some((scenario.noise, NoiseDistribution::Uniform)),
+        scenarios: vec![scenario],
+        network: default_model().unwrap().1,
+        period: None,
+        vision_latency: 0.02,
+        seed: 1,
+        include_cubic_references: false,
+    };
+    let report = harness::run(&cfg).unwrap();
+    assert!(report.failures.is_empty(), "{:?}", report.failures);
+    report
+        .implementations
+        .into_iter()
+        .find(|r| r.chip_file.is_some())
+        .expect("the C25 ran")
+}
+
+#[test]
+fn noisy_inputs_saturate_in_preconditioning_instead_of_wrapping() {
+    // Under measurement noise the velocity and acceleration modules'
+    // normalised inputs are far beyond the Q14 range. Stored as their low
+    // word they flipped sign (1018 wraps, 1.14 % position loss on
+    // packaging); the OVM high-word store clamps them as `overflow:
+    // Saturate` says (measured: 0.091 % RMS, 0.83 % max).
+    let r = noisy_c25_report("packaging");
+    let pre = &r.counters.stages["precondition"];
+    let loss = &r.accuracy_loss.position;
+    eprintln!(
+        "noisy packaging: position RMS {:.4} % max {:.4} %; precondition {:?}; {:.0} cycles",
+        loss.rms_pct, loss.max_pct, pre, r.latency.cycles
+    );
+    let wraps: u64 = r.counters.stages.values().map(|c| c.wraps).sum();
+    assert_eq!(wraps, 0, "{:?}", r.counters);
+    assert!(pre.saturations > 0, "the noise does reach the clamp");
+    assert!(loss.rms_pct < 0.15, "RMS {} %", loss.rms_pct);
+    assert!(loss.max_pct < 1.5, "max {} %", loss.max_pct);
+}

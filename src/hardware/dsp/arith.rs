@@ -1,6 +1,7 @@
 //! The fixed-point primitives of the direct evaluator: the 32-bit
 //! accumulator's add with overflow mode, the product shifter, absolute value,
-//! and the narrowing store with its rounding. Every overflow is saturated or
+//! the narrowing store with its rounding, and the saturating network-input
+//! store of the preconditioning. Every overflow is saturated or
 //! wrapped as the chip file says and counted in the caller's [`CounterSet`].
 //!
 //! The instruction-level core ([`super::core`]) implements the same
@@ -164,6 +165,40 @@ pub fn shift_right(
     a >> e
 }
 
+/// The network-input store of the preconditioning: `acc >> e` to a word,
+/// saturated when the chip file says `Saturate`. On the chip the value is
+/// moved into the accumulator's high word by `16 - e` doublings, each an
+/// ALU add of the accumulator to itself (`SACH t`, `SACL t+1`, `ADDH t`,
+/// `ADDS t+1`) so that the OVM saturation clamps it, then stored with
+/// `SACH`; every doubling that overflows counts a saturation. With `Wrap`
+/// it is today's checked [`narrow`] (the low word, a wrap counted). For
+/// `e >= 16` the value always fits and it is a plain narrow.
+#[inline(always)]
+pub fn narrow_input(acc: i32, e: i32, mode: Overflow, c: &mut CounterSet) -> i16 {
+    if mode == Overflow::Wrap || e >= 16 {
+        return narrow(acc, e, true, c);
+    }
+    let mut a = acc;
+    for _ in 0..(16 - e) {
+        a = add_double(a, a, mode, c);
+    }
+    (a >> 16) as i16
+}
+
+/// A rounded network-input store: add half, then [`narrow_input`].
+#[inline(always)]
+pub fn store_input(
+    acc: i32,
+    e: i32,
+    rounding: Rounding,
+    mode: Overflow,
+    c: &mut CounterSet,
+) -> i16 {
+    let h = half(e, rounding);
+    let a = if h != 0 { add(acc, h, mode, c) } else { acc };
+    narrow_input(a, e, mode, c)
+}
+
 /// A 32-bit value (two words on the chip: high then unsigned low) added to
 /// the accumulator the way `ADDH hi` then `ADDS lo` do it: two ALU adds, each
 /// with its own overflow handling.
@@ -210,5 +245,39 @@ mod tests {
             -16384
         );
         assert_eq!(c.wraps, 1);
+    }
+
+    #[test]
+    fn input_store_saturates_in_the_high_word_or_wraps_as_today() {
+        let mut c = CounterSet::default();
+        // In range: the same bits as the plain narrow, nothing counted.
+        assert_eq!(
+            narrow_input(-12345 << 3, 3, Overflow::Saturate, &mut c),
+            -12345
+        );
+        assert_eq!(
+            narrow_input(0x7FFF << 3, 3, Overflow::Saturate, &mut c),
+            0x7FFF
+        );
+        assert_eq!(c, CounterSet::default());
+        assert_eq!(
+            narrow_input(0x8000 << 3, 3, Overflow::Saturate, &mut c),
+            i16::MAX
+        );
+        assert_eq!(
+            narrow_input(-0x8001 << 3, 3, Overflow::Saturate, &mut c),
+            i16::MIN
+        );
+        assert_eq!(
+            narrow_input(i32::MIN, 0, Overflow::Saturate, &mut c),
+            i16::MIN
+        );
+        assert!(c.saturations >= 3 && c.wraps == 0);
+        let mut w = CounterSet::default();
+        assert_eq!(
+            narrow_input(0x8000 << 3, 3, Overflow::Wrap, &mut w),
+            i16::MIN
+        );
+        assert_eq!((w.wraps, w.saturations), (1, 0));
     }
 }

@@ -3,14 +3,16 @@
 //! temporaries), the program-memory tables (weights for `MAC`, the sigmoid
 //! table for `TBLR`), and the code: one block per module (preconditioning,
 //! `CALL` of the network, postconditioning), the network subroutine (one
-//! repeated `MAC` per unit) and one sigmoid subroutine per layer.
+//! repeated `MAC` per unit), one sigmoid subroutine per layer, and (with
+//! `Saturate`) the doubling chain that moves each network input into the
+//! accumulator's high word so that OVM clamps it before `SACH` stores it.
 //!
 //! The program must fit the chip file's memory sizes; if it does not, the
 //! error says which part does not fit and by how much.
 
 use std::collections::BTreeMap;
 
-use super::arith::Rounding;
+use super::arith::{Overflow, Rounding};
 use super::core::{Addr, Op};
 use super::plan::FixedPlan;
 use crate::predict::Quantity;
@@ -148,6 +150,22 @@ impl Code {
             }
         }
     }
+    /// The network-input store: the low word of `ACC >> e` as [`Self::narrow`]
+    /// with `Wrap`; with `Saturate` (and `e < 16`) a `CALL` into the
+    /// doubling chain (see [`compile`]) doubles ACC `16 - e` times, an ALU
+    /// add of ACC to itself saturating under OVM, so that the value sits in
+    /// the high word, then `SACH` stores it: an out-of-range input is
+    /// clamped to 0x7FFF / 0x8000 instead of losing its sign. The call is
+    /// recorded in `calls` (instruction, doublings) to be patched.
+    fn narrow_input(&mut self, dst: u16, e: i32, overflow: Overflow, calls: &mut Vec<(u16, u32)>) {
+        if overflow == Overflow::Wrap || e >= 16 {
+            self.narrow(dst, e, true);
+            return;
+        }
+        calls.push((self.here(), (16 - e) as u32));
+        self.push(Op::Call(0));
+        self.push(Op::Sach(Addr::Direct(dst), 0, false));
+    }
     fn sfr(&mut self, n: i32) {
         match n {
             0 => {}
@@ -229,6 +247,8 @@ pub fn compile(
         std::array::from_fn(|_| d.alloc(1));
     let [q2, q1, q0, rem, nsign] = std::array::from_fn(|_| d.alloc(1));
     let quotient = d.alloc(2);
+    // The saturating input store doubles ACC through these two words.
+    let doubling = d.alloc(2);
 
     // Program memory: the sigmoid table, then the weights.
     let mut program_init = Vec::new();
@@ -257,12 +277,13 @@ pub fn compile(
 
     let mut c = Code { ops: Vec::new() };
     c.push(match plan.overflow {
-        super::arith::Overflow::Saturate => Op::Sovm,
-        super::arith::Overflow::Wrap => Op::Rovm,
+        Overflow::Saturate => Op::Sovm,
+        Overflow::Wrap => Op::Rovm,
     });
     c.push(Op::Larp(1));
     // Call targets are patched once the subroutines are placed.
     let mut net_calls = Vec::new();
+    let mut input_calls: Vec<(u16, u32)> = Vec::new();
     for &mi in modules {
         let m = &plan.modules[mi];
         let s = samples + 12 * m.dof as u16;
@@ -291,12 +312,17 @@ pub fn compile(
                 }
             }
             c.add_half(&mut d, m.diff_shift, rounding);
-            c.narrow(d16 + j, m.diff_shift, true);
+            c.narrow_input(d16 + j, m.diff_shift, plan.overflow, &mut input_calls);
             c.push(Op::Lt(Addr::Direct(d16 + j)));
             c.push(Op::Mpy(Addr::Direct(scale)));
             c.push(Op::Pac);
             c.add_half(&mut d, m.scale_frac, rounding);
-            c.narrow(layer_buffers[0] + j, m.scale_frac, true);
+            c.narrow_input(
+                layer_buffers[0] + j,
+                m.scale_frac,
+                plan.overflow,
+                &mut input_calls,
+            );
         }
         net_calls.push(c.here());
         c.push(Op::Call(0));
@@ -384,6 +410,21 @@ pub fn compile(
         c.store_double(out);
     }
     c.push(Op::Idle);
+
+    // The doubling chain of the saturating input stores: `n` doublings of
+    // ACC (`SACH t`, `SACL t+1`, `ADDH t`, `ADDS t+1`: ACC += ACC, saturating
+    // under OVM) from the entry `n` links before the RET.
+    if let Some(longest) = input_calls.iter().map(|&(_, n)| n).max() {
+        let chain = c.here();
+        for _ in 0..longest {
+            c.store_double(doubling);
+            c.add_double(doubling);
+        }
+        c.push(Op::Ret);
+        for &(at, n) in &input_calls {
+            c.ops[at as usize] = Op::Call(chain + 4 * (longest - n) as u16);
+        }
+    }
 
     // The sigmoid subroutines, one per layer (their index shifts differ).
     let mut sig_entry = Vec::new();

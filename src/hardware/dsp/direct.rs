@@ -167,9 +167,9 @@ pub fn run_module(
     let pre = &mut counters[0];
     let (d, firsts) = differences(m.quantity, s, mode, pre);
     for (j, &dj) in d.iter().enumerate() {
-        let d16 = arith::store16(dj, m.diff_shift, rounding, mode, pre);
+        let d16 = arith::store_input(dj, m.diff_shift, rounding, mode, pre);
         let p = d16 as i32 * m.scale as i32;
-        let x = arith::store16(p, m.scale_frac, rounding, mode, pre);
+        let x = arith::store_input(p, m.scale_frac, rounding, mode, pre);
         trace.differences[j] = d16;
         trace.inputs[j] = x;
     }
