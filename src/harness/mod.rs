@@ -202,11 +202,12 @@ impl HarnessConfig {
                 format!("{p}: must be positive"),
             ));
         }
-        if !(self.vision_latency.is_finite() && self.vision_latency >= 0.0) {
+        // Up to an hour: beyond it the figure is a typo, not a camera.
+        if !(self.vision_latency.is_finite() && (0.0..=3600.0).contains(&self.vision_latency)) {
             return Err(Error::invalid(
                 "options",
                 "--vision-latency",
-                format!("{}: must be >= 0", self.vision_latency),
+                format!("{} s: must be between 0 and 3600", self.vision_latency),
             ));
         }
         Ok(first.object)

@@ -260,11 +260,22 @@ pub fn resolve_field(chip: &ChipFile, name: &str) -> Result<String> {
 /// negative count, say) when it is read back.
 fn number_like(old: Option<&Value>, value: f64, integer: bool, path: &str) -> Result<Value> {
     let was_whole = old.is_some_and(|v| v.is_i64() || v.is_u64());
+    // Judged value by value: 2.0 of the range 2..3:0.5 suits a whole field.
+    let integer = integer || (was_whole && value.fract() == 0.0);
     if was_whole && !integer {
         return Err(Error::invalid(
             "--param",
             path,
             format!("{value}: this field takes whole numbers"),
+        ));
+    }
+    // Beyond 2^53 a float no longer holds every whole number; a cast would
+    // saturate in silence.
+    if integer && value.abs() > 9_007_199_254_740_992.0 {
+        return Err(Error::invalid(
+            "--param",
+            path,
+            format!("{value}: too large for a whole-number field"),
         ));
     }
     // An unset field takes whole values as integers too (an integer field
