@@ -521,7 +521,7 @@ fn report(args: ReportArgs) -> Result<bool> {
     let config = harness::HarnessConfig {
         chips,
         loaded_chips: vec![],
-        noise: noise_for(args.noise, &scenarios),
+        noise: noise_for(args.noise),
         scenarios,
         network,
         period: args.period,
@@ -544,19 +544,12 @@ fn report(args: ReportArgs) -> Result<bool> {
     Ok(report.failures.is_empty())
 }
 
-/// The noise of `--noise`, at the Table I level of the first scenario.
-fn noise_for(
-    noise: Option<NoiseArg>,
-    scenarios: &[anticipator::motion::Scenario],
-) -> Option<(
-    anticipator::motion::NoiseLevel,
-    anticipator::motion::NoiseDistribution,
-)> {
+/// The noise distribution of `--noise` (each scenario at its own Table I level).
+fn noise_for(noise: Option<NoiseArg>) -> Option<anticipator::motion::NoiseDistribution> {
     use anticipator::motion::NoiseDistribution;
-    let level = scenarios.first()?.noise;
     noise.map(|n| match n {
-        NoiseArg::Uniform => (level, NoiseDistribution::Uniform),
-        NoiseArg::Gaussian => (level, NoiseDistribution::Gaussian),
+        NoiseArg::Uniform => NoiseDistribution::Uniform,
+        NoiseArg::Gaussian => NoiseDistribution::Gaussian,
     })
 }
 
@@ -642,7 +635,7 @@ fn sweep(args: SweepArgs) -> Result<bool> {
     let config = harness::HarnessConfig {
         chips: vec![],
         loaded_chips: vec![],
-        noise: noise_for(args.noise, &scenarios),
+        noise: noise_for(args.noise),
         scenarios,
         network: anticipator::net::default_model()?.1,
         period: args.period,
@@ -694,7 +687,7 @@ fn compare(args: CompareArgs) -> Result<bool> {
     let config = harness::HarnessConfig {
         chips,
         loaded_chips: vec![],
-        noise: noise_for(args.noise, &scenarios),
+        noise: noise_for(args.noise),
         scenarios,
         network: anticipator::net::default_model()?.1,
         period: None,

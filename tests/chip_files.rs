@@ -81,10 +81,7 @@ fn zero_parts_and_missing_sources_are_refused_with_their_field() {
         let key = missing.sources.keys().next().cloned().unwrap();
         missing.sources.remove(&key);
         let e = missing.validate("x").unwrap_err().to_string();
-        assert!(
-            e.contains("sources") && e.contains(key.split(['.', '[']).next().unwrap()),
-            "{e}"
-        );
+        assert!(e.contains(&format!("sources.\"{key}")), "{e}");
     }
 }
 

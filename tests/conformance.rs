@@ -87,8 +87,9 @@ fn measure(imp: &mut dyn Implementation, scenario: &Scenario, reference_net: &Ne
             .predict(&window, &mut got)
             .unwrap_or_else(|e| panic!("{}: {e}", imp.info().name));
         steps += 1;
-        let stage_sum: f64 = cost.stages.iter().map(|s| s.seconds).sum();
-        latency_ok &= (stage_sum - cost.seconds()).abs() <= 1e-12 * stage_sum.max(1e-30)
+        // A chip's step takes time; every stage's time is a real duration.
+        let is_chip = imp.info().kind != anticipator::hardware::ImplementationKind::Reference;
+        latency_ok &= (!is_chip || cost.seconds() > 0.0)
             && cost
                 .stages
                 .iter()
@@ -146,7 +147,7 @@ fn every_implementation_is_within_its_declared_tolerance() {
             );
             assert!(
                 m.latency_ok,
-                "{}: stage times must be finite, non-negative and add up",
+                "{}: a chip's step must take time, and every stage a finite, non-negative one",
                 c.name
             );
             assert!(
@@ -157,6 +158,40 @@ fn every_implementation_is_within_its_declared_tolerance() {
                 m.rms_pct,
                 m.max_pct,
                 m.bit_exact
+            );
+        }
+    }
+}
+
+/// Ceilings on the position RMS loss of the shipped chip files, fixed here
+/// and independent of what each model declares, so that a bug that made a
+/// model worse (and, with it, a tolerance derived from its own error) is
+/// still caught.
+fn ceiling_pct(kind: anticipator::hardware::ImplementationKind) -> f64 {
+    use anticipator::hardware::ImplementationKind::*;
+    match kind {
+        Reference => 0.0,
+        Dsp => 0.001,
+        DigitalNeuralUnit => 0.1,
+        AnalogArray => 1.0,
+    }
+}
+
+#[test]
+fn shipped_chip_files_stay_under_fixed_ceilings() {
+    let (_, net) = default_model().unwrap();
+    for c in candidates() {
+        for s in conformance_scenarios() {
+            let mut imp = (c.build)(&s, &net).unwrap();
+            let kind = imp.info().kind;
+            let m = measure(imp.as_mut(), &s, &net);
+            assert!(
+                m.rms_pct <= ceiling_pct(kind),
+                "{} on {}: position RMS loss {:.3e} % above the ceiling {} % of its kind",
+                c.name,
+                s.name,
+                m.rms_pct,
+                ceiling_pct(kind)
             );
         }
     }

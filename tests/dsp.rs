@@ -935,7 +935,7 @@ fn noisy_c25_report(scenario: &str) -> anticipator::harness::ImplementationRepor
     let cfg = HarnessConfig {
         chips: vec![chip_path("ti-tms320c25.ron")],
         loaded_chips: vec![],
-        noise: Some((scenario.noise, NoiseDistribution::Uniform)),
+        noise: Some(NoiseDistribution::Uniform),
         scenarios: vec![scenario],
         network: default_model().unwrap().1,
         period: None,

@@ -85,7 +85,7 @@ pub fn run(job: &PredictJob) -> Result<(Measurements, Vec<(f64, Prediction)>)> {
     let m = read_csv(&job.input)?;
     // Errors of the prediction name the input file.
     let named = |e: crate::Error| match e {
-        crate::Error::Invalid { field, message, .. } => {
+        crate::Error::Invalid { field, message, .. } if field.starts_with("row ") => {
             crate::Error::invalid(job.input.display().to_string(), field, message)
         }
         other => other,

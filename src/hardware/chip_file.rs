@@ -29,6 +29,9 @@ use serde::{Deserialize, Serialize};
 use super::host::HostSpec;
 use crate::{Error, Result};
 
+/// The most parts a deployment may use.
+pub const MAX_PARTS: u32 = 1024;
+
 /// The kind of part and its parameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Part {
@@ -178,11 +181,11 @@ impl ChipFile {
                 ));
             }
         }
-        if self.parts.max() == 0 {
+        if self.parts.max() == 0 || self.parts.max() > MAX_PARTS {
             return Err(Error::invalid(
                 source,
                 "parts",
-                "0 parts: at least one is needed",
+                format!("{} parts: between 1 and {MAX_PARTS}", self.parts.max()),
             ));
         }
         match &self.part {

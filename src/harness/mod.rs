@@ -46,9 +46,10 @@ pub struct HarnessConfig {
     pub vision_latency: f64,
     /// Seed of chip instances and noise.
     pub seed: u64,
-    /// Measurement noise (none by default: accuracy loss is a property of the
+    /// Measurement noise of this distribution, at each scenario's own Table I
+    /// level (none by default: accuracy loss is a property of the
     /// arithmetic, measured on clean inputs).
-    pub noise: Option<(NoiseLevel, NoiseDistribution)>,
+    pub noise: Option<NoiseDistribution>,
     /// Also report the paper's cubic and the exact cubic (in f64) as
     /// reference points.
     pub include_cubic_references: bool,
@@ -337,7 +338,10 @@ fn run_one(source: &Source, scenario: &Scenario, config: &HarnessConfig) -> Resu
         scenario.rho_table(),
         scenario.period,
     )?;
-    let (level, distribution) = config.noise.unwrap_or_default();
+    let (level, distribution) = match config.noise {
+        Some(d) => (scenario.noise, d),
+        None => (NoiseLevel::default(), NoiseDistribution::default()),
+    };
     let sampled = scenario.sample(level, distribution, config.seed);
     let dofs = scenario.object.dofs();
     let mut window = Window::new(scenario.object);

@@ -77,10 +77,11 @@ impl SweepRange {
         if !step.is_finite() || step <= 0.0 {
             return Err(bad("FROM <= TO and STEP > 0 are needed".into()));
         }
-        let n = ((to - from) / step + 1e-9).floor() as usize + 1;
-        if n > MAX_POINTS {
-            return Err(bad(format!("{n} points: at most {MAX_POINTS}")));
+        let count = ((to - from) / step + 1e-9).floor() + 1.0;
+        if !count.is_finite() || count > MAX_POINTS as f64 {
+            return Err(bad(format!("{count} points: at most {MAX_POINTS}")));
         }
+        let n = count as usize;
         let values: Vec<f64> = (0..n).map(|k| from + k as f64 * step).collect();
         let integers = values.iter().all(|v| v.fract() == 0.0);
         Ok(SweepRange {

@@ -413,6 +413,21 @@ pub fn build(
     path: Option<&Path>,
     deployment: &Deployment,
 ) -> Result<Box<dyn Implementation>> {
+    // Exactly(n) promises n DSPs; with fewer modules than that, some would
+    // have nothing to run.
+    let modules = deployment.kind.modules();
+    if let crate::hardware::chip_file::Parts::Exactly(n) = chip.parts
+        && n as usize > modules
+    {
+        return Err(Error::invalid(
+            path.map_or_else(|| chip.name.clone(), |p| p.display().to_string()),
+            "parts",
+            format!(
+                "Exactly({n}) DSPs for the {modules} modules of a {} object: at most one DSP per module",
+                deployment.kind.name()
+            ),
+        ));
+    }
     match spec.arithmetic {
         Arithmetic::Fixed => Ok(Box::new(DspModel::new(spec, chip, path, deployment)?)),
         Arithmetic::Float32 => {
