@@ -247,9 +247,18 @@ fn read_noise_matches_the_configured_sigma() {
     // The sample sd of 4000 normal draws is within 5 % of sigma with
     // probability far above 99.9 %; the seed makes it deterministic.
     assert!((sd / sigma - 1.0).abs() < 0.05, "{sd} vs {sigma}");
-    // And it is what the chip file says: 0.5 LSB per unit input, summed in power.
+    // And it is what the chip file says, computed here from the file alone:
+    // read_noise_sigma_lsb LSB per unit input, summed in power over the
+    // signal inputs and the unit's bias rows (1 to bias_rows of them).
     let power: f64 = v.iter().map(|x| x * x).sum::<f64>();
-    assert!(sigma >= s.read_noise_sigma_lsb * s.weight_lsb() * power.sqrt());
+    let per_lsb = s.read_noise_sigma_lsb * s.weight_lsb();
+    let b2 = s.bias_input * s.bias_input;
+    let lo = per_lsb * (power + b2).sqrt();
+    let hi = per_lsb * (power + s.bias_rows as f64 * b2).sqrt();
+    assert!(
+        sd >= 0.95 * lo && sd <= 1.05 * hi,
+        "sample sd {sd} outside [{lo}, {hi}] from the file"
+    );
 }
 
 #[test]
