@@ -9,6 +9,23 @@ use anyhow::{Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 
 use anticipator::app;
+
+/// `println!` that returns the write error (a closed pipe, `| head`) instead
+/// of panicking; `main` turns a broken pipe into a quiet exit.
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($arg)*)?
+    }};
+}
+
+/// `print!` likewise.
+macro_rules! outp {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        write!(std::io::stdout().lock(), $($arg)*)?
+    }};
+}
 use anticipator::net::{ModelFile, TrainConfig};
 use anticipator::predict::Rho;
 
@@ -458,9 +475,9 @@ fn train(args: TrainArgs) -> Result<()> {
     })?;
     bar.finish_and_clear();
     if args.json {
-        println!("{}", serde_json::to_string(&summary)?);
+        out!("{}", serde_json::to_string(&summary)?);
     } else {
-        println!(
+        out!(
             "{} patterns, {} epochs, max error {:.6}, rms error {:.6}, target {} {}, {:.2} s",
             summary.patterns,
             summary.epochs,
@@ -475,7 +492,7 @@ fn train(args: TrainArgs) -> Result<()> {
             summary.seconds
         );
         if let Some(p) = &summary.model_path {
-            println!("model written to {}", p.display());
+            out!("model written to {}", p.display());
         }
     }
     Ok(())
@@ -537,7 +554,7 @@ fn report(args: ReportArgs) -> Result<bool> {
         FormatArg::Json => harness::render::Format::Json,
         FormatArg::Csv => harness::render::Format::Csv,
     };
-    print!("{}", harness::render::render(&report, format)?);
+    outp!("{}", harness::render::render(&report, format)?);
     for f in &report.failures {
         eprintln!("error: {}", failure_text(f));
     }
@@ -606,8 +623,8 @@ fn budget(args: BudgetArgs) -> Result<bool> {
     bar.finish_and_clear();
     let budgets = budget::budgets(&report);
     match args.format {
-        TextFormatArg::Json => println!("{}", serde_json::to_string_pretty(&budgets)?),
-        TextFormatArg::Md => print!("{}", budget::to_markdown(&budgets)),
+        TextFormatArg::Json => out!("{}", serde_json::to_string_pretty(&budgets)?),
+        TextFormatArg::Md => outp!("{}", budget::to_markdown(&budgets)),
     }
     for f in &report.failures {
         eprintln!("error: {}", failure_text(f));
@@ -659,8 +676,8 @@ fn sweep(args: SweepArgs) -> Result<bool> {
         }
     }
     match args.format {
-        FormatArg::Json => println!("{}", serde_json::to_string_pretty(&result)?),
-        FormatArg::Md => print!("{}", result.to_markdown()),
+        FormatArg::Json => out!("{}", serde_json::to_string_pretty(&result)?),
+        FormatArg::Md => outp!("{}", result.to_markdown()),
         FormatArg::Csv => {
             let mut w = csv::Writer::from_writer(std::io::stdout().lock());
             for p in &result.points {
@@ -703,8 +720,8 @@ fn compare(args: CompareArgs) -> Result<bool> {
         comparison.write_plots(dir)?;
     }
     match args.format {
-        FormatArg::Json => println!("{}", serde_json::to_string_pretty(&comparison)?),
-        FormatArg::Md => print!("{}", comparison.to_markdown()),
+        FormatArg::Json => out!("{}", serde_json::to_string_pretty(&comparison)?),
+        FormatArg::Md => outp!("{}", comparison.to_markdown()),
         FormatArg::Csv => {
             let mut w = csv::Writer::from_writer(std::io::stdout().lock());
             w.write_record([
@@ -754,13 +771,13 @@ fn experiment(cmd: ExperimentCommand) -> Result<bool> {
             let bar = spinner("table 1");
             let table = experiments::table1::table1(&config)?;
             bar.finish_and_clear();
-            print!("{}", table.render(format)?);
+            outp!("{}", table.render(format)?);
         }
         ExperimentCommand::Docs(a) => {
             let bar = spinner("regenerating docs");
             let done = experiments::docs::regenerate(&a.dir)?;
             bar.finish_and_clear();
-            println!("{done:?}");
+            out!("{done:?}");
         }
     }
     Ok(true)
@@ -769,7 +786,7 @@ fn experiment(cmd: ExperimentCommand) -> Result<bool> {
 fn figures(args: FiguresArgs) -> Result<bool> {
     let format = anticipator::plot::FigureFormat::parse(&args.format)?;
     for f in anticipator::experiments::write_figures(&args.out, format)? {
-        println!("{}", f.display());
+        out!("{}", f.display());
     }
     Ok(true)
 }
@@ -784,13 +801,13 @@ fn vectors(args: VectorsArgs) -> Result<bool> {
         out: args.out,
     };
     let summary = app::vectors::write(&job)?;
-    println!("{}", serde_json::to_string_pretty(&summary)?);
+    out!("{}", serde_json::to_string_pretty(&summary)?);
     Ok(true)
 }
 
 fn verify(args: VerifyArgs) -> Result<bool> {
     let summary = app::vectors::verify(&args.dir)?;
-    println!("{}", serde_json::to_string_pretty(&summary)?);
+    out!("{}", serde_json::to_string_pretty(&summary)?);
     Ok(true)
 }
 
@@ -807,8 +824,8 @@ fn analog(cmd: AnalogCommand) -> Result<bool> {
     };
     fn emit<T: serde::Serialize>(format: TextFormatArg, value: &T, markdown: String) -> Result<()> {
         match format {
-            TextFormatArg::Json => println!("{}", serde_json::to_string_pretty(value)?),
-            TextFormatArg::Md => print!("{markdown}"),
+            TextFormatArg::Json => out!("{}", serde_json::to_string_pretty(value)?),
+            TextFormatArg::Md => outp!("{markdown}"),
         }
         Ok(())
     }

@@ -15,7 +15,71 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use crate::hardware::chip_file::{ChipFile, LoadedChip};
+use crate::net::{ModelFile, Network, PAPER_RHO};
+use crate::predict::{ObjectKind, RhoTable};
 use crate::{Error, Result};
+
+/// What the golden vectors of any bit-exact part are computed from: the
+/// chip file, the network, the samples and the normalisation. Stored in the
+/// manifest so that `verify` can recompute everything.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VectorInputs {
+    /// The chip file.
+    pub chip: ChipFile,
+    /// The network, as a model file.
+    pub model: ModelFile,
+    /// Samples, one row per sampling instant, one value per DOF (3 or 6).
+    pub samples: Vec<Vec<f64>>,
+    /// Sampling period, seconds.
+    pub period: f64,
+    /// Normalisation factors.
+    pub rho: RhoTable,
+}
+
+impl VectorInputs {
+    /// The inputs of `network` on `chip` over `samples`.
+    pub fn new(
+        chip: &LoadedChip,
+        network: &Network,
+        samples: &[Vec<f64>],
+        period: f64,
+        rho: &RhoTable,
+    ) -> Self {
+        VectorInputs {
+            chip: chip.chip.clone(),
+            model: ModelFile::new(network, PAPER_RHO, None),
+            samples: samples.to_vec(),
+            period,
+            rho: rho.clone(),
+        }
+    }
+
+    /// From a manifest's configuration; `what` names the model in errors.
+    pub fn from_config(config: &serde_json::Value, what: &str) -> Result<Self> {
+        serde_json::from_value(config.clone()).map_err(|e| {
+            Error::invalid(
+                "vectors manifest",
+                "config",
+                format!("not a {what} configuration: {e}"),
+            )
+        })
+    }
+
+    /// Planar or spatial, from the width of the samples.
+    pub fn object_kind(&self) -> Result<ObjectKind> {
+        match self.samples.first().map(Vec::len) {
+            Some(3) => Ok(ObjectKind::Planar),
+            Some(6) => Ok(ObjectKind::Spatial),
+            n => Err(Error::invalid(
+                "vectors",
+                "samples",
+                format!("{n:?} values per sample: 3 (planar) or 6 (spatial) are needed"),
+            )),
+        }
+    }
+}
 
 /// The C type of a table's values.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

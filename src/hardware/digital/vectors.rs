@@ -16,15 +16,15 @@ use super::DigitalUnitSpec;
 use super::array::CnuArray;
 use super::direct::DirectEvaluator;
 use crate::hardware::Implementation;
-use crate::hardware::chip_file::{ChipFile, LoadedChip, Part};
+use crate::hardware::chip_file::{LoadedChip, Part};
 use crate::hardware::cost::Counters;
 use crate::hardware::host::{Hosted, NeuralAccelerator};
 use crate::hardware::planner::Deployment;
 use crate::hardware::vectors::{
-    self, CType, Manifest, Table, VectorModel, VectorsSummary, VerifySummary,
+    self, CType, Manifest, Table, VectorInputs, VectorModel, VectorsSummary, VerifySummary,
 };
-use crate::net::{ModelFile, Network, PAPER_RHO};
-use crate::predict::{ObjectKind, Prediction, RhoTable, Window};
+use crate::net::Network;
+use crate::predict::{Prediction, RhoTable, Window};
 use crate::{Error, Result};
 
 /// The kind recorded in the manifest.
@@ -32,18 +32,14 @@ pub const KIND: &str = "digital";
 
 /// Everything the vectors are computed from (stored in the manifest).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CnuVectors {
-    /// The chip file.
-    pub chip: ChipFile,
-    /// The network, as a model file.
-    pub model: ModelFile,
-    /// Samples, one row per sampling instant, one value per DOF (3 or 6).
-    pub samples: Vec<Vec<f64>>,
-    /// Sampling period, seconds.
-    pub period: f64,
-    /// Normalisation factors.
-    pub rho: RhoTable,
+#[serde(transparent)]
+pub struct CnuVectors(pub VectorInputs);
+
+impl std::ops::Deref for CnuVectors {
+    type Target = VectorInputs;
+    fn deref(&self) -> &VectorInputs {
+        &self.0
+    }
 }
 
 /// Writes the golden vectors of `network` on the CNU part `chip` over
@@ -57,13 +53,7 @@ pub fn write_vectors(
     rho: &RhoTable,
     out: &Path,
 ) -> Result<VectorsSummary> {
-    let v = CnuVectors {
-        chip: chip.chip.clone(),
-        model: ModelFile::new(network, PAPER_RHO, None),
-        samples: samples.to_vec(),
-        period,
-        rho: rho.clone(),
-    };
+    let v = CnuVectors(VectorInputs::new(chip, network, samples, period, rho));
     vectors::write(&v, out)
 }
 
@@ -86,13 +76,7 @@ pub fn verify(dir: &Path) -> Result<VerifySummary> {
 impl CnuVectors {
     /// From a manifest's configuration.
     pub fn from_config(config: &serde_json::Value) -> Result<Self> {
-        serde_json::from_value(config.clone()).map_err(|e| {
-            Error::invalid(
-                "vectors manifest",
-                "config",
-                format!("not a CNU configuration: {e}"),
-            )
-        })
+        VectorInputs::from_config(config, "CNU").map(CnuVectors)
     }
 
     fn spec(&self) -> Result<&DigitalUnitSpec> {
@@ -102,18 +86,6 @@ impl CnuVectors {
                 "{}: not a digital neural unit",
                 self.chip.name
             ))),
-        }
-    }
-
-    fn kind(&self) -> Result<ObjectKind> {
-        match self.samples.first().map(Vec::len) {
-            Some(3) => Ok(ObjectKind::Planar),
-            Some(6) => Ok(ObjectKind::Spatial),
-            n => Err(Error::invalid(
-                "vectors",
-                "samples",
-                format!("{n:?} values per sample: 3 (planar) or 6 (spatial) are needed"),
-            )),
         }
     }
 }
@@ -139,7 +111,7 @@ impl VectorModel for CnuVectors {
     fn tables(&self) -> Result<Vec<Table>> {
         self.chip.validate(&self.chip.name)?;
         let spec = self.spec()?;
-        let kind = self.kind()?;
+        let kind = self.object_kind()?;
         let network = self.model.network("vectors model")?;
         let host = self.chip.host.clone().ok_or_else(|| {
             Error::invalid(&self.chip.name, "host", "missing: the CNU needs a host")

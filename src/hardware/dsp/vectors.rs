@@ -13,27 +13,23 @@ use super::direct::{self, ModuleTrace};
 use super::model::{Emulator, window_samples};
 use super::plan::{FixedPlan, stage_names};
 use super::{Arithmetic, DspSpec};
-use crate::hardware::chip_file::{ChipFile, LoadedChip, Part};
+use crate::hardware::chip_file::{LoadedChip, Part};
 use crate::hardware::cost::CounterSet;
-use crate::hardware::vectors::{self, CType, Table, VectorModel, VectorsSummary};
-use crate::net::{ModelFile, Network, PAPER_RHO};
-use crate::predict::{ObjectKind, Rho, RhoTable, Window};
+use crate::hardware::vectors::{self, CType, Table, VectorInputs, VectorModel, VectorsSummary};
+use crate::net::{Network, PAPER_RHO};
+use crate::predict::{Rho, RhoTable, Window};
 use crate::{Error, Result};
 
 /// Everything the vectors are computed from (stored in the manifest).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DspVectors {
-    /// The chip file.
-    pub chip: ChipFile,
-    /// The network, as a model file.
-    pub model: ModelFile,
-    /// Samples, one row per sampling instant, one value per DOF.
-    pub samples: Vec<Vec<f64>>,
-    /// Sampling period, seconds.
-    pub period: f64,
-    /// Normalisation factors.
-    pub rho: RhoTable,
+#[serde(transparent)]
+pub struct DspVectors(pub VectorInputs);
+
+impl std::ops::Deref for DspVectors {
+    type Target = VectorInputs;
+    fn deref(&self) -> &VectorInputs {
+        &self.0
+    }
 }
 
 /// The built-in path: a circle of radius 100 mm sampled every 0.04 s (one
@@ -71,16 +67,10 @@ pub fn write_vectors(
     rho: &RhoTable,
     out: &Path,
 ) -> Result<VectorsSummary> {
-    let v = DspVectors {
-        chip: chip.chip.clone(),
-        model: ModelFile::new(network, PAPER_RHO, None),
-        samples: samples.to_vec(),
-        period,
-        rho: rho.clone(),
-    };
+    let v = DspVectors(VectorInputs::new(chip, network, samples, period, rho));
     let mut summary = vectors::write(&v, out)?;
     let spec = v.spec()?;
-    let kind = v.kind()?;
+    let kind = v.object_kind()?;
     let plan = FixedPlan::new(
         spec,
         &chip.chip.name,
@@ -106,13 +96,7 @@ pub fn write_vectors(
 impl DspVectors {
     /// From a manifest's configuration.
     pub fn from_config(config: &serde_json::Value) -> Result<Self> {
-        serde_json::from_value(config.clone()).map_err(|e| {
-            Error::invalid(
-                "vectors manifest",
-                "config",
-                format!("not a DSP configuration: {e}"),
-            )
-        })
+        VectorInputs::from_config(config, "DSP").map(DspVectors)
     }
 
     fn spec(&self) -> Result<&DspSpec> {
@@ -123,18 +107,6 @@ impl DspVectors {
                 self.chip.name
             ))),
             _ => Err(Error::Unsupported(format!("{}: not a DSP", self.chip.name))),
-        }
-    }
-
-    fn kind(&self) -> Result<ObjectKind> {
-        match self.samples.first().map(Vec::len) {
-            Some(3) => Ok(ObjectKind::Planar),
-            Some(6) => Ok(ObjectKind::Spatial),
-            n => Err(Error::invalid(
-                "vectors",
-                "samples",
-                format!("{n:?} values per sample: 3 (planar) or 6 (spatial) are needed"),
-            )),
         }
     }
 }
@@ -155,7 +127,7 @@ impl VectorModel for DspVectors {
     fn tables(&self) -> Result<Vec<Table>> {
         self.chip.validate(&self.chip.name)?;
         let spec = self.spec()?;
-        let kind = self.kind()?;
+        let kind = self.object_kind()?;
         let dofs = kind.dofs().len();
         let network = self.model.network("vectors model")?;
         let plan = FixedPlan::new(
