@@ -202,20 +202,57 @@ struct FiguresArgs {
     format: String,
 }
 
+/// What every command that runs the harness shares: the scenarios, the
+/// model, noise and the seed.
 #[derive(clap::Args, Debug)]
-struct CompareArgs {
-    /// Add measurement noise at the first scenario's Table I level.
-    #[arg(long)]
-    noise: Option<NoiseArg>,
-    /// Chip files or directories of them (default: every file in chips/).
-    #[arg(long, num_args = 1..)]
-    chips: Vec<PathBuf>,
+struct RunArgs {
     /// Built-in scenario names or scenario RON files (default: the object's default set).
     #[arg(long, num_args = 1..)]
     scenario: Vec<String>,
     /// Object kind (default planar; with --scenario, the scenarios' own, checked against this).
     #[arg(long, value_enum)]
     object: Option<ObjectArg>,
+    /// Add measurement noise, each scenario at its own Table I level.
+    #[arg(long)]
+    noise: Option<NoiseArg>,
+    /// Seed of chip instances (analog mismatch) and of noise.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Trained model (default: the built-in model).
+    #[arg(long)]
+    model: Option<PathBuf>,
+}
+
+impl RunArgs {
+    /// The harness configuration for these scenarios and `chips`.
+    fn config(
+        &self,
+        chips: Vec<PathBuf>,
+        period: Option<f64>,
+        vision_latency: f64,
+        include_cubic_references: bool,
+    ) -> Result<anticipator::harness::HarnessConfig> {
+        Ok(anticipator::harness::HarnessConfig {
+            chips,
+            loaded_chips: vec![],
+            scenarios: scenarios_for(&self.scenario, self.object)?,
+            network: anticipator::net::load_model(self.model.as_deref())?.1,
+            period,
+            vision_latency,
+            seed: self.seed,
+            noise: noise_for(self.noise),
+            include_cubic_references,
+        })
+    }
+}
+
+#[derive(clap::Args, Debug)]
+struct CompareArgs {
+    #[command(flatten)]
+    run: RunArgs,
+    /// Chip files or directories of them (default: every file in chips/).
+    #[arg(long, num_args = 1..)]
+    chips: Vec<PathBuf>,
     /// Write compare.png and compare.svg here.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -225,13 +262,12 @@ struct CompareArgs {
     /// Time the vision system takes per sample, in seconds.
     #[arg(long, default_value_t = 0.02)]
     vision_latency: f64,
-    /// Seed of chip instances.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
 }
 
 #[derive(clap::Args, Debug)]
 struct BudgetArgs {
+    #[command(flatten)]
+    run: RunArgs,
     /// Chip file (default: every file in chips/).
     #[arg(long)]
     chip: Option<PathBuf>,
@@ -244,25 +280,15 @@ struct BudgetArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "md")]
     format: TextFormatArg,
-    /// Object kind (default planar; with --scenario, the scenarios' own, checked against this).
-    #[arg(long, value_enum)]
-    object: Option<ObjectArg>,
-    /// Built-in scenario names or scenario RON files.
-    #[arg(long, num_args = 1..)]
-    scenario: Vec<String>,
     /// Exit non-zero when a budget is not met (for CI).
     #[arg(long)]
     strict: bool,
-    /// Seed of chip instances.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
 }
 
 #[derive(clap::Args, Debug)]
 struct SweepArgs {
-    /// Add measurement noise at the first scenario's Table I level.
-    #[arg(long)]
-    noise: Option<NoiseArg>,
+    #[command(flatten)]
+    run: RunArgs,
     /// Write sweep.png and sweep.svg here.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -278,21 +304,12 @@ struct SweepArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "md")]
     format: FormatArg,
-    /// Object kind (default planar; with --scenario, the scenarios' own, checked against this).
-    #[arg(long, value_enum)]
-    object: Option<ObjectArg>,
-    /// Built-in scenario names or scenario RON files.
-    #[arg(long, num_args = 1..)]
-    scenario: Vec<String>,
     /// Sampling period in seconds (default: each scenario's own).
     #[arg(long)]
     period: Option<f64>,
     /// Time the vision system takes per sample, in seconds.
     #[arg(long, default_value_t = 0.02)]
     vision_latency: f64,
-    /// Seed of chip instances.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -317,15 +334,11 @@ enum TextFormatArg {
 
 #[derive(clap::Args, Debug)]
 struct ReportArgs {
+    #[command(flatten)]
+    run: RunArgs,
     /// Chip files or directories of them (default: every file in chips/).
     #[arg(long, num_args = 1..)]
     chips: Vec<PathBuf>,
-    /// Built-in scenario names or scenario RON files (default: the object's default set).
-    #[arg(long, num_args = 1..)]
-    scenario: Vec<String>,
-    /// Object kind (default planar; with --scenario, the scenarios' own, checked against this).
-    #[arg(long, value_enum)]
-    object: Option<ObjectArg>,
     /// Sampling period in seconds (default: each scenario's own, 0.04 s for the built-ins).
     #[arg(long)]
     period: Option<f64>,
@@ -335,15 +348,6 @@ struct ReportArgs {
     /// Output format.
     #[arg(long, value_enum, default_value = "md")]
     format: FormatArg,
-    /// Seed of chip instances (analog mismatch) and of noise.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
-    /// Trained model (default: the built-in model).
-    #[arg(long)]
-    model: Option<PathBuf>,
-    /// Add measurement noise at each scenario's Table I level (uniform or gaussian).
-    #[arg(long)]
-    noise: Option<NoiseArg>,
     /// Leave out the paper's cubic and exact cubic reference rows.
     #[arg(long)]
     no_cubic: bool,
@@ -532,20 +536,10 @@ fn predict(args: PredictArgs) -> Result<()> {
 
 fn report(args: ReportArgs) -> Result<bool> {
     use anticipator::harness;
-    let network = anticipator::net::load_model(args.model.as_deref())?.1;
     let chips = harness::chip_paths_or_default(&args.chips)?;
-    let scenarios = scenarios_for(&args.scenario, args.object)?;
-    let config = harness::HarnessConfig {
-        chips,
-        loaded_chips: vec![],
-        noise: noise_for(args.noise),
-        scenarios,
-        network,
-        period: args.period,
-        vision_latency: args.vision_latency,
-        seed: args.seed,
-        include_cubic_references: !args.no_cubic,
-    };
+    let config = args
+        .run
+        .config(chips, args.period, args.vision_latency, !args.no_cubic)?;
     let bar = spinner("running implementations");
     let report = harness::run(&config)?;
     bar.finish_and_clear();
@@ -607,17 +601,9 @@ fn budget(args: BudgetArgs) -> Result<bool> {
         Some(c) => vec![c.clone()],
         None => harness::expand_chip_paths(&[harness::default_chip_dir()])?,
     };
-    let config = harness::HarnessConfig {
-        chips,
-        loaded_chips: vec![],
-        scenarios: scenarios_for(&args.scenario, args.object)?,
-        noise: None,
-        network: anticipator::net::default_model()?.1,
-        period: Some(args.period),
-        vision_latency: args.vision_latency,
-        seed: args.seed,
-        include_cubic_references: false,
-    };
+    let config = args
+        .run
+        .config(chips, Some(args.period), args.vision_latency, false)?;
     let bar = spinner("running implementations");
     let report = harness::run(&config)?;
     bar.finish_and_clear();
@@ -645,21 +631,12 @@ fn budget(args: BudgetArgs) -> Result<bool> {
 }
 
 fn sweep(args: SweepArgs) -> Result<bool> {
-    use anticipator::harness::{self, sweep};
+    use anticipator::harness::sweep;
     let base = anticipator::hardware::chip_file::ChipFile::load(&args.chip)?;
     let range = sweep::SweepRange::parse(&args.param)?;
-    let scenarios = scenarios_for(&args.scenario, args.object)?;
-    let config = harness::HarnessConfig {
-        chips: vec![],
-        loaded_chips: vec![],
-        noise: noise_for(args.noise),
-        scenarios,
-        network: anticipator::net::default_model()?.1,
-        period: args.period,
-        vision_latency: args.vision_latency,
-        seed: args.seed,
-        include_cubic_references: false,
-    };
+    let config = args
+        .run
+        .config(vec![], args.period, args.vision_latency, false)?;
     let bar = progress_bar(range.values.len() as u64, "sweep");
     let result = sweep::run_sweep(&base, &range, args.budget, &config, |k| {
         bar.set_position(k as u64)
@@ -700,18 +677,7 @@ fn sweep(args: SweepArgs) -> Result<bool> {
 fn compare(args: CompareArgs) -> Result<bool> {
     use anticipator::harness;
     let chips = harness::chip_paths_or_default(&args.chips)?;
-    let scenarios = scenarios_for(&args.scenario, args.object)?;
-    let config = harness::HarnessConfig {
-        chips,
-        loaded_chips: vec![],
-        noise: noise_for(args.noise),
-        scenarios,
-        network: anticipator::net::default_model()?.1,
-        period: None,
-        vision_latency: args.vision_latency,
-        seed: args.seed,
-        include_cubic_references: true,
-    };
+    let config = args.run.config(chips, None, args.vision_latency, true)?;
     let bar = spinner("running implementations");
     let report = harness::run(&config)?;
     bar.finish_and_clear();
