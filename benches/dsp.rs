@@ -6,14 +6,14 @@
 use std::path::Path;
 
 use anticipator::hardware::chip_file::{ChipFile, Part};
-use anticipator::hardware::dsp::FixedPlan;
 use anticipator::hardware::dsp::model::Emulator;
+use anticipator::hardware::dsp::{DspSpec, FixedPlan};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
 fn emulated_core(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("chips/ti-tms320c25.ron");
     let chip = ChipFile::load(&path).unwrap().chip;
-    let Part::Dsp(spec) = &chip.part else {
+    let Part::Dsp(DspSpec::Fixed(spec)) = &chip.part else {
         panic!("not a DSP")
     };
     let (_, network) = anticipator::net::default_model().unwrap();

@@ -27,10 +27,12 @@ fn chip_paths() -> Vec<PathBuf> {
 /// Builds an implementation for a scenario and a network.
 type Builder = Box<dyn Fn(&Scenario, &Network) -> anticipator::Result<Box<dyn Implementation>>>;
 
-/// Something to check: a name and how to build it.
+/// Something to check: a name, how to build it, and the ceiling on its
+/// position RMS loss (its kind's, from the registry; 0 for the reference).
 struct Candidate {
     name: String,
     build: Builder,
+    ceiling_pct: f64,
 }
 
 fn candidates() -> Vec<Candidate> {
@@ -40,11 +42,14 @@ fn candidates() -> Vec<Candidate> {
             let p = FloatPredictor::new(n.clone(), s.rho_table(), s.period)?;
             Ok(Box::new(FloatReference::new("float reference", p)) as Box<dyn Implementation>)
         }),
+        ceiling_pct: 0.0,
     }];
     for path in chip_paths() {
         let loaded = ChipFile::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        let ceiling_pct = loaded.chip.part.kind().conformance_ceiling_pct();
         out.push(Candidate {
             name: path.display().to_string(),
+            ceiling_pct,
             build: Box::new(move |s: &Scenario, n: &Network| {
                 let d = Deployment {
                     network: n.clone(),
@@ -88,7 +93,7 @@ fn measure(imp: &mut dyn Implementation, scenario: &Scenario, reference_net: &Ne
             .unwrap_or_else(|e| panic!("{}: {e}", imp.info().name));
         steps += 1;
         // A chip's step takes time; every stage's time is a real duration.
-        let is_chip = imp.info().kind != anticipator::hardware::ImplementationKind::Reference;
+        let is_chip = imp.info().kind != anticipator::hardware::ImplementationKind::REFERENCE;
         latency_ok &= (!is_chip || cost.seconds() > 0.0)
             && cost
                 .stages
@@ -163,17 +168,23 @@ fn every_implementation_is_within_its_declared_tolerance() {
     }
 }
 
-/// Ceilings on the position RMS loss of the shipped chip files, fixed here
-/// and independent of what each model declares, so that a bug that made a
-/// model worse (and, with it, a tolerance derived from its own error) is
-/// still caught.
-fn ceiling_pct(kind: anticipator::hardware::ImplementationKind) -> f64 {
-    use anticipator::hardware::ImplementationKind::*;
-    match kind {
-        Reference => 0.0,
-        Dsp => 0.001,
-        DigitalNeuralUnit => 0.1,
-        AnalogArray => 1.0,
+/// The loosest ceiling any kind of part may declare: the analog array's 1 %
+/// position RMS loss (`docs/architecture.md`). The ceilings themselves are
+/// fixed per kind (`PartKind::CONFORMANCE_CEILING_PCT`: DSP 0.001 %,
+/// digital unit 0.1 %, analog array 1 %), independent of what each model
+/// declares, so that a bug that made a model worse (and, with it, a
+/// tolerance derived from its own error) is still caught.
+const LOOSEST_CEILING_PCT: f64 = 1.0;
+
+#[test]
+fn every_kind_of_part_has_a_ceiling_no_looser_than_the_suites() {
+    for c in candidates().iter().skip(1) {
+        assert!(
+            c.ceiling_pct > 0.0 && c.ceiling_pct <= LOOSEST_CEILING_PCT,
+            "{}: ceiling {} %",
+            c.name,
+            c.ceiling_pct
+        );
     }
 }
 
@@ -183,15 +194,14 @@ fn shipped_chip_files_stay_under_fixed_ceilings() {
     for c in candidates() {
         for s in conformance_scenarios() {
             let mut imp = (c.build)(&s, &net).unwrap();
-            let kind = imp.info().kind;
             let m = measure(imp.as_mut(), &s, &net);
             assert!(
-                m.rms_pct <= ceiling_pct(kind),
+                m.rms_pct <= c.ceiling_pct,
                 "{} on {}: position RMS loss {:.3e} % above the ceiling {} % of its kind",
                 c.name,
                 s.name,
                 m.rms_pct,
-                ceiling_pct(kind)
+                c.ceiling_pct
             );
         }
     }

@@ -12,7 +12,7 @@ use anticipator::hardware::digital::{
     Accumulation, ActivationFunction, CnuArray, DigitalUnitSpec, DirectEvaluator, Mapping,
     Overflow, Rounding,
 };
-use anticipator::hardware::{Deployment, Implementation, NeuralAccelerator, build};
+use anticipator::hardware::{Deployment, Implementation, NeuralAccelerator, PartKind, build};
 use anticipator::net::{Layer, Network, default_model};
 use anticipator::predict::{FloatPredictor, ObjectKind, Prediction, Rho, RhoTable, Window};
 use anticipator::{Error, Result};
@@ -588,12 +588,72 @@ fn a_cascade_wider_than_one_unit_is_bit_exact_with_saturation() {
     assert!(outputs.iter().all(|o| o.abs() <= 1.0));
 }
 
+/// One layer of a mapping, as [`MappingReport`] sums it up.
+#[derive(Debug)]
+struct LayerReport {
+    units: usize,
+    longest_chain: usize,
+    bus_cycles: u64,
+    /// Largest magnitude a partial sum can reach, and the bits it needs.
+    worst_case_sum: (i64, u32),
+}
+
+/// What the mapping of a deployment onto CNU units comes to, read from the
+/// array's public accessors (mapping, timing, integer network, part).
+#[derive(Debug)]
+struct MappingReport {
+    modules: usize,
+    units: usize,
+    units_allowed: u32,
+    layers: Vec<LayerReport>,
+    latency_seconds: f64,
+    steps_per_second: f64,
+    bottleneck: String,
+    rated_patterns_per_second: f64,
+    accumulator_bits: u32,
+    warnings: Vec<String>,
+}
+
+fn mapping_report(
+    spec: &DigitalUnitSpec,
+    chip: &ChipFile,
+    deployment: &Deployment,
+) -> Result<MappingReport> {
+    let array = CnuArray::new(spec, chip, None, deployment)?;
+    let t = array.timing();
+    let layers = array
+        .mapping()
+        .layers
+        .iter()
+        .zip(&array.network().layers)
+        .enumerate()
+        .map(|(k, (l, q))| LayerReport {
+            units: l.units(),
+            longest_chain: l.longest_chain(),
+            bus_cycles: t.bus_cycles[k],
+            worst_case_sum: (q.worst_case_sum, q.worst_case_bits),
+        })
+        .collect();
+    Ok(MappingReport {
+        modules: array.modules(),
+        units: array.mapping().unit_count(),
+        units_allowed: chip.parts.max(),
+        layers,
+        latency_seconds: t.latency_seconds(),
+        steps_per_second: t.steps_per_second(),
+        bottleneck: t.bottleneck.clone(),
+        rated_patterns_per_second: array.spec().rated_patterns_per_second(),
+        accumulator_bits: array.spec().accumulator_bits,
+        warnings: array.network().warnings.clone(),
+    })
+}
+
 #[test]
 fn the_mapping_report_gives_units_latency_and_throughput() {
     let chip = chip();
     let spec = spec_of(&chip);
     let path = circle(ObjectKind::Spatial, 10);
-    let r = anticipator::hardware::digital::mapping_report(
+    let r = mapping_report(
         &spec,
         &chip,
         &deployment(ObjectKind::Spatial, rho_for(&path)),
@@ -722,7 +782,7 @@ fn narrower_words_declare_a_wider_tolerance_and_keep_it() {
 
 #[test]
 fn golden_vectors_are_written_and_verified_and_a_changed_value_is_found() {
-    use anticipator::hardware::digital::vectors::{verify, write_vectors};
+    use anticipator::hardware::golden::{verify, write as write_vectors};
     let chip = ChipFile::load(Path::new(CHIP)).unwrap();
     let path = circle(ObjectKind::Planar, 10);
     let dir = tempfile::tempdir().unwrap();

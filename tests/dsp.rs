@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use anticipator::hardware::chip_file::{ChipFile, Part};
 use anticipator::hardware::dsp::core::{Addr, Core, CycleTable, OnChip, Op};
 use anticipator::hardware::dsp::model::Emulator;
-use anticipator::hardware::dsp::{DspSpec, FixedPlan};
+use anticipator::hardware::dsp::{DspSpec, FixedPlan, FixedSpec};
 use anticipator::hardware::{Deployment, Implementation, build};
 use anticipator::net::{Layer, Network, default_model};
 use anticipator::predict::{FloatPredictor, ObjectKind, Prediction, Rho, RhoTable, Window};
@@ -25,10 +25,10 @@ fn load(name: &str) -> ChipFile {
         .chip
 }
 
-fn dsp_spec(chip: &ChipFile) -> DspSpec {
+fn dsp_spec(chip: &ChipFile) -> FixedSpec {
     match &chip.part {
-        Part::Dsp(s) => s.clone(),
-        _ => panic!("not a DSP"),
+        Part::Dsp(DspSpec::Fixed(s)) => s.clone(),
+        _ => panic!("not a fixed-point DSP"),
     }
 }
 
@@ -615,58 +615,31 @@ mod properties {
         subc: bool,
     }
 
-    fn case() -> impl Strategy<Value = Case> {
-        (
-            any::<u64>(),
-            1usize..6,
-            prop_oneof![Just(0.5), Just(2.0), Just(6.0), Just(30.0)],
-            prop_oneof![
+    prop_compose! {
+        fn case()(
+            seed in any::<u64>(),
+            hidden in 1usize..6,
+            wmax in prop_oneof![Just(0.5), Just(2.0), Just(6.0), Just(30.0)],
+            forced in prop_oneof![
                 Just(None),
                 (10u32..=15, prop_oneof![Just(0), Just(1), Just(4), Just(-6)]).prop_map(Some)
             ],
-            any::<bool>(),
-            any::<bool>(),
-            4u32..=16,
-            10u32..=15,
-            prop_oneof![
+            saturate in any::<bool>(),
+            round in any::<bool>(),
+            sample_frac in 4u32..=16,
+            input_frac in 10u32..=15,
+            table in prop_oneof![
                 Just((256u32, 16.0)),
                 Just((64, 8.0)),
                 Just((512, 32.0)),
                 Just((32, 4.0))
             ],
-            prop_oneof![Just(0.5), Just(2.0), Just(7.85), Just(22.5), Just(300.0)],
-            any::<bool>(),
-            any::<bool>(),
-        )
-            .prop_map(
-                |(
-                    seed,
-                    hidden,
-                    wmax,
-                    forced,
-                    saturate,
-                    round,
-                    sample_frac,
-                    input_frac,
-                    table,
-                    rho,
-                    big,
-                    subc,
-                )| Case {
-                    seed,
-                    hidden,
-                    wmax,
-                    forced,
-                    saturate,
-                    round,
-                    sample_frac,
-                    input_frac,
-                    table,
-                    rho,
-                    big,
-                    subc,
-                },
-            )
+            rho in prop_oneof![Just(0.5), Just(2.0), Just(7.85), Just(22.5), Just(300.0)],
+            big in any::<bool>(),
+            subc in any::<bool>(),
+        ) -> Case {
+            Case { seed, hidden, wmax, forced, saturate, round, sample_frac, input_frac, table, rho, big, subc }
+        }
     }
 
     proptest! {
@@ -680,7 +653,7 @@ mod properties {
             if c.subc {
                 spec.division = anticipator::hardware::dsp::Division::Subc;
             }
-            let f = spec.formats.as_mut().unwrap();
+            let f = &mut spec.formats;
             f.sample_frac_bits = c.sample_frac;
             f.input_frac_bits = c.input_frac;
             if let Some((wf, ps)) = c.forced {
@@ -690,7 +663,7 @@ mod properties {
                 f.product_shift = Some(vec![ps, rest, rest]);
                 f.saturate_weights = true;
             }
-            spec.sigmoid = Some(anticipator::hardware::dsp::SigmoidTable { entries: c.table.0, range: c.table.1 });
+            spec.sigmoid = anticipator::hardware::dsp::SigmoidTable { entries: c.table.0, range: c.table.1 };
             let rho = RhoTable(vec![Rho::uniform(c.rho), Rho { position: c.rho * 3.0, velocity: c.rho, acceleration: c.rho / 4.0 }, Rho::uniform(c.rho)]);
             let plan = match FixedPlan::new(&spec, "prop", &network, &rho, 3, 0.01) {
                 Ok(p) => p,
@@ -714,7 +687,7 @@ mod properties {
         for overflow in [Overflow::Saturate, Overflow::Wrap] {
             let mut spec = dsp_spec(&load("ti-tms320c25.ron"));
             spec.overflow = overflow;
-            let f = spec.formats.as_mut().unwrap();
+            let f = &mut spec.formats;
             f.weight_frac_bits = Some(vec![15; 3]);
             f.product_shift = Some(vec![0; 3]);
             f.saturate_weights = true;
@@ -743,7 +716,7 @@ fn golden_vectors_verify_fresh_and_fail_on_one_corrupted_value() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("c25");
     let summary =
-        anticipator::hardware::dsp::write_vectors(&chip, &network, &samples, period, &rho, &out)
+        anticipator::hardware::golden::write(&chip, &network, &samples, period, &rho, &out)
             .unwrap();
     assert!(summary.values > 1000, "{summary:?}");
     let header = std::fs::read_to_string(out.join("vectors.h")).unwrap();
@@ -759,7 +732,7 @@ fn golden_vectors_verify_fresh_and_fail_on_one_corrupted_value() {
         "{}",
         &asm[..500]
     );
-    let ok = anticipator::hardware::vectors::verify(&out).unwrap();
+    let ok = anticipator::hardware::golden::verify(&out).unwrap();
     assert_eq!(ok.tables, summary.tables);
 
     // One layer-2 output of one module changed by one LSB.
@@ -775,7 +748,7 @@ fn golden_vectors_verify_fresh_and_fail_on_one_corrupted_value() {
         .collect::<Vec<_>>()
         .join(",");
     std::fs::write(&file, lines.join("\n") + "\n").unwrap();
-    let e = anticipator::hardware::vectors::verify(&out)
+    let e = anticipator::hardware::golden::verify(&out)
         .unwrap_err()
         .to_string();
     assert!(
@@ -790,7 +763,7 @@ fn golden_vectors_verify_fresh_and_fail_on_one_corrupted_value() {
         "{e}"
     );
     std::fs::write(&file, text).unwrap();
-    anticipator::hardware::vectors::verify(&out).unwrap();
+    anticipator::hardware::golden::verify(&out).unwrap();
 
     // The C header is checked too.
     let h = out.join("vectors.h");
@@ -803,7 +776,7 @@ fn golden_vectors_verify_fresh_and_fail_on_one_corrupted_value() {
         ),
     )
     .unwrap();
-    let e = anticipator::hardware::vectors::verify(&out)
+    let e = anticipator::hardware::golden::verify(&out)
         .unwrap_err()
         .to_string();
     assert!(e.contains("vectors.h") && e.contains("line"), "{e}");
@@ -811,17 +784,17 @@ fn golden_vectors_verify_fresh_and_fail_on_one_corrupted_value() {
 
     // A damaged directory is an error, not a panic.
     std::fs::write(out.join("outputs.csv"), "step,module,value\n1,x,3\n").unwrap();
-    let e = anticipator::hardware::vectors::verify(&out)
+    let e = anticipator::hardware::golden::verify(&out)
         .unwrap_err()
         .to_string();
     assert!(e.contains("outputs.csv"), "{e}");
     std::fs::remove_file(out.join("outputs.csv")).unwrap();
-    let e = anticipator::hardware::vectors::verify(&out)
+    let e = anticipator::hardware::golden::verify(&out)
         .unwrap_err()
         .to_string();
     assert!(e.contains("outputs.csv"), "{e}");
     std::fs::write(out.join("manifest.json"), "{").unwrap();
-    assert!(anticipator::hardware::vectors::verify(&out).is_err());
+    assert!(anticipator::hardware::golden::verify(&out).is_err());
 }
 
 #[test]

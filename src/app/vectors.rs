@@ -4,7 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::hardware::chip_file::{ChipFile, Part};
+use crate::hardware::chip_file::ChipFile;
+use crate::hardware::golden;
 use crate::hardware::vectors::{VectorsSummary, VerifySummary};
 use crate::motion::{NoiseDistribution, NoiseLevel, Scenario};
 use crate::net::Network;
@@ -45,31 +46,10 @@ pub fn write(job: &VectorsJob) -> Result<VectorsSummary> {
     let samples = &sampled.measured[..n];
     let rho = job.scenario.rho_table();
     let period = job.scenario.period;
-    match &loaded.chip.part {
-        Part::Dsp(_) => crate::hardware::dsp::vectors::write_vectors(
-            &loaded,
-            &job.network,
-            samples,
-            period,
-            &rho,
-            &job.out,
-        ),
-        Part::DigitalNeuralUnit(_) => crate::hardware::digital::vectors::write_vectors(
-            &loaded,
-            &job.network,
-            samples,
-            period,
-            &rho,
-            &job.out,
-        ),
-        Part::AnalogArray(_) => Err(Error::Unsupported(format!(
-            "{}: an analog array has no bit-exact result to write golden vectors of",
-            job.chip.display()
-        ))),
-    }
+    golden::write(&loaded, &job.network, samples, period, &rho, &job.out)
 }
 
 /// Recomputes the vectors in `dir`; fails at the first mismatch.
 pub fn verify(dir: &Path) -> Result<VerifySummary> {
-    crate::hardware::vectors::verify(dir)
+    golden::verify(dir)
 }

@@ -1,5 +1,7 @@
 //! Chip files: one RON file per part under `chips/`, read with serde
-//! (unknown fields refused, the kind of part an externally tagged enum).
+//! (unknown fields refused, the kind of part an externally tagged enum
+//! whose variants [`crate::hardware::registry`] lists; each kind's module
+//! owns its section's fields and checks).
 //!
 //! ```ron
 //! ChipFile(
@@ -26,51 +28,12 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+pub use super::check;
 use super::host::HostSpec;
+use super::part::ChipHeader;
+pub use super::part::{MAX_PARTS, Parts};
+pub use super::registry::Part;
 use crate::{Error, Result};
-
-/// The most parts a deployment may use.
-pub const MAX_PARTS: u32 = 1024;
-
-/// The kind of part and its parameters.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub enum Part {
-    /// An analog neural array (Intel 80170NX ETANN-like).
-    AnalogArray(super::analog::AnalogArraySpec),
-    /// A cascadable digital neural unit (Neural Semiconductor CNU3232S-like).
-    DigitalNeuralUnit(super::digital::DigitalUnitSpec),
-    /// A digital signal processor (TMS320 family).
-    Dsp(super::dsp::DspSpec),
-}
-
-impl Part {
-    /// The prefix of this kind's field paths (`analog`, `digital`, `dsp`).
-    pub fn path_prefix(&self) -> &'static str {
-        match self {
-            Part::AnalogArray(_) => "analog",
-            Part::DigitalNeuralUnit(_) => "digital",
-            Part::Dsp(_) => "dsp",
-        }
-    }
-}
-
-/// How many parts the deployment uses.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Parts {
-    /// Exactly this many (modules are split between them).
-    Exactly(u32),
-    /// As many as the mapping needs, up to this many.
-    AsNeeded(u32),
-}
-
-impl Parts {
-    /// The largest number of parts allowed.
-    pub fn max(&self) -> u32 {
-        match *self {
-            Parts::Exactly(n) | Parts::AsNeeded(n) => n,
-        }
-    }
-}
 
 /// Where a number comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -188,11 +151,7 @@ impl ChipFile {
                 format!("{} parts: between 1 and {MAX_PARTS}", self.parts.max()),
             ));
         }
-        match &self.part {
-            Part::AnalogArray(s) => s.validate(source, "analog")?,
-            Part::DigitalNeuralUnit(s) => s.validate(source, "digital")?,
-            Part::Dsp(s) => s.validate(source, "dsp")?,
-        }
+        self.part.validate(source)?;
         if let Some(h) = &self.host {
             h.validate(source, "host")?;
         }
@@ -286,6 +245,18 @@ fn numeric_paths(v: &serde_json::Value, path: String, out: &mut Vec<String>) {
     }
 }
 
+impl ChipHeader for ChipFile {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn parts(&self) -> Parts {
+        self.parts
+    }
+    fn host(&self) -> Option<&HostSpec> {
+        self.host.as_ref()
+    }
+}
+
 /// Every `.ron` file in `dir`, sorted by name.
 pub fn chip_files_in(dir: &Path) -> Result<Vec<PathBuf>> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
@@ -295,57 +266,4 @@ pub fn chip_files_in(dir: &Path) -> Result<Vec<PathBuf>> {
         .collect();
     files.sort();
     Ok(files)
-}
-
-/// Range checks shared by every kind of part; `path` is the dotted field path.
-pub mod check {
-    use crate::{Error, Result};
-
-    /// `value` must lie in `lo..=hi`.
-    pub fn int_in(source: &str, path: &str, value: u64, lo: u64, hi: u64) -> Result<()> {
-        if value < lo || value > hi {
-            return Err(Error::invalid(
-                source,
-                path,
-                format!("{value} is out of range {lo}..={hi}"),
-            ));
-        }
-        Ok(())
-    }
-
-    /// `value` must be finite and strictly positive.
-    pub fn positive(source: &str, path: &str, value: f64) -> Result<()> {
-        if !(value.is_finite() && value > 0.0) {
-            return Err(Error::invalid(
-                source,
-                path,
-                format!("{value} must be a positive finite number"),
-            ));
-        }
-        Ok(())
-    }
-
-    /// `value` must be finite and not negative.
-    pub fn non_negative(source: &str, path: &str, value: f64) -> Result<()> {
-        if !(value.is_finite() && value >= 0.0) {
-            return Err(Error::invalid(
-                source,
-                path,
-                format!("{value} must be a finite number >= 0"),
-            ));
-        }
-        Ok(())
-    }
-
-    /// `value` must lie in `lo..=hi` and be finite.
-    pub fn float_in(source: &str, path: &str, value: f64, lo: f64, hi: f64) -> Result<()> {
-        if !(value.is_finite() && value >= lo && value <= hi) {
-            return Err(Error::invalid(
-                source,
-                path,
-                format!("{value} is out of range {lo}..={hi}"),
-            ));
-        }
-        Ok(())
-    }
 }

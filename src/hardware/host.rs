@@ -7,7 +7,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::chip_file::check;
+use super::check;
 use super::cost::{Counters, Stage, StepCost};
 use super::{Implementation, ImplementationInfo};
 use crate::predict::{ObjectKind, Prediction, Quantity, RhoTable, Window};
@@ -143,10 +143,15 @@ pub trait NeuralAccelerator: Send {
     /// What it is.
     fn info(&self) -> &ImplementationInfo;
 
+    /// The modules it was programmed for.
+    fn modules(&self) -> usize;
+
     /// Runs the network on `inputs` (one normalised triplet per module, in
     /// module order: DOF by DOF, position, velocity, acceleration) into
     /// `outputs`, appending the stages it takes (transfers, layers,
-    /// conversions) to `cost`.
+    /// conversions) to `cost`. Both hold [`NeuralAccelerator::modules`]
+    /// entries: [`Hosted`] checks, when it is built, that the accelerator
+    /// serves every module of the object.
     fn evaluate(
         &mut self,
         inputs: &[[f64; 3]],
@@ -191,6 +196,17 @@ impl<A: NeuralAccelerator> Hosted<A> {
             ));
         }
         let modules = kind.modules();
+        if accelerator.modules() != modules {
+            return Err(Error::invalid(
+                accelerator.info().name.as_str(),
+                "modules",
+                format!(
+                    "programmed for {} modules, the {} object has {modules}",
+                    accelerator.modules(),
+                    kind.name()
+                ),
+            ));
+        }
         Ok(Hosted {
             accelerator,
             host,

@@ -5,21 +5,32 @@
 //! implementation.
 //!
 //! A new part of a known kind is a new file under `chips/`; a new kind of
-//! part is one new module here plus one variant of [`chip_file::Part`].
+//! part is one new module here implementing [`part::PartKind`], one line of
+//! [`registry`] and its chip file.
+//!
+//! Imports run one way: the kind-independent modules ([`part`], [`check`],
+//! [`host`], [`cost`], [`overflow`], [`vectors`]) name no kind; the kinds
+//! ([`analog`], [`digital`], [`dsp`]) import only those; [`registry`]
+//! lists the kinds; [`chip_file`], [`planner`] and [`golden`] reach them
+//! through it.
 //!
 //! Time is modelled, never measured: every stage of a step reports the
 //! cycles its unit spends and the seconds those cycles take at the clock the
 //! chip file gives.
 
 pub mod analog;
+pub mod check;
 pub mod chip_file;
 pub mod cost;
 pub mod digital;
 pub mod dsp;
+pub mod golden;
 pub mod host;
 pub mod overflow;
+pub mod part;
 pub mod planner;
 pub mod reference;
+pub mod registry;
 pub mod vectors;
 
 use std::path::PathBuf;
@@ -29,24 +40,24 @@ use serde::Serialize;
 pub use chip_file::{ChipFile, Part};
 pub use cost::{CounterSet, Counters, Stage, StepCost};
 pub use host::{HostSpec, Hosted, NeuralAccelerator};
-pub use planner::{Deployment, build};
+pub use part::{ChipHeader, Deployment, PartKind};
+pub use planner::build;
 pub use reference::FloatReference;
 
 use crate::Result;
 use crate::predict::{Prediction, Window};
 
-/// The kind of an implementation, as reports name it.
+/// The kind of an implementation, as reports name it: `reference`, or the
+/// name a kind of part gives its implementations
+/// ([`PartKind::IMPLEMENTATION`]: `analog_array`, `digital_neural_unit`,
+/// `dsp`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ImplementationKind {
+#[serde(transparent)]
+pub struct ImplementationKind(pub &'static str);
+
+impl ImplementationKind {
     /// The f64 predictor (network or cubic) every model is measured against.
-    Reference,
-    /// An analog neural array (ETANN-like).
-    AnalogArray,
-    /// A digital neural unit (CNU3232S-like).
-    DigitalNeuralUnit,
-    /// A digital signal processor.
-    Dsp,
+    pub const REFERENCE: ImplementationKind = ImplementationKind("reference");
 }
 
 /// How close to the f64 reference an implementation promises to be; the

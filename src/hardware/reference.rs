@@ -23,7 +23,7 @@ impl<M: DisplacementMap> FloatReference<M> {
             info: ImplementationInfo {
                 name: name.to_string(),
                 chip_file: None,
-                kind: ImplementationKind::Reference,
+                kind: ImplementationKind::REFERENCE,
                 parts: 0,
                 precision: "f64".into(),
                 tolerance: Tolerance::EXACT,

@@ -4,33 +4,30 @@
 //! outputs, cycle counts), written as one CSV file per table, one C header
 //! with an `int16_t`/`int32_t` array per table, and a `manifest.json` that
 //! records the model's kind and its configuration (chip file, network,
-//! inputs), so that [`verify`] can rebuild the model, recompute every table
-//! and compare, failing at the first mismatch with the file, row, column and
-//! both values.
+//! inputs), so that [`verify_with`] can rebuild the model, recompute every
+//! table and compare, failing at the first mismatch with the file, row,
+//! column and both values.
 //!
-//! A model takes part by implementing [`VectorModel`] and adding its kind to
-//! [`rebuild`].
+//! This module knows no kind of part: a kind's model implements
+//! [`VectorModel`], and [`crate::hardware::golden`] writes the manifest's
+//! configuration and rebuilds the model through the registry.
 
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::hardware::chip_file::{ChipFile, LoadedChip};
-use crate::net::{ModelFile, Network, PAPER_RHO};
+use crate::net::Network;
 use crate::predict::{ObjectKind, RhoTable};
 use crate::{Error, Result};
 
-/// What the golden vectors of any bit-exact part are computed from: the
-/// chip file, the network, the samples and the normalisation. Stored in the
-/// manifest so that `verify` can recompute everything.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct VectorInputs {
-    /// The chip file.
-    pub chip: ChipFile,
-    /// The network, as a model file.
-    pub model: ModelFile,
-    /// Samples, one row per sampling instant, one value per DOF (3 or 6).
+/// What golden vectors are computed over besides the part: the network,
+/// the samples (one row per sampling instant, one value per DOF, 3 or 6),
+/// the sampling period and the normalisation.
+#[derive(Clone, Debug)]
+pub struct VectorPath {
+    /// The network.
+    pub network: Network,
+    /// Samples, one row per sampling instant.
     pub samples: Vec<Vec<f64>>,
     /// Sampling period, seconds.
     pub period: f64,
@@ -38,35 +35,7 @@ pub struct VectorInputs {
     pub rho: RhoTable,
 }
 
-impl VectorInputs {
-    /// The inputs of `network` on `chip` over `samples`.
-    pub fn new(
-        chip: &LoadedChip,
-        network: &Network,
-        samples: &[Vec<f64>],
-        period: f64,
-        rho: &RhoTable,
-    ) -> Self {
-        VectorInputs {
-            chip: chip.chip.clone(),
-            model: ModelFile::new(network, PAPER_RHO, None),
-            samples: samples.to_vec(),
-            period,
-            rho: rho.clone(),
-        }
-    }
-
-    /// From a manifest's configuration; `what` names the model in errors.
-    pub fn from_config(config: &serde_json::Value, what: &str) -> Result<Self> {
-        serde_json::from_value(config.clone()).map_err(|e| {
-            Error::invalid(
-                "vectors manifest",
-                "config",
-                format!("not a {what} configuration: {e}"),
-            )
-        })
-    }
-
+impl VectorPath {
     /// Planar or spatial, from the width of the samples.
     pub fn object_kind(&self) -> Result<ObjectKind> {
         match self.samples.first().map(Vec::len) {
@@ -144,14 +113,15 @@ impl Table {
 
 /// A model whose computation can be written as golden vectors and recomputed.
 pub trait VectorModel {
-    /// The kind recorded in the manifest (`dsp`, `digital`), used by [`rebuild`].
-    fn kind(&self) -> &'static str;
     /// A display name for summaries.
     fn name(&self) -> String;
-    /// Everything needed to rebuild the model (chip file, network, inputs).
-    fn config(&self) -> Result<serde_json::Value>;
     /// Computes every table, inputs first.
     fn tables(&self) -> Result<Vec<Table>>;
+    /// Text files written beside the tables for reading, not verified
+    /// (`program_0.asm`): `(file name, contents)`.
+    fn listings(&self) -> Result<Vec<(String, String)>> {
+        Ok(Vec::new())
+    }
 }
 
 /// The manifest of a vectors directory.
@@ -218,8 +188,15 @@ const FORMAT: &str = "anticipator-vectors";
 const HEADER: &str = "vectors.h";
 const MANIFEST: &str = "manifest.json";
 
-/// Writes the tables of `model` into `dir` (created if needed).
-pub fn write(model: &dyn VectorModel, dir: &Path) -> Result<VectorsSummary> {
+/// Writes the tables of `model` into `dir` (created if needed), with a
+/// manifest recording `kind` and `config` (everything needed to rebuild the
+/// model), then the model's listings.
+pub fn write(
+    model: &dyn VectorModel,
+    kind: &str,
+    config: serde_json::Value,
+    dir: &Path,
+) -> Result<VectorsSummary> {
     let tables = model.tables()?;
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let mut files = Vec::new();
@@ -248,7 +225,7 @@ pub fn write(model: &dyn VectorModel, dir: &Path) -> Result<VectorsSummary> {
     let manifest = Manifest {
         format: FORMAT.into(),
         version: 1,
-        kind: model.kind().into(),
+        kind: kind.into(),
         name: model.name(),
         header: HEADER.into(),
         tables: tables
@@ -261,13 +238,18 @@ pub fn write(model: &dyn VectorModel, dir: &Path) -> Result<VectorsSummary> {
                 rows: t.rows.len(),
             })
             .collect(),
-        config: model.config()?,
+        config,
     };
     let path = dir.join(MANIFEST);
     let text = serde_json::to_string_pretty(&manifest)
         .map_err(|e| Error::Unsupported(format!("{}: {e}", path.display())))?;
     std::fs::write(&path, text + "\n").map_err(|e| Error::io(&path, e))?;
     files.push(path);
+    for (name, text) in model.listings()? {
+        let path = dir.join(name);
+        std::fs::write(&path, text).map_err(|e| Error::io(&path, e))?;
+        files.push(path);
+    }
     Ok(VectorsSummary {
         dir: dir.to_path_buf(),
         tables: tables.len(),
@@ -397,29 +379,10 @@ pub fn read_manifest(dir: &Path) -> Result<Manifest> {
     Ok(m)
 }
 
-/// Rebuilds the model a manifest describes (one arm per model kind).
-pub fn rebuild(manifest: &Manifest) -> Result<Box<dyn VectorModel>> {
-    match manifest.kind.as_str() {
-        "dsp" => Ok(Box::new(super::dsp::vectors::DspVectors::from_config(
-            &manifest.config,
-        )?)),
-        "digital" => Ok(Box::new(super::digital::vectors::CnuVectors::from_config(
-            &manifest.config,
-        )?)),
-        other => Err(Error::Unsupported(format!(
-            "vectors of kind {other:?}: this build knows \"dsp\" and \"digital\""
-        ))),
-    }
-}
-
-/// Recomputes every table of the vectors in `dir` and compares them with
-/// the files; fails at the first mismatch, naming file, row, column and both
-/// values (rows count from 1 after the CSV header).
-pub fn verify(dir: &Path) -> Result<VerifySummary> {
-    verify_with(dir, rebuild)
-}
-
-/// [`verify`] with a given way of rebuilding the model.
+/// Recomputes every table of the vectors in `dir` with the model `rebuild`
+/// makes of the manifest, and compares them with the files; fails at the
+/// first mismatch, naming file, row, column and both values (rows count
+/// from 1 after the CSV header).
 pub fn verify_with(
     dir: &Path,
     rebuild: impl Fn(&Manifest) -> Result<Box<dyn VectorModel>>,
@@ -508,14 +471,8 @@ mod tests {
     struct Squares(Vec<i64>);
 
     impl VectorModel for Squares {
-        fn kind(&self) -> &'static str {
-            "squares"
-        }
         fn name(&self) -> String {
             "squares".into()
-        }
-        fn config(&self) -> Result<serde_json::Value> {
-            Ok(serde_json::json!(self.0))
         }
         fn tables(&self) -> Result<Vec<Table>> {
             let mut t = Table::new("squares", CType::Int32, &["x", "square"]);
@@ -535,7 +492,13 @@ mod tests {
     #[test]
     fn any_model_kind_writes_and_verifies() {
         let dir = std::env::temp_dir().join(format!("anticipator-vectors-{}", std::process::id()));
-        let s = write(&Squares(vec![3, -4, 500]), &dir).unwrap();
+        let s = write(
+            &Squares(vec![3, -4, 500]),
+            "squares",
+            serde_json::json!([3, -4, 500]),
+            &dir,
+        )
+        .unwrap();
         assert_eq!((s.tables, s.values), (1, 6));
         let h = std::fs::read_to_string(dir.join(HEADER)).unwrap();
         assert!(h.contains("static const int32_t squares[6]"), "{h}");
@@ -551,8 +514,6 @@ mod tests {
             "{e}"
         );
         assert!(e.contains("the file has 250001, recomputed 250000"), "{e}");
-        // The built-in registry does not know this kind: a clear error.
-        assert!(verify(&dir).unwrap_err().to_string().contains("squares"));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
@@ -560,14 +521,8 @@ mod tests {
     fn values_too_wide_for_their_c_type_are_refused() {
         struct Wide;
         impl VectorModel for Wide {
-            fn kind(&self) -> &'static str {
-                "wide"
-            }
             fn name(&self) -> String {
                 "wide".into()
-            }
-            fn config(&self) -> Result<serde_json::Value> {
-                Ok(serde_json::Value::Null)
             }
             fn tables(&self) -> Result<Vec<Table>> {
                 let mut t = Table::new("w", CType::Int16, &["v"]);
@@ -576,7 +531,9 @@ mod tests {
             }
         }
         let dir = std::env::temp_dir().join(format!("anticipator-wide-{}", std::process::id()));
-        let e = write(&Wide, &dir).unwrap_err().to_string();
+        let e = write(&Wide, "wide", serde_json::Value::Null, &dir)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("40000") && e.contains("int16_t"), "{e}");
         let _ = std::fs::remove_dir_all(&dir);
     }

@@ -22,11 +22,10 @@ use std::path::Path;
 use super::AnalogArraySpec;
 use super::circuit::ChipInstance;
 use super::mapping::{Mapping, plan};
-use crate::hardware::chip_file::ChipFile;
 use crate::hardware::cost::{Counters, Stage, StepCost};
 use crate::hardware::host::{HostSpec, Hosted, NeuralAccelerator};
-use crate::hardware::planner::Deployment;
-use crate::hardware::{ImplementationInfo, ImplementationKind, Tolerance};
+use crate::hardware::part::{ChipHeader, Deployment, PartKind};
+use crate::hardware::{ImplementationInfo, Tolerance};
 use crate::net::{Network, TrainingSet};
 use crate::{Error, Result};
 
@@ -128,14 +127,14 @@ impl EtannBoard {
     /// `modules` modules.
     pub fn new(
         spec: &AnalogArraySpec,
-        chip: &ChipFile,
+        chip: &dyn ChipHeader,
         path: Option<&Path>,
         network: &Network,
         modules: usize,
         seed: u64,
         host: &HostSpec,
     ) -> Result<Self> {
-        let mapping = plan(&network.shape(), modules, spec, chip.parts)?;
+        let mapping = plan(&network.shape(), modules, spec, chip.parts())?;
         let mut instance = ChipInstance::new(spec, network, &mapping, seed)?;
         let tolerance = declared_tolerance(&mut instance, network);
         let mut notes = vec![mapping.summary()];
@@ -170,9 +169,9 @@ impl EtannBoard {
             ));
         }
         let info = ImplementationInfo {
-            name: chip.name.clone(),
+            name: chip.name().to_string(),
             chip_file: path.map(Path::to_path_buf),
-            kind: ImplementationKind::AnalogArray,
+            kind: AnalogArraySpec::IMPLEMENTATION,
             parts: mapping.chips,
             precision: format!(
                 "analog sums; {}-bit weights (+-{}), {}-bit DAC (+-{}), {}-bit ADC ({}..{}), read noise {} LSB, programming error {} LSB, gain sigma {}, offset sigma {}",
@@ -233,23 +232,16 @@ impl NeuralAccelerator for EtannBoard {
         &self.info
     }
 
+    fn modules(&self) -> usize {
+        self.instance.modules()
+    }
+
     fn evaluate(
         &mut self,
         inputs: &[[f64; 3]],
         outputs: &mut [f64],
         cost: &mut StepCost,
     ) -> Result<()> {
-        if inputs.len() != self.instance.modules() || outputs.len() != inputs.len() {
-            return Err(Error::invalid(
-                "analog board",
-                "inputs",
-                format!(
-                    "{} input triplets for {} programmed modules",
-                    inputs.len(),
-                    self.instance.modules()
-                ),
-            ));
-        }
         for (m, (x, y)) in inputs.iter().zip(outputs.iter_mut()).enumerate() {
             *y = self.instance.forward(m, *x, None);
         }
@@ -274,13 +266,13 @@ impl NeuralAccelerator for EtannBoard {
 /// conditioning; the instance is drawn from `deployment.seed`.
 pub fn build_board(
     spec: &AnalogArraySpec,
-    chip: &ChipFile,
+    chip: &dyn ChipHeader,
     path: Option<&Path>,
     deployment: &Deployment,
 ) -> Result<Hosted<EtannBoard>> {
-    let host = chip.host.clone().ok_or_else(|| {
+    let host = chip.host().cloned().ok_or_else(|| {
         Error::invalid(
-            path.map_or(chip.name.clone(), |p| p.display().to_string()),
+            path.map_or(chip.name().to_string(), |p| p.display().to_string()),
             "host",
             "the analog array needs a host processor for the conditioning modules: add `host: Some((...))`",
         )
@@ -358,7 +350,7 @@ pub(crate) mod tests {
             &[3, 20, 20, 1],
             9,
             &s,
-            crate::hardware::chip_file::Parts::AsNeeded(8),
+            crate::hardware::part::Parts::AsNeeded(8),
         )
         .unwrap();
         let host = HostSpec {

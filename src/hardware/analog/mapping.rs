@@ -22,7 +22,7 @@
 use serde::Serialize;
 
 use super::AnalogArraySpec;
-use crate::hardware::chip_file::Parts;
+use crate::hardware::part::Parts;
 use crate::{Error, Result};
 
 /// Which of a chip's two synapse arrays.

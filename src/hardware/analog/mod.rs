@@ -22,9 +22,9 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::Implementation;
-use super::chip_file::{ChipFile, check};
-use super::planner::Deployment;
+use super::check;
+use super::part::{ChipHeader, Deployment, PartKind};
+use super::{Implementation, ImplementationKind};
 use crate::{Error, Result};
 
 pub use board::{EtannBoard, build_board};
@@ -154,9 +154,14 @@ pub struct AnalogArraySpec {
     pub host_io_cycles_per_word: u32,
 }
 
-impl AnalogArraySpec {
+impl PartKind for AnalogArraySpec {
+    const PREFIX: &'static str = "analog";
+    const IMPLEMENTATION: ImplementationKind = ImplementationKind("analog_array");
+    const DESCRIPTION: &'static str = "an analog array";
+    const CONFORMANCE_CEILING_PCT: f64 = 1.0;
+
     /// Checks every field; `prefix` is the field path of the part.
-    pub fn validate(&self, source: &str, prefix: &str) -> Result<()> {
+    fn validate(&self, source: &str, prefix: &str) -> Result<()> {
         let p = |f: &str| format!("{prefix}.{f}");
         check::int_in(source, &p("neurons"), self.neurons as u64, 1, 4096)?;
         check::int_in(source, &p("signal_rows"), self.signal_rows as u64, 1, 4096)?;
@@ -272,6 +277,19 @@ impl AnalogArraySpec {
         Ok(())
     }
 
+    /// The board of as many chips as the mapping needs, with the chip
+    /// file's host doing the conditioning.
+    fn build(
+        &self,
+        chip: &dyn ChipHeader,
+        path: Option<&Path>,
+        deployment: &Deployment,
+    ) -> Result<Box<dyn Implementation>> {
+        Ok(Box::new(build_board(self, chip, path, deployment)?))
+    }
+}
+
+impl AnalogArraySpec {
     /// One weight LSB, normalised: `weight_max / (2^(bits-1) - 1)`.
     pub fn weight_lsb(&self) -> f64 {
         self.weight_max / levels_per_side(self.weight_bits)
@@ -292,15 +310,4 @@ impl AnalogArraySpec {
 /// quantiser.
 pub(crate) fn levels_per_side(bits: u32) -> f64 {
     (2f64).powi(bits as i32 - 1) - 1.0
-}
-
-/// Builds the implementation: the board of as many chips as the mapping
-/// needs, with the chip file's host doing the conditioning.
-pub fn build(
-    spec: &AnalogArraySpec,
-    chip: &ChipFile,
-    path: Option<&Path>,
-    deployment: &Deployment,
-) -> Result<Box<dyn Implementation>> {
-    Ok(Box::new(build_board(spec, chip, path, deployment)?))
 }

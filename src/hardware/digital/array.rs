@@ -25,11 +25,10 @@ use super::DigitalUnitSpec;
 use super::arith::{Register, shift_round};
 use super::mapping::{Mapping, Wire};
 use super::program::QuantizedNetwork;
-use crate::hardware::chip_file::{ChipFile, Parts};
 use crate::hardware::cost::{Counters, Stage, StepCost};
 use crate::hardware::host::NeuralAccelerator;
-use crate::hardware::planner::Deployment;
-use crate::hardware::{ImplementationInfo, ImplementationKind, Tolerance};
+use crate::hardware::part::{ChipHeader, Deployment, PartKind, Parts};
+use crate::hardware::{ImplementationInfo, Tolerance};
 use crate::net::Network;
 use crate::{Error, Result};
 
@@ -154,7 +153,7 @@ impl CnuArray {
     /// The array for `deployment` on the part of `chip` (read from `path`).
     pub fn new(
         spec: &DigitalUnitSpec,
-        chip: &ChipFile,
+        chip: &dyn ChipHeader,
         path: Option<&Path>,
         deployment: &Deployment,
     ) -> Result<Self> {
@@ -162,9 +161,9 @@ impl CnuArray {
             spec,
             &deployment.network,
             deployment.kind.modules(),
-            chip.parts,
+            chip.parts(),
         )?;
-        a.info.name = chip.name.clone();
+        a.info.name = chip.name().to_string();
         a.info.chip_file = path.map(Path::to_path_buf);
         Ok(a)
     }
@@ -273,7 +272,7 @@ impl CnuArray {
         let info = ImplementationInfo {
             name: "CNU3232S-like digital neural unit".into(),
             chip_file: None,
-            kind: ImplementationKind::DigitalNeuralUnit,
+            kind: DigitalUnitSpec::IMPLEMENTATION,
             parts: used,
             precision: spec.precision(),
             tolerance: scaled_tolerance(err_rms, err_max),
@@ -479,6 +478,10 @@ impl NeuralAccelerator for CnuArray {
         &self.info
     }
 
+    fn modules(&self) -> usize {
+        self.mapping.modules
+    }
+
     fn evaluate(
         &mut self,
         inputs: &[[f64; 3]],
@@ -486,17 +489,6 @@ impl NeuralAccelerator for CnuArray {
         cost: &mut StepCost,
     ) -> Result<()> {
         let modules = self.mapping.modules;
-        if inputs.len() != modules || outputs.len() != modules || self.net.inputs() != 3 {
-            return Err(Error::invalid(
-                "cnu array",
-                "inputs",
-                format!(
-                    "{} input triplets and {} outputs for {modules} modules",
-                    inputs.len(),
-                    outputs.len()
-                ),
-            ));
-        }
         let mut words = Vec::with_capacity(3 * modules);
         let clipped = &mut self.counters.stage("input").clipped;
         for triplet in inputs {

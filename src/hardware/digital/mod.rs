@@ -5,9 +5,9 @@
 //! ([`mapping`]), the simulation of the mapped, cascaded array with its
 //! timing ([`array`]), and a direct evaluator of the same integer network
 //! written without the mapping ([`direct`]), against which the array is
-//! checked bit for bit. [`mapping_report`] sums a mapping up for reports;
-//! [`vectors`] writes and verifies golden vectors through the shared
-//! mechanism of [`crate::hardware::vectors`].
+//! checked bit for bit. [`vectors`] is the golden-vector model of a
+//! deployment, written and verified through the shared mechanism of
+//! [`crate::hardware::vectors`].
 //!
 //! No data sheet of the Neural Semiconductor CNU3232S was found: the paper
 //! gives 32 inputs, 1,024 weights, 32 nodes, several activation functions,
@@ -21,17 +21,17 @@ pub mod array;
 pub mod direct;
 pub mod mapping;
 pub mod program;
-pub mod report;
 pub mod vectors;
 
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::Implementation;
-use super::chip_file::{ChipFile, check};
+use super::check;
 use super::host::Hosted;
-use super::planner::Deployment;
+use super::part::{ChipHeader, Deployment, Header, PartKind};
+use super::vectors::{VectorModel, VectorPath};
+use super::{Implementation, ImplementationKind};
 use crate::{Error, Result};
 
 pub use arith::{Overflow, Rounding};
@@ -39,7 +39,6 @@ pub use array::{CnuArray, PipelineTiming};
 pub use direct::DirectEvaluator;
 pub use mapping::Mapping;
 pub use program::{ActivationTable, QuantizedLayer, QuantizedNetwork};
-pub use report::{LayerReport, MappingReport, mapping_report};
 
 /// Parameters of the part, as the chip file gives them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -160,13 +159,19 @@ impl TimingSpec {
     }
 }
 
-impl DigitalUnitSpec {
+impl PartKind for DigitalUnitSpec {
+    const PREFIX: &'static str = "digital";
+    const IMPLEMENTATION: ImplementationKind = ImplementationKind("digital_neural_unit");
+    const DESCRIPTION: &'static str = "a digital neural unit";
+    const CONFORMANCE_CEILING_PCT: f64 = 0.1;
+    const VECTORS: bool = true;
+
     /// Checks every field; `prefix` is the field path of the part.
     ///
     /// Widths are limited to what the model computes exactly in 64-bit
     /// integers: words of 2..=16 bits, an accumulator wide enough for one
     /// product and at most 48 bits.
-    pub fn validate(&self, source: &str, prefix: &str) -> Result<()> {
+    fn validate(&self, source: &str, prefix: &str) -> Result<()> {
         let p = |f: &str| format!("{prefix}.{f}");
         check::int_in(source, &p("inputs"), self.inputs as u64, 1, 1024)?;
         check::int_in(source, &p("nodes"), self.nodes as u64, 1, 1024)?;
@@ -275,6 +280,50 @@ impl DigitalUnitSpec {
         )
     }
 
+    /// Quantises the network, maps the modules onto units (refusing a
+    /// mapping that needs more units than `parts` allows), and puts the
+    /// array behind the host the chip file names.
+    fn build(
+        &self,
+        chip: &dyn ChipHeader,
+        path: Option<&Path>,
+        deployment: &Deployment,
+    ) -> Result<Box<dyn Implementation>> {
+        let host = chip.host().cloned().ok_or_else(|| {
+            Error::invalid(
+                path.map_or(chip.name().to_string(), |p| p.display().to_string()),
+                "host",
+                "missing: the digital neural unit runs only the networks; name the host processor that does the conditioning",
+            )
+        })?;
+        let array = CnuArray::new(self, chip, path, deployment)?;
+        let hosted = Hosted::new(
+            array,
+            host,
+            deployment.kind,
+            deployment.rho.clone(),
+            deployment.period,
+        )?;
+        Ok(Box::new(hosted))
+    }
+
+    /// The integer program, the mapping and every step of `path` on the
+    /// mapped array, checked against the direct evaluator.
+    fn vectors(
+        &self,
+        chip: &Header,
+        path: VectorPath,
+        _source: &str,
+    ) -> Result<Box<dyn VectorModel>> {
+        Ok(Box::new(vectors::CnuVectors {
+            spec: self.clone(),
+            chip: chip.clone(),
+            path,
+        }))
+    }
+}
+
+impl DigitalUnitSpec {
     /// Clocks one unit takes per pattern when `slots_used` of its input
     /// slots carry inputs.
     pub fn unit_pattern_cycles(&self, slots_used: usize) -> u64 {
@@ -313,31 +362,4 @@ impl DigitalUnitSpec {
             }
         )
     }
-}
-
-/// Builds the implementation: quantises the network, maps the modules onto
-/// units (refusing a mapping that needs more units than `parts` allows), and
-/// puts the array behind the host the chip file names.
-pub fn build(
-    spec: &DigitalUnitSpec,
-    chip: &ChipFile,
-    path: Option<&Path>,
-    deployment: &Deployment,
-) -> Result<Box<dyn Implementation>> {
-    let host = chip.host.clone().ok_or_else(|| {
-        Error::invalid(
-            path.map_or(chip.name.clone(), |p| p.display().to_string()),
-            "host",
-            "missing: the digital neural unit runs only the networks; name the host processor that does the conditioning",
-        )
-    })?;
-    let array = CnuArray::new(spec, chip, path, deployment)?;
-    let hosted = Hosted::new(
-        array,
-        host,
-        deployment.kind,
-        deployment.rho.clone(),
-        deployment.period,
-    )?;
-    Ok(Box::new(hosted))
 }

@@ -8,86 +8,27 @@
 //! against the direct evaluator while the tables are made, so `verify`
 //! also re-proves their agreement.
 
-use std::path::Path;
-
-use serde::{Deserialize, Serialize};
-
 use super::DigitalUnitSpec;
 use super::array::CnuArray;
 use super::direct::DirectEvaluator;
 use crate::hardware::Implementation;
-use crate::hardware::chip_file::{LoadedChip, Part};
 use crate::hardware::cost::Counters;
 use crate::hardware::host::{Hosted, NeuralAccelerator};
-use crate::hardware::planner::Deployment;
-use crate::hardware::vectors::{
-    self, CType, Manifest, Table, VectorInputs, VectorModel, VectorsSummary, VerifySummary,
-};
-use crate::net::Network;
-use crate::predict::{Prediction, RhoTable, Window};
+use crate::hardware::part::{Deployment, Header};
+use crate::hardware::vectors::{CType, Table, VectorModel, VectorPath};
+use crate::predict::{Prediction, Window};
 use crate::{Error, Result};
 
-/// The kind recorded in the manifest.
-pub const KIND: &str = "digital";
-
-/// Everything the vectors are computed from (stored in the manifest).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(transparent)]
-pub struct CnuVectors(pub VectorInputs);
-
-impl std::ops::Deref for CnuVectors {
-    type Target = VectorInputs;
-    fn deref(&self) -> &VectorInputs {
-        &self.0
-    }
-}
-
-/// Writes the golden vectors of `network` on the CNU part `chip` over
-/// `samples` (rows of 3 or 6 DOF values) into `out` (the same signature as
-/// the DSP's, for the CLI).
-pub fn write_vectors(
-    chip: &LoadedChip,
-    network: &Network,
-    samples: &[Vec<f64>],
-    period: f64,
-    rho: &RhoTable,
-    out: &Path,
-) -> Result<VectorsSummary> {
-    let v = CnuVectors(VectorInputs::new(chip, network, samples, period, rho));
-    vectors::write(&v, out)
-}
-
-/// Rebuilds a CNU vector model from a manifest, or any other kind through
-/// the shared [`vectors::rebuild`].
-pub fn rebuild(manifest: &Manifest) -> Result<Box<dyn VectorModel>> {
-    if manifest.kind == KIND {
-        Ok(Box::new(CnuVectors::from_config(&manifest.config)?))
-    } else {
-        vectors::rebuild(manifest)
-    }
-}
-
-/// Recomputes and compares the vectors in `dir` (CNU or any kind the shared
-/// mechanism knows), failing at the first mismatch.
-pub fn verify(dir: &Path) -> Result<VerifySummary> {
-    vectors::verify_with(dir, rebuild)
-}
-
-impl CnuVectors {
-    /// From a manifest's configuration.
-    pub fn from_config(config: &serde_json::Value) -> Result<Self> {
-        VectorInputs::from_config(config, "CNU").map(CnuVectors)
-    }
-
-    fn spec(&self) -> Result<&DigitalUnitSpec> {
-        match &self.chip.part {
-            Part::DigitalNeuralUnit(s) => Ok(s),
-            _ => Err(Error::Unsupported(format!(
-                "{}: not a digital neural unit",
-                self.chip.name
-            ))),
-        }
-    }
+/// The golden-vector model of a CNU deployment: the part, its chip file's
+/// header and the path.
+#[derive(Clone, Debug)]
+pub struct CnuVectors {
+    /// The part.
+    pub spec: DigitalUnitSpec,
+    /// Its chip file's name, parts and host.
+    pub chip: Header,
+    /// The network, samples, period and normalisation.
+    pub path: VectorPath,
 }
 
 fn table(name: &str, c_type: CType, columns: &[String]) -> Table {
@@ -96,31 +37,22 @@ fn table(name: &str, c_type: CType, columns: &[String]) -> Table {
 }
 
 impl VectorModel for CnuVectors {
-    fn kind(&self) -> &'static str {
-        KIND
-    }
-
     fn name(&self) -> String {
         self.chip.name.clone()
     }
 
-    fn config(&self) -> Result<serde_json::Value> {
-        serde_json::to_value(self).map_err(|e| Error::Unsupported(e.to_string()))
-    }
-
     fn tables(&self) -> Result<Vec<Table>> {
-        self.chip.validate(&self.chip.name)?;
-        let spec = self.spec()?;
-        let kind = self.object_kind()?;
-        let network = self.model.network("vectors model")?;
+        let spec = &self.spec;
+        let kind = self.path.object_kind()?;
+        let network = self.path.network.clone();
         let host = self.chip.host.clone().ok_or_else(|| {
             Error::invalid(&self.chip.name, "host", "missing: the CNU needs a host")
         })?;
         let deployment = Deployment {
             network: network.clone(),
             kind,
-            period: self.period,
-            rho: self.rho.clone(),
+            period: self.path.period,
+            rho: self.path.rho.clone(),
             seed: 0,
         };
         let array = CnuArray::new(spec, &self.chip, None, &deployment)?;
@@ -281,10 +213,10 @@ impl VectorModel for CnuVectors {
 
         let direct = DirectEvaluator::new(&net);
         let modules = kind.modules();
-        let mut hosted = Hosted::new(array, host, kind, self.rho.clone(), self.period)?;
+        let mut hosted = Hosted::new(array, host, kind, self.path.rho.clone(), self.path.period)?;
         let mut window = Window::new(kind);
         let mut prediction = Prediction::new(kind.dofs().len());
-        for (step, row) in self.samples.iter().enumerate() {
+        for (step, row) in self.path.samples.iter().enumerate() {
             window.push(row)?;
             if !window.is_full() {
                 continue;

@@ -1,5 +1,5 @@
 //! The TMS320-style DSP model: the chip-file description of the part
-//! ([`DspSpec`]), the fixed-point plan of a deployment (quantised weights,
+//! ([`DspSpec`]: a [`FixedSpec`] or a [`FloatSpec`]), the fixed-point plan of a deployment (quantised weights,
 //! Q formats per layer, sigmoid table: [`plan`]), two independent
 //! evaluators of the whole predictor step in that arithmetic (the direct
 //! evaluator [`direct`] and the instruction-level model: [`core`] executing
@@ -23,17 +23,19 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::Implementation;
-use super::chip_file::{ChipFile, check};
-use super::planner::Deployment;
+use super::check;
+use super::part::{ChipHeader, Deployment, Header, PartKind, Parts};
+use super::vectors::{VectorModel, VectorPath};
+use super::{Implementation, ImplementationKind};
 use crate::{Error, Result};
 
 pub use arith::{Overflow, Rounding};
 pub use model::{DspModel, FloatDspModel};
 pub use plan::FixedPlan;
-pub use vectors::{default_path, write_vectors};
+pub use vectors::default_path;
 
-/// Fixed point (TMS320C2x/C5x) or 32-bit float (TMS320C3x/C4x).
+/// Fixed point (TMS320C2x/C5x) or 32-bit float (TMS320C3x/C4x): the
+/// chip file's `arithmetic`, which picks the variant of [`DspSpec`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Arithmetic {
     /// 16-bit words, 32-bit accumulator; run on the instruction-level model.
@@ -132,15 +134,28 @@ pub struct FloatCycles {
     pub module_overhead: u32,
 }
 
-/// Parameters of the part, as the chip file gives them.
+/// Parameters of the part, as the chip file gives them: a fixed-point part
+/// or a float one, each with only what its model uses.
+///
+/// The chip file keeps one flat section for both (`part: Dsp((arithmetic:
+/// Fixed, ...))`): `arithmetic` says which, and a field the other
+/// arithmetic uses is refused by name.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DspSpec {
-    /// Fixed point or 32-bit float.
-    pub arithmetic: Arithmetic,
+#[serde(try_from = "DspSection", into = "DspSection")]
+pub enum DspSpec {
+    /// A TMS320C2x/C5x: 16-bit words, 32-bit accumulator; run on the
+    /// instruction-level model.
+    Fixed(FixedSpec),
+    /// A TMS320C3x/C4x: 32-bit float, costed per operation.
+    Float(FloatSpec),
+}
+
+/// A fixed-point part (`arithmetic: Fixed`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FixedSpec {
     /// Instruction cycle in nanoseconds.
     pub cycle_ns: f64,
-    /// Data word width (16 for fixed point, 32 for float).
+    /// Data word width (16).
     pub word_bits: u32,
     /// Accumulator width.
     pub accumulator_bits: u32,
@@ -152,25 +167,65 @@ pub struct DspSpec {
     pub rounding: Rounding,
     /// Product shift modes of the part (`[0, 1, 4, -6]` on the C25).
     pub product_shifts: Vec<i32>,
-    /// Q formats (fixed point only).
-    #[serde(default)]
-    pub formats: Option<Box<Formats>>,
-    /// Sigmoid table (fixed point only).
-    #[serde(default)]
-    pub sigmoid: Option<SigmoidTable>,
+    /// Q formats.
+    pub formats: Formats,
+    /// Sigmoid table.
+    pub sigmoid: SigmoidTable,
     /// Division by `T` and `T^2`.
     pub division: Division,
     /// Memory sizes.
     pub memory: Memory,
-    /// Instruction cycles (fixed point only).
-    #[serde(default)]
-    pub cycles: Option<Box<Cycles>>,
-    /// Operation cycles (float only).
-    #[serde(default)]
-    pub float_cycles: Option<Box<FloatCycles>>,
+    /// Instruction cycles.
+    pub cycles: Cycles,
+}
+
+/// A 32-bit float part (`arithmetic: Float32`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FloatSpec {
+    /// Instruction cycle in nanoseconds.
+    pub cycle_ns: f64,
+    /// Data word width (32).
+    pub word_bits: u32,
+    /// Division by `T` and `T^2` (the float model: a reciprocal).
+    pub division: Division,
+    /// Data memory words (`memory.data_words`): the weights, samples,
+    /// buffers and results must fit.
+    pub data_words: u32,
+    /// Operation cycles.
+    pub float_cycles: FloatCycles,
 }
 
 impl DspSpec {
+    /// Fixed point or 32-bit float.
+    pub fn arithmetic(&self) -> Arithmetic {
+        match self {
+            DspSpec::Fixed(_) => Arithmetic::Fixed,
+            DspSpec::Float(_) => Arithmetic::Float32,
+        }
+    }
+
+    /// The cycle time in seconds.
+    pub fn cycle_seconds(&self) -> f64 {
+        match self {
+            DspSpec::Fixed(s) => s.cycle_seconds(),
+            DspSpec::Float(s) => s.cycle_seconds(),
+        }
+    }
+}
+
+/// The checks both arithmetics share.
+fn common(source: &str, prefix: &str, cycle_ns: f64, word_bits: u32) -> Result<()> {
+    check::float_in(source, &format!("{prefix}.cycle_ns"), cycle_ns, 1e-3, 1e9)?;
+    check::int_in(
+        source,
+        &format!("{prefix}.word_bits"),
+        word_bits as u64,
+        1,
+        64,
+    )
+}
+
+impl FixedSpec {
     /// The cycle time in seconds.
     pub fn cycle_seconds(&self) -> f64 {
         self.cycle_ns * 1e-9
@@ -179,8 +234,7 @@ impl DspSpec {
     /// Checks every field; `prefix` is the field path of the part.
     pub fn validate(&self, source: &str, prefix: &str) -> Result<()> {
         let p = |f: &str| format!("{prefix}.{f}");
-        check::float_in(source, &p("cycle_ns"), self.cycle_ns, 1e-3, 1e9)?;
-        check::int_in(source, &p("word_bits"), self.word_bits as u64, 1, 64)?;
+        common(source, prefix, self.cycle_ns, self.word_bits)?;
         check::int_in(
             source,
             &p("accumulator_bits"),
@@ -203,14 +257,7 @@ impl DspSpec {
             1,
             1 << 16,
         )?;
-        match self.arithmetic {
-            Arithmetic::Fixed => self.validate_fixed(source, prefix),
-            Arithmetic::Float32 => self.validate_float(source, prefix),
-        }
-    }
 
-    fn validate_fixed(&self, source: &str, prefix: &str) -> Result<()> {
-        let p = |f: &str| format!("{prefix}.{f}");
         if self.word_bits != 16 {
             return Err(Error::invalid(
                 source,
@@ -258,13 +305,7 @@ impl DspSpec {
                 "mode 0 is needed (interpolation and postconditioning use it)",
             ));
         }
-        let f = self.formats.as_ref().ok_or_else(|| {
-            Error::invalid(
-                source,
-                p("formats"),
-                "missing: a fixed-point part needs its Q formats",
-            )
-        })?;
+        let f = &self.formats;
         check::int_in(
             source,
             &p("formats.sample_frac_bits"),
@@ -304,13 +345,7 @@ impl DspSpec {
                 }
             }
         }
-        let t = self.sigmoid.as_ref().ok_or_else(|| {
-            Error::invalid(
-                source,
-                p("sigmoid"),
-                "missing: a fixed-point part needs its sigmoid table",
-            )
-        })?;
+        let t = &self.sigmoid;
         check::int_in(source, &p("sigmoid.entries"), t.entries as u64, 2, 8192)?;
         if !t.entries.is_power_of_two() {
             return Err(Error::invalid(
@@ -331,13 +366,7 @@ impl DspSpec {
                 ),
             ));
         }
-        let c = self.cycles.as_ref().ok_or_else(|| {
-            Error::invalid(
-                source,
-                p("cycles"),
-                "missing: a fixed-point part needs its cycle table",
-            )
-        })?;
+        let c = &self.cycles;
         for (name, v) in [
             ("basic", c.basic),
             ("long_immediate", c.long_immediate),
@@ -357,9 +386,25 @@ impl DspSpec {
         }
         Ok(())
     }
+}
 
-    fn validate_float(&self, source: &str, prefix: &str) -> Result<()> {
+impl FloatSpec {
+    /// The cycle time in seconds.
+    pub fn cycle_seconds(&self) -> f64 {
+        self.cycle_ns * 1e-9
+    }
+
+    /// Checks every field; `prefix` is the field path of the part.
+    pub fn validate(&self, source: &str, prefix: &str) -> Result<()> {
         let p = |f: &str| format!("{prefix}.{f}");
+        common(source, prefix, self.cycle_ns, self.word_bits)?;
+        check::int_in(
+            source,
+            &p("memory.data_words"),
+            self.data_words as u64,
+            1,
+            1 << 16,
+        )?;
         if self.word_bits != 32 {
             return Err(Error::invalid(
                 source,
@@ -377,13 +422,7 @@ impl DspSpec {
                 "the float model divides by a precomputed reciprocal only",
             ));
         }
-        let c = self.float_cycles.as_ref().ok_or_else(|| {
-            Error::invalid(
-                source,
-                p("float_cycles"),
-                "missing: a float part needs its operation cycles",
-            )
-        })?;
+        let c = &self.float_cycles;
         // Every operation takes at least a cycle; only overheads may be 0.
         for (name, v, min) in [
             ("mac", c.mac, 1),
@@ -405,58 +444,311 @@ impl DspSpec {
     }
 }
 
-/// Builds the implementation: the instruction-level model of a fixed-point
-/// part, or the float model of a C3x/C4x.
-pub fn build(
-    spec: &DspSpec,
-    chip: &ChipFile,
-    path: Option<&Path>,
-    deployment: &Deployment,
-) -> Result<Box<dyn Implementation>> {
-    // Exactly(n) promises n DSPs; with fewer modules than that, some would
-    // have nothing to run.
-    let modules = deployment.kind.modules();
-    if let crate::hardware::chip_file::Parts::Exactly(n) = chip.parts
-        && n as usize > modules
-    {
-        return Err(Error::invalid(
-            path.map_or_else(|| chip.name.clone(), |p| p.display().to_string()),
-            "parts",
-            format!(
-                "Exactly({n}) DSPs for the {modules} modules of a {} object: at most one DSP per module",
-                deployment.kind.name()
-            ),
-        ));
+impl PartKind for DspSpec {
+    const PREFIX: &'static str = "dsp";
+    const IMPLEMENTATION: ImplementationKind = ImplementationKind("dsp");
+    const DESCRIPTION: &'static str = "a DSP";
+    const CONFORMANCE_CEILING_PCT: f64 = 0.001;
+    const VECTORS: bool = true;
+
+    fn validate(&self, source: &str, prefix: &str) -> Result<()> {
+        match self {
+            DspSpec::Fixed(s) => s.validate(source, prefix),
+            DspSpec::Float(s) => s.validate(source, prefix),
+        }
     }
-    match spec.arithmetic {
-        Arithmetic::Fixed => Ok(Box::new(DspModel::new(spec, chip, path, deployment)?)),
-        Arithmetic::Float32 => {
-            // The float model has no program image; check at least that its
-            // data (one copy of the weights, every DOF's six samples, two
-            // layer buffers, one result per module) fits the data memory.
-            let net = &deployment.network;
-            let params: usize = net
-                .layers()
-                .iter()
-                .map(|l| l.inputs() * l.outputs() + l.outputs())
-                .sum();
-            let dofs = deployment.kind.dofs().len();
-            let per_part = deployment
-                .kind
-                .modules()
-                .div_ceil(chip.parts.max().max(1) as usize);
-            let needed = params + 6 * dofs + 2 * net.max_width() + 3 * per_part;
-            if needed > spec.memory.data_words as usize {
-                return Err(Error::Unsupported(format!(
-                    "{}: the float model needs {needed} data words (weights {params}, samples {}, buffers {}, results {}), dsp.memory.data_words is {}",
-                    chip.name,
-                    6 * dofs,
-                    2 * net.max_width(),
-                    3 * per_part,
-                    spec.memory.data_words
-                )));
+
+    /// The instruction-level model of a fixed-point part, or the float
+    /// model of a C3x/C4x.
+    fn build(
+        &self,
+        chip: &dyn ChipHeader,
+        path: Option<&Path>,
+        deployment: &Deployment,
+    ) -> Result<Box<dyn Implementation>> {
+        // Exactly(n) promises n DSPs; with fewer modules than that, some would
+        // have nothing to run.
+        let modules = deployment.kind.modules();
+        if let Parts::Exactly(n) = chip.parts()
+            && n as usize > modules
+        {
+            return Err(Error::invalid(
+                path.map_or_else(|| chip.name().to_string(), |p| p.display().to_string()),
+                "parts",
+                format!(
+                    "Exactly({n}) DSPs for the {modules} modules of a {} object: at most one DSP per module",
+                    deployment.kind.name()
+                ),
+            ));
+        }
+        match self {
+            DspSpec::Fixed(spec) => Ok(Box::new(DspModel::new(spec, chip, path, deployment)?)),
+            DspSpec::Float(spec) => {
+                // The float model has no program image; check at least that its
+                // data (one copy of the weights, every DOF's six samples, two
+                // layer buffers, one result per module) fits the data memory.
+                let net = &deployment.network;
+                let params: usize = net
+                    .layers()
+                    .iter()
+                    .map(|l| l.inputs() * l.outputs() + l.outputs())
+                    .sum();
+                let dofs = deployment.kind.dofs().len();
+                let per_part = deployment
+                    .kind
+                    .modules()
+                    .div_ceil(chip.parts().max().max(1) as usize);
+                let needed = params + 6 * dofs + 2 * net.max_width() + 3 * per_part;
+                if needed > spec.data_words as usize {
+                    return Err(Error::Unsupported(format!(
+                        "{}: the float model needs {needed} data words (weights {params}, samples {}, buffers {}, results {}), dsp.memory.data_words is {}",
+                        chip.name(),
+                        6 * dofs,
+                        2 * net.max_width(),
+                        3 * per_part,
+                        spec.data_words
+                    )));
+                }
+                Ok(Box::new(FloatDspModel::new(spec, chip, path, deployment)?))
             }
-            Ok(Box::new(FloatDspModel::new(spec, chip, path, deployment)?))
+        }
+    }
+
+    /// The fixed-point plan, every step of `path` on the emulated program
+    /// and its listing; a float part has none.
+    fn vectors(
+        &self,
+        chip: &Header,
+        path: VectorPath,
+        _source: &str,
+    ) -> Result<Box<dyn VectorModel>> {
+        match self {
+            DspSpec::Fixed(spec) => Ok(Box::new(vectors::DspVectors {
+                spec: spec.clone(),
+                chip: chip.clone(),
+                path,
+            })),
+            DspSpec::Float(_) => Err(Error::Unsupported(format!(
+                "{}: golden vectors are integer tables; a float part has none",
+                chip.name
+            ))),
+        }
+    }
+}
+
+/// The section as the chip file writes it: one flat record for both
+/// arithmetics, turned into [`DspSpec`] (refusing what the arithmetic does
+/// not use, asking for what it needs) and back. Fields that only a
+/// fixed-point part has are written without `Some` (as they always were);
+/// a float part leaves them out.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DspSection {
+    arithmetic: Arithmetic,
+    cycle_ns: f64,
+    word_bits: u32,
+    #[serde(
+        default,
+        deserialize_with = "present",
+        serialize_with = "plain",
+        skip_serializing_if = "Option::is_none"
+    )]
+    accumulator_bits: Option<u32>,
+    #[serde(
+        default,
+        deserialize_with = "present",
+        serialize_with = "plain",
+        skip_serializing_if = "Option::is_none"
+    )]
+    product_bits: Option<u32>,
+    #[serde(
+        default,
+        deserialize_with = "present",
+        serialize_with = "plain",
+        skip_serializing_if = "Option::is_none"
+    )]
+    overflow: Option<Overflow>,
+    #[serde(
+        default,
+        deserialize_with = "present",
+        serialize_with = "plain",
+        skip_serializing_if = "Option::is_none"
+    )]
+    rounding: Option<Rounding>,
+    #[serde(
+        default,
+        deserialize_with = "present",
+        serialize_with = "plain",
+        skip_serializing_if = "Option::is_none"
+    )]
+    product_shifts: Option<Vec<i32>>,
+    #[serde(default)]
+    formats: Option<Box<Formats>>,
+    #[serde(default)]
+    sigmoid: Option<SigmoidTable>,
+    division: Division,
+    memory: MemorySection,
+    #[serde(default)]
+    cycles: Option<Box<Cycles>>,
+    #[serde(default)]
+    float_cycles: Option<Box<FloatCycles>>,
+}
+
+/// `memory` as the chip file writes it (a float part has no program words).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MemorySection {
+    data_words: u32,
+    #[serde(
+        default,
+        deserialize_with = "present",
+        serialize_with = "plain",
+        skip_serializing_if = "Option::is_none"
+    )]
+    program_words: Option<u32>,
+}
+
+/// A field given without `Some`: present.
+fn present<'de, D: serde::Deserializer<'de>, T: Deserialize<'de>>(
+    d: D,
+) -> std::result::Result<Option<T>, D::Error> {
+    T::deserialize(d).map(Some)
+}
+
+/// A present field, written without `Some`.
+fn plain<S: serde::Serializer, T: Serialize>(
+    v: &Option<T>,
+    s: S,
+) -> std::result::Result<S::Ok, S::Error> {
+    match v {
+        Some(v) => v.serialize(s),
+        None => s.serialize_none(),
+    }
+}
+
+impl TryFrom<DspSection> for DspSpec {
+    type Error = String;
+
+    fn try_from(f: DspSection) -> std::result::Result<Self, String> {
+        let prefix = <DspSpec as PartKind>::PREFIX;
+        match f.arithmetic {
+            Arithmetic::Fixed => {
+                let need = |field: &str, what: &str| {
+                    format!("{prefix}.{field}: missing: a fixed-point part needs {what}")
+                };
+                if f.float_cycles.is_some() {
+                    return Err(format!(
+                        "{prefix}.float_cycles: a fixed-point part is costed per instruction (`cycles`), not per float operation: remove it"
+                    ));
+                }
+                Ok(DspSpec::Fixed(FixedSpec {
+                    cycle_ns: f.cycle_ns,
+                    word_bits: f.word_bits,
+                    accumulator_bits: f
+                        .accumulator_bits
+                        .ok_or_else(|| need("accumulator_bits", "its accumulator width"))?,
+                    product_bits: f
+                        .product_bits
+                        .ok_or_else(|| need("product_bits", "its product register width"))?,
+                    overflow: f
+                        .overflow
+                        .ok_or_else(|| need("overflow", "its overflow mode"))?,
+                    rounding: f
+                        .rounding
+                        .ok_or_else(|| need("rounding", "its rounding of stores"))?,
+                    product_shifts: f
+                        .product_shifts
+                        .ok_or_else(|| need("product_shifts", "its product shift modes"))?,
+                    formats: *f.formats.ok_or_else(|| need("formats", "its Q formats"))?,
+                    sigmoid: f
+                        .sigmoid
+                        .ok_or_else(|| need("sigmoid", "its sigmoid table"))?,
+                    division: f.division,
+                    memory: Memory {
+                        data_words: f.memory.data_words,
+                        program_words: f
+                            .memory
+                            .program_words
+                            .ok_or_else(|| need("memory.program_words", "its program memory"))?,
+                    },
+                    cycles: *f.cycles.ok_or_else(|| need("cycles", "its cycle table"))?,
+                }))
+            }
+            Arithmetic::Float32 => {
+                for (field, given) in [
+                    ("accumulator_bits", f.accumulator_bits.is_some()),
+                    ("product_bits", f.product_bits.is_some()),
+                    ("overflow", f.overflow.is_some()),
+                    ("rounding", f.rounding.is_some()),
+                    ("product_shifts", f.product_shifts.is_some()),
+                    ("formats", f.formats.is_some()),
+                    ("sigmoid", f.sigmoid.is_some()),
+                    ("memory.program_words", f.memory.program_words.is_some()),
+                    ("cycles", f.cycles.is_some()),
+                ] {
+                    if given {
+                        return Err(format!(
+                            "{prefix}.{field}: the float model does not use it (binary32 arithmetic, costed per operation): remove it"
+                        ));
+                    }
+                }
+                Ok(DspSpec::Float(FloatSpec {
+                    cycle_ns: f.cycle_ns,
+                    word_bits: f.word_bits,
+                    division: f.division,
+                    data_words: f.memory.data_words,
+                    float_cycles: *f.float_cycles.ok_or_else(|| {
+                        format!(
+                            "{prefix}.float_cycles: missing: a float part needs its operation cycles"
+                        )
+                    })?,
+                }))
+            }
+        }
+    }
+}
+
+impl From<DspSpec> for DspSection {
+    fn from(spec: DspSpec) -> Self {
+        match spec {
+            DspSpec::Fixed(s) => DspSection {
+                arithmetic: Arithmetic::Fixed,
+                cycle_ns: s.cycle_ns,
+                word_bits: s.word_bits,
+                accumulator_bits: Some(s.accumulator_bits),
+                product_bits: Some(s.product_bits),
+                overflow: Some(s.overflow),
+                rounding: Some(s.rounding),
+                product_shifts: Some(s.product_shifts),
+                formats: Some(Box::new(s.formats)),
+                sigmoid: Some(s.sigmoid),
+                division: s.division,
+                memory: MemorySection {
+                    data_words: s.memory.data_words,
+                    program_words: Some(s.memory.program_words),
+                },
+                cycles: Some(Box::new(s.cycles)),
+                float_cycles: None,
+            },
+            DspSpec::Float(s) => DspSection {
+                arithmetic: Arithmetic::Float32,
+                cycle_ns: s.cycle_ns,
+                word_bits: s.word_bits,
+                accumulator_bits: None,
+                product_bits: None,
+                overflow: None,
+                rounding: None,
+                product_shifts: None,
+                formats: None,
+                sigmoid: None,
+                division: s.division,
+                memory: MemorySection {
+                    data_words: s.data_words,
+                    program_words: None,
+                },
+                cycles: None,
+                float_cycles: Some(Box::new(s.float_cycles)),
+            },
         }
     }
 }

@@ -10,11 +10,10 @@ use super::compile::{Program, compile};
 use super::core::{Core, CycleTable, OnChip};
 use super::float::FloatNetwork;
 use super::plan::{FixedPlan, stage_names};
-use super::{DspSpec, direct};
-use crate::hardware::chip_file::ChipFile;
+use super::{DspSpec, FixedSpec, FloatSpec, direct};
 use crate::hardware::cost::{CounterSet, Counters, Stage, StepCost};
-use crate::hardware::planner::Deployment;
-use crate::hardware::{ImplementationInfo, ImplementationKind, Tolerance};
+use crate::hardware::part::{ChipHeader, Deployment, PartKind};
+use crate::hardware::{ImplementationInfo, Tolerance};
 use crate::predict::{Prediction, Quantity, Window};
 use crate::{Error, Result};
 
@@ -64,12 +63,8 @@ pub struct Emulator {
 
 impl Emulator {
     /// Compiles `plan` for `parts` DSPs of `spec`.
-    pub fn new(plan: FixedPlan, spec: &DspSpec, dofs: usize, parts: usize) -> Result<Self> {
-        let cycles = spec
-            .cycles
-            .as_ref()
-            .ok_or_else(|| Error::Unsupported("a fixed-point part needs dsp.cycles".into()))?;
-        let costs = CycleTable::from_spec(cycles);
+    pub fn new(plan: FixedPlan, spec: &FixedSpec, dofs: usize, parts: usize) -> Result<Self> {
+        let costs = CycleTable::from_spec(&spec.cycles);
         let mut units = Vec::new();
         for group in split_modules(plan.modules.len(), parts) {
             let program = compile(
@@ -203,12 +198,12 @@ pub struct DspModel {
 impl DspModel {
     /// Plans, compiles and loads the deployment onto the part(s).
     pub fn new(
-        spec: &DspSpec,
-        chip: &ChipFile,
+        spec: &FixedSpec,
+        chip: &dyn ChipHeader,
         path: Option<&Path>,
         deployment: &Deployment,
     ) -> Result<Self> {
-        let source = path.map_or(chip.name.clone(), |p| p.display().to_string());
+        let source = path.map_or(chip.name().to_string(), |p| p.display().to_string());
         let dofs = deployment.kind.dofs().len();
         let plan = FixedPlan::new(
             spec,
@@ -218,7 +213,7 @@ impl DspModel {
             dofs,
             deployment.period,
         )?;
-        let parts = chip.parts.max() as usize;
+        let parts = chip.parts().max() as usize;
         let emulator = Emulator::new(plan, spec, dofs, parts)?;
         let stages = stage_names(emulator.plan.layers.len());
         let mut counters = Counters::default();
@@ -238,9 +233,9 @@ impl DspModel {
             spec.memory.program_words
         ));
         let info = ImplementationInfo {
-            name: chip.name.clone(),
+            name: chip.name().to_string(),
             chip_file: path.map(Path::to_path_buf),
-            kind: ImplementationKind::Dsp,
+            kind: DspSpec::IMPLEMENTATION,
             parts: emulator.units.len(),
             precision: emulator.plan.describe(),
             tolerance: FIXED_TOLERANCE,
@@ -355,16 +350,12 @@ pub struct FloatDspModel {
 impl FloatDspModel {
     /// The float model of `deployment` on the part.
     pub fn new(
-        spec: &DspSpec,
-        chip: &ChipFile,
+        spec: &FloatSpec,
+        chip: &dyn ChipHeader,
         path: Option<&Path>,
         deployment: &Deployment,
     ) -> Result<Self> {
-        let cycles = spec
-            .float_cycles
-            .as_deref()
-            .cloned()
-            .ok_or_else(|| Error::Unsupported("a float part needs dsp.float_cycles".into()))?;
+        let cycles = spec.float_cycles.clone();
         let dofs = deployment.kind.dofs().len();
         if deployment.rho.0.len() < dofs {
             return Err(Error::invalid(
@@ -379,11 +370,11 @@ impl FloatDspModel {
         for s in &stages {
             counters.stage(s);
         }
-        let groups = split_modules(3 * dofs, chip.parts.max() as usize);
+        let groups = split_modules(3 * dofs, chip.parts().max() as usize);
         let info = ImplementationInfo {
-            name: chip.name.clone(),
+            name: chip.name().to_string(),
             chip_file: path.map(Path::to_path_buf),
-            kind: ImplementationKind::Dsp,
+            kind: DspSpec::IMPLEMENTATION,
             parts: groups.len(),
             precision: "IEEE-754 binary32 (TI's own 32-bit float format modelled as binary32)"
                 .into(),

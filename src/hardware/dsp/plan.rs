@@ -7,7 +7,7 @@
 use fixed::types::I1F15;
 
 use super::arith::{Overflow, Rounding};
-use super::{Division, DspSpec};
+use super::{Division, FixedSpec};
 use crate::net::{Network, bipolar_sigmoid};
 use crate::predict::{Quantity, RhoTable};
 use crate::{Error, Result};
@@ -129,21 +129,15 @@ impl FixedPlan {
     /// The plan of `network` on the part `spec`, for the modules of `rho`
     /// (one entry per DOF) and the sampling period `period`.
     pub fn new(
-        spec: &DspSpec,
+        spec: &FixedSpec,
         source: &str,
         network: &Network,
         rho: &RhoTable,
         dofs: usize,
         period: f64,
     ) -> Result<Self> {
-        let formats = spec
-            .formats
-            .as_ref()
-            .ok_or_else(|| Error::invalid(source, "dsp.formats", "missing"))?;
-        let table_spec = spec
-            .sigmoid
-            .as_ref()
-            .ok_or_else(|| Error::invalid(source, "dsp.sigmoid", "missing"))?;
+        let formats = &spec.formats;
+        let table_spec = &spec.sigmoid;
         rho.validate("deployment")?;
         if !(period.is_finite() && period > 0.0) {
             return Err(Error::invalid(

@@ -5,31 +5,27 @@
 //! outputs, the module outputs, and the emulated program's cycles and
 //! counters per stage, for every step of a path.
 
-use std::path::Path;
-
-use serde::{Deserialize, Serialize};
-
+use super::FixedSpec;
 use super::direct::{self, ModuleTrace};
 use super::model::{Emulator, window_samples};
 use super::plan::{FixedPlan, stage_names};
-use super::{Arithmetic, DspSpec};
-use crate::hardware::chip_file::{LoadedChip, Part};
 use crate::hardware::cost::CounterSet;
-use crate::hardware::vectors::{self, CType, Table, VectorInputs, VectorModel, VectorsSummary};
-use crate::net::{Network, PAPER_RHO};
+use crate::hardware::part::Header;
+use crate::hardware::vectors::{CType, Table, VectorModel, VectorPath};
+use crate::net::PAPER_RHO;
 use crate::predict::{Rho, RhoTable, Window};
 use crate::{Error, Result};
 
-/// Everything the vectors are computed from (stored in the manifest).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(transparent)]
-pub struct DspVectors(pub VectorInputs);
-
-impl std::ops::Deref for DspVectors {
-    type Target = VectorInputs;
-    fn deref(&self) -> &VectorInputs {
-        &self.0
-    }
+/// The golden-vector model of a fixed-point deployment: the part, its chip
+/// file's header and the path.
+#[derive(Clone, Debug)]
+pub struct DspVectors {
+    /// The part.
+    pub spec: FixedSpec,
+    /// Its chip file's name, parts and host.
+    pub chip: Header,
+    /// The network, samples, period and normalisation.
+    pub path: VectorPath,
 }
 
 /// The built-in path: a circle of radius 100 mm sampled every 0.04 s (one
@@ -56,88 +52,47 @@ pub fn default_path(steps: usize) -> (Vec<Vec<f64>>, f64, RhoTable) {
     )
 }
 
-/// Writes the golden vectors of `network` on the fixed-point part `chip`
-/// over `samples` (rows of 3 or 6 DOF values) into `out`, and beside them,
-/// for reading (not verified), `program_<n>.asm`: the program of DSP `n`.
-pub fn write_vectors(
-    chip: &LoadedChip,
-    network: &Network,
-    samples: &[Vec<f64>],
-    period: f64,
-    rho: &RhoTable,
-    out: &Path,
-) -> Result<VectorsSummary> {
-    let v = DspVectors(VectorInputs::new(chip, network, samples, period, rho));
-    let mut summary = vectors::write(&v, out)?;
-    let spec = v.spec()?;
-    let kind = v.object_kind()?;
-    let plan = FixedPlan::new(
-        spec,
-        &chip.chip.name,
-        network,
-        rho,
-        kind.dofs().len(),
-        period,
-    )?;
-    let emu = Emulator::new(
-        plan,
-        spec,
-        kind.dofs().len(),
-        chip.chip.parts.max() as usize,
-    )?;
-    for (n, unit) in emu.units.iter().enumerate() {
-        let path = out.join(format!("program_{n}.asm"));
-        std::fs::write(&path, unit.program.listing()).map_err(|e| Error::io(&path, e))?;
-        summary.files.push(path);
-    }
-    Ok(summary)
-}
-
 impl DspVectors {
-    /// From a manifest's configuration.
-    pub fn from_config(config: &serde_json::Value) -> Result<Self> {
-        VectorInputs::from_config(config, "DSP").map(DspVectors)
-    }
-
-    fn spec(&self) -> Result<&DspSpec> {
-        match &self.chip.part {
-            Part::Dsp(s) if s.arithmetic == Arithmetic::Fixed => Ok(s),
-            Part::Dsp(_) => Err(Error::Unsupported(format!(
-                "{}: golden vectors are integer tables; a float part has none",
-                self.chip.name
-            ))),
-            _ => Err(Error::Unsupported(format!("{}: not a DSP", self.chip.name))),
-        }
+    /// The plan of the path's network on the part.
+    fn plan(&self) -> Result<FixedPlan> {
+        FixedPlan::new(
+            &self.spec,
+            &self.chip.name,
+            &self.path.network,
+            &self.path.rho,
+            self.path.object_kind()?.dofs().len(),
+            self.path.period,
+        )
     }
 }
 
 impl VectorModel for DspVectors {
-    fn kind(&self) -> &'static str {
-        "dsp"
-    }
-
     fn name(&self) -> String {
         self.chip.name.clone()
     }
 
-    fn config(&self) -> Result<serde_json::Value> {
-        serde_json::to_value(self).map_err(|e| Error::Unsupported(e.to_string()))
+    /// `program_<n>.asm`: the program of DSP `n`, for reading.
+    fn listings(&self) -> Result<Vec<(String, String)>> {
+        let dofs = self.path.object_kind()?.dofs().len();
+        let emu = Emulator::new(
+            self.plan()?,
+            &self.spec,
+            dofs,
+            self.chip.parts.max() as usize,
+        )?;
+        Ok(emu
+            .units
+            .iter()
+            .enumerate()
+            .map(|(n, unit)| (format!("program_{n}.asm"), unit.program.listing()))
+            .collect())
     }
 
     fn tables(&self) -> Result<Vec<Table>> {
-        self.chip.validate(&self.chip.name)?;
-        let spec = self.spec()?;
-        let kind = self.object_kind()?;
+        let spec = &self.spec;
+        let kind = self.path.object_kind()?;
         let dofs = kind.dofs().len();
-        let network = self.model.network("vectors model")?;
-        let plan = FixedPlan::new(
-            spec,
-            &self.chip.name,
-            &network,
-            &self.rho,
-            dofs,
-            self.period,
-        )?;
+        let plan = self.plan()?;
         let mut emu = Emulator::new(plan.clone(), spec, dofs, self.chip.parts.max() as usize)?;
         let stages = stage_names(plan.layers.len());
 
@@ -271,7 +226,7 @@ impl VectorModel for DspVectors {
 
         let mut window = Window::new(kind);
         let mut trace = ModuleTrace::default();
-        for (step, row) in self.samples.iter().enumerate() {
+        for (step, row) in self.path.samples.iter().enumerate() {
             window.push(row)?;
             if !window.is_full() {
                 continue;
