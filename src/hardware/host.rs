@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use super::check;
 use super::cost::{Counters, Stage, StepCost};
-use super::{Implementation, ImplementationInfo};
+use super::implementation::{Implementation, ImplementationInfo};
 use crate::predict::{ObjectKind, Prediction, Quantity, RhoTable, Window};
 use crate::{Error, Result};
 

@@ -14,8 +14,8 @@ use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 use super::host::HostSpec;
+use super::implementation::{Implementation, ImplementationKind};
 use super::vectors::{VectorModel, VectorPath};
-use super::{Implementation, ImplementationKind};
 use crate::net::Network;
 use crate::predict::{ObjectKind, RhoTable};
 use crate::{Error, Result};

@@ -5,8 +5,8 @@
 
 use std::path::Path;
 
-use super::Implementation;
 use super::chip_file::ChipFile;
+use super::implementation::Implementation;
 pub use super::part::Deployment;
 use crate::Result;
 

@@ -4,7 +4,7 @@
 //! against its plain DFT.
 
 use super::cost::{Counters, StepCost};
-use super::{Implementation, ImplementationInfo, ImplementationKind, Tolerance};
+use super::implementation::{Implementation, ImplementationInfo, ImplementationKind, Tolerance};
 use crate::Result;
 use crate::predict::{DisplacementMap, FloatPredictor, Prediction, Window};
 

@@ -12,9 +12,9 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::implementation::{Implementation, ImplementationKind};
 use super::part::{ChipHeader, Deployment, Header, PartKind};
 use super::vectors::{VectorModel, VectorPath};
-use super::{Implementation, ImplementationKind};
 use crate::Result;
 
 // Generates [`Part`], [`Part::kind`] and [`KINDS`] from the list of kinds.

@@ -24,8 +24,8 @@ use super::circuit::ChipInstance;
 use super::mapping::{Mapping, plan};
 use crate::hardware::cost::{Counters, Stage, StepCost};
 use crate::hardware::host::{HostSpec, Hosted, NeuralAccelerator};
+use crate::hardware::implementation::{ImplementationInfo, Tolerance};
 use crate::hardware::part::{ChipHeader, Deployment, PartKind};
-use crate::hardware::{ImplementationInfo, Tolerance};
 use crate::net::{Network, TrainingSet};
 use crate::{Error, Result};
 

@@ -23,8 +23,8 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::check;
+use super::implementation::{Implementation, ImplementationKind};
 use super::part::{ChipHeader, Deployment, PartKind};
-use super::{Implementation, ImplementationKind};
 use crate::{Error, Result};
 
 pub use board::{EtannBoard, build_board};

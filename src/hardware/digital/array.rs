@@ -27,8 +27,8 @@ use super::mapping::{Mapping, Wire};
 use super::program::QuantizedNetwork;
 use crate::hardware::cost::{Counters, Stage, StepCost};
 use crate::hardware::host::NeuralAccelerator;
+use crate::hardware::implementation::{ImplementationInfo, Tolerance};
 use crate::hardware::part::{ChipHeader, Deployment, PartKind, Parts};
-use crate::hardware::{ImplementationInfo, Tolerance};
 use crate::net::Network;
 use crate::{Error, Result};
 

@@ -29,9 +29,9 @@ use serde::{Deserialize, Serialize};
 
 use super::check;
 use super::host::Hosted;
+use super::implementation::{Implementation, ImplementationKind};
 use super::part::{ChipHeader, Deployment, Header, PartKind};
 use super::vectors::{VectorModel, VectorPath};
-use super::{Implementation, ImplementationKind};
 use crate::{Error, Result};
 
 pub use arith::{Overflow, Rounding};

@@ -11,9 +11,9 @@
 use super::DigitalUnitSpec;
 use super::array::CnuArray;
 use super::direct::DirectEvaluator;
-use crate::hardware::Implementation;
 use crate::hardware::cost::Counters;
 use crate::hardware::host::{Hosted, NeuralAccelerator};
+use crate::hardware::implementation::Implementation;
 use crate::hardware::part::{Deployment, Header};
 use crate::hardware::vectors::{CType, Table, VectorModel, VectorPath};
 use crate::predict::{Prediction, Window};

@@ -24,9 +24,9 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::check;
+use super::implementation::{Implementation, ImplementationKind};
 use super::part::{ChipHeader, Deployment, Header, PartKind, Parts};
 use super::vectors::{VectorModel, VectorPath};
-use super::{Implementation, ImplementationKind};
 use crate::{Error, Result};
 
 pub use arith::{Overflow, Rounding};

@@ -12,8 +12,8 @@ use super::float::FloatNetwork;
 use super::plan::{FixedPlan, stage_names};
 use super::{DspSpec, FixedSpec, FloatSpec, direct};
 use crate::hardware::cost::{CounterSet, Counters, Stage, StepCost};
+use crate::hardware::implementation::{ImplementationInfo, Tolerance};
 use crate::hardware::part::{ChipHeader, Deployment, PartKind};
-use crate::hardware::{ImplementationInfo, Tolerance};
 use crate::predict::{Prediction, Quantity, Window};
 use crate::{Error, Result};
 
@@ -290,7 +290,7 @@ fn write_prediction(
     }
 }
 
-impl crate::hardware::Implementation for DspModel {
+impl crate::hardware::implementation::Implementation for DspModel {
     fn info(&self) -> &ImplementationInfo {
         &self.info
     }
@@ -394,7 +394,7 @@ impl FloatDspModel {
     }
 }
 
-impl crate::hardware::Implementation for FloatDspModel {
+impl crate::hardware::implementation::Implementation for FloatDspModel {
     fn info(&self) -> &ImplementationInfo {
         &self.info
     }

@@ -1,0 +1,85 @@
+//! The [`Implementation`] trait that the f64 reference and every emulated
+//! chip implement, with what an implementation says of itself
+//! ([`ImplementationInfo`]: its kind, its declared [`Tolerance`]).
+
+use std::path::PathBuf;
+
+use serde::Serialize;
+
+use super::cost::{Counters, StepCost};
+use crate::Result;
+use crate::predict::{Prediction, Window};
+
+/// The kind of an implementation, as reports name it: `reference`, or the
+/// name a kind of part gives its implementations
+/// (`PartKind::IMPLEMENTATION`: `analog_array`, `digital_neural_unit`,
+/// `dsp`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(transparent)]
+pub struct ImplementationKind(pub &'static str);
+
+impl ImplementationKind {
+    /// The f64 predictor (network or cubic) every model is measured against.
+    pub const REFERENCE: ImplementationKind = ImplementationKind("reference");
+}
+
+/// How close to the f64 reference an implementation promises to be; the
+/// conformance suite holds every implementation to the tolerance it declares.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Tolerance {
+    /// Largest RMS difference of position predictions from the reference on
+    /// the noise-free conformance scenarios, in % of the working range.
+    pub position_rms_pct: f64,
+    /// Largest single difference of a position prediction, in % of the range.
+    pub position_max_pct: f64,
+    /// Whether the implementation must give the reference's bits exactly.
+    pub exact: bool,
+}
+
+impl Tolerance {
+    /// Bit-exact agreement.
+    pub const EXACT: Tolerance = Tolerance {
+        position_rms_pct: 0.0,
+        position_max_pct: 0.0,
+        exact: true,
+    };
+}
+
+/// What an implementation is, for reports.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ImplementationInfo {
+    /// Display name (`TI TMS320C25`, `float reference (network)`).
+    pub name: String,
+    /// The chip file it was built from, if any.
+    pub chip_file: Option<PathBuf>,
+    /// Its kind.
+    pub kind: ImplementationKind,
+    /// How many parts (chips, units, processors) the deployment uses.
+    pub parts: usize,
+    /// The arithmetic, in a few words (`Q15 weights, 32-bit accumulator`).
+    pub precision: String,
+    /// The tolerance it declares against the reference.
+    pub tolerance: Tolerance,
+    /// Notes a report should show (mapping, warnings at build time).
+    pub notes: Vec<String>,
+}
+
+/// A way to run the predictor: the float reference, or an emulated chip.
+///
+/// One call is one sampling instant: every module of the object (9 planar,
+/// 18 spatial) from the window of the six latest samples, with what it cost.
+pub trait Implementation: Send {
+    /// Name, chip file, parts used, precision, declared tolerance.
+    fn info(&self) -> &ImplementationInfo;
+
+    /// Predicts position, velocity and acceleration of every DOF at `t0 + T`
+    /// from a full window, and returns the cost of doing so.
+    fn predict(&mut self, window: &Window, out: &mut Prediction) -> Result<StepCost>;
+
+    /// Overflows, saturations and clipped conversions since the last reset,
+    /// per stage.
+    fn counters(&self) -> &Counters;
+
+    /// Sets every counter back to zero.
+    fn reset_counters(&mut self);
+}
