@@ -129,3 +129,92 @@ fn chip_names_that_would_break_a_c_header_or_a_table_are_refused() {
         assert!(e.contains("name"), "{e}");
     }
 }
+
+/// The `crate::hardware` modules a source file names in a `use` or a path
+/// (`crate::hardware::chip_file::...`, `super::registry::...`), comments left
+/// out; `in_kind`: the file is a kind's submodule, whose `super::` is the
+/// kind itself.
+fn hardware_modules_named(text: &str, in_kind: bool) -> Vec<String> {
+    let mut out = Vec::new();
+    for line in text.lines() {
+        let code = line.split("//").next().unwrap_or("");
+        for (prefix, kind_relative) in [
+            ("crate::hardware::", false),
+            ("super::super::", false),
+            ("super::", in_kind),
+        ] {
+            for (i, _) in code.match_indices(prefix) {
+                // `super::` in a kind's file is the kind's own module.
+                if kind_relative || code[..i].ends_with("super::") {
+                    continue;
+                }
+                let rest = &code[i + prefix.len()..];
+                if rest.starts_with("super::") {
+                    continue;
+                }
+                let name: String = rest
+                    .chars()
+                    .take_while(|c| c.is_alphanumeric() || *c == '_')
+                    .collect();
+                out.push(name);
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn kinds_and_the_modules_below_them_import_no_chip_file_registry_or_kind() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/hardware");
+    // Above the kinds: the whole chip file, the list of kinds, what uses it.
+    // A kind may name itself, never another kind.
+    let above = ["chip_file", "registry", "planner", "golden"];
+    let kinds = ["analog", "digital", "dsp"];
+    // The checker sees a back-arrow when there is one.
+    assert_eq!(
+        hardware_modules_named("use crate::hardware::chip_file::{ChipFile, Parts};", true),
+        ["chip_file"]
+    );
+    assert_eq!(
+        hardware_modules_named("use super::super::registry::Part; // super::dsp", false),
+        ["registry"]
+    );
+    for kind in kinds {
+        for entry in std::fs::read_dir(root.join(kind)).unwrap() {
+            let path = entry.unwrap().path();
+            // The analog studies are leaving hardware/ for a layer of their own.
+            if path.file_name().is_some_and(|n| n == "studies.rs") {
+                continue;
+            }
+            let text = std::fs::read_to_string(&path).unwrap();
+            let submodule = path.file_name().is_some_and(|n| n != "mod.rs");
+            for m in hardware_modules_named(&text, submodule) {
+                assert!(
+                    !above.contains(&m.as_str()) && (m == kind || !kinds.contains(&m.as_str())),
+                    "{} imports hardware::{m}",
+                    path.display()
+                );
+            }
+        }
+    }
+    for file in [
+        "part.rs",
+        "check.rs",
+        "host.rs",
+        "cost.rs",
+        "vectors.rs",
+        "overflow.rs",
+        "implementation.rs",
+        "reference.rs",
+    ] {
+        let path = root.join(file);
+        let text = std::fs::read_to_string(&path).unwrap();
+        for m in hardware_modules_named(&text, false) {
+            assert!(
+                !above.contains(&m.as_str()) && !kinds.contains(&m.as_str()),
+                "{} imports hardware::{m}",
+                path.display()
+            );
+        }
+    }
+}

@@ -945,3 +945,72 @@ fn noisy_inputs_saturate_in_preconditioning_instead_of_wrapping() {
     assert!(loss.rms_pct < 0.15, "RMS {} %", loss.rms_pct);
     assert!(loss.max_pct < 1.5, "max {} %", loss.max_pct);
 }
+
+#[test]
+fn each_arithmetic_takes_only_the_fields_its_model_uses() {
+    // A float file with a fixed-point field: refused by the field's path.
+    let float = std::fs::read_to_string(chip_path("ti-tms320c30.ron")).unwrap();
+    for (field, line) in [
+        ("dsp.overflow", "overflow: Saturate,"),
+        ("dsp.accumulator_bits", "accumulator_bits: 40,"),
+        ("dsp.product_shifts", "product_shifts: [0],"),
+        (
+            "dsp.formats",
+            "formats: Some((sample_frac_bits: 12, input_frac_bits: 14)),",
+        ),
+    ] {
+        let text = float.replacen(
+            "word_bits: 32,",
+            &format!("word_bits: 32,\n        {line}"),
+            1,
+        );
+        let e = ChipFile::parse(&text, Path::new("float.ron"))
+            .err()
+            .unwrap_or_else(|| panic!("{line} should be refused"))
+            .to_string();
+        assert!(e.contains(field) && e.contains("float.ron"), "{e}");
+    }
+    let text = float.replacen(
+        "memory: (data_words: 2048)",
+        "memory: (data_words: 2048, program_words: 4096)",
+        1,
+    );
+    let e = ChipFile::parse(&text, Path::new("float.ron"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("dsp.memory.program_words"), "{e}");
+    // A fixed-point file without what its model needs, or with float costs.
+    let e = ChipFile::parse(
+        &chip_text_with(&[("sigmoid: Some((entries: 256, range: 16.0)),", "")]),
+        Path::new("fixed.ron"),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("dsp.sigmoid") && e.contains("missing"), "{e}");
+    let e = ChipFile::parse(
+        &chip_text_with(&[("overflow: Saturate,", "")]),
+        Path::new("fixed.ron"),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("dsp.overflow") && e.contains("missing"), "{e}");
+    let e = ChipFile::parse(
+        &chip_text_with(&[(
+            "float_cycles: None,",
+            "float_cycles: Some((mac: 1, unit_overhead: 4, sigmoid: 40, op: 1, memory: 1, module_overhead: 10)),",
+        )]),
+        Path::new("fixed.ron"),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("dsp.float_cycles"), "{e}");
+    // The shipped files parse to the arithmetic they name.
+    assert!(matches!(
+        load("ti-tms320c25.ron").part,
+        Part::Dsp(DspSpec::Fixed(_))
+    ));
+    assert!(matches!(
+        load("ti-tms320c40.ron").part,
+        Part::Dsp(DspSpec::Float(_))
+    ));
+}
