@@ -6,11 +6,12 @@
 use std::hint::black_box;
 use std::path::Path;
 
-use anticipator::hardware::analog::studies;
 use anticipator::hardware::chip_file::ChipFile;
 use anticipator::hardware::{Deployment, build};
+use anticipator::motion::scenario::modulated_circle_path;
 use anticipator::net::default_model;
 use anticipator::predict::{ObjectKind, Prediction, Rho, RhoTable, Window};
+use anticipator::studies::analog as studies;
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn bench(c: &mut Criterion) {
@@ -25,7 +26,7 @@ fn bench(c: &mut Criterion) {
         seed: 1,
     };
     let mut imp = build(&chip, None, &d).expect("builds");
-    let samples = studies::modulated_circle(ObjectKind::Planar, 6, 0.04);
+    let samples = modulated_circle_path(ObjectKind::Planar, 6, 0.04);
     let mut w = Window::new(ObjectKind::Planar);
     for s in &samples {
         w.push(s).expect("sample");
@@ -34,7 +35,7 @@ fn bench(c: &mut Criterion) {
     c.bench_function("analog planar step", |b| {
         b.iter(|| imp.predict(black_box(&w), &mut out).expect("step"))
     });
-    let path = studies::modulated_circle(ObjectKind::Planar, 256, 0.04);
+    let path = modulated_circle_path(ObjectKind::Planar, 256, 0.04);
     c.bench_function("analog monte carlo, 1 instance x 250 steps", |b| {
         b.iter(|| studies::monte_carlo(&chip, &d, black_box(&path), None, 1).expect("runs"))
     });

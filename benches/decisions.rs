@@ -8,10 +8,10 @@ use std::path::Path;
 
 use anticipator::app::compare::compare;
 use anticipator::hardware::chip_file::ChipFile;
-use anticipator::harness::sweep::{SweepRange, run_sweep};
 use anticipator::harness::{self, HarnessConfig};
 use anticipator::motion::Scenario;
 use anticipator::predict::ObjectKind;
+use anticipator::studies::sweep::{SweepRange, run_sweep};
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn config(object: ObjectKind, chips: bool) -> HarnessConfig {

@@ -42,5 +42,7 @@ pub mod motion;
 pub mod net;
 pub mod plot;
 pub mod predict;
+pub mod render;
+pub mod studies;
 
 pub use error::{Error, Result};

@@ -630,17 +630,46 @@ fn budget(args: BudgetArgs) -> Result<bool> {
     Ok(report.failures.is_empty())
 }
 
+/// The sweep's errors in the command line's terms: its field names become
+/// the flags that set them.
+fn sweep_flags(e: anticipator::Error) -> anticipator::Error {
+    match e {
+        anticipator::Error::Invalid {
+            source_name,
+            field,
+            message,
+        } if source_name == anticipator::studies::sweep::SWEEP_PARAMETER => {
+            anticipator::Error::Invalid {
+                source_name: "--param".into(),
+                field,
+                message,
+            }
+        }
+        anticipator::Error::Invalid {
+            source_name,
+            field,
+            message,
+        } if source_name == "sweep" && field == "budget_pct" => anticipator::Error::Invalid {
+            source_name,
+            field: "--budget".into(),
+            message,
+        },
+        e => e,
+    }
+}
+
 fn sweep(args: SweepArgs) -> Result<bool> {
-    use anticipator::harness::sweep;
+    use anticipator::studies::sweep;
     let base = anticipator::hardware::chip_file::ChipFile::load(&args.chip)?;
-    let range = sweep::SweepRange::parse(&args.param)?;
+    let range = sweep::SweepRange::parse(&args.param).map_err(sweep_flags)?;
     let config = args
         .run
         .config(vec![], args.period, args.vision_latency, false)?;
     let bar = progress_bar(range.values.len() as u64, "sweep");
     let result = sweep::run_sweep(&base, &range, args.budget, &config, |k| {
         bar.set_position(k as u64)
-    })?;
+    })
+    .map_err(sweep_flags)?;
     bar.finish_and_clear();
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
@@ -822,7 +851,7 @@ fn analog(cmd: AnalogCommand) -> Result<bool> {
             epochs,
             out,
         } => {
-            let settings = anticipator::hardware::analog::studies::RetrainSettings {
+            let settings = anticipator::studies::RetrainSettings {
                 tuning_chips,
                 held_out_chips,
                 epochs,

@@ -6,12 +6,13 @@ use std::path::{Path, PathBuf};
 
 use anticipator::hardware::analog::circuit::{ChipInstance, FixedPattern};
 use anticipator::hardware::analog::mapping::{ArrayKind, Site, Synapse, plan};
-use anticipator::hardware::analog::studies::{self, RetrainSettings, Spread};
 use anticipator::hardware::analog::{AnalogArraySpec, build_board};
 use anticipator::hardware::chip_file::{ChipFile, Parts};
 use anticipator::hardware::{Deployment, Implementation, Part, build};
+use anticipator::motion::scenario::modulated_circle_path;
 use anticipator::net::{Layer, Network, default_model};
 use anticipator::predict::{FloatPredictor, ObjectKind, Prediction, Rho, RhoTable, Window};
+use anticipator::studies::analog::{self as studies, RetrainSettings, Spread};
 
 fn chip_path(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -65,7 +66,7 @@ fn deployment(kind: ObjectKind, seed: u64) -> Deployment {
 }
 
 fn path(kind: ObjectKind, steps: usize) -> Vec<Vec<f64>> {
-    studies::modulated_circle(kind, steps, 0.04)
+    modulated_circle_path(kind, steps, 0.04)
 }
 
 #[test]

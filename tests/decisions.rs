@@ -8,10 +8,10 @@ use anticipator::app::compare::{compare, write_sweep_plot};
 use anticipator::hardware::chip_file::{ChipFile, LoadedChip};
 use anticipator::harness::budget::{budgets, to_markdown};
 use anticipator::harness::pareto::pareto_front;
-use anticipator::harness::sweep::{SweepRange, resolve_field, run_sweep, with_value};
 use anticipator::harness::{self, HarnessConfig};
 use anticipator::motion::Scenario;
 use anticipator::plot::FigureFormat;
+use anticipator::studies::sweep::{SweepRange, resolve_field, run_sweep, with_value};
 
 fn dominates(a: (f64, f64), b: (f64, f64)) -> bool {
     a.0 <= b.0 && a.1 <= b.1 && (a.0 < b.0 || a.1 < b.1)

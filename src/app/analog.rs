@@ -6,10 +6,10 @@
 use std::path::PathBuf;
 
 use crate::hardware::Deployment;
-use crate::hardware::analog::studies;
 use crate::hardware::chip_file::{ChipFile, Part};
 use crate::motion::{NoiseDistribution, NoiseLevel, Scenario};
 use crate::net::Network;
+use crate::studies::analog as studies;
 use crate::{Error, Result};
 
 /// The part, the model and the path every study runs on.

@@ -8,9 +8,10 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use crate::Result;
+use crate::harness::Report;
 use crate::harness::pareto::pareto_front;
-use crate::harness::{Report, sweep::Sweep};
 use crate::plot::{Figure, FigureFormat, LineStyle, Panel, Series, colors};
+use crate::studies::sweep::Sweep;
 
 /// One row of the comparison.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -402,32 +403,7 @@ fn scatter_panel(
         .with_log_y()
 }
 
-/// The unit of a chip-file field, from its name (`weight_bits` -> bits).
-pub fn field_unit(path: &str) -> &'static str {
-    let leaf = path.rsplit('.').next().unwrap_or(path);
-    let leaf = leaf.split('[').next().unwrap_or(leaf);
-    if leaf.ends_with("bits") || leaf.ends_with("_log2") {
-        "bits"
-    } else if leaf.ends_with("_ns") {
-        "ns"
-    } else if leaf.ends_with("_hz") {
-        "Hz"
-    } else if leaf.ends_with("_s") {
-        "s"
-    } else if leaf.contains("cycles") {
-        "cycles"
-    } else if leaf.ends_with("_lsb") {
-        "LSB"
-    } else if leaf.ends_with("_per_year") {
-        "per year"
-    } else if leaf == "entries" {
-        "table entries"
-    } else if leaf.ends_with("words") {
-        "words"
-    } else {
-        "as in the chip file"
-    }
-}
+pub use crate::studies::sweep::field_unit;
 
 /// Draws a sweep: accuracy loss (log) and latency against the parameter,
 /// with the accuracy budget, the latency budget and the cheapest setting

@@ -11,6 +11,13 @@ use serde::Serialize;
 
 use crate::predict::{Dof, Quantity};
 
+/// A position difference `diff` as a share of the working range `range`, in
+/// % (absolute): `|diff| / range * 100`, in that order of operations, as
+/// every study over chip instances has measured it.
+pub fn position_pct(diff: f64, range: f64) -> f64 {
+    diff.abs() / range * 100.0
+}
+
 /// Running sums for one DOF.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 struct Sums {

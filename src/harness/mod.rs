@@ -3,12 +3,17 @@
 //! f64 reference, and reports accuracy loss against the reference, error
 //! against the clean truth, latency per step from the cost model (with its
 //! stages), the latency budget, and the counters.
+//!
+//! It also owns the measurement the studies above it repeat over chip
+//! instances and ages: a [`ReferencePath`] (a path's windows with the f64
+//! predictor's predictions on them and each DOF's working range) and
+//! [`position_loss`], which runs any [`Implementation`] over it into the
+//! harness's own [`metrics::Accumulator`].
 
 pub mod budget;
 pub mod metrics;
 pub mod pareto;
 pub mod render;
-pub mod sweep;
 
 use std::path::{Path, PathBuf};
 
@@ -27,6 +32,129 @@ use crate::predict::{
 use crate::{Error, Result};
 
 pub use metrics::{AccuracyStats, QuantityStats};
+
+/// A path prepared for measuring one implementation after another: every
+/// full window of the samples, the f64 predictor's predictions on them, and
+/// each DOF's working range.
+#[derive(Clone, Debug)]
+pub struct ReferencePath {
+    /// Every full window, in order.
+    pub windows: Vec<Window>,
+    /// The f64 predictor's prediction on each window.
+    pub reference: Vec<Prediction>,
+    /// Position working range of each DOF (mm or degrees).
+    pub ranges: Vec<f64>,
+}
+
+impl ReferencePath {
+    /// Prepares `samples` (one `Vec` per instant, in [`ObjectKind::dofs`]
+    /// order, `deployment.period` apart) with `deployment`'s network and
+    /// conditioning. The working range is `working_range` when given, else
+    /// each DOF's span over the samples.
+    pub fn new(
+        deployment: &Deployment,
+        samples: &[Vec<f64>],
+        working_range: Option<&[f64]>,
+    ) -> Result<Self> {
+        let kind = deployment.kind;
+        let dofs = kind.dofs().len();
+        if samples.len() < crate::predict::WINDOW_LEN + 1 {
+            return Err(Error::invalid(
+                "path",
+                "samples",
+                format!(
+                    "{} samples: at least {} are needed for one prediction to compare",
+                    samples.len(),
+                    crate::predict::WINDOW_LEN + 1
+                ),
+            ));
+        }
+        let predictor = FloatPredictor::new(
+            &deployment.network,
+            deployment.rho.clone(),
+            deployment.period,
+        )?;
+        let mut window = Window::new(kind);
+        let mut windows = Vec::new();
+        let mut reference = Vec::new();
+        let mut lo = vec![f64::INFINITY; dofs];
+        let mut hi = vec![f64::NEG_INFINITY; dofs];
+        for s in samples {
+            window.push(s)?;
+            for (i, &v) in s.iter().enumerate() {
+                lo[i] = lo[i].min(v);
+                hi[i] = hi[i].max(v);
+            }
+            if window.is_full() {
+                let mut p = Prediction::new(dofs);
+                predictor.predict(&window, &mut p)?;
+                windows.push(window.clone());
+                reference.push(p);
+            }
+        }
+        let ranges = match working_range {
+            Some(r) if r.len() == dofs => {
+                if let Some((i, v)) = r
+                    .iter()
+                    .enumerate()
+                    .find(|(_, v)| !(v.is_finite() && **v > 0.0))
+                {
+                    return Err(Error::invalid(
+                        "path",
+                        format!("working_range[{i}]"),
+                        format!("{v} is not a positive range"),
+                    ));
+                }
+                r.to_vec()
+            }
+            Some(r) => {
+                return Err(Error::invalid(
+                    "path",
+                    "working_range",
+                    format!("{} ranges for {dofs} DOFs", r.len()),
+                ));
+            }
+            None => lo.iter().zip(&hi).map(|(l, h)| h - l).collect(),
+        };
+        Ok(ReferencePath {
+            windows,
+            reference,
+            ranges,
+        })
+    }
+
+    /// The object kind of the windows.
+    pub fn kind(&self) -> ObjectKind {
+        self.windows[0].kind()
+    }
+}
+
+/// Runs `imp` over every window of `path` and accumulates its position
+/// difference from the f64 reference, in % of each DOF's working range
+/// ([`metrics::position_pct`]; a DOF of zero range counts as no
+/// difference). The counters are reset first, so afterwards they hold this
+/// path's.
+pub fn position_loss(
+    imp: &mut dyn Implementation,
+    path: &ReferencePath,
+) -> Result<metrics::Accumulator> {
+    imp.reset_counters();
+    let dofs = path.kind().dofs();
+    let mut acc = metrics::Accumulator::default();
+    let mut out = Prediction::new(dofs.len());
+    for (w, r) in path.windows.iter().zip(&path.reference) {
+        imp.predict(w, &mut out)?;
+        for (i, (&dof, &range)) in dofs.iter().zip(&path.ranges).enumerate() {
+            let pct = if range > 0.0 {
+                metrics::position_pct(out.position[i] - r.position[i], range)
+            } else {
+                0.0
+            };
+            acc.add(dof, pct);
+        }
+    }
+    Ok(acc)
+}
 
 /// A validated harness run.
 #[derive(Clone, Debug)]

@@ -632,6 +632,38 @@ impl Scenario {
     }
 }
 
+/// The paper's generic path (Fig. 6) as the analog studies and benches
+/// sample it, `steps` samples `period` apart, in [`ObjectKind::dofs`] order:
+/// `x = r cos th`, `y = r sin th`, `r = R cos 2 th`, `R = 200 mm`, `th`
+/// advancing at 30 degrees per second, the object turning at the same rate.
+/// Spatial adds `z = -r sin th` and turns about its other two axes at 20
+/// and 10 degrees per second. (The built-in `modulated-circle` scenario
+/// advances `th` at 36 degrees per second; this variant keeps the figures
+/// the studies have always reported.)
+pub fn modulated_circle_path(kind: ObjectKind, steps: usize, period: f64) -> Vec<Vec<f64>> {
+    const R_MM: f64 = 200.0;
+    const RATE_DEG_S: f64 = 30.0;
+    (0..steps)
+        .map(|k| {
+            let t = k as f64 * period;
+            let th_deg = RATE_DEG_S * t;
+            let th = th_deg.to_radians();
+            let r = R_MM * (2.0 * th).cos();
+            match kind {
+                ObjectKind::Planar => vec![r * th.cos(), r * th.sin(), th_deg],
+                ObjectKind::Spatial => vec![
+                    r * th.cos(),
+                    r * th.sin(),
+                    -r * th.sin(),
+                    th_deg,
+                    20.0 * t,
+                    10.0 * t,
+                ],
+            }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

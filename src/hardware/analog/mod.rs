@@ -3,9 +3,8 @@
 //! networks on neurons and synapse arrays ([`mapping`]), one emulated chip
 //! instance with its fixed-pattern effects, drift and read noise
 //! ([`circuit`]), the board with its DACs and ADCs that runs every module of
-//! a step ([`board`]), and the studies users ask for: accuracy loss over
-//! chip instances, over age, and after chip-in-the-loop retraining
-//! ([`studies`]).
+//! a step ([`board`]), and the narrow interface the studies above the
+//! harness drive the model through ([`instances`]).
 //!
 //! Units: inside the array everything is in normalised volts (signed inputs
 //! in `+-input_range`, unipolar neuron outputs in `output_low..output_high`,
@@ -15,8 +14,8 @@
 
 pub mod board;
 pub mod circuit;
+pub mod instances;
 pub mod mapping;
-pub mod studies;
 
 use std::path::Path;
 
@@ -30,11 +29,6 @@ use crate::{Error, Result};
 pub use board::{EtannBoard, build_board};
 pub use circuit::{ChipInstance, FixedPattern};
 pub use mapping::{Mapping, plan};
-pub use studies::{
-    AccuracyLoss, DriftReport, ErrorBudget, LatencyReport, MonteCarloReport, RetrainReport,
-    RetrainSettings, accuracy_loss, drift_study, error_budget, modulated_circle, monte_carlo,
-    retrain, step_latency,
-};
 
 /// How the programmed weights move with the time since programming.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

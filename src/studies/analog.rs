@@ -1,61 +1,35 @@
-//! What users ask of the analog part: how much accuracy the predictor loses
-//! on it ([`accuracy_loss`]), how that spreads over chip instances
-//! ([`monte_carlo`]), how it grows as the weights drift with age and when
-//! the chips must be reprogrammed ([`drift_study`]), and how much
-//! chip-in-the-loop retraining wins back ([`retrain`]).
+//! The studies only an analog array needs, run over emulated chip
+//! instances: the accuracy loss of one instance ([`accuracy_loss`]), its
+//! spread over instances ([`monte_carlo`]), its growth as the weights drift
+//! with age and when the chips must be reprogrammed ([`drift_study`]), what
+//! chip-in-the-loop retraining wins back ([`retrain`]), the output error of
+//! each non-ideal effect alone ([`error_budget`]) and the modelled cost of
+//! one step ([`step_latency`]).
 //!
-//! Accuracy loss is measured against the f64 predictor with the same
-//! network on the same windows: the RMS and the largest difference of the
-//! position predictions, in % of each DOF's working range (a scenario's
+//! Accuracy loss is measured by the harness ([`harness::position_loss`] over
+//! a [`ReferencePath`]) against the f64 predictor with the same network on
+//! the same windows: the RMS and the largest difference of the position
+//! predictions, in % of each DOF's working range (a scenario's
 //! `working_range` when given, else the DOF's span over the path), worst DOF
 //! and pooled over DOFs. Paths are given as samples (one `Vec` per instant,
 //! in [`ObjectKind::dofs`] order, `deployment.period` apart) so that any
-//! scenario can be passed; [`modulated_circle`] generates the paper's
-//! generic path.
+//! scenario can be passed; [`crate::motion::scenario::modulated_circle_path`]
+//! generates the paper's generic path. The chips are reached only through
+//! [`crate::hardware::analog::instances`].
 
 use serde::Serialize;
 
-use super::AnalogArraySpec;
-use super::board::{EtannBoard, build_board};
-use super::circuit::ChipInstance;
-use super::mapping::plan;
-use crate::hardware::Implementation;
-use crate::hardware::chip_file::{ChipFile, Part};
+use crate::hardware::Deployment;
+use crate::hardware::analog::instances::{
+    BareInstance, BoardInstance, ChipInLoop, analog_spec, drift_model, effects_alone,
+};
+use crate::hardware::chip_file::ChipFile;
 use crate::hardware::cost::Stage;
-use crate::hardware::host::Hosted;
-use crate::hardware::planner::Deployment;
+use crate::harness::{self, ReferencePath};
+use crate::motion::scenario::modulated_circle_path;
 use crate::net::{Network, SplitMix64, TrainingSet};
-use crate::predict::{FloatPredictor, ObjectKind, Prediction, Window};
+use crate::predict::{ObjectKind, Prediction, Window};
 use crate::{Error, Result};
-
-/// The paper's planar generic path (Fig. 6), `steps` samples `period` apart:
-/// `x = r cos th`, `y = r sin th`, `r = R cos 2 th`, `R = 200 mm`, `th`
-/// advancing at 30 degrees per second, the object turning at the same rate.
-/// Spatial adds `z = -r sin th` and turns about its other two axes at 20
-/// and 10 degrees per second.
-pub fn modulated_circle(kind: ObjectKind, steps: usize, period: f64) -> Vec<Vec<f64>> {
-    const R_MM: f64 = 200.0;
-    const RATE_DEG_S: f64 = 30.0;
-    (0..steps)
-        .map(|k| {
-            let t = k as f64 * period;
-            let th_deg = RATE_DEG_S * t;
-            let th = th_deg.to_radians();
-            let r = R_MM * (2.0 * th).cos();
-            match kind {
-                ObjectKind::Planar => vec![r * th.cos(), r * th.sin(), th_deg],
-                ObjectKind::Spatial => vec![
-                    r * th.cos(),
-                    r * th.sin(),
-                    -r * th.sin(),
-                    th_deg,
-                    20.0 * t,
-                    10.0 * t,
-                ],
-            }
-        })
-        .collect()
-}
 
 /// Mean, 95th percentile (nearest rank) and worst of a figure over chip
 /// instances.
@@ -113,165 +87,29 @@ pub struct AccuracyLoss {
     pub out_of_range_events: u64,
 }
 
-impl AccuracyLoss {
-    /// The figures as Markdown.
-    pub fn to_markdown(&self) -> String {
-        let mut s = format!(
-            "Instance {}: {} steps, position loss vs f64 {:.4} % RMS (worst DOF), {:.4} % max of the range; per DOF RMS {:?} %.\n",
-            self.seed,
-            self.steps,
-            self.position_rms_pct,
-            self.position_max_pct,
-            self.per_dof_rms_pct
-                .iter()
-                .map(|x| (x * 1e4).round() / 1e4)
-                .collect::<Vec<_>>()
-        );
-        if self.dac_clipped_fraction > 0.0 {
-            s += &format!(
-                "Warning: {:.2} % of DAC conversions clipped (conditioned inputs past the DAC range).\n",
-                self.dac_clipped_fraction * 100.0
-            );
+fn measure(board: &mut BoardInstance, path: &ReferencePath, seed: u64) -> Result<AccuracyLoss> {
+    let stats = harness::position_loss(board.implementation(), path)?.stats();
+    let per_dof: Vec<f64> = stats.per_dof.iter().map(|d| d.rms_pct).collect();
+    let counters = board.implementation().counters();
+    let out_of_range_events = {
+        let mut c = counters.total();
+        // Programming clips are a property of the weights, not of the path.
+        if let Some(p) = counters.stages.get("program") {
+            c.clipped -= p.clipped;
+            c.saturations -= p.saturations;
         }
-        s
-    }
-}
-
-/// A path prepared for repeated measurement: its windows and the float
-/// predictor's predictions on them.
-struct PreparedPath {
-    windows: Vec<Window>,
-    reference: Vec<Prediction>,
-    ranges: Vec<f64>,
-}
-
-fn prepare(
-    deployment: &Deployment,
-    samples: &[Vec<f64>],
-    working_range: Option<&[f64]>,
-) -> Result<PreparedPath> {
-    let kind = deployment.kind;
-    let dofs = kind.dofs().len();
-    if samples.len() < crate::predict::WINDOW_LEN + 1 {
-        return Err(Error::invalid(
-            "path",
-            "samples",
-            format!(
-                "{} samples: at least {} are needed for one prediction to compare",
-                samples.len(),
-                crate::predict::WINDOW_LEN + 1
-            ),
-        ));
-    }
-    let predictor = FloatPredictor::new(
-        &deployment.network,
-        deployment.rho.clone(),
-        deployment.period,
-    )?;
-    let mut window = Window::new(kind);
-    let mut windows = Vec::new();
-    let mut reference = Vec::new();
-    let mut lo = vec![f64::INFINITY; dofs];
-    let mut hi = vec![f64::NEG_INFINITY; dofs];
-    for s in samples {
-        window.push(s)?;
-        for (i, &v) in s.iter().enumerate() {
-            lo[i] = lo[i].min(v);
-            hi[i] = hi[i].max(v);
-        }
-        if window.is_full() {
-            let mut p = Prediction::new(dofs);
-            predictor.predict(&window, &mut p)?;
-            windows.push(window.clone());
-            reference.push(p);
-        }
-    }
-    let ranges = match working_range {
-        Some(r) if r.len() == dofs => {
-            if let Some((i, v)) = r
-                .iter()
-                .enumerate()
-                .find(|(_, v)| !(v.is_finite() && **v > 0.0))
-            {
-                return Err(Error::invalid(
-                    "path",
-                    format!("working_range[{i}]"),
-                    format!("{v} is not a positive range"),
-                ));
-            }
-            r.to_vec()
-        }
-        Some(r) => {
-            return Err(Error::invalid(
-                "path",
-                "working_range",
-                format!("{} ranges for {dofs} DOFs", r.len()),
-            ));
-        }
-        None => lo.iter().zip(&hi).map(|(l, h)| h - l).collect(),
+        c.saturations + c.wraps + c.clipped
     };
-    Ok(PreparedPath {
-        windows,
-        reference,
-        ranges,
-    })
-}
-
-fn measure(board: &mut Hosted<EtannBoard>, path: &PreparedPath, seed: u64) -> Result<AccuracyLoss> {
-    board.reset_counters();
-    let dofs = path.ranges.len();
-    let mut sum_sq = vec![0.0; dofs];
-    let mut max_pct = 0.0f64;
-    let mut out = Prediction::new(dofs);
-    for (w, r) in path.windows.iter().zip(&path.reference) {
-        board.predict(w, &mut out)?;
-        for (i, (sq, &range)) in sum_sq.iter_mut().zip(&path.ranges).enumerate() {
-            if range > 0.0 {
-                let pct = (out.position[i] - r.position[i]).abs() / range * 100.0;
-                *sq += pct * pct;
-                max_pct = max_pct.max(pct);
-            }
-        }
-    }
-    let n = path.windows.len() as f64;
-    let per_dof: Vec<f64> = sum_sq.iter().map(|s| (s / n).sqrt()).collect();
-    let pooled = (sum_sq.iter().sum::<f64>() / (n * dofs as f64)).sqrt();
     Ok(AccuracyLoss {
-        position_rms_pooled_pct: pooled,
+        position_rms_pooled_pct: stats.rms_pct,
         seed,
         steps: path.windows.len(),
         position_rms_pct: per_dof.iter().copied().fold(0.0, f64::max),
-        position_max_pct: max_pct,
+        position_max_pct: stats.max_pct,
         per_dof_rms_pct: per_dof,
-        dac_clipped_fraction: board.accelerator().dac_clipped_fraction(),
-        out_of_range_events: {
-            let mut c = board.counters().total();
-            // Programming clips are a property of the weights, not of the path.
-            if let Some(p) = board.counters().stages.get("program") {
-                c.clipped -= p.clipped;
-                c.saturations -= p.saturations;
-            }
-            c.saturations + c.wraps + c.clipped
-        },
+        dac_clipped_fraction: board.dac_clipped_fraction(),
+        out_of_range_events,
     })
-}
-
-fn spec_of(chip: &ChipFile) -> Result<&AnalogArraySpec> {
-    match &chip.part {
-        Part::AnalogArray(s) => Ok(s),
-        _ => Err(Error::Unsupported(format!(
-            "{}: not an analog array chip file",
-            chip.name
-        ))),
-    }
-}
-
-fn board_for(chip: &ChipFile, deployment: &Deployment, seed: u64) -> Result<Hosted<EtannBoard>> {
-    let d = Deployment {
-        seed,
-        ..deployment.clone()
-    };
-    build_board(spec_of(chip)?, chip, None, &d)
 }
 
 /// The accuracy loss of the chip instance of `deployment.seed` on a path.
@@ -281,8 +119,8 @@ pub fn accuracy_loss(
     samples: &[Vec<f64>],
     working_range: Option<&[f64]>,
 ) -> Result<AccuracyLoss> {
-    let path = prepare(deployment, samples, working_range)?;
-    let mut board = board_for(chip, deployment, deployment.seed)?;
+    let path = ReferencePath::new(deployment, samples, working_range)?;
+    let mut board = BoardInstance::new(chip, deployment, deployment.seed)?;
     measure(&mut board, &path, deployment.seed)
 }
 
@@ -340,18 +178,21 @@ pub fn monte_carlo(
             format!("{chips_sampled} instances: between 1 and {MAX_INSTANCES}"),
         ));
     }
-    let path = prepare(deployment, samples, working_range)?;
+    let path = ReferencePath::new(deployment, samples, working_range)?;
     let mut instances = Vec::with_capacity(chips_sampled);
     let mut stages = Vec::new();
     let mut chips_used = 0;
     let mut passes = 0;
     for seed in instance_seeds(deployment.seed, chips_sampled) {
-        let mut board = board_for(chip, deployment, seed)?;
+        let mut board = BoardInstance::new(chip, deployment, seed)?;
         if stages.is_empty() {
             let mut out = Prediction::new(deployment.kind.dofs().len());
-            stages = board.predict(&path.windows[0], &mut out)?.stages;
-            chips_used = board.accelerator().mapping().chips;
-            passes = board.accelerator().mapping().phases;
+            stages = board
+                .implementation()
+                .predict(&path.windows[0], &mut out)?
+                .stages;
+            chips_used = board.chips_used();
+            passes = board.passes_per_step();
         }
         instances.push(measure(&mut board, &path, seed)?);
     }
@@ -378,46 +219,6 @@ pub fn monte_carlo(
             .fold(0.0, f64::max),
         instances,
     })
-}
-
-impl MonteCarloReport {
-    /// The report as Markdown.
-    pub fn to_markdown(&self) -> String {
-        let mut s = format!(
-            "## {}: accuracy loss over {} emulated chip instances ({})\n\n",
-            self.chip,
-            self.chips_sampled,
-            self.kind.name()
-        );
-        s += &format!(
-            "{} chip(s), {} array settles per step, {:.1} us per step.\n\n",
-            self.chips_used,
-            self.passes_per_step,
-            self.step_seconds * 1e6
-        );
-        s += "| position loss vs f64, % of range | mean | p95 | worst |\n|---|---|---|---|\n";
-        for (name, sp) in [
-            ("RMS (worst DOF)", &self.position_rms_pct),
-            ("RMS (pooled over DOFs)", &self.position_rms_pooled_pct),
-            ("max", &self.position_max_pct),
-        ] {
-            s += &format!(
-                "| {name} | {:.4} | {:.4} | {:.4} |\n",
-                sp.mean, sp.p95, sp.worst
-            );
-        }
-        if self.dac_clipped_fraction > 0.0 {
-            s += &format!(
-                "\nWarning: up to {:.2} % of DAC conversions clipped.\n",
-                self.dac_clipped_fraction * 100.0
-            );
-        }
-        s += "\n| stage | unit | seconds |\n|---|---|---|\n";
-        for st in &self.stages {
-            s += &format!("| {} | {} | {:.3e} |\n", st.name, st.unit, st.seconds);
-        }
-        s
-    }
 }
 
 /// Accuracy loss at one age.
@@ -447,14 +248,13 @@ pub struct DriftReport {
     pub reprogramming_interval_years: Option<f64>,
 }
 
-fn losses_at(boards: &mut [Hosted<EtannBoard>], path: &PreparedPath, age: f64) -> Result<Vec<f64>> {
+fn losses_at(boards: &mut [BoardInstance], path: &ReferencePath, age: f64) -> Result<Vec<f64>> {
     boards
         .iter_mut()
         .map(|b| {
-            let inst = b.accelerator_mut().instance_mut();
-            inst.set_age(age);
-            inst.reset_noise();
-            let seed = inst.seed();
+            b.set_age(age);
+            b.reset_noise();
+            let seed = b.seed();
             measure(b, path, seed).map(|a| a.position_rms_pct)
         })
         .collect()
@@ -495,11 +295,11 @@ pub fn drift_study(
             format!("{a} years is not an age"),
         ));
     }
-    let spec = spec_of(chip)?;
-    let path = prepare(deployment, samples, working_range)?;
+    let spec = analog_spec(chip)?;
+    let path = ReferencePath::new(deployment, samples, working_range)?;
     let mut boards = instance_seeds(deployment.seed, chips_sampled)
         .into_iter()
-        .map(|s| board_for(chip, deployment, s))
+        .map(|s| BoardInstance::new(chip, deployment, s))
         .collect::<Result<Vec<_>>>()?;
     let mut points = Vec::new();
     for &age in ages_years {
@@ -549,57 +349,11 @@ pub fn drift_study(
     Ok(DriftReport {
         chip: chip.name.clone(),
         chips_sampled,
-        model: format!(
-            "{:?}: weights shrink by {} and shift randomly by sigma {} of full scale per {}year",
-            spec.drift.law,
-            spec.drift.decay_per_year,
-            spec.drift.random_sigma_per_year,
-            if spec.drift.law == super::DriftLaw::SquareRoot {
-                "sqrt "
-            } else {
-                ""
-            }
-        ),
+        model: drift_model(spec),
         points,
         budget_pct,
         reprogramming_interval_years: interval,
     })
-}
-
-impl DriftReport {
-    /// The report as Markdown.
-    pub fn to_markdown(&self) -> String {
-        let mut s = format!(
-            "## {}: weight drift over {} chip instances\n\nModel (assumed): {}.\n\n| age (years) | mean RMS loss % | p95 | worst |\n|---|---|---|---|\n",
-            self.chip, self.chips_sampled, self.model
-        );
-        for p in &self.points {
-            s += &format!(
-                "| {} | {:.4} | {:.4} | {:.4} |\n",
-                p.age_years,
-                p.position_rms_pct.mean,
-                p.position_rms_pct.p95,
-                p.position_rms_pct.worst
-            );
-        }
-        s += &match self.reprogramming_interval_years {
-            Some(0.0) => format!(
-                "\nAlready over the {:.3} % budget when freshly programmed.\n",
-                self.budget_pct
-            ),
-            Some(a) => format!(
-                "\nReprogram every {:.3} years ({:.1} days): the worst instance's RMS loss first exceeds {:.3} % then.\n",
-                a,
-                a * 365.25,
-                self.budget_pct
-            ),
-            None => format!(
-                "\nThe worst instance stays within {:.3} % for 100 years.\n",
-                self.budget_pct
-            ),
-        };
-        s
-    }
 }
 
 /// How to retrain with the chip in the loop.
@@ -662,39 +416,8 @@ pub struct RetrainReport {
     pub endurance_used_pct: f64,
 }
 
-impl RetrainReport {
-    /// The report as Markdown.
-    pub fn to_markdown(&self) -> String {
-        let s = &self.settings;
-        let mut m = format!(
-            "## {}: chip-in-the-loop retraining\n\nTuned through {} instances for {} epochs (batch {}, learning rate {}, {} re-programmings per chip, {:.1} % of the write endurance); measured on {} other instances. The f64 network's RMS training error is {:.5}.\n\n| held-out instances | training RMS mean | p95 | worst | path RMS loss % mean | p95 | worst |\n|---|---|---|---|---|---|---|\n",
-            self.chip,
-            s.tuning_chips,
-            s.epochs,
-            s.batch,
-            s.learning_rate,
-            self.reprogrammings,
-            self.endurance_used_pct,
-            s.held_out_chips,
-            self.float_training_rms
-        );
-        for (name, h) in [("before", &self.before), ("after", &self.after)] {
-            m += &format!(
-                "| {name} | {:.5} | {:.5} | {:.5} | {:.4} | {:.4} | {:.4} |\n",
-                h.training_rms.mean,
-                h.training_rms.p95,
-                h.training_rms.worst,
-                h.path_rms_pct.mean,
-                h.path_rms_pct.p95,
-                h.path_rms_pct.worst
-            );
-        }
-        m
-    }
-}
-
 /// RMS error of every module of `instance` against the training targets.
-fn training_rms(instance: &mut ChipInstance, set: &TrainingSet) -> f64 {
+fn training_rms(instance: &mut dyn ChipInLoop, set: &TrainingSet) -> f64 {
     let mut sum = 0.0;
     let mut n = 0;
     for m in 0..instance.modules() {
@@ -711,19 +434,18 @@ fn held_out(
     chip: &ChipFile,
     deployment: &Deployment,
     network: &Network,
-    path: &PreparedPath,
+    path: &ReferencePath,
     seeds: &[u64],
     set: &TrainingSet,
 ) -> Result<HeldOut> {
     let mut train = Vec::new();
     let mut path_loss = Vec::new();
     for &seed in seeds {
-        let mut board = board_for(chip, deployment, seed)?;
-        board.accelerator_mut().instance_mut().program(network)?;
+        let mut board = BoardInstance::new(chip, deployment, seed)?;
+        board.program(network)?;
         path_loss.push(measure(&mut board, path, seed)?.position_rms_pct);
-        let inst = board.accelerator_mut().instance_mut();
-        inst.reset_noise();
-        train.push(training_rms(inst, set));
+        board.reset_noise();
+        train.push(training_rms(&mut board, set));
     }
     Ok(HeldOut {
         training_rms: Spread::of(&train),
@@ -762,11 +484,10 @@ pub fn retrain(
     if !(settings.learning_rate.is_finite() && settings.learning_rate > 0.0) {
         return bad("learning_rate", "must be a positive number");
     }
-    let spec = spec_of(chip)?;
+    let spec = analog_spec(chip)?;
     let set = TrainingSet::paper();
-    let path = prepare(deployment, samples, working_range)?;
+    let path = ReferencePath::new(deployment, samples, working_range)?;
     let modules = deployment.kind.modules();
-    let mapping = plan(&deployment.network.shape(), modules, spec, chip.parts)?;
     let seeds = instance_seeds(
         deployment.seed,
         settings.tuning_chips + settings.held_out_chips,
@@ -779,7 +500,7 @@ pub fn retrain(
     let mut net = original.clone();
     let mut chips = tune_seeds
         .iter()
-        .map(|&s| ChipInstance::new(spec, &net, &mapping, s))
+        .map(|&s| BareInstance::new(spec, chip, &net, modules, s))
         .collect::<Result<Vec<_>>>()?;
     let mut rng = SplitMix64::new(settings.seed);
     let mut order: Vec<usize> = (0..set.len()).collect();
@@ -904,72 +625,16 @@ pub struct ErrorBudget {
     pub effects: Vec<(String, f64, f64)>,
 }
 
-impl ErrorBudget {
-    /// The budget as Markdown.
-    pub fn to_markdown(&self) -> String {
-        let mut s = format!(
-            "## {}: network output error by effect (alone)\n\n| effect | RMS | max |\n|---|---|---|\n",
-            self.chip
-        );
-        for (name, rms, max) in &self.effects {
-            s += &format!("| {name} | {rms:.5} | {max:.5} |\n");
-        }
-        s
-    }
-}
-
 /// The output error each effect of the chip file causes when it is the only
 /// one on (the others ideal: 52-bit weights and converters, no noise, no
 /// mismatch), then all together, for the instance of `deployment.seed`.
 pub fn error_budget(chip: &ChipFile, deployment: &Deployment) -> Result<ErrorBudget> {
-    let spec = spec_of(chip)?;
-    let mut ideal = spec.clone();
-    ideal.weight_bits = 52;
-    ideal.programming_error_sigma_lsb = 0.0;
-    ideal.read_noise_sigma_lsb = 0.0;
-    ideal.neuron_gain_sigma = 0.0;
-    ideal.neuron_offset_sigma = 0.0;
-    ideal.dac.bits = 52;
-    ideal.adc.bits = 52;
-    // Programming error and read noise are in LSBs of the real grid.
-    let with = |f: &dyn Fn(&mut AnalogArraySpec)| {
-        let mut s = ideal.clone();
-        f(&mut s);
-        s
-    };
-    // Programming error and read noise are given in LSBs of the real grid.
-    let lsb_ratio = spec.weight_lsb() / ideal.weight_lsb();
-    let cases: Vec<(&str, AnalogArraySpec)> = vec![
-        (
-            "weight quantisation",
-            with(&|s| s.weight_bits = spec.weight_bits),
-        ),
-        (
-            "programming error",
-            with(&|s| s.programming_error_sigma_lsb = spec.programming_error_sigma_lsb * lsb_ratio),
-        ),
-        (
-            "read noise",
-            with(&|s| s.read_noise_sigma_lsb = spec.read_noise_sigma_lsb * lsb_ratio),
-        ),
-        (
-            "neuron gain",
-            with(&|s| s.neuron_gain_sigma = spec.neuron_gain_sigma),
-        ),
-        (
-            "neuron offset",
-            with(&|s| s.neuron_offset_sigma = spec.neuron_offset_sigma),
-        ),
-        ("dac", with(&|s| s.dac.bits = spec.dac.bits)),
-        ("adc", with(&|s| s.adc.bits = spec.adc.bits)),
-        ("all", spec.clone()),
-    ];
+    let spec = analog_spec(chip)?;
     let set = TrainingSet::paper();
     let modules = deployment.kind.modules();
     let mut effects = Vec::new();
-    for (name, s) in cases {
-        let mapping = plan(&deployment.network.shape(), modules, &s, chip.parts)?;
-        let mut inst = ChipInstance::new(&s, &deployment.network, &mapping, deployment.seed)?;
+    for (name, s) in effects_alone(spec) {
+        let mut inst = BareInstance::new(&s, chip, &deployment.network, modules, deployment.seed)?;
         let (mut sq, mut max, mut n) = (0.0f64, 0.0f64, 0usize);
         for m in 0..modules {
             for p in &set.patterns {
@@ -1007,47 +672,24 @@ pub struct LatencyReport {
     pub step_seconds: f64,
 }
 
-impl LatencyReport {
-    /// The report as Markdown.
-    pub fn to_markdown(&self) -> String {
-        let mut s = format!(
-            "## {}: one {} step\n\n{}.\n\n| stage | unit | cycles | seconds |\n|---|---|---|---|\n",
-            self.chip,
-            self.kind.name(),
-            self.mapping
-        );
-        for st in &self.stages {
-            s += &format!(
-                "| {} | {} | {} | {:.3e} |\n",
-                st.name, st.unit, st.cycles, st.seconds
-            );
-        }
-        s += &format!(
-            "| total | | | {:.3e} ({:.1} us) |\n",
-            self.step_seconds,
-            self.step_seconds * 1e6
-        );
-        s
-    }
-}
-
 /// The modelled cost of one step of `deployment` on `chip` (from the chip
 /// file, not measured on this machine).
 pub fn step_latency(chip: &ChipFile, deployment: &Deployment) -> Result<LatencyReport> {
-    let mut board = board_for(chip, deployment, deployment.seed)?;
+    let mut board = BoardInstance::new(chip, deployment, deployment.seed)?;
     let kind = deployment.kind;
     let mut window = Window::new(kind);
-    for s in modulated_circle(kind, crate::predict::WINDOW_LEN, deployment.period) {
+    for s in modulated_circle_path(kind, crate::predict::WINDOW_LEN, deployment.period) {
         window.push(&s)?;
     }
-    let cost = board.predict(&window, &mut Prediction::new(kind.dofs().len()))?;
-    let mapping = board.accelerator().mapping();
+    let cost = board
+        .implementation()
+        .predict(&window, &mut Prediction::new(kind.dofs().len()))?;
     Ok(LatencyReport {
         chip: chip.name.clone(),
         kind,
-        chips_used: mapping.chips,
-        passes_per_step: mapping.phases,
-        mapping: mapping.summary(),
+        chips_used: board.chips_used(),
+        passes_per_step: board.passes_per_step(),
+        mapping: board.mapping_summary(),
         step_seconds: cost.seconds(),
         stages: cost.stages,
     })

@@ -7,6 +7,10 @@ use serde_json::Value;
 use crate::hardware::chip_file::ChipFile;
 use crate::{Error, Result};
 
+/// What errors about the swept field and its range name as their source
+/// (the command line maps it back to its flag).
+pub const SWEEP_PARAMETER: &str = "sweep parameter";
+
 /// `FROM..TO[:STEP]`, inclusive of `TO` when the steps land on it; a step
 /// `xF` (or `*F`) multiplies by `F` instead (`entries=64..1024:x2`).
 #[derive(Clone, Debug, PartialEq)]
@@ -25,7 +29,7 @@ pub const MAX_POINTS: usize = 10_000;
 impl SweepRange {
     /// Parses `NAME=FROM..TO[:STEP]` (step 1 by default; `:xF` for a factor).
     pub fn parse(spec: &str) -> Result<SweepRange> {
-        let bad = |m: String| Error::invalid("--param", spec, m);
+        let bad = |m: String| Error::invalid(SWEEP_PARAMETER, spec, m);
         let (name, range) = spec
             .split_once('=')
             .ok_or_else(|| bad("expected NAME=FROM..TO[:STEP]".into()))?;
@@ -214,7 +218,7 @@ pub fn resolve_field(chip: &ChipFile, name: &str) -> Result<String> {
     let fields = sweepable_fields(chip)?;
     if name.is_empty() {
         return Err(Error::invalid(
-            "--param",
+            SWEEP_PARAMETER,
             name,
             format!(
                 "no field named; fields of {}: {}",
@@ -234,7 +238,7 @@ pub fn resolve_field(chip: &ChipFile, name: &str) -> Result<String> {
     match matches.as_slice() {
         [one] => Ok((*one).clone()),
         [] => Err(Error::invalid(
-            "--param",
+            SWEEP_PARAMETER,
             name,
             format!(
                 "no numeric field of that name in {}; fields: {}",
@@ -243,7 +247,7 @@ pub fn resolve_field(chip: &ChipFile, name: &str) -> Result<String> {
             ),
         )),
         many => Err(Error::invalid(
-            "--param",
+            SWEEP_PARAMETER,
             name,
             format!(
                 "ambiguous; say which: {}",
@@ -265,7 +269,7 @@ fn number_like(old: Option<&Value>, value: f64, integer: bool, path: &str) -> Re
     let integer = integer || (was_whole && value.fract() == 0.0);
     if was_whole && !integer {
         return Err(Error::invalid(
-            "--param",
+            SWEEP_PARAMETER,
             path,
             format!("{value}: this field takes whole numbers"),
         ));
@@ -274,7 +278,7 @@ fn number_like(old: Option<&Value>, value: f64, integer: bool, path: &str) -> Re
     // saturate in silence.
     if integer && value.abs() > 9_007_199_254_740_992.0 {
         return Err(Error::invalid(
-            "--param",
+            SWEEP_PARAMETER,
             path,
             format!("{value}: too large for a whole-number field"),
         ));
@@ -299,7 +303,7 @@ fn slot_mut<'a>(v: &'a mut Value, raw: &[Step], path: &str) -> Result<&'a mut Va
             Step::Key(k) => slot.get_mut(k.as_str()),
             Step::Index(i) => slot.get_mut(*i),
         }
-        .ok_or_else(|| Error::invalid("--param", path, "no such field"))?;
+        .ok_or_else(|| Error::invalid(SWEEP_PARAMETER, path, "no such field"))?;
     }
     Ok(slot)
 }
@@ -317,7 +321,7 @@ pub fn with_value(
     let field = sweepable_fields(chip)?
         .into_iter()
         .find(|f| f.path == path)
-        .ok_or_else(|| Error::invalid("--param", path, "no such numeric field"))?;
+        .ok_or_else(|| Error::invalid(SWEEP_PARAMETER, path, "no such numeric field"))?;
     let base = serde_json::to_value(chip).map_err(|e| Error::Unsupported(e.to_string()))?;
     let mut candidates = Vec::new();
     match field.slot {
@@ -359,7 +363,7 @@ pub fn with_value(
         }
     }
     Err(Error::invalid(
-        "--param",
+        SWEEP_PARAMETER,
         path,
         format!(
             "{value}: {}",
@@ -396,6 +400,34 @@ mod tests {
             "x=1..8:xq",
         ] {
             assert!(SweepRange::parse(bad).is_err(), "{bad}");
+        }
+    }
+
+    /// Units and cost direction by name, written out by hand from what
+    /// each field is (the chip-file schema in `docs/`); a wrong row, or a
+    /// unit looked up by "any" instead of "first", fails here.
+    #[test]
+    fn field_kinds_give_units_and_cost_direction() {
+        for (path, unit, cheaper) in [
+            ("dsp.word_bits", "bits", false),
+            ("digital.weight_bits", "bits", false),
+            ("dsp.cycle_ns", "ns", true),
+            ("host.clock_hz", "Hz", false),
+            ("analog.layer_time_s", "s", true),
+            ("dsp.cycles.mac_first", "cycles", true),
+            ("dsp.float_cycles", "cycles", true),
+            ("analog.programming_error_sigma_lsb", "LSB", true),
+            ("analog.read_noise_sigma_lsb", "LSB", true),
+            ("analog.drift.decay_per_year", "per year", true),
+            ("analog.drift.random_sigma_per_year", "per year", true),
+            ("dsp.sigmoid.entries", "table entries", false),
+            ("dsp.memory.data_words", "words", false),
+            ("analog.neuron_gain_sigma", "as in the chip file", true),
+            ("dsp.product_shifts[1]", "as in the chip file", false),
+            ("dsp.sigmoid.range", "as in the chip file", false),
+        ] {
+            assert_eq!(field_unit(path), unit, "{path}");
+            assert_eq!(larger_is_cheaper(path), cheaper, "{path}");
         }
     }
 }
@@ -450,20 +482,96 @@ pub struct Sweep {
     pub cheapest_within_budget: Option<f64>,
 }
 
-/// Whether a larger value of the field is the cheaper setting: times, cycle
-/// counts and error magnitudes (a slower clock or a noisier part is the
-/// cheaper one); for everything else (bits, table entries, clock rates,
-/// parts) the smaller value is.
-pub fn larger_is_cheaper(path: &str) -> bool {
+/// How a field's name is matched by a [`FIELD_KINDS`] row.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NameMatch {
+    /// The leaf name ends with this.
+    EndsWith(&'static str),
+    /// The leaf name contains this.
+    Contains(&'static str),
+    /// The leaf name is this.
+    Is(&'static str),
+}
+
+impl NameMatch {
+    fn matches(self, leaf: &str) -> bool {
+        match self {
+            NameMatch::EndsWith(s) => leaf.ends_with(s),
+            NameMatch::Contains(s) => leaf.contains(s),
+            NameMatch::Is(s) => leaf == s,
+        }
+    }
+}
+
+/// What a chip-file field's name says about it: its unit (the first row
+/// whose name matches and that gives one) and whether a larger value is the
+/// cheaper setting (any matching row that says so).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FieldKind {
+    /// The name this row matches.
+    pub name: NameMatch,
+    /// The unit of such a field, if this row gives it.
+    pub unit: Option<&'static str>,
+    /// Whether a larger value of such a field is cheaper.
+    pub larger_is_cheaper: bool,
+}
+
+const fn kind(name: NameMatch, unit: Option<&'static str>, larger_is_cheaper: bool) -> FieldKind {
+    FieldKind {
+        name,
+        unit,
+        larger_is_cheaper,
+    }
+}
+
+/// The one table of field-name suffixes: units, and which fields are
+/// cheaper when larger (times, cycle counts and error magnitudes: a slower
+/// clock or a noisier part is the cheaper one; for everything else - bits,
+/// table entries, clock rates, parts - the smaller value is).
+pub const FIELD_KINDS: &[FieldKind] = {
+    use NameMatch::{Contains, EndsWith, Is};
+    &[
+        kind(EndsWith("bits"), Some("bits"), false),
+        kind(EndsWith("_log2"), Some("bits"), false),
+        kind(EndsWith("_ns"), Some("ns"), true),
+        kind(EndsWith("_hz"), Some("Hz"), false),
+        kind(EndsWith("_s"), Some("s"), true),
+        kind(Contains("cycles"), Some("cycles"), true),
+        kind(EndsWith("_lsb"), Some("LSB"), false),
+        kind(EndsWith("_per_year"), Some("per year"), false),
+        kind(Is("entries"), Some("table entries"), false),
+        kind(EndsWith("words"), Some("words"), false),
+        kind(Contains("sigma"), None, true),
+        kind(Contains("noise"), None, true),
+        kind(Contains("error"), None, true),
+        kind(Contains("decay"), None, true),
+    ]
+};
+
+/// The leaf of a field path (`dsp.cycles.mac_first` -> `mac_first`,
+/// `product_shifts[1]` -> `product_shifts`).
+fn leaf(path: &str) -> &str {
     let leaf = path.rsplit('.').next().unwrap_or(path);
-    let leaf = leaf.split('[').next().unwrap_or(leaf);
-    leaf.ends_with("_ns")
-        || leaf.ends_with("_s")
-        || leaf.contains("cycles")
-        || leaf.contains("sigma")
-        || leaf.contains("noise")
-        || leaf.contains("error")
-        || leaf.contains("decay")
+    leaf.split('[').next().unwrap_or(leaf)
+}
+
+/// Whether a larger value of the field is the cheaper setting, by
+/// [`FIELD_KINDS`].
+pub fn larger_is_cheaper(path: &str) -> bool {
+    let leaf = leaf(path);
+    FIELD_KINDS
+        .iter()
+        .any(|k| k.larger_is_cheaper && k.name.matches(leaf))
+}
+
+/// The unit of a chip-file field, by [`FIELD_KINDS`] (`weight_bits` ->
+/// bits; "as in the chip file" when no row gives one).
+pub fn field_unit(path: &str) -> &'static str {
+    let leaf = leaf(path);
+    FIELD_KINDS
+        .iter()
+        .find_map(|k| k.unit.filter(|_| k.name.matches(leaf)))
+        .unwrap_or("as in the chip file")
 }
 
 /// Runs `base` with the harness configuration `config` (its chip lists are
@@ -478,7 +586,7 @@ pub fn run_sweep(
     base: &crate::hardware::chip_file::LoadedChip,
     range: &SweepRange,
     budget_pct: Option<f64>,
-    config: &super::HarnessConfig,
+    config: &crate::harness::HarnessConfig,
     mut progress: impl FnMut(usize),
 ) -> Result<Sweep> {
     if let Some(b) = budget_pct
@@ -486,7 +594,7 @@ pub fn run_sweep(
     {
         return Err(Error::invalid(
             "sweep",
-            "--budget",
+            "budget_pct",
             format!("{b}: an accuracy budget is a percentage >= 0"),
         ));
     }
@@ -500,7 +608,7 @@ pub fn run_sweep(
     let mut points = Vec::with_capacity(range.values.len());
     let mut latency_budget_seconds = None;
     for (k, (&value, chip)) in range.values.iter().zip(variants).enumerate() {
-        let cfg = super::HarnessConfig {
+        let cfg = crate::harness::HarnessConfig {
             chips: vec![],
             loaded_chips: vec![crate::hardware::chip_file::LoadedChip {
                 path: base.path.clone(),
@@ -509,7 +617,7 @@ pub fn run_sweep(
             include_cubic_references: false,
             ..config.clone()
         };
-        let report = super::run(&cfg)?;
+        let report = crate::harness::run(&cfg)?;
         let point = match (report.implementations.get(1), report.failures.first()) {
             (Some(r), _) => {
                 let t = r.counters.total();
@@ -590,48 +698,5 @@ fn failed(value: f64, error: String) -> SweepPoint {
         clipped: 0,
         fits: false,
         error: Some(error),
-    }
-}
-
-impl Sweep {
-    /// A Markdown table.
-    pub fn to_markdown(&self) -> String {
-        use std::fmt::Write as _;
-        let mut s = format!(
-            "# Sweep of {} over `{}`\n\n| {} | loss pos RMS % | loss pos max % | loss vel RMS % | latency us | parts | overflows | clipped | fits | note |\n|---:|---:|---:|---:|---:|---:|---:|---:|---|---|\n",
-            self.chip, self.parameter, self.parameter
-        );
-        for p in &self.points {
-            let _ = writeln!(
-                s,
-                "| {} | {:.3e} | {:.3e} | {:.3e} | {:.2} | {} | {} | {} | {} | {} |",
-                p.value,
-                p.position_rms_pct,
-                p.position_max_pct,
-                p.velocity_rms_pct,
-                p.latency_seconds * 1e6,
-                p.parts,
-                p.overflows,
-                p.clipped,
-                if p.fits { "yes" } else { "no" },
-                p.error.as_deref().unwrap_or("")
-            );
-        }
-        if let Some(b) = self.budget_pct {
-            let _ = writeln!(
-                s,
-                "\nBudget: position RMS loss at most {b} % of the working range, within the latency budget. Cheapest setting ({} value) from which every more expensive value also meets it: {}.",
-                if self.larger_is_cheaper {
-                    "largest"
-                } else {
-                    "smallest"
-                },
-                self.cheapest_within_budget.map_or(
-                    "none of the values meets it".to_string(),
-                    |v| format!("`{} = {v}`", self.parameter)
-                )
-            );
-        }
-        s
     }
 }

@@ -1,0 +1,239 @@
+//! The analog model as the studies above the harness drive it, and nothing
+//! more: a whole board of one chip instance ([`BoardInstance`]: an
+//! [`Implementation`] with its own seed, age, read noise and programming),
+//! the bare chips of one instance without board or host ([`BareInstance`],
+//! for chip-in-the-loop training and the error budget), the forward pass
+//! both share ([`ChipInLoop`]), and the part's effects one at a time
+//! ([`effects_alone`]). Measuring and rendering live in `studies` and
+//! `render`.
+
+use super::AnalogArraySpec;
+use super::board::{EtannBoard, build_board};
+use super::circuit::ChipInstance;
+use super::mapping::plan;
+use crate::hardware::Implementation;
+use crate::hardware::chip_file::{ChipFile, Part};
+use crate::hardware::host::Hosted;
+use crate::hardware::planner::Deployment;
+use crate::net::Network;
+use crate::{Error, Result};
+
+/// The analog array description of `chip`, or an error if it is another
+/// kind of part.
+pub fn analog_spec(chip: &ChipFile) -> Result<&AnalogArraySpec> {
+    match &chip.part {
+        Part::AnalogArray(s) => Ok(s),
+        _ => Err(Error::Unsupported(format!(
+            "{}: not an analog array chip file",
+            chip.name
+        ))),
+    }
+}
+
+/// The chips of one instance run module by module on conditioned inputs
+/// (DAC, every layer, ADC), as chip-in-the-loop training sees them.
+pub trait ChipInLoop {
+    /// Conditioning modules programmed.
+    fn modules(&self) -> usize;
+    /// One module's network output (network units) on one conditioned
+    /// input triplet; with `trace`, each layer's activations in network
+    /// units (hidden ones read through the ADC).
+    fn forward(
+        &mut self,
+        module: usize,
+        inputs: [f64; 3],
+        trace: Option<&mut Vec<Vec<f64>>>,
+    ) -> f64;
+    /// Programs `network` into the chips (the instance's own programming
+    /// errors apply).
+    fn program(&mut self, network: &Network) -> Result<()>;
+}
+
+/// A whole emulated board (host conditioning, DACs, chips, ADCs) of the
+/// chip instance drawn from its own seed.
+pub struct BoardInstance {
+    board: Hosted<EtannBoard>,
+}
+
+impl BoardInstance {
+    /// The board of `chip` for `deployment`, its instance drawn from `seed`
+    /// (not `deployment.seed`).
+    pub fn new(chip: &ChipFile, deployment: &Deployment, seed: u64) -> Result<Self> {
+        let d = Deployment {
+            seed,
+            ..deployment.clone()
+        };
+        Ok(BoardInstance {
+            board: build_board(analog_spec(chip)?, chip, None, &d)?,
+        })
+    }
+
+    /// The board as an implementation the harness can run.
+    pub fn implementation(&mut self) -> &mut dyn Implementation {
+        &mut self.board
+    }
+
+    /// The instance's seed.
+    pub fn seed(&self) -> u64 {
+        self.board.accelerator().instance().seed()
+    }
+
+    /// Chips one deployment uses.
+    pub fn chips_used(&self) -> usize {
+        self.board.accelerator().mapping().chips
+    }
+
+    /// Array settles per step.
+    pub fn passes_per_step(&self) -> usize {
+        self.board.accelerator().mapping().phases
+    }
+
+    /// The placement of the networks, in one line.
+    pub fn mapping_summary(&self) -> String {
+        self.board.accelerator().mapping().summary()
+    }
+
+    /// The fraction of DAC conversions clipped since the counters were last
+    /// reset.
+    pub fn dac_clipped_fraction(&self) -> f64 {
+        self.board.accelerator().dac_clipped_fraction()
+    }
+
+    /// Sets the time since programming (years): the weights drift to it.
+    pub fn set_age(&mut self, age_years: f64) {
+        self.board
+            .accelerator_mut()
+            .instance_mut()
+            .set_age(age_years);
+    }
+
+    /// Restarts the read noise from the instance's seed, so that a repeated
+    /// run draws the same noise.
+    pub fn reset_noise(&mut self) {
+        self.board.accelerator_mut().instance_mut().reset_noise();
+    }
+}
+
+impl ChipInLoop for BoardInstance {
+    fn modules(&self) -> usize {
+        self.board.accelerator().instance().modules()
+    }
+
+    fn forward(
+        &mut self,
+        module: usize,
+        inputs: [f64; 3],
+        trace: Option<&mut Vec<Vec<f64>>>,
+    ) -> f64 {
+        self.board
+            .accelerator_mut()
+            .instance_mut()
+            .forward(module, inputs, trace)
+    }
+
+    fn program(&mut self, network: &Network) -> Result<()> {
+        self.board.accelerator_mut().instance_mut().program(network)
+    }
+}
+
+/// The chips of one instance of `spec`, without board or host.
+pub struct BareInstance {
+    chips: ChipInstance,
+}
+
+impl BareInstance {
+    /// `network` placed for `modules` modules on chips of `spec` (at most
+    /// `chip`'s parts) and programmed into the instance of `seed`.
+    pub fn new(
+        spec: &AnalogArraySpec,
+        chip: &ChipFile,
+        network: &Network,
+        modules: usize,
+        seed: u64,
+    ) -> Result<Self> {
+        let mapping = plan(&network.shape(), modules, spec, chip.parts)?;
+        Ok(BareInstance {
+            chips: ChipInstance::new(spec, network, &mapping, seed)?,
+        })
+    }
+}
+
+impl ChipInLoop for BareInstance {
+    fn modules(&self) -> usize {
+        self.chips.modules()
+    }
+
+    fn forward(
+        &mut self,
+        module: usize,
+        inputs: [f64; 3],
+        trace: Option<&mut Vec<Vec<f64>>>,
+    ) -> f64 {
+        self.chips.forward(module, inputs, trace)
+    }
+
+    fn program(&mut self, network: &Network) -> Result<()> {
+        self.chips.program(network)
+    }
+}
+
+/// Each non-ideal effect of `spec` alone, the others ideal (52-bit weights
+/// and converters, no noise, no mismatch), then `all` of them (the spec
+/// itself): `(effect, spec)` in that order.
+pub fn effects_alone(spec: &AnalogArraySpec) -> Vec<(&'static str, AnalogArraySpec)> {
+    let mut ideal = spec.clone();
+    ideal.weight_bits = 52;
+    ideal.programming_error_sigma_lsb = 0.0;
+    ideal.read_noise_sigma_lsb = 0.0;
+    ideal.neuron_gain_sigma = 0.0;
+    ideal.neuron_offset_sigma = 0.0;
+    ideal.dac.bits = 52;
+    ideal.adc.bits = 52;
+    let with = |f: &dyn Fn(&mut AnalogArraySpec)| {
+        let mut s = ideal.clone();
+        f(&mut s);
+        s
+    };
+    // Programming error and read noise are given in LSBs of the real grid.
+    let lsb_ratio = spec.weight_lsb() / ideal.weight_lsb();
+    vec![
+        (
+            "weight quantisation",
+            with(&|s| s.weight_bits = spec.weight_bits),
+        ),
+        (
+            "programming error",
+            with(&|s| s.programming_error_sigma_lsb = spec.programming_error_sigma_lsb * lsb_ratio),
+        ),
+        (
+            "read noise",
+            with(&|s| s.read_noise_sigma_lsb = spec.read_noise_sigma_lsb * lsb_ratio),
+        ),
+        (
+            "neuron gain",
+            with(&|s| s.neuron_gain_sigma = spec.neuron_gain_sigma),
+        ),
+        (
+            "neuron offset",
+            with(&|s| s.neuron_offset_sigma = spec.neuron_offset_sigma),
+        ),
+        ("dac", with(&|s| s.dac.bits = spec.dac.bits)),
+        ("adc", with(&|s| s.adc.bits = spec.adc.bits)),
+        ("all", spec.clone()),
+    ]
+}
+
+/// The drift model of `spec`, in words.
+pub fn drift_model(spec: &AnalogArraySpec) -> String {
+    format!(
+        "{:?}: weights shrink by {} and shift randomly by sigma {} of full scale per {}year",
+        spec.drift.law,
+        spec.drift.decay_per_year,
+        spec.drift.random_sigma_per_year,
+        if spec.drift.law == super::DriftLaw::SquareRoot {
+            "sqrt "
+        } else {
+            ""
+        }
+    )
+}

@@ -1,0 +1,3 @@
+//! Text renderers: what the library's results look like as Markdown.
+
+pub mod studies;
