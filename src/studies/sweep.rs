@@ -414,7 +414,10 @@ mod tests {
             ("dsp.cycle_ns", "ns", true),
             ("host.clock_hz", "Hz", false),
             ("analog.layer_time_s", "s", true),
-            ("dsp.cycles.mac_first", "cycles", true),
+            ("dsp.cycles_per_mac", "cycles", true),
+            // Only the leaf is matched: a field under `cycles` is not
+            // recognised by its parent's name.
+            ("dsp.cycles.mac_first", "as in the chip file", false),
             ("dsp.float_cycles", "cycles", true),
             ("analog.programming_error_sigma_lsb", "LSB", true),
             ("analog.read_noise_sigma_lsb", "LSB", true),
