@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use anticipator::app::train::train_paper_network;
+use anticipator::net::train_paper_network;
 use anticipator::net::{
     DEFAULT_MODEL_JSON, ModelFile, Network, TrainConfig, Trainer, TrainingSet, default_model,
 };

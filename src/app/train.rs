@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::net::{EpochStats, ModelFile, TrainConfig, Trainer, TrainingInfo, TrainingSet};
+use crate::net::{EpochStats, ModelFile, TrainConfig, TrainingSet, train_paper_network};
 use crate::{Error, Result};
 
 /// What `train` was asked to do.
@@ -39,29 +39,6 @@ pub struct TrainSummary {
     pub model_path: Option<PathBuf>,
     /// The model itself.
     pub model: ModelFile,
-}
-
-/// Trains the paper's network; `progress` is called after every epoch.
-pub fn train_paper_network(
-    config: &TrainConfig,
-    progress: impl FnMut(&EpochStats),
-) -> Result<(ModelFile, crate::net::TrainOutcome)> {
-    let set = TrainingSet::paper();
-    let trainer = Trainer::new(config.clone())?;
-    let outcome = trainer.run(&set, progress);
-    let info = TrainingInfo {
-        seed: config.seed,
-        epochs: outcome.epochs as u64,
-        max_error: outcome.max_error,
-        rms_error: outcome.rms_error,
-        learning_rate: Some(config.learning_rate),
-        target_error: Some(config.target_error),
-        init_scale: Some(config.init_scale),
-        patterns: Some(set.len() as u64),
-        generator: Some("splitmix64".into()),
-    };
-    let file = ModelFile::new(&outcome.network, set.rho, Some(info));
-    Ok((file, outcome))
 }
 
 /// Runs the job: trains, writes what was asked, returns the summary.

@@ -15,9 +15,8 @@ use super::figures::{
     self, SweepPoint, write_figures_with, write_noise_sweep_figure, write_training_curve_figure,
 };
 use super::table1::{PAPER_TABLE1, Table1, Table1Config, sig, table1_with};
-use crate::app::train::train_paper_network;
 use crate::motion::NoiseDistribution;
-use crate::net::{EpochStats, TrainConfig};
+use crate::net::{EpochStats, TrainConfig, train_paper_network};
 use crate::plot::FigureFormat;
 use crate::{Error, Result};
 

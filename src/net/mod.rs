@@ -8,6 +8,7 @@
 pub mod activation;
 pub mod model_file;
 pub mod network;
+pub mod paper_training;
 pub mod rng;
 pub mod trainer;
 pub mod training_set;
@@ -15,6 +16,7 @@ pub mod training_set;
 pub use activation::{bipolar_sigmoid, bipolar_sigmoid_derivative_from_output};
 pub use model_file::{ModelFile, TrainingInfo};
 pub use network::{Layer, Network};
+pub use paper_training::train_paper_network;
 pub use rng::SplitMix64;
 pub use trainer::{EpochStats, TrainConfig, TrainOutcome, Trainer};
 pub use training_set::{PAPER_RHO, Pattern, TrainingSet};
