@@ -4,14 +4,16 @@ use std::path::{Path, PathBuf};
 
 use proptest::prelude::*;
 
-use anticipator::app::compare::{compare, write_sweep_plot};
+use anticipator::app::compare::compare;
 use anticipator::hardware::chip_file::{ChipFile, LoadedChip};
-use anticipator::harness::budget::{budgets, to_markdown};
+use anticipator::harness::budget::budgets;
 use anticipator::harness::pareto::pareto_front;
 use anticipator::harness::sweep::{SweepRange, resolve_field, run_sweep, with_value};
 use anticipator::harness::{self, HarnessConfig};
 use anticipator::motion::Scenario;
 use anticipator::plot::FigureFormat;
+use anticipator::plot::sweep::write_sweep_plot;
+use anticipator::render::budget::to_markdown;
 
 fn dominates(a: (f64, f64), b: (f64, f64)) -> bool {
     a.0 <= b.0 && a.1 <= b.1 && (a.0 < b.0 || a.1 < b.1)

@@ -50,7 +50,7 @@ pub fn predict_measurements(
     if !(1..=MAX_HORIZON).contains(&horizon) {
         return Err(crate::Error::invalid(
             "predict",
-            "--horizon",
+            "horizon",
             format!("{horizon} periods: between 1 and {MAX_HORIZON}"),
         ));
     }
@@ -99,11 +99,7 @@ pub fn run(job: &PredictJob) -> Result<(Measurements, Vec<(f64, Prediction)>)> {
         }
         Method::Network => {
             let net = job.network.as_ref().ok_or_else(|| {
-                crate::Error::invalid(
-                    "predict",
-                    "--model",
-                    "the network method needs a model file",
-                )
+                crate::Error::invalid("predict", "model", "the network method needs a model file")
             })?;
             predict_measurements(&m, net, job.rho, job.horizon).map_err(named)?
         }

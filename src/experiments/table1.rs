@@ -129,7 +129,7 @@ impl Table1Format {
             "json" => Ok(Table1Format::Json),
             "csv" => Ok(Table1Format::Csv),
             other => Err(Error::invalid(
-                "--format",
+                "format",
                 other,
                 "unknown format: md, json or csv",
             )),

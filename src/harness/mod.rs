@@ -7,7 +7,6 @@
 pub mod budget;
 pub mod metrics;
 pub mod pareto;
-pub mod render;
 pub mod sweep;
 
 use std::path::{Path, PathBuf};
@@ -178,12 +177,12 @@ impl HarnessConfig {
         let first = self
             .scenarios
             .first()
-            .ok_or_else(|| Error::invalid("options", "--scenario", "no scenario to run"))?;
+            .ok_or_else(|| Error::invalid("options", "scenario", "no scenario to run"))?;
         for s in &self.scenarios {
             if s.object != first.object {
                 return Err(Error::invalid(
                     "options",
-                    "--scenario",
+                    "scenario",
                     format!(
                         "{} is {} but {} is {}: one object kind per report",
                         s.name,
@@ -199,7 +198,7 @@ impl HarnessConfig {
         {
             return Err(Error::invalid(
                 "options",
-                "--period",
+                "period",
                 format!("{p}: must be positive"),
             ));
         }
@@ -207,7 +206,7 @@ impl HarnessConfig {
         if !(self.vision_latency.is_finite() && (0.0..=3600.0).contains(&self.vision_latency)) {
             return Err(Error::invalid(
                 "options",
-                "--vision-latency",
+                "vision_latency",
                 format!("{} s: must be between 0 and 3600", self.vision_latency),
             ));
         }

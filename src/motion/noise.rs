@@ -32,13 +32,13 @@ impl NoiseDistribution {
         }
     }
 
-    /// Parses `uniform` or `gaussian` (as `--noise` gives it).
+    /// Parses `uniform` or `gaussian` (the noise option of the commands).
     pub fn parse(name: &str) -> crate::Result<Self> {
         match name.to_ascii_lowercase().as_str() {
             "uniform" => Ok(NoiseDistribution::Uniform),
             "gaussian" | "normal" => Ok(NoiseDistribution::Gaussian),
             other => Err(crate::Error::invalid(
-                "--noise",
+                "noise",
                 other,
                 "unknown noise distribution: uniform or gaussian",
             )),

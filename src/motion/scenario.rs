@@ -418,7 +418,7 @@ impl Scenario {
             return Scenario::load(path);
         }
         Err(Error::invalid(
-            "--scenario",
+            "scenario",
             name_or_path,
             format!(
                 "neither a built-in scenario ({}) nor a file",

@@ -40,6 +40,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::{Error, Result};
 
+pub mod compare;
+pub mod sweep;
+
 /// The file format of a figure.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -66,7 +69,7 @@ impl FigureFormat {
             "png" => Ok(FigureFormat::Png),
             "svg" => Ok(FigureFormat::Svg),
             other => Err(Error::invalid(
-                "--format",
+                "format",
                 other,
                 "unknown figure format: png or svg",
             )),

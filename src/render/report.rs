@@ -1,20 +1,11 @@
-//! The report as Markdown for people, JSON and CSV for programs.
+//! The harness report (`anticipator report`) as Markdown for people, JSON
+//! and CSV for programs.
 
 use std::fmt::Write as _;
 
-use super::{ImplementationReport, Report};
+use super::Format;
+use crate::harness::{ImplementationReport, Report};
 use crate::{Error, Result};
-
-/// Output formats of the report.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Format {
-    /// A Markdown table and the stage breakdown.
-    Markdown,
-    /// One JSON object.
-    Json,
-    /// One CSV row per implementation.
-    Csv,
-}
 
 /// Renders the report.
 pub fn render(report: &Report, format: Format) -> Result<String> {

@@ -1,0 +1,626 @@
+//! One [`Job`] per command, [`run`] to carry it out, and the [`Outcome`]:
+//! the typed result, the lines for standard error and whether the command
+//! failed. The binary parses flags into a `Job`, shows progress through
+//! [`Progress`] and turns the outcome into text with [`crate::render`].
+
+use std::path::PathBuf;
+
+use super::analog::AnalogSetup;
+use super::compare::Comparison;
+use super::predict::{Method, PredictJob};
+use super::train::{TrainJob, TrainSummary};
+use super::vectors::VectorsJob;
+use crate::experiments::table1::{Table1, Table1Config};
+use crate::hardware::analog::studies::{
+    DriftReport, ErrorBudget, MonteCarloReport, RetrainReport, RetrainSettings,
+};
+use crate::hardware::chip_file::ChipFile;
+use crate::hardware::vectors::{VectorsSummary, VerifySummary};
+use crate::harness::budget::LatencyBudget;
+use crate::harness::sweep::{Sweep, SweepRange};
+use crate::harness::{self, Failure, HarnessConfig, Report};
+use crate::motion::{NoiseDistribution, Scenario};
+use crate::net::ModelFile;
+use crate::plot::FigureFormat;
+use crate::predict::{ObjectKind, Prediction, Rho};
+use crate::{Error, Result};
+
+/// What every command that runs the harness shares.
+#[derive(Clone, Debug, Default)]
+pub struct RunSpec {
+    /// Built-in scenario names or scenario files; empty: the object's default set.
+    pub scenarios: Vec<String>,
+    /// The object kind asked for: the default set's, or checked against the scenarios'.
+    pub object: Option<ObjectKind>,
+    /// Measurement noise, each scenario at its own Table I level.
+    pub noise: Option<NoiseDistribution>,
+    /// Seed of chip instances and of noise.
+    pub seed: u64,
+    /// Trained model file (default: the built-in model).
+    pub model: Option<PathBuf>,
+}
+
+impl RunSpec {
+    /// The harness configuration for `chips`, checked.
+    pub fn config(
+        &self,
+        chips: Vec<PathBuf>,
+        period: Option<f64>,
+        vision_latency: f64,
+        include_cubic_references: bool,
+    ) -> Result<HarnessConfig> {
+        let config = HarnessConfig {
+            chips,
+            loaded_chips: vec![],
+            scenarios: scenarios_for(&self.scenarios, self.object)?,
+            network: crate::net::load_model(self.model.as_deref())?.1,
+            period,
+            vision_latency,
+            seed: self.seed,
+            noise: self.noise,
+            include_cubic_references,
+        };
+        Ok(config)
+    }
+}
+
+/// The scenarios `names` (built-in names or files), or the default set of
+/// `object` when there are none. With both, every scenario must be of kind
+/// `object`: the error names the option `object`, the kind asked for and
+/// the first scenario of another kind.
+pub fn scenarios_for(names: &[String], object: Option<ObjectKind>) -> Result<Vec<Scenario>> {
+    if names.is_empty() {
+        return Ok(Scenario::default_set(object.unwrap_or(ObjectKind::Planar)));
+    }
+    let scenarios = names
+        .iter()
+        .map(|s| Scenario::resolve(s))
+        .collect::<Result<Vec<_>>>()?;
+    if let Some(k) = object
+        && let Some(s) = scenarios.iter().find(|s| s.object != k)
+    {
+        return Err(Error::invalid(
+            "options",
+            "object",
+            format!(
+                "{} but scenario {} is {}",
+                k.name(),
+                s.name,
+                s.object.name()
+            ),
+        ));
+    }
+    Ok(scenarios)
+}
+
+/// One analog-array study.
+#[derive(Clone, Debug)]
+pub enum AnalogStudy {
+    /// Accuracy loss over `chips_sampled` emulated instances.
+    MonteCarlo {
+        /// Instances, each from its own seed.
+        chips_sampled: usize,
+    },
+    /// Accuracy at ages and the reprogramming interval.
+    Drift {
+        /// Ages in years.
+        ages: Vec<f64>,
+        /// Largest position RMS loss of the worst instance, % of range.
+        budget: f64,
+        /// Instances.
+        chips_sampled: usize,
+    },
+    /// Chip-in-the-loop retraining.
+    Retrain {
+        /// The retraining settings.
+        settings: RetrainSettings,
+        /// Where to write the retrained model.
+        out: Option<PathBuf>,
+    },
+    /// The error of each non-ideal effect alone.
+    ErrorBudget,
+}
+
+/// One command, its values checked by type (the library checks the rest
+/// when it runs).
+#[derive(Clone, Debug)]
+pub enum Job {
+    /// Train the paper's network.
+    Train(TrainJob),
+    /// Predict from a measurement CSV; to `output`, or to the outcome.
+    Predict {
+        /// Model file (default: the built-in model).
+        model: Option<PathBuf>,
+        /// Measurement CSV.
+        input: PathBuf,
+        /// The displacement map.
+        method: Method,
+        /// Periods ahead.
+        horizon: usize,
+        /// Rho of the position, velocity and acceleration modules; `None`: the model's.
+        rho: [Option<f64>; 3],
+        /// Write the predictions here instead of into the outcome.
+        output: Option<PathBuf>,
+    },
+    /// Every implementation over the scenarios.
+    Report {
+        /// Scenarios, model, noise, seed.
+        run: RunSpec,
+        /// Chip files or directories (empty: `chips/`).
+        chips: Vec<PathBuf>,
+        /// Sampling period (default: each scenario's own).
+        period: Option<f64>,
+        /// The vision system's time per sample (s).
+        vision_latency: f64,
+        /// Include the cubic reference rows.
+        cubic: bool,
+    },
+    /// The latency budget of one period.
+    Budget {
+        /// Scenarios, model, noise, seed.
+        run: RunSpec,
+        /// One chip file (default: every file in `chips/`).
+        chip: Option<PathBuf>,
+        /// Sampling period (s).
+        period: f64,
+        /// The vision system's time per sample (s).
+        vision_latency: f64,
+        /// A missed budget fails the command.
+        strict: bool,
+    },
+    /// Vary one chip-file parameter.
+    Sweep {
+        /// Scenarios, model, noise, seed.
+        run: RunSpec,
+        /// The chip file to vary.
+        chip: PathBuf,
+        /// `NAME=FROM..TO[:STEP]`.
+        param: String,
+        /// Accuracy budget (% of range).
+        budget: Option<f64>,
+        /// Sampling period (default: each scenario's own).
+        period: Option<f64>,
+        /// The vision system's time per sample (s).
+        vision_latency: f64,
+        /// Write `sweep.png` and `sweep.svg` here.
+        out: Option<PathBuf>,
+    },
+    /// Accuracy loss against latency, with the Pareto front.
+    Compare {
+        /// Scenarios, model, noise, seed.
+        run: RunSpec,
+        /// Chip files or directories (empty: `chips/`).
+        chips: Vec<PathBuf>,
+        /// The vision system's time per sample (s).
+        vision_latency: f64,
+        /// Write `compare.png` and `compare.svg` here.
+        out: Option<PathBuf>,
+    },
+    /// Table I of the paper.
+    Table1(Table1Config),
+    /// Regenerate the reproduction document in `dir`.
+    Docs {
+        /// The docs directory.
+        dir: PathBuf,
+    },
+    /// Figures 5-10 of the paper.
+    Figures {
+        /// Directory to write to.
+        out: PathBuf,
+        /// PNG or SVG.
+        format: FigureFormat,
+    },
+    /// Golden vectors of a bit-exact part; the network is the model's.
+    Vectors {
+        /// Model file (default: the built-in model).
+        model: Option<PathBuf>,
+        /// Chip file.
+        chip: PathBuf,
+        /// Scenario name or file.
+        scenario: String,
+        /// Samples of the scenario.
+        samples: usize,
+        /// Output directory.
+        out: PathBuf,
+    },
+    /// Recompute a vectors directory.
+    Verify {
+        /// The directory `vectors` wrote.
+        dir: PathBuf,
+    },
+    /// A study of an analog array.
+    Analog {
+        /// Chip file (default: `chips/intel-80170nx.ron`).
+        chip: Option<PathBuf>,
+        /// Model file (default: the built-in model).
+        model: Option<PathBuf>,
+        /// Scenario name or file.
+        scenario: String,
+        /// Seed of the instances.
+        seed: u64,
+        /// Which study.
+        study: AnalogStudy,
+    },
+}
+
+/// The typed result of a job.
+#[derive(Clone, Debug)]
+pub enum Output {
+    /// Nothing for standard output (written to a file).
+    Nothing,
+    /// `train`: the summary and the target it was given.
+    Trained {
+        /// The summary.
+        summary: Box<TrainSummary>,
+        /// The target error of the run.
+        target_error: f64,
+    },
+    /// `predict`: the predictions.
+    Predictions {
+        /// Object kind of the input.
+        kind: ObjectKind,
+        /// `(time, prediction)` rows.
+        rows: Vec<(f64, Prediction)>,
+    },
+    /// `report`.
+    Report(Box<Report>),
+    /// `budget`.
+    Budgets(Vec<LatencyBudget>),
+    /// `sweep`.
+    Sweep(Box<Sweep>),
+    /// `compare`.
+    Comparison(Box<Comparison>),
+    /// `experiment table1`.
+    Table1(Box<Table1>),
+    /// `experiment docs`: what was regenerated, as a debug listing.
+    Docs(String),
+    /// `figures`: the files written.
+    Figures(Vec<PathBuf>),
+    /// `vectors`.
+    Vectors(VectorsSummary),
+    /// `verify`.
+    Verified(VerifySummary),
+    /// `analog monte-carlo`.
+    MonteCarlo(Box<MonteCarloReport>),
+    /// `analog drift`.
+    Drift(Box<DriftReport>),
+    /// `analog retrain`.
+    Retrain(Box<RetrainReport>),
+    /// `analog error-budget`.
+    ErrorBudget(Box<ErrorBudget>),
+}
+
+/// What a job produced.
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    /// The result.
+    pub output: Output,
+    /// Lines for standard error before the result (files written).
+    pub notes: Vec<String>,
+    /// Lines for standard error after the result (failed chip files, missed budgets).
+    pub diagnostics: Vec<String>,
+    /// Whether the command failed (exit status 1) although it produced a result.
+    pub failed: bool,
+}
+
+impl Outcome {
+    fn ok(output: Output) -> Self {
+        Outcome {
+            output,
+            notes: vec![],
+            diagnostics: vec![],
+            failed: false,
+        }
+    }
+}
+
+/// How a job reports progress: the binary draws bars and spinners, tests
+/// pass [`Quiet`].
+pub trait Progress {
+    /// Work named `what` begins: `steps` of it, or of unknown length.
+    fn begin(&self, what: &str, steps: Option<u64>);
+    /// `done` steps are done; `message` says how it goes.
+    fn step(&self, done: u64, message: Option<String>);
+    /// The work is over.
+    fn end(&self);
+}
+
+/// Progress that shows nothing.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Quiet;
+
+impl Progress for Quiet {
+    fn begin(&self, _: &str, _: Option<u64>) {}
+    fn step(&self, _: u64, _: Option<String>) {}
+    fn end(&self) {}
+}
+
+/// A failed chip file's message, naming the file once.
+pub fn failure_text(f: &Failure) -> String {
+    let path = f.chip_file.display().to_string();
+    if f.error.contains(&path) {
+        f.error.clone()
+    } else {
+        format!("{path}: {}", f.error)
+    }
+}
+
+fn failures(report: &Report) -> Vec<String> {
+    report
+        .failures
+        .iter()
+        .map(|f| format!("error: {}", failure_text(f)))
+        .collect()
+}
+
+fn harness_run(config: &HarnessConfig, progress: &dyn Progress) -> Result<Report> {
+    progress.begin("running implementations", None);
+    let report = harness::run(config);
+    progress.end();
+    report
+}
+
+/// Runs `job`.
+pub fn run(job: Job, progress: &dyn Progress) -> Result<Outcome> {
+    match job {
+        Job::Train(job) => {
+            progress.begin("training", Some(job.config.max_epochs as u64));
+            let summary = super::train::run(&job, |s| {
+                if s.epoch % 64 == 0 {
+                    progress.step(
+                        s.epoch as u64,
+                        Some(format!("max {:.4} rms {:.4}", s.max, s.rms)),
+                    );
+                }
+            });
+            progress.end();
+            Ok(Outcome::ok(Output::Trained {
+                summary: Box::new(summary?),
+                target_error: job.config.target_error,
+            }))
+        }
+        Job::Predict {
+            model,
+            input,
+            method,
+            horizon,
+            rho,
+            output,
+        } => {
+            let (file, network) = crate::net::load_model(model.as_deref())?;
+            let job = PredictJob {
+                input,
+                method,
+                network: Some(network),
+                rho: Rho {
+                    position: rho[0].unwrap_or(file.rho),
+                    velocity: rho[1].unwrap_or(file.rho),
+                    acceleration: rho[2].unwrap_or(file.rho),
+                },
+                horizon,
+            };
+            let (m, rows) = super::predict::run(&job)?;
+            match output {
+                Some(path) => {
+                    let f = std::fs::File::create(&path).map_err(|e| Error::io(&path, e))?;
+                    crate::motion::write_predictions_csv(
+                        std::io::BufWriter::new(f),
+                        m.kind,
+                        &rows,
+                    )?;
+                    Ok(Outcome::ok(Output::Nothing))
+                }
+                None => Ok(Outcome::ok(Output::Predictions { kind: m.kind, rows })),
+            }
+        }
+        Job::Report {
+            run,
+            chips,
+            period,
+            vision_latency,
+            cubic,
+        } => {
+            let chips = harness::chip_paths_or_default(&chips)?;
+            let config = run.config(chips, period, vision_latency, cubic)?;
+            let report = harness_run(&config, progress)?;
+            let diagnostics = failures(&report);
+            Ok(Outcome {
+                failed: !diagnostics.is_empty(),
+                diagnostics,
+                notes: vec![],
+                output: Output::Report(Box::new(report)),
+            })
+        }
+        Job::Budget {
+            run,
+            chip,
+            period,
+            vision_latency,
+            strict,
+        } => {
+            let chips = match chip {
+                Some(c) => vec![c],
+                None => harness::expand_chip_paths(&[harness::default_chip_dir()])?,
+            };
+            let config = run.config(chips, Some(period), vision_latency, false)?;
+            let report = harness_run(&config, progress)?;
+            let budgets = harness::budget::budgets(&report);
+            let mut diagnostics = failures(&report);
+            let mut failed = !report.failures.is_empty();
+            if budgets.is_empty() && report.failures.is_empty() {
+                diagnostics.push("error: no chip file with a cost model to budget".into());
+                failed = true;
+            } else {
+                let missed: Vec<&str> = budgets
+                    .iter()
+                    .filter(|b| !b.fits)
+                    .map(|b| b.implementation.as_str())
+                    .collect();
+                if strict && !missed.is_empty() {
+                    diagnostics.push(format!("budget not met: {}", missed.join(", ")));
+                    failed = true;
+                }
+            }
+            Ok(Outcome {
+                output: Output::Budgets(budgets),
+                notes: vec![],
+                diagnostics,
+                failed,
+            })
+        }
+        Job::Sweep {
+            run,
+            chip,
+            param,
+            budget,
+            period,
+            vision_latency,
+            out,
+        } => {
+            use crate::harness::sweep;
+            let base = ChipFile::load(&chip)?;
+            let range = SweepRange::parse(&param)?;
+            let config = run.config(vec![], period, vision_latency, false)?;
+            progress.begin("sweep", Some(range.values.len() as u64));
+            let result = sweep::run_sweep(&base, &range, budget, &config, |k| {
+                progress.step(k as u64, None)
+            });
+            progress.end();
+            let result = result?;
+            let mut notes = vec![];
+            if let Some(dir) = &out {
+                std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+                for f in [FigureFormat::Png, FigureFormat::Svg] {
+                    let p = crate::plot::sweep::write_sweep_plot(&result, &dir.join("sweep"), f)?;
+                    notes.push(format!("wrote {}", p.display()));
+                }
+            }
+            let failed =
+                result.points.iter().filter(|p| p.error.is_some()).count() == result.points.len();
+            let diagnostics = if failed {
+                vec![format!(
+                    "error: no value of {} could be built or run",
+                    result.parameter
+                )]
+            } else {
+                vec![]
+            };
+            Ok(Outcome {
+                output: Output::Sweep(Box::new(result)),
+                notes,
+                diagnostics,
+                failed,
+            })
+        }
+        Job::Compare {
+            run,
+            chips,
+            vision_latency,
+            out,
+        } => {
+            let chips = harness::chip_paths_or_default(&chips)?;
+            let config = run.config(chips, None, vision_latency, true)?;
+            let report = harness_run(&config, progress)?;
+            let mut comparison = super::compare::compare(&report);
+            if let Some(dir) = &out {
+                comparison.write_plots(dir)?;
+            }
+            let diagnostics = failures(&report);
+            Ok(Outcome {
+                failed: !diagnostics.is_empty(),
+                diagnostics,
+                notes: vec![],
+                output: Output::Comparison(Box::new(comparison)),
+            })
+        }
+        Job::Table1(config) => {
+            progress.begin("table 1", None);
+            let table = crate::experiments::table1::table1(&config);
+            progress.end();
+            Ok(Outcome::ok(Output::Table1(Box::new(table?))))
+        }
+        Job::Docs { dir } => {
+            progress.begin("regenerating docs", None);
+            let done = crate::experiments::docs::regenerate(&dir);
+            progress.end();
+            Ok(Outcome::ok(Output::Docs(format!("{:?}", done?))))
+        }
+        Job::Figures { out, format } => Ok(Outcome::ok(Output::Figures(
+            crate::experiments::write_figures(&out, format)?,
+        ))),
+        Job::Vectors {
+            model,
+            chip,
+            scenario,
+            samples,
+            out,
+        } => {
+            let network = crate::net::load_model(model.as_deref())?.1;
+            let job = VectorsJob {
+                chip,
+                network,
+                scenario: Scenario::resolve(&scenario)?,
+                samples,
+                out,
+            };
+            Ok(Outcome::ok(Output::Vectors(super::vectors::write(&job)?)))
+        }
+        Job::Verify { dir } => Ok(Outcome::ok(Output::Verified(super::vectors::verify(&dir)?))),
+        Job::Analog {
+            chip,
+            model,
+            scenario,
+            seed,
+            study,
+        } => {
+            progress.begin("emulating chip instances", None);
+            let result = analog(chip, model, &scenario, seed, study);
+            progress.end();
+            result
+        }
+    }
+}
+
+fn analog(
+    chip: Option<PathBuf>,
+    model: Option<PathBuf>,
+    scenario: &str,
+    seed: u64,
+    study: AnalogStudy,
+) -> Result<Outcome> {
+    let setup = AnalogSetup {
+        chip: chip.unwrap_or_else(|| harness::default_chip_dir().join("intel-80170nx.ron")),
+        network: crate::net::load_model(model.as_deref())?.1,
+        scenario: Scenario::resolve(scenario)?,
+        seed,
+    };
+    Ok(match study {
+        AnalogStudy::MonteCarlo { chips_sampled } => Outcome::ok(Output::MonteCarlo(Box::new(
+            super::analog::monte_carlo(&setup, chips_sampled)?,
+        ))),
+        AnalogStudy::Drift {
+            ages,
+            budget,
+            chips_sampled,
+        } => Outcome::ok(Output::Drift(Box::new(super::analog::drift(
+            &setup,
+            &ages,
+            budget,
+            chips_sampled,
+        )?))),
+        AnalogStudy::Retrain { settings, out } => {
+            let (r, net) = super::analog::retrain(&setup, &settings)?;
+            let mut outcome = Outcome::ok(Output::Retrain(Box::new(r)));
+            if let Some(path) = &out {
+                ModelFile::new(&net, crate::net::PAPER_RHO, None).save(path)?;
+                outcome
+                    .notes
+                    .push(format!("retrained model written to {}", path.display()));
+            }
+            outcome
+        }
+        AnalogStudy::ErrorBudget => Outcome::ok(Output::ErrorBudget(Box::new(
+            super::analog::error_budget(&setup)?,
+        ))),
+    })
+}

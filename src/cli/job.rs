@@ -1,0 +1,205 @@
+//! Parsed flags -> the library's [`Job`] and the output [`Format`]: a
+//! one-to-one move of values, no checks of its own (the library checks).
+
+use anticipator::app::predict::Method;
+use anticipator::app::train::TrainJob;
+use anticipator::app::{AnalogStudy, Job};
+use anticipator::experiments::table1::Table1Config;
+use anticipator::hardware::analog::studies::RetrainSettings;
+use anticipator::net::TrainConfig;
+use anticipator::plot::FigureFormat;
+use anticipator::render::Format;
+
+use super::*;
+
+impl FormatArg {
+    fn format(self) -> Format {
+        match self {
+            FormatArg::Md => Format::Markdown,
+            FormatArg::Json => Format::Json,
+            FormatArg::Csv => Format::Csv,
+        }
+    }
+}
+
+impl TextFormatArg {
+    fn format(self) -> Format {
+        match self {
+            TextFormatArg::Md => Format::Markdown,
+            TextFormatArg::Json => Format::Json,
+        }
+    }
+}
+
+impl AnalogArgs {
+    fn job(self, study: AnalogStudy) -> (Job, Format) {
+        let format = self.format.format();
+        let job = Job::Analog {
+            chip: self.chip,
+            model: self.model,
+            scenario: self.scenario,
+            seed: self.seed,
+            study,
+        };
+        (job, format)
+    }
+}
+
+impl Command {
+    pub(super) fn into_job(self) -> (Job, Format) {
+        match self {
+            Command::Train(a) => {
+                let mut shape = vec![3];
+                shape.extend(&a.hidden);
+                shape.push(1);
+                let config = TrainConfig {
+                    shape,
+                    seed: a.seed,
+                    learning_rate: a.learning_rate,
+                    target_error: a.target_error,
+                    max_epochs: a.max_epochs,
+                    init_scale: a.init_scale,
+                };
+                let job = TrainJob {
+                    config,
+                    out: a.out,
+                    curve: a.curve,
+                };
+                let format = if a.json {
+                    Format::Json
+                } else {
+                    Format::Markdown
+                };
+                (Job::Train(job), format)
+            }
+            Command::Predict(a) => {
+                let method = match a.method {
+                    MethodArg::Network => Method::Network,
+                    MethodArg::Cubic => Method::Cubic,
+                    MethodArg::ExactCubic => Method::ExactCubic,
+                };
+                let job = Job::Predict {
+                    model: a.model,
+                    input: a.input,
+                    method,
+                    horizon: a.horizon,
+                    rho: [a.rho_position, a.rho_velocity, a.rho_acceleration],
+                    output: a.output,
+                };
+                (job, Format::Csv)
+            }
+            Command::Report(a) => {
+                let job = Job::Report {
+                    run: a.run.spec(),
+                    chips: a.chips,
+                    period: a.period,
+                    vision_latency: a.vision_latency,
+                    cubic: !a.no_cubic,
+                };
+                (job, a.format.format())
+            }
+            Command::Budget(a) => {
+                let job = Job::Budget {
+                    run: a.run.spec(),
+                    chip: a.chip,
+                    period: a.period,
+                    vision_latency: a.vision_latency,
+                    strict: a.strict,
+                };
+                (job, a.format.format())
+            }
+            Command::Sweep(a) => {
+                let job = Job::Sweep {
+                    run: a.run.spec(),
+                    chip: a.chip,
+                    param: a.param,
+                    budget: a.budget,
+                    period: a.period,
+                    vision_latency: a.vision_latency,
+                    out: a.out,
+                };
+                (job, a.format.format())
+            }
+            Command::Compare(a) => {
+                let job = Job::Compare {
+                    run: a.run.spec(),
+                    chips: a.chips,
+                    vision_latency: a.vision_latency,
+                    out: a.out,
+                };
+                (job, a.format.format())
+            }
+            Command::Experiment(ExperimentCommand::Table1(a)) => {
+                let config = Table1Config {
+                    distribution: match a.noise {
+                        DistributionArg::Uniform => NoiseDistribution::Uniform,
+                        DistributionArg::Gaussian => NoiseDistribution::Gaussian,
+                    },
+                    seed: a.seed,
+                    runs: a.runs,
+                };
+                let format = match a.format {
+                    Table1FormatArg::Md => Format::Markdown,
+                    Table1FormatArg::Json => Format::Json,
+                    Table1FormatArg::Csv => Format::Csv,
+                };
+                (Job::Table1(config), format)
+            }
+            Command::Experiment(ExperimentCommand::Docs(a)) => {
+                (Job::Docs { dir: a.dir }, Format::Markdown)
+            }
+            Command::Figures(a) => {
+                let format = match a.format {
+                    FigureFormatArg::Png => FigureFormat::Png,
+                    FigureFormatArg::Svg => FigureFormat::Svg,
+                };
+                let job = Job::Figures { out: a.out, format };
+                (job, Format::Markdown)
+            }
+            Command::Vectors(a) => {
+                let job = Job::Vectors {
+                    model: a.model,
+                    chip: a.chip,
+                    scenario: a.scenario,
+                    samples: a.samples,
+                    out: a.out,
+                };
+                (job, Format::Json)
+            }
+            Command::Verify(a) => (Job::Verify { dir: a.dir }, Format::Json),
+            Command::Analog(AnalogCommand::MonteCarlo {
+                common,
+                chips_sampled,
+            }) => common.job(AnalogStudy::MonteCarlo { chips_sampled }),
+            Command::Analog(AnalogCommand::Drift {
+                common,
+                ages,
+                budget,
+                chips_sampled,
+            }) => common.job(AnalogStudy::Drift {
+                ages,
+                budget,
+                chips_sampled,
+            }),
+            Command::Analog(AnalogCommand::Retrain {
+                common,
+                tuning_chips,
+                held_out_chips,
+                epochs,
+                out,
+            }) => {
+                let settings = RetrainSettings {
+                    tuning_chips,
+                    held_out_chips,
+                    epochs,
+                    seed: common.seed,
+                    ..Default::default()
+                };
+                common.job(AnalogStudy::Retrain { settings, out })
+            }
+            Command::Analog(AnalogCommand::ErrorBudget { common }) => {
+                common.job(AnalogStudy::ErrorBudget)
+            }
+        }
+    }
+}

@@ -1,0 +1,448 @@
+//! The flags of every command (clap), every choice a [`ValueEnum`]; [`job`]
+//! turns them into the library's [`anticipator::app::Job`].
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+use anticipator::app::RunSpec;
+use anticipator::motion::NoiseDistribution;
+use anticipator::predict::ObjectKind;
+
+mod job;
+
+/// The job the command line asks for and the format to print its outcome in.
+pub fn parse() -> (anticipator::app::Job, anticipator::render::Format) {
+    Cli::parse().command.into_job()
+}
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "anticipator",
+    version,
+    about = "Trajectory prediction (Payeur et al. 1995) and neural-chip emulation"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Train the 3-20-20-1 network on the paper's 333 patterns.
+    Train(TrainArgs),
+    /// Predict position, velocity and acceleration from a measurement CSV.
+    Predict(PredictArgs),
+    /// Run every implementation (the f64 reference and each chip file) over
+    /// the scenarios: accuracy loss, latency, budget, counters.
+    Report(ReportArgs),
+    /// The latency budget of one sampling period, stage by stage.
+    Budget(BudgetArgs),
+    /// Vary one chip-file parameter and report accuracy loss and latency.
+    Sweep(SweepArgs),
+    /// Accuracy loss against latency for every implementation, with the Pareto front.
+    Compare(CompareArgs),
+    /// The paper's experiments.
+    #[command(subcommand)]
+    Experiment(ExperimentCommand),
+    /// Figures 5-10 of the paper, redrawn from our runs.
+    Figures(FiguresArgs),
+    /// Golden vectors of a bit-exact part (fixed-point DSP, digital neural unit) for firmware tests.
+    Vectors(VectorsArgs),
+    /// Recompute a vectors directory and fail at the first mismatch.
+    Verify(VerifyArgs),
+    /// Studies of an analog array: chip-to-chip spread, drift, retraining, error budget.
+    #[command(subcommand)]
+    Analog(AnalogCommand),
+}
+
+#[derive(clap::Args, Debug)]
+struct VectorsArgs {
+    /// The chip file of a bit-exact part.
+    #[arg(long)]
+    chip: PathBuf,
+    /// Trained model (default: the built-in model).
+    #[arg(long)]
+    model: Option<PathBuf>,
+    /// Built-in scenario name or scenario RON file whose clean samples are the inputs.
+    #[arg(long, default_value = "modulated-circle")]
+    scenario: String,
+    /// How many samples of the scenario (at least 6).
+    #[arg(long, default_value_t = 32)]
+    samples: usize,
+    /// Directory to write the vectors to.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+#[derive(clap::Args, Debug)]
+struct VerifyArgs {
+    /// A directory written by `vectors`.
+    dir: PathBuf,
+}
+
+#[derive(clap::Args, Debug)]
+struct AnalogArgs {
+    /// The analog array's chip file (default: chips/intel-80170nx.ron).
+    #[arg(long)]
+    chip: Option<PathBuf>,
+    /// Trained model (default: the built-in model).
+    #[arg(long)]
+    model: Option<PathBuf>,
+    /// Built-in scenario name or scenario RON file.
+    #[arg(long, default_value = "modulated-circle")]
+    scenario: String,
+    /// Seed from which every instance's seed is drawn.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "md")]
+    format: TextFormatArg,
+}
+
+#[derive(Subcommand, Debug)]
+enum AnalogCommand {
+    /// Accuracy loss over emulated chip instances: mean, p95, worst.
+    MonteCarlo {
+        #[command(flatten)]
+        common: AnalogArgs,
+        /// Emulated chip instances, each from its own seed.
+        #[arg(long, default_value_t = 100)]
+        chips_sampled: usize,
+    },
+    /// Accuracy loss at given ages, and the reprogramming interval.
+    Drift {
+        #[command(flatten)]
+        common: AnalogArgs,
+        /// Ages in years, comma separated.
+        #[arg(long, value_delimiter = ',', default_value = "0,0.25,0.5,1,2,5,10")]
+        ages: Vec<f64>,
+        /// Accuracy budget: largest position RMS loss of the worst instance, % of range.
+        #[arg(long, default_value_t = 3.0)]
+        budget: f64,
+        /// Emulated chip instances.
+        #[arg(long, default_value_t = 20)]
+        chips_sampled: usize,
+    },
+    /// Chip-in-the-loop retraining, measured on instances not used for it.
+    Retrain {
+        #[command(flatten)]
+        common: AnalogArgs,
+        /// Instances the tuning runs through.
+        #[arg(long, default_value_t = 4)]
+        tuning_chips: usize,
+        /// Other instances the result is measured on.
+        #[arg(long, default_value_t = 8)]
+        held_out_chips: usize,
+        /// Passes over the 333 training patterns.
+        #[arg(long, default_value_t = 40)]
+        epochs: usize,
+        /// Write the retrained model here (.ron or .json).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// The error each non-ideal effect causes alone.
+    ErrorBudget {
+        #[command(flatten)]
+        common: AnalogArgs,
+    },
+}
+
+#[derive(Subcommand, Debug)]
+enum ExperimentCommand {
+    /// Table I: mean error and variance of CP, NN and the exact cubic under noise.
+    Table1(Table1Args),
+    /// Regenerate docs/reproduction.md's tables, data and figures.
+    Docs(DocsArgs),
+}
+
+#[derive(clap::Args, Debug)]
+struct Table1Args {
+    /// Noise distribution.
+    #[arg(long, value_enum, ignore_case = true, default_value = "uniform")]
+    noise: DistributionArg,
+    /// Seed of the noise.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Noisy runs per row.
+    #[arg(long, default_value_t = 200)]
+    runs: usize,
+    /// Output format: md, json or csv.
+    #[arg(
+        long,
+        value_enum,
+        ignore_case = true,
+        hide_possible_values = true,
+        default_value = "md"
+    )]
+    format: Table1FormatArg,
+}
+
+#[derive(clap::Args, Debug)]
+struct DocsArgs {
+    /// The docs directory.
+    #[arg(long, default_value = "docs")]
+    dir: PathBuf,
+}
+
+#[derive(clap::Args, Debug)]
+struct FiguresArgs {
+    /// Directory to write the figures to.
+    #[arg(long)]
+    out: PathBuf,
+    /// png or svg.
+    #[arg(
+        long,
+        value_enum,
+        ignore_case = true,
+        hide_possible_values = true,
+        default_value = "png"
+    )]
+    format: FigureFormatArg,
+}
+
+/// What every command that runs the harness shares: the scenarios, the
+/// model, noise and the seed.
+#[derive(clap::Args, Debug)]
+struct RunArgs {
+    /// Built-in scenario names or scenario RON files (default: the object's default set).
+    #[arg(long, num_args = 1..)]
+    scenario: Vec<String>,
+    /// Object kind (default planar; with --scenario, the scenarios' own, checked against this).
+    #[arg(long, value_enum)]
+    object: Option<ObjectArg>,
+    /// Add measurement noise, each scenario at its own Table I level.
+    #[arg(long)]
+    noise: Option<NoiseArg>,
+    /// Seed of chip instances (analog mismatch) and of noise.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Trained model (default: the built-in model).
+    #[arg(long)]
+    model: Option<PathBuf>,
+}
+
+impl RunArgs {
+    fn spec(self) -> RunSpec {
+        RunSpec {
+            scenarios: self.scenario,
+            object: self.object.map(|o| match o {
+                ObjectArg::Planar => ObjectKind::Planar,
+                ObjectArg::Spatial => ObjectKind::Spatial,
+            }),
+            noise: self.noise.map(NoiseArg::distribution),
+            seed: self.seed,
+            model: self.model,
+        }
+    }
+}
+
+#[derive(clap::Args, Debug)]
+struct CompareArgs {
+    #[command(flatten)]
+    run: RunArgs,
+    /// Chip files or directories of them (default: every file in chips/).
+    #[arg(long, num_args = 1..)]
+    chips: Vec<PathBuf>,
+    /// Write compare.png and compare.svg here.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Output format of the table.
+    #[arg(long, value_enum, default_value = "md")]
+    format: FormatArg,
+    /// Time the vision system takes per sample, in seconds.
+    #[arg(long, default_value_t = 0.02)]
+    vision_latency: f64,
+}
+
+#[derive(clap::Args, Debug)]
+struct BudgetArgs {
+    #[command(flatten)]
+    run: RunArgs,
+    /// Chip file (default: every file in chips/).
+    #[arg(long)]
+    chip: Option<PathBuf>,
+    /// Sampling period in seconds: the deadline.
+    #[arg(long)]
+    period: f64,
+    /// Time the vision system takes per sample, in seconds.
+    #[arg(long)]
+    vision_latency: f64,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "md")]
+    format: TextFormatArg,
+    /// Exit non-zero when a budget is not met (for CI).
+    #[arg(long)]
+    strict: bool,
+}
+
+#[derive(clap::Args, Debug)]
+struct SweepArgs {
+    #[command(flatten)]
+    run: RunArgs,
+    /// Write sweep.png and sweep.svg here.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// The chip file to vary.
+    #[arg(long)]
+    chip: PathBuf,
+    /// NAME=FROM..TO[:STEP], NAME a field as the chip file spells it (bare when unique, or a dotted path).
+    #[arg(long)]
+    param: String,
+    /// Accuracy budget: largest position RMS loss, in % of the working range.
+    #[arg(long)]
+    budget: Option<f64>,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "md")]
+    format: FormatArg,
+    /// Sampling period in seconds (default: each scenario's own).
+    #[arg(long)]
+    period: Option<f64>,
+    /// Time the vision system takes per sample, in seconds.
+    #[arg(long, default_value_t = 0.02)]
+    vision_latency: f64,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum ObjectArg {
+    Planar,
+    Spatial,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum FormatArg {
+    Md,
+    Json,
+    Csv,
+}
+
+/// Formats of reports that have no single table to put in CSV.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum TextFormatArg {
+    Md,
+    Json,
+}
+
+#[derive(clap::Args, Debug)]
+struct ReportArgs {
+    #[command(flatten)]
+    run: RunArgs,
+    /// Chip files or directories of them (default: every file in chips/).
+    #[arg(long, num_args = 1..)]
+    chips: Vec<PathBuf>,
+    /// Sampling period in seconds (default: each scenario's own, 0.04 s for the built-ins).
+    #[arg(long)]
+    period: Option<f64>,
+    /// Time the vision system takes per sample, in seconds.
+    #[arg(long, default_value_t = 0.02)]
+    vision_latency: f64,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "md")]
+    format: FormatArg,
+    /// Leave out the paper's cubic and exact cubic reference rows.
+    #[arg(long)]
+    no_cubic: bool,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum NoiseArg {
+    Uniform,
+    Gaussian,
+}
+
+impl NoiseArg {
+    fn distribution(self) -> NoiseDistribution {
+        match self {
+            NoiseArg::Uniform => NoiseDistribution::Uniform,
+            NoiseArg::Gaussian => NoiseDistribution::Gaussian,
+        }
+    }
+}
+
+/// Table I's noise: `normal` is another name of `gaussian`.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum DistributionArg {
+    Uniform,
+    #[value(alias = "normal")]
+    Gaussian,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum Table1FormatArg {
+    #[value(alias = "markdown")]
+    Md,
+    Json,
+    Csv,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum FigureFormatArg {
+    Png,
+    Svg,
+}
+
+#[derive(clap::Args, Debug)]
+struct TrainArgs {
+    /// Seed of the initial weights and presentation orders.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Stop when the maximum absolute normalised error is at most this.
+    #[arg(long, default_value_t = 0.02)]
+    target_error: f64,
+    /// Stop after this many epochs at the latest.
+    #[arg(long, default_value_t = 22_000)]
+    max_epochs: usize,
+    /// Learning rate of the per-pattern updates.
+    #[arg(long, default_value_t = 0.1)]
+    learning_rate: f64,
+    /// Initial weights are uniform in [-init-scale, init-scale).
+    #[arg(long, default_value_t = 1.0)]
+    init_scale: f64,
+    /// Hidden layer sizes, comma separated.
+    #[arg(long, value_delimiter = ',', default_value = "20,20")]
+    hidden: Vec<usize>,
+    /// Write the model here (.ron or .json).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Write the training curve (epoch,rms,max) here as CSV.
+    #[arg(long)]
+    curve: Option<PathBuf>,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum MethodArg {
+    Network,
+    Cubic,
+    ExactCubic,
+}
+
+#[derive(clap::Args, Debug)]
+struct PredictArgs {
+    /// The trained model (.ron or .json); the built-in default model if omitted.
+    #[arg(long)]
+    model: Option<PathBuf>,
+    /// Measurement CSV: t,x,y,theta or t,x,y,z,theta,phi,psi.
+    #[arg(long)]
+    input: PathBuf,
+    /// Write predictions here instead of standard output.
+    #[arg(long)]
+    output: Option<PathBuf>,
+    /// The displacement map.
+    #[arg(long, value_enum, default_value = "network")]
+    method: MethodArg,
+    /// Periods ahead, by iterating the one-period prediction.
+    #[arg(long, default_value_t = 1)]
+    horizon: usize,
+    /// Normalisation of the position modules' inputs (default: the model's rho).
+    #[arg(long)]
+    rho_position: Option<f64>,
+    /// Normalisation of the velocity modules' inputs (default: the model's rho).
+    #[arg(long)]
+    rho_velocity: Option<f64>,
+    /// Normalisation of the acceleration modules' inputs (default: the model's rho).
+    #[arg(long)]
+    rho_acceleration: Option<f64>,
+}

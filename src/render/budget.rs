@@ -1,0 +1,63 @@
+//! The latency budget (`anticipator budget`) as Markdown for a design
+//! review: one table per implementation, stage by stage, and the verdict.
+
+use std::fmt::Write as _;
+
+use crate::harness::budget::LatencyBudget;
+
+fn fmt_time(s: f64) -> String {
+    if s.abs() >= 1e-3 {
+        format!("{:.3} ms", s * 1e3)
+    } else {
+        format!("{:.2} us", s * 1e6)
+    }
+}
+
+/// Markdown for a design review.
+pub fn to_markdown(budgets: &[LatencyBudget]) -> String {
+    let mut s = String::new();
+    for b in budgets {
+        let _ = writeln!(s, "## Latency budget: {}\n", b.implementation);
+        if let Some(p) = &b.chip_file {
+            let _ = writeln!(
+                s,
+                "Chip file `{}`; deadline (sampling period) {}.\n",
+                p.display(),
+                fmt_time(b.deadline)
+            );
+        }
+        let _ = writeln!(
+            s,
+            "| stage | unit | typical | worst case | share of period |\n|---|---|---:|---:|---:|"
+        );
+        for l in &b.lines {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {:.2} % |",
+                l.stage,
+                l.unit,
+                fmt_time(l.typical_seconds),
+                fmt_time(l.worst_seconds),
+                100.0 * l.worst_seconds / b.deadline
+            );
+        }
+        let _ = writeln!(
+            s,
+            "| **total** | | {} | {} | {:.2} % |\n| **slack** | | {} | {} | |\n\nVerdict: {}.\n",
+            fmt_time(b.total_typical),
+            fmt_time(b.total_worst),
+            100.0 * b.total_worst / b.deadline,
+            fmt_time(b.slack_typical),
+            fmt_time(b.slack_worst),
+            if b.fits {
+                "the worst case meets the deadline".to_string()
+            } else {
+                format!(
+                    "the worst case misses the deadline by {}",
+                    fmt_time(-b.slack_worst)
+                )
+            }
+        );
+    }
+    s
+}

@@ -1,0 +1,88 @@
+//! The comparison (`anticipator compare`) as a Markdown table and as CSV.
+
+use std::fmt::Write as _;
+
+use serde::{Serialize, Serializer};
+
+use crate::app::compare::Comparison;
+use crate::{Error, Result};
+
+/// The comparison as a Markdown table, with the plots written.
+pub fn markdown(comparison: &Comparison) -> String {
+    let mut s = format!(
+        "# Comparison\n\nScenarios: {}. Accuracy loss: position RMS difference from the f64 network predictor; error: from the clean path; both in % of the working range.\n\n| implementation | parts | accuracy loss % | error vs truth % | latency us | Pareto | fits budget |\n|---|---:|---:|---:|---:|---|---|\n",
+        comparison.scenarios.join(", ")
+    );
+    for r in &comparison.rows {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.3e} | {:.4} | {} | {} | {} |",
+            r.name,
+            r.parts,
+            r.accuracy_loss_pct,
+            r.error_vs_truth_pct,
+            r.latency_seconds
+                .map_or("- (reference)".into(), |l| format!("{:.2}", l * 1e6)),
+            if r.pareto { "yes" } else { "" },
+            r.fits.map_or("-", |f| if f { "yes" } else { "NO" })
+        );
+    }
+    for f in &comparison.figures {
+        let _ = writeln!(s, "\nPlot: `{}`", f.display());
+    }
+    s
+}
+
+/// One CSV row: the fields of [`crate::app::compare::CompareRow`], numbers
+/// as Rust prints them, absent values as empty fields.
+#[derive(Serialize)]
+struct CsvRow<'a> {
+    name: &'a str,
+    chip_file: String,
+    parts: usize,
+    #[serde(serialize_with = "as_display")]
+    accuracy_loss_pct: f64,
+    #[serde(serialize_with = "as_display")]
+    error_vs_truth_pct: f64,
+    #[serde(serialize_with = "option_as_display")]
+    latency_seconds: Option<f64>,
+    pareto: bool,
+    fits: Option<bool>,
+}
+
+fn as_display<S: Serializer>(v: &f64, s: S) -> std::result::Result<S::Ok, S::Error> {
+    s.collect_str(v)
+}
+
+fn option_as_display<S: Serializer>(v: &Option<f64>, s: S) -> std::result::Result<S::Ok, S::Error> {
+    match v {
+        Some(v) => s.collect_str(v),
+        None => s.serialize_none(),
+    }
+}
+
+/// The comparison as CSV: a header line, then one line per row.
+pub fn csv(comparison: &Comparison) -> Result<String> {
+    let mut w = csv::Writer::from_writer(vec![]);
+    for r in &comparison.rows {
+        w.serialize(CsvRow {
+            name: &r.name,
+            chip_file: r
+                .chip_file
+                .as_ref()
+                .map(|p| p.display().to_string())
+                .unwrap_or_default(),
+            parts: r.parts,
+            accuracy_loss_pct: r.accuracy_loss_pct,
+            error_vs_truth_pct: r.error_vs_truth_pct,
+            latency_seconds: r.latency_seconds,
+            pareto: r.pareto,
+            fits: r.fits,
+        })
+        .map_err(|e| Error::Unsupported(format!("compare CSV: {e}")))?;
+    }
+    let bytes = w
+        .into_inner()
+        .map_err(|e| Error::Unsupported(format!("compare CSV: {e}")))?;
+    String::from_utf8(bytes).map_err(|e| Error::Unsupported(format!("compare CSV: {e}")))
+}
