@@ -307,3 +307,87 @@ fn scenario_files_with_endless_samples_or_absurd_ranges_are_refused() {
         );
     }
 }
+
+#[test]
+fn the_library_names_options_by_field_and_the_binary_by_flag() {
+    use anticipator::Error;
+    use anticipator::app::scenarios_for;
+    use anticipator::predict::ObjectKind;
+    let names = vec!["packaging".to_string()];
+    // The library speaks of the option `object`, not of a flag.
+    match scenarios_for(&names, Some(ObjectKind::Spatial)) {
+        Err(Error::Invalid {
+            source_name,
+            field,
+            message,
+        }) => {
+            assert_eq!(
+                (source_name.as_str(), field.as_str()),
+                ("options", "object")
+            );
+            assert_eq!(message, "spatial but scenario packaging is planar");
+        }
+        other => panic!("packaging is planar: {other:?}"),
+    }
+    // The kind the scenario has is accepted.
+    let s = scenarios_for(&names, Some(ObjectKind::Planar)).unwrap();
+    assert_eq!(s.len(), 1);
+    let config = anticipator::app::RunSpec::default()
+        .config(vec![], Some(0.0), 0.02, false)
+        .unwrap();
+    match config.validate() {
+        Err(Error::Invalid { field, .. }) => assert_eq!(field, "period"),
+        other => panic!("a zero period: {other:?}"),
+    }
+    // The binary shows the flags, as it always has.
+    for (args, line) in [
+        (
+            &["report", "--object", "spatial", "--scenario", "packaging"][..],
+            "error: --object spatial but scenario packaging is planar\n",
+        ),
+        (
+            &["report", "--period", "0"][..],
+            "error: options: --period: 0: must be positive\n",
+        ),
+        (
+            &["report", "--scenario", "nope"][..],
+            "error: --scenario: nope: neither a built-in scenario",
+        ),
+    ] {
+        let o = run_cli(args);
+        assert_eq!(o.status.code(), Some(1), "{args:?}");
+        let e = stderr(&o);
+        assert!(e.starts_with(line), "{args:?}: {e}");
+    }
+}
+
+#[test]
+fn the_compare_csv_has_one_line_per_row_and_empty_fields_for_absent_values() {
+    use anticipator::app::compare::{CompareRow, Comparison};
+    let row = |name: &str, latency: Option<f64>, fits: Option<bool>| CompareRow {
+        name: name.into(),
+        chip_file: latency.map(|_| "chips/x.ron".into()),
+        parts: 2,
+        accuracy_loss_pct: 0.00001,
+        error_vs_truth_pct: 1.5,
+        latency_seconds: latency,
+        pareto: latency.is_some(),
+        fits,
+    };
+    let c = Comparison {
+        rows: vec![
+            row("f64 network", None, None),
+            row("chip, rev B", Some(2.5e-5), Some(false)),
+        ],
+        scenarios: vec!["circle".into()],
+        latency_budget_seconds: Some(0.02),
+        figures: vec![],
+    };
+    let text = anticipator::render::compare::csv(&c).unwrap();
+    assert_eq!(
+        text,
+        "name,chip_file,parts,accuracy_loss_pct,error_vs_truth_pct,latency_seconds,pareto,fits\n\
+         f64 network,,2,0.00001,1.5,,false,\n\
+         \"chip, rev B\",chips/x.ron,2,0.00001,1.5,0.000025,true,false\n"
+    );
+}
