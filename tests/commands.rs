@@ -614,8 +614,8 @@ fn experiment_and_figures_run_and_refuse_bad_input() {
         "--format",
         "png",
     ]);
-    // PNG: `figures --format svg` in a fresh process fails with
-    // FontUnavailable (src/plot/mod.rs registers the font for PNG only).
+    // PNG here; `Figure::save` registers the embedded font for SVG as well
+    // (plotters measures legend text even then), so one registration serves both.
     let files: Vec<String> = stdout(&o).lines().map(String::from).collect();
     assert!(files.len() >= 6, "{files:?}");
     for f in &files {
