@@ -4,6 +4,7 @@
 mod common;
 
 mod analog;
+mod asm;
 mod chip_files;
 mod cli;
 mod commands;

@@ -11,6 +11,7 @@
 //! evaluators follow it and are checked against each other bit for bit.
 
 pub mod arith;
+pub mod asm;
 pub mod compile;
 pub mod core;
 pub mod direct;
