@@ -526,11 +526,13 @@ fn check_listing(division: &str) {
     let base = Context::for_ops(&program.ops, 0x0100, None).unwrap();
     let mut words = 0usize;
     let mut ambiguous = 0;
+    let mut off_page_0 = 0;
     for op in &program.ops {
         let Some(source) = asm::from_core(op) else {
             assert_eq!(asm::encode_core(op, &base).unwrap(), None);
             continue;
         };
+        off_page_0 += (direct_page(&source).unwrap_or(0) != 0) as usize;
         let ctx = Context {
             dp: direct_page(&source).or(Some(0)),
             ..base.clone()
@@ -558,6 +560,15 @@ fn check_listing(division: &str) {
     }
     assert_eq!(words as u32, program.layout.code_words);
     assert!(ambiguous < n_instr, "{ambiguous}");
+    // The generator places data above 7Fh without setting DP: with no page
+    // given those instructions are refused (the rewrite will add paging).
+    assert!(off_page_0 > 0);
+    let refused = program
+        .ops
+        .iter()
+        .filter(|op| asm::encode_core(op, &base).is_err())
+        .count();
+    assert_eq!(refused, off_page_0);
 }
 
 #[test]
