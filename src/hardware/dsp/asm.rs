@@ -90,7 +90,7 @@ group! {
         Zalh = 0x4000, "ZALH";
         /// ACC = zero-extended data.
         Zals = 0x4100, "ZALS";
-        /// ACC = data << T[3:0].
+        /// ACC = data << T(3:0).
         Lact = 0x4200, "LACT";
         /// ACC += data + C.
         Addc = 0x4300, "ADDC";
@@ -98,7 +98,7 @@ group! {
         Subh = 0x4400, "SUBH";
         /// ACC -= zero-extended data.
         Subs = 0x4500, "SUBS";
-        /// ACC -= data << T[3:0].
+        /// ACC -= data << T(3:0).
         Subt = 0x4600, "SUBT";
         /// Conditional subtract (one division step).
         Subc = 0x4700, "SUBC";
@@ -106,7 +106,7 @@ group! {
         Addh = 0x4800, "ADDH";
         /// ACC += zero-extended data.
         Adds = 0x4900, "ADDS";
-        /// ACC += data << T[3:0].
+        /// ACC += data << T(3:0).
         Addt = 0x4A00, "ADDT";
         /// Repeat the next instruction (low 8 bits of data) + 1 times.
         Rpt = 0x4B00, "RPT";
@@ -132,11 +132,11 @@ group! {
         Mar = 0x5500, "MAR";
         /// data copied to the next address.
         Dmov = 0x5600, "DMOV";
-        /// Test bit 15 - T[3:0] of data into TC.
+        /// Test bit 15 - T(3:0) of data into TC.
         Bitt = 0x5700, "BITT";
-        /// data = pm[ACC low].
+        /// data = pm(ACC low).
         Tblr = 0x5800, "TBLR";
-        /// pm[ACC low] = data.
+        /// pm(ACC low) = data.
         Tblw = 0x5900, "TBLW";
         /// ACC -= shifted P, P = data * data.
         Sqrs = 0x5A00, "SQRS";
@@ -207,11 +207,11 @@ group! {
     PmOp {
         /// As MAC, and data is copied to the next address.
         Macd = 0x5C00, "MACD";
-        /// ACC += shifted P, T = data, P = data * pm[pma].
+        /// ACC += shifted P, T = data, P = data * pm(pma).
         Mac = 0x5D00, "MAC";
-        /// data = pm[pma] (block move from program memory).
+        /// data = pm(pma) (block move from program memory).
         Blkp = 0xFC00, "BLKP";
-        /// data = dm[address] (block move in data memory).
+        /// data = dm(address) (block move in data memory).
         Blkd = 0xFD00, "BLKD";
     }
 }
@@ -1165,8 +1165,8 @@ impl<'a> Args<'a> {
         let t = self.next(what)?;
         ranged(t, what, lo, hi, self.line)
     }
-    /// A data operand: `addr` or `ind`; for indirect, whether a next-ARP
-    /// slot may follow.
+    /// A data operand: a full data address or an indirect modify (its
+    /// next ARP, if any, is read by [`Args::next_arp`] after the other operands).
     fn mem(&mut self) -> Result<Mem<u16>> {
         let t = self.next("a data operand")?;
         if t.starts_with('*') {
