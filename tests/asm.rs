@@ -9,13 +9,13 @@
 use std::path::Path;
 
 use anticipator::hardware::chip_file::{ChipFile, Part};
-use anticipator::hardware::dsp::FixedPlan;
 use anticipator::hardware::dsp::asm::{
     self, ArOp, BranchOp, Context, ImmOp, Ind, Instr, LongOp, Mem, MemOp, PlainOp, PmOp, PortOp,
     ShiftOp, Source, StoreOp, Target,
 };
 use anticipator::hardware::dsp::core::{Addr, Op};
 use anticipator::hardware::dsp::model::Emulator;
+use anticipator::hardware::dsp::{DspSpec, FixedPlan};
 use anticipator::net::default_model;
 use anticipator::predict::{Rho, RhoTable};
 
@@ -470,8 +470,8 @@ fn c25_program(division: &str) -> anticipator::hardware::dsp::compile::Program {
     let text = text.replace("division: Reciprocal", division);
     let chip = ChipFile::parse(&text, &path).unwrap();
     chip.validate("ti-tms320c25.ron").unwrap();
-    let Part::Dsp(spec) = &chip.part else {
-        panic!("not a DSP")
+    let Part::Dsp(DspSpec::Fixed(spec)) = &chip.part else {
+        panic!("not a fixed-point DSP")
     };
     let (_, network) = default_model().unwrap();
     // rho as the DSP tests use: 22.5 * max|D1| / 18 for the 100 mm circle at 0.04 s.

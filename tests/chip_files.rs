@@ -182,10 +182,6 @@ fn kinds_and_the_modules_below_them_import_no_chip_file_registry_or_kind() {
     for kind in kinds {
         for entry in std::fs::read_dir(root.join(kind)).unwrap() {
             let path = entry.unwrap().path();
-            // The analog studies are leaving hardware/ for a layer of their own.
-            if path.file_name().is_some_and(|n| n == "studies.rs") {
-                continue;
-            }
             let text = std::fs::read_to_string(&path).unwrap();
             let submodule = path.file_name().is_some_and(|n| n != "mod.rs");
             for m in hardware_modules_named(&text, submodule) {

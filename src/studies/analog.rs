@@ -20,16 +20,29 @@
 use serde::Serialize;
 
 use crate::hardware::Deployment;
+use crate::hardware::analog::AnalogArraySpec;
 use crate::hardware::analog::instances::{
-    BareInstance, BoardInstance, ChipInLoop, analog_spec, drift_model, effects_alone,
+    BareInstance, BoardInstance, ChipInLoop, drift_model, effects_alone,
 };
-use crate::hardware::chip_file::ChipFile;
+use crate::hardware::chip_file::{ChipFile, Part};
 use crate::hardware::cost::Stage;
 use crate::harness::{self, ReferencePath};
 use crate::motion::scenario::modulated_circle_path;
 use crate::net::{Network, SplitMix64, TrainingSet};
 use crate::predict::{ObjectKind, Prediction, Window};
 use crate::{Error, Result};
+
+/// The analog array description of `chip`, or an error if it is another
+/// kind of part.
+pub fn analog_spec(chip: &ChipFile) -> Result<&AnalogArraySpec> {
+    match &chip.part {
+        Part::AnalogArray(s) => Ok(s),
+        _ => Err(Error::Unsupported(format!(
+            "{}: not an analog array chip file",
+            chip.name
+        ))),
+    }
+}
 
 /// Mean, 95th percentile (nearest rank) and worst of a figure over chip
 /// instances.
@@ -120,7 +133,7 @@ pub fn accuracy_loss(
     working_range: Option<&[f64]>,
 ) -> Result<AccuracyLoss> {
     let path = ReferencePath::new(deployment, samples, working_range)?;
-    let mut board = BoardInstance::new(chip, deployment, deployment.seed)?;
+    let mut board = BoardInstance::new(analog_spec(chip)?, chip, deployment, deployment.seed)?;
     measure(&mut board, &path, deployment.seed)
 }
 
@@ -184,7 +197,7 @@ pub fn monte_carlo(
     let mut chips_used = 0;
     let mut passes = 0;
     for seed in instance_seeds(deployment.seed, chips_sampled) {
-        let mut board = BoardInstance::new(chip, deployment, seed)?;
+        let mut board = BoardInstance::new(analog_spec(chip)?, chip, deployment, seed)?;
         if stages.is_empty() {
             let mut out = Prediction::new(deployment.kind.dofs().len());
             stages = board
@@ -299,7 +312,7 @@ pub fn drift_study(
     let path = ReferencePath::new(deployment, samples, working_range)?;
     let mut boards = instance_seeds(deployment.seed, chips_sampled)
         .into_iter()
-        .map(|s| BoardInstance::new(chip, deployment, s))
+        .map(|s| BoardInstance::new(analog_spec(chip)?, chip, deployment, s))
         .collect::<Result<Vec<_>>>()?;
     let mut points = Vec::new();
     for &age in ages_years {
@@ -441,7 +454,7 @@ fn held_out(
     let mut train = Vec::new();
     let mut path_loss = Vec::new();
     for &seed in seeds {
-        let mut board = BoardInstance::new(chip, deployment, seed)?;
+        let mut board = BoardInstance::new(analog_spec(chip)?, chip, deployment, seed)?;
         board.program(network)?;
         path_loss.push(measure(&mut board, path, seed)?.position_rms_pct);
         board.reset_noise();
@@ -675,7 +688,7 @@ pub struct LatencyReport {
 /// The modelled cost of one step of `deployment` on `chip` (from the chip
 /// file, not measured on this machine).
 pub fn step_latency(chip: &ChipFile, deployment: &Deployment) -> Result<LatencyReport> {
-    let mut board = BoardInstance::new(chip, deployment, deployment.seed)?;
+    let mut board = BoardInstance::new(analog_spec(chip)?, chip, deployment, deployment.seed)?;
     let kind = deployment.kind;
     let mut window = Window::new(kind);
     for s in modulated_circle_path(kind, crate::predict::WINDOW_LEN, deployment.period) {

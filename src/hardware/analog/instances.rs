@@ -11,24 +11,12 @@ use super::AnalogArraySpec;
 use super::board::{EtannBoard, build_board};
 use super::circuit::ChipInstance;
 use super::mapping::plan;
+use crate::Result;
 use crate::hardware::Implementation;
-use crate::hardware::chip_file::{ChipFile, Part};
 use crate::hardware::host::Hosted;
-use crate::hardware::planner::Deployment;
+use crate::hardware::part::ChipHeader;
+use crate::hardware::part::Deployment;
 use crate::net::Network;
-use crate::{Error, Result};
-
-/// The analog array description of `chip`, or an error if it is another
-/// kind of part.
-pub fn analog_spec(chip: &ChipFile) -> Result<&AnalogArraySpec> {
-    match &chip.part {
-        Part::AnalogArray(s) => Ok(s),
-        _ => Err(Error::Unsupported(format!(
-            "{}: not an analog array chip file",
-            chip.name
-        ))),
-    }
-}
 
 /// The chips of one instance run module by module on conditioned inputs
 /// (DAC, every layer, ADC), as chip-in-the-loop training sees them.
@@ -58,13 +46,18 @@ pub struct BoardInstance {
 impl BoardInstance {
     /// The board of `chip` for `deployment`, its instance drawn from `seed`
     /// (not `deployment.seed`).
-    pub fn new(chip: &ChipFile, deployment: &Deployment, seed: u64) -> Result<Self> {
+    pub fn new(
+        spec: &AnalogArraySpec,
+        chip: &dyn ChipHeader,
+        deployment: &Deployment,
+        seed: u64,
+    ) -> Result<Self> {
         let d = Deployment {
             seed,
             ..deployment.clone()
         };
         Ok(BoardInstance {
-            board: build_board(analog_spec(chip)?, chip, None, &d)?,
+            board: build_board(spec, chip, None, &d)?,
         })
     }
 
@@ -146,12 +139,12 @@ impl BareInstance {
     /// `chip`'s parts) and programmed into the instance of `seed`.
     pub fn new(
         spec: &AnalogArraySpec,
-        chip: &ChipFile,
+        chip: &dyn ChipHeader,
         network: &Network,
         modules: usize,
         seed: u64,
     ) -> Result<Self> {
-        let mapping = plan(&network.shape(), modules, spec, chip.parts)?;
+        let mapping = plan(&network.shape(), modules, spec, chip.parts())?;
         Ok(BareInstance {
             chips: ChipInstance::new(spec, network, &mapping, seed)?,
         })
