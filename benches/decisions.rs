@@ -6,11 +6,11 @@
 
 use std::path::Path;
 
-use anticipator::app::compare::compare;
 use anticipator::hardware::chip_file::ChipFile;
 use anticipator::harness::{self, HarnessConfig};
 use anticipator::motion::Scenario;
 use anticipator::predict::ObjectKind;
+use anticipator::studies::compare::compare;
 use anticipator::studies::sweep::{SweepRange, run_sweep};
 use criterion::{Criterion, criterion_group, criterion_main};
 

@@ -363,7 +363,7 @@ fn the_library_names_options_by_field_and_the_binary_by_flag() {
 
 #[test]
 fn the_compare_csv_has_one_line_per_row_and_empty_fields_for_absent_values() {
-    use anticipator::app::compare::{CompareRow, Comparison};
+    use anticipator::studies::compare::{CompareRow, Comparison};
     let row = |name: &str, latency: Option<f64>, fits: Option<bool>| CompareRow {
         name: name.into(),
         chip_file: latency.map(|_| "chips/x.ron".into()),

@@ -4,15 +4,15 @@ use std::path::{Path, PathBuf};
 
 use proptest::prelude::*;
 
-use anticipator::app::compare::compare;
 use anticipator::hardware::chip_file::{ChipFile, LoadedChip};
 use anticipator::harness::budget::budgets;
 use anticipator::harness::pareto::pareto_front;
 use anticipator::harness::{self, HarnessConfig};
 use anticipator::motion::Scenario;
 use anticipator::plot::FigureFormat;
-use anticipator::plot::sweep::write_sweep_plot;
 use anticipator::render::budget::to_markdown;
+use anticipator::render::sweep_figure::write_sweep_plot;
+use anticipator::studies::compare::compare;
 use anticipator::studies::sweep::{SweepRange, resolve_field, run_sweep, with_value};
 
 fn dominates(a: (f64, f64), b: (f64, f64)) -> bool {

@@ -3,24 +3,22 @@
 //! failed. The binary parses flags into a `Job`, shows progress through
 //! [`Progress`] and turns the outcome into text with [`crate::render`].
 
+pub use crate::render::Output;
 use std::path::PathBuf;
 
 use super::analog::AnalogSetup;
-use super::compare::Comparison;
 use super::predict::{Method, PredictJob};
-use super::train::{TrainJob, TrainSummary};
+use super::train::TrainJob;
 use super::vectors::VectorsJob;
-use crate::experiments::table1::{Table1, Table1Config};
+use crate::experiments::table1::Table1Config;
 use crate::hardware::chip_file::ChipFile;
-use crate::hardware::vectors::{VectorsSummary, VerifySummary};
-use crate::harness::budget::LatencyBudget;
 use crate::harness::{self, Failure, HarnessConfig, Report};
 use crate::motion::{NoiseDistribution, Scenario};
 use crate::net::ModelFile;
 use crate::plot::FigureFormat;
-use crate::predict::{ObjectKind, Prediction, Rho};
-use crate::studies::sweep::{Sweep, SweepRange};
-use crate::studies::{DriftReport, ErrorBudget, MonteCarloReport, RetrainReport, RetrainSettings};
+use crate::predict::{ObjectKind, Rho};
+use crate::studies::RetrainSettings;
+use crate::studies::sweep::SweepRange;
 use crate::{Error, Result};
 
 /// What every command that runs the harness shares.
@@ -241,53 +239,6 @@ pub enum Job {
     },
 }
 
-/// The typed result of a job.
-#[derive(Clone, Debug)]
-pub enum Output {
-    /// Nothing for standard output (written to a file).
-    Nothing,
-    /// `train`: the summary and the target it was given.
-    Trained {
-        /// The summary.
-        summary: Box<TrainSummary>,
-        /// The target error of the run.
-        target_error: f64,
-    },
-    /// `predict`: the predictions.
-    Predictions {
-        /// Object kind of the input.
-        kind: ObjectKind,
-        /// `(time, prediction)` rows.
-        rows: Vec<(f64, Prediction)>,
-    },
-    /// `report`.
-    Report(Box<Report>),
-    /// `budget`.
-    Budgets(Vec<LatencyBudget>),
-    /// `sweep`.
-    Sweep(Box<Sweep>),
-    /// `compare`.
-    Comparison(Box<Comparison>),
-    /// `experiment table1`.
-    Table1(Box<Table1>),
-    /// `experiment docs`: what was regenerated, as a debug listing.
-    Docs(String),
-    /// `figures`: the files written.
-    Figures(Vec<PathBuf>),
-    /// `vectors`.
-    Vectors(VectorsSummary),
-    /// `verify`.
-    Verified(VerifySummary),
-    /// `analog monte-carlo`.
-    MonteCarlo(Box<MonteCarloReport>),
-    /// `analog drift`.
-    Drift(Box<DriftReport>),
-    /// `analog retrain`.
-    Retrain(Box<RetrainReport>),
-    /// `analog error-budget`.
-    ErrorBudget(Box<ErrorBudget>),
-}
-
 /// What a job produced.
 #[derive(Clone, Debug)]
 pub struct Outcome {
@@ -489,7 +440,11 @@ pub fn run(job: Job, progress: &dyn Progress) -> Result<Outcome> {
             if let Some(dir) = &out {
                 std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
                 for f in [FigureFormat::Png, FigureFormat::Svg] {
-                    let p = crate::plot::sweep::write_sweep_plot(&result, &dir.join("sweep"), f)?;
+                    let p = crate::render::sweep_figure::write_sweep_plot(
+                        &result,
+                        &dir.join("sweep"),
+                        f,
+                    )?;
                     notes.push(format!("wrote {}", p.display()));
                 }
             }
@@ -519,7 +474,7 @@ pub fn run(job: Job, progress: &dyn Progress) -> Result<Outcome> {
             let chips = harness::chip_paths_or_default(&chips)?;
             let config = run.config(chips, None, vision_latency, true)?;
             let report = harness_run(&config, progress)?;
-            let mut comparison = super::compare::compare(&report);
+            let mut comparison = crate::studies::compare::compare(&report);
             if let Some(dir) = &out {
                 comparison.write_plots(dir)?;
             }

@@ -3,7 +3,6 @@
 //! [`Outcome`], and [`crate::render`] turns that into text.
 
 pub mod analog;
-pub mod compare;
 mod job;
 pub mod predict;
 pub mod train;

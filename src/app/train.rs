@@ -1,10 +1,9 @@
 //! `anticipator train`: train the network on the paper's 333 patterns and
 //! write the model and the training curve.
 
+pub use crate::net::paper_training::TrainSummary;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-
-use serde::Serialize;
 
 use crate::net::{EpochStats, ModelFile, TrainConfig, TrainingSet, train_paper_network};
 use crate::{Error, Result};
@@ -18,27 +17,6 @@ pub struct TrainJob {
     pub out: Option<PathBuf>,
     /// Where to write the curve (`epoch,rms,max`).
     pub curve: Option<PathBuf>,
-}
-
-/// What `train --json` prints.
-#[derive(Clone, Debug, Serialize)]
-pub struct TrainSummary {
-    /// Training patterns (333).
-    pub patterns: usize,
-    /// Epochs run.
-    pub epochs: usize,
-    /// Final maximum absolute normalised error.
-    pub max_error: f64,
-    /// Final RMS normalised error.
-    pub rms_error: f64,
-    /// Whether the maximum error reached the target.
-    pub reached_target: bool,
-    /// Host wall-clock seconds spent training.
-    pub seconds: f64,
-    /// Where the model was written, if anywhere.
-    pub model_path: Option<PathBuf>,
-    /// The model itself.
-    pub model: ModelFile,
 }
 
 /// Runs the job: trains, writes what was asked, returns the summary.

@@ -3,6 +3,10 @@
 //! (`anticipator train`, the reproduction document, the tests).
 
 use super::{EpochStats, ModelFile, TrainConfig, TrainOutcome, Trainer, TrainingInfo, TrainingSet};
+use std::path::PathBuf;
+
+use serde::Serialize;
+
 use crate::Result;
 
 /// Trains the paper's network; `progress` is called after every epoch.
@@ -26,4 +30,25 @@ pub fn train_paper_network(
     };
     let file = ModelFile::new(&outcome.network, set.rho, Some(info));
     Ok((file, outcome))
+}
+
+/// What `train --json` prints.
+#[derive(Clone, Debug, Serialize)]
+pub struct TrainSummary {
+    /// Training patterns (333).
+    pub patterns: usize,
+    /// Epochs run.
+    pub epochs: usize,
+    /// Final maximum absolute normalised error.
+    pub max_error: f64,
+    /// Final RMS normalised error.
+    pub rms_error: f64,
+    /// Whether the maximum error reached the target.
+    pub reached_target: bool,
+    /// Host wall-clock seconds spent training.
+    pub seconds: f64,
+    /// Where the model was written, if anywhere.
+    pub model_path: Option<PathBuf>,
+    /// The model itself.
+    pub model: ModelFile,
 }

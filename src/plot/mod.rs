@@ -40,9 +40,6 @@ use serde::{Deserialize, Serialize};
 
 use crate::{Error, Result};
 
-pub mod compare;
-pub mod sweep;
-
 /// The file format of a figure.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

@@ -1,10 +1,13 @@
-//! The comparison (`anticipator compare`) as a Markdown table and as CSV.
+//! The comparison (`anticipator compare`) as a Markdown table, as CSV and
+//! as figures (drawn by [`super::compare_figure`]).
 
 use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
 
 use serde::{Serialize, Serializer};
 
-use crate::app::compare::Comparison;
+use crate::plot::FigureFormat;
+use crate::studies::compare::Comparison;
 use crate::{Error, Result};
 
 /// The comparison as a Markdown table, with the plots written.
@@ -33,7 +36,7 @@ pub fn markdown(comparison: &Comparison) -> String {
     s
 }
 
-/// One CSV row: the fields of [`crate::app::compare::CompareRow`], numbers
+/// One CSV row: the fields of [`crate::studies::compare::CompareRow`], numbers
 /// as Rust prints them, absent values as empty fields.
 #[derive(Serialize)]
 struct CsvRow<'a> {
@@ -85,4 +88,25 @@ pub fn csv(comparison: &Comparison) -> Result<String> {
         .into_inner()
         .map_err(|e| Error::Unsupported(format!("compare CSV: {e}")))?;
     String::from_utf8(bytes).map_err(|e| Error::Unsupported(format!("compare CSV: {e}")))
+}
+
+impl Comparison {
+    /// A Markdown table: [`markdown`].
+    pub fn to_markdown(&self) -> String {
+        markdown(self)
+    }
+
+    /// Draws the plot in both formats into `dir` (`compare.png`,
+    /// `compare.svg`); returns the files.
+    /// The figure is [`super::compare_figure::figure`].
+    pub fn write_plots(&mut self, dir: &Path) -> Result<Vec<PathBuf>> {
+        std::fs::create_dir_all(dir).map_err(|e| crate::Error::io(dir, e))?;
+        let figure = super::compare_figure::figure(self);
+        let mut out = Vec::new();
+        for format in [FigureFormat::Png, FigureFormat::Svg] {
+            out.push(figure.save(&dir.join("compare"), format)?);
+        }
+        self.figures = out.clone();
+        Ok(out)
+    }
 }

@@ -4,10 +4,14 @@
 
 pub mod budget;
 pub mod compare;
+pub mod compare_figure;
+mod output;
 pub mod report;
 pub mod studies;
+pub mod sweep_figure;
 
-use crate::app::Output;
+pub use output::Output;
+
 use crate::experiments::table1::Table1Format;
 use crate::{Error, Result};
 

@@ -8,6 +8,7 @@
 //! is in `render::studies`.
 
 pub mod analog;
+pub mod compare;
 pub mod sweep;
 
 pub use analog::{

@@ -2,8 +2,8 @@
 //! clean path, each against latency per step, on log-log axes, with the
 //! Pareto front ringed and the f64 references as vertical lines.
 
-use super::{Figure, LineStyle, Panel, Series, colors};
-use crate::app::compare::{CompareRow, Comparison};
+use crate::plot::{Figure, LineStyle, Panel, Series, colors};
+use crate::studies::compare::{CompareRow, Comparison};
 
 /// The two-panel figure of a comparison.
 ///
@@ -247,7 +247,7 @@ fn scatter_panel(
         series.push(Series::line(
             format!(
                 "latency budget: period - vision = {} ms",
-                super::tick_label(b / 1e3)
+                crate::plot::tick_label(b / 1e3)
             ),
             vec![(x0, b), (x1, b)],
             LineStyle::Dotted,

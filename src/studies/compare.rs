@@ -1,15 +1,14 @@
-//! `anticipator compare`: every implementation's accuracy loss against its
-//! latency per step, as one table and one plot, with the Pareto front marked
-//! and the f64 network and the paper's cubic as reference points.
+//! The comparison behind `anticipator compare`: every implementation's
+//! accuracy loss against its latency per step, with the Pareto front marked
+//! and the f64 network and the paper's cubic as reference points. Its table
+//! and figure are drawn in `render`.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use serde::Serialize;
 
-use crate::Result;
 use crate::harness::Report;
 use crate::harness::pareto::pareto_front;
-use crate::plot::FigureFormat;
 
 /// One row of the comparison.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -88,26 +87,5 @@ pub fn compare(report: &Report) -> Comparison {
             })
             .reduce(f64::min),
         figures: vec![],
-    }
-}
-
-impl Comparison {
-    /// A Markdown table: [`crate::render::compare::markdown`].
-    pub fn to_markdown(&self) -> String {
-        crate::render::compare::markdown(self)
-    }
-
-    /// Draws the plot in both formats into `dir` (`compare.png`,
-    /// `compare.svg`); returns the files.
-    /// The figure is [`crate::plot::compare::figure`].
-    pub fn write_plots(&mut self, dir: &Path) -> Result<Vec<PathBuf>> {
-        std::fs::create_dir_all(dir).map_err(|e| crate::Error::io(dir, e))?;
-        let figure = crate::plot::compare::figure(self);
-        let mut out = Vec::new();
-        for format in [FigureFormat::Png, FigureFormat::Svg] {
-            out.push(figure.save(&dir.join("compare"), format)?);
-        }
-        self.figures = out.clone();
-        Ok(out)
     }
 }

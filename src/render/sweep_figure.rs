@@ -3,8 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{Figure, FigureFormat, LineStyle, Panel, Series, colors};
 use crate::Result;
+use crate::plot::{Figure, FigureFormat, LineStyle, Panel, Series, colors};
 use crate::studies::sweep::Sweep;
 
 pub use crate::studies::sweep::field_unit;
@@ -74,7 +74,7 @@ pub fn write_sweep_plot(sweep: &Sweep, path: &Path, format: FigureFormat) -> Res
     let slowest = ok.iter().map(|p| p.latency_seconds).fold(0.0, f64::max);
     let mut latency_title = "Latency per step (cost model)".to_string();
     if let Some(b) = sweep.latency_budget_seconds {
-        let budget_ms = super::tick_label(b * 1e3);
+        let budget_ms = crate::plot::tick_label(b * 1e3);
         if b <= 3.0 * slowest {
             latency_series.push(Series::line(
                 format!("latency budget (period - vision) {budget_ms} ms"),

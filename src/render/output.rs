@@ -1,0 +1,61 @@
+//! The typed result of every command, before it becomes text: what
+//! [`super::render`] turns into Markdown, JSON or CSV.
+
+use std::path::PathBuf;
+
+use crate::experiments::table1::Table1;
+use crate::hardware::vectors::{VectorsSummary, VerifySummary};
+use crate::harness::Report;
+use crate::harness::budget::LatencyBudget;
+use crate::net::paper_training::TrainSummary;
+use crate::predict::{ObjectKind, Prediction};
+use crate::studies::compare::Comparison;
+use crate::studies::sweep::Sweep;
+use crate::studies::{DriftReport, ErrorBudget, MonteCarloReport, RetrainReport};
+
+/// The typed result of a job.
+#[derive(Clone, Debug)]
+pub enum Output {
+    /// Nothing for standard output (written to a file).
+    Nothing,
+    /// `train`: the summary and the target it was given.
+    Trained {
+        /// The summary.
+        summary: Box<TrainSummary>,
+        /// The target error of the run.
+        target_error: f64,
+    },
+    /// `predict`: the predictions.
+    Predictions {
+        /// Object kind of the input.
+        kind: ObjectKind,
+        /// `(time, prediction)` rows.
+        rows: Vec<(f64, Prediction)>,
+    },
+    /// `report`.
+    Report(Box<Report>),
+    /// `budget`.
+    Budgets(Vec<LatencyBudget>),
+    /// `sweep`.
+    Sweep(Box<Sweep>),
+    /// `compare`.
+    Comparison(Box<Comparison>),
+    /// `experiment table1`.
+    Table1(Box<Table1>),
+    /// `experiment docs`: what was regenerated, as a debug listing.
+    Docs(String),
+    /// `figures`: the files written.
+    Figures(Vec<PathBuf>),
+    /// `vectors`.
+    Vectors(VectorsSummary),
+    /// `verify`.
+    Verified(VerifySummary),
+    /// `analog monte-carlo`.
+    MonteCarlo(Box<MonteCarloReport>),
+    /// `analog drift`.
+    Drift(Box<DriftReport>),
+    /// `analog retrain`.
+    Retrain(Box<RetrainReport>),
+    /// `analog error-budget`.
+    ErrorBudget(Box<ErrorBudget>),
+}
