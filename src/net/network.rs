@@ -118,6 +118,11 @@ impl Layer {
         &mut self.by_input
     }
 
+    /// Mutable weights by input and mutable biases at once.
+    pub fn parts_mut(&mut self) -> (&mut [f64], &mut [f64]) {
+        (&mut self.by_input, &mut self.biases)
+    }
+
     /// The weights as rows: `rows()[i][j]` from input `j` to unit `i`.
     pub fn rows(&self) -> Vec<Vec<f64>> {
         (0..self.outputs)
@@ -284,6 +289,9 @@ impl Network {
 
     #[inline(always)]
     fn forward_portable(&self, input: [f64; 3]) -> f64 {
+        if let Some(p) = self.paper() {
+            return p.forward(&input);
+        }
         if self.max_width() <= STACK_WIDTH {
             let mut a = [0.0; STACK_WIDTH];
             let mut b = [0.0; STACK_WIDTH];
@@ -303,6 +311,66 @@ impl Network {
             std::mem::swap(&mut cur, &mut next);
         }
         cur[0]
+    }
+
+    /// The weights as fixed-size arrays when the shape is the paper's 3-20-20-1.
+    #[inline(always)]
+    pub(crate) fn paper(&self) -> Option<paper::Weights<'_>> {
+        match &self.layers[..] {
+            [l1, l2, l3] => paper::Weights::new(l1, l2, l3),
+            _ => None,
+        }
+    }
+
+    /// The outputs for four inputs at once: the same bits as four calls of
+    /// [`Network::forward`] (the four passes run side by side in the lanes of
+    /// one vector for the paper's shape; each lane does the same operations
+    /// in the same order as one pass).
+    #[inline]
+    pub fn forward4(&self, inputs: &[[f64; 3]; 4]) -> [f64; 4] {
+        self.forward_lanes(inputs)
+    }
+
+    /// The outputs for `B` inputs at once, the same bits as `B` calls of
+    /// [`Network::forward`]: for the paper's shape the passes run side by
+    /// side in vector lanes, compiled for AVX-512 or AVX2 where the CPU has
+    /// them (no fused multiply-add either way), else for baseline x86-64.
+    #[inline]
+    pub fn forward_lanes<const B: usize>(&self, inputs: &[[f64; 3]; B]) -> [f64; B] {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                // SAFETY: the CPU has just been checked for AVX-512F and VL.
+                return unsafe { self.forward_lanes_avx512(inputs) };
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has just been checked for AVX2.
+                return unsafe { self.forward_lanes_avx2(inputs) };
+            }
+        }
+        self.forward_lanes_portable(inputs)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,avx512f,avx512vl")]
+    fn forward_lanes_avx512<const B: usize>(&self, inputs: &[[f64; 3]; B]) -> [f64; B] {
+        self.forward_lanes_portable(inputs)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn forward_lanes_avx2<const B: usize>(&self, inputs: &[[f64; 3]; B]) -> [f64; B] {
+        self.forward_lanes_portable(inputs)
+    }
+
+    #[inline(always)]
+    fn forward_lanes_portable<const B: usize>(&self, inputs: &[[f64; 3]; B]) -> [f64; B] {
+        match self.paper() {
+            Some(p) => p.forward_lanes(inputs),
+            None => inputs.map(|x| self.forward_portable(x)),
+        }
     }
 
     /// Every activation of every layer for one input, for inspection and for
@@ -366,5 +434,170 @@ fn check_shape(shape: &[usize]) -> Result<()> {
 impl DisplacementMap for Network {
     fn displacement(&self, inputs: [f64; 3]) -> f64 {
         self.forward(inputs)
+    }
+}
+
+/// Fixed-size kernels for the paper's 3-20-20-1 shape: with every bound a
+/// constant the compiler keeps the layers in vector registers, unrolls and
+/// vectorises across the 20 units, and checks no bound. Every sum keeps the
+/// order `b_i + w_i0 x_0 + w_i1 x_1 + ...` of the general code.
+pub(crate) mod paper {
+    use super::super::activation::bipolar_sigmoid;
+    use super::Layer;
+
+    /// Hidden-layer width.
+    pub const H: usize = 20;
+
+    /// The weights of a 3-20-20-1 network, by input.
+    #[derive(Clone, Copy)]
+    pub struct Weights<'a> {
+        pub w1: &'a [[f64; H]; 3],
+        pub b1: &'a [f64; H],
+        pub w2: &'a [[f64; H]; H],
+        pub b2: &'a [f64; H],
+        pub w3: &'a [f64; H],
+        pub b3: f64,
+    }
+
+    /// Mutable weights of a 3-20-20-1 network, by input.
+    pub struct WeightsMut<'a> {
+        pub w1: &'a mut [[f64; H]; 3],
+        pub b1: &'a mut [f64; H],
+        pub w2: &'a mut [[f64; H]; H],
+        pub b2: &'a mut [f64; H],
+        pub w3: &'a mut [f64; H],
+        pub b3: &'a mut f64,
+    }
+
+    fn columns<const I: usize>(w: &[f64]) -> Option<&[[f64; H]; I]> {
+        w.as_chunks::<H>().0.try_into().ok()
+    }
+
+    fn columns_mut<const I: usize>(w: &mut [f64]) -> Option<&mut [[f64; H]; I]> {
+        w.as_chunks_mut::<H>().0.try_into().ok()
+    }
+
+    impl<'a> Weights<'a> {
+        /// The three layers as arrays, if their sizes are 3x20, 20x20, 20x1.
+        #[inline(always)]
+        pub fn new(l1: &'a Layer, l2: &'a Layer, l3: &'a Layer) -> Option<Self> {
+            if l1.inputs != 3 || l1.outputs != H || l2.outputs != H || l3.outputs != 1 {
+                return None;
+            }
+            Some(Weights {
+                w1: columns(&l1.by_input)?,
+                b1: l1.biases.as_slice().try_into().ok()?,
+                w2: columns(&l2.by_input)?,
+                b2: l2.biases.as_slice().try_into().ok()?,
+                w3: l3.by_input.as_slice().try_into().ok()?,
+                b3: *l3.biases.first()?,
+            })
+        }
+
+        /// Both hidden layers' activations and the output for one input.
+        #[inline(always)]
+        pub fn forward_all(&self, x: &[f64; 3]) -> ([f64; H], [f64; H], f64) {
+            let mut h1 = *self.b1;
+            for (column, &xj) in self.w1.iter().zip(x) {
+                for (s, &w) in h1.iter_mut().zip(column) {
+                    *s += w * xj;
+                }
+            }
+            sigmoid_all(&mut h1);
+            let mut h2 = *self.b2;
+            for (column, &xj) in self.w2.iter().zip(&h1) {
+                for (s, &w) in h2.iter_mut().zip(column) {
+                    *s += w * xj;
+                }
+            }
+            sigmoid_all(&mut h2);
+            let mut s = self.b3;
+            for (&w, &xj) in self.w3.iter().zip(&h2) {
+                s += w * xj;
+            }
+            (h1, h2, bipolar_sigmoid(s))
+        }
+
+        /// The output for one input.
+        #[inline(always)]
+        pub fn forward(&self, x: &[f64; 3]) -> f64 {
+            self.forward_all(x).2
+        }
+
+        /// The outputs for `B` inputs, the passes side by side (lane `p`
+        /// of every vector belongs to input `p`).
+        #[inline(always)]
+        pub fn forward_lanes<const B: usize>(&self, x: &[[f64; 3]; B]) -> [f64; B] {
+            // h[i][p]: unit i, input p.
+            let mut h1 = [[0.0; B]; H];
+            for (i, s) in h1.iter_mut().enumerate() {
+                *s = [self.b1[i]; B];
+                for (j, column) in self.w1.iter().enumerate() {
+                    for (sp, xp) in s.iter_mut().zip(x) {
+                        *sp += column[i] * xp[j];
+                    }
+                }
+            }
+            sigmoid_all(h1.as_flattened_mut());
+            let mut h2 = [[0.0; B]; H];
+            for (i, s) in h2.iter_mut().enumerate() {
+                *s = [self.b2[i]; B];
+                for (column, xj) in self.w2.iter().zip(&h1) {
+                    for (sp, &xp) in s.iter_mut().zip(xj) {
+                        *sp += column[i] * xp;
+                    }
+                }
+            }
+            sigmoid_all(h2.as_flattened_mut());
+            let mut s = [self.b3; B];
+            for (&w, xj) in self.w3.iter().zip(&h2) {
+                for (sp, &xp) in s.iter_mut().zip(xj) {
+                    *sp += w * xp;
+                }
+            }
+            sigmoid_all(&mut s);
+            s
+        }
+    }
+
+    impl<'a> WeightsMut<'a> {
+        /// The three layers as mutable arrays, if their sizes are 3x20,
+        /// 20x20, 20x1.
+        #[inline(always)]
+        pub fn new(l1: &'a mut Layer, l2: &'a mut Layer, l3: &'a mut Layer) -> Option<Self> {
+            if l1.inputs != 3 || l1.outputs != H || l2.outputs != H || l3.outputs != 1 {
+                return None;
+            }
+            Some(WeightsMut {
+                w1: columns_mut(&mut l1.by_input)?,
+                b1: l1.biases.as_mut_slice().try_into().ok()?,
+                w2: columns_mut(&mut l2.by_input)?,
+                b2: l2.biases.as_mut_slice().try_into().ok()?,
+                w3: l3.by_input.as_mut_slice().try_into().ok()?,
+                b3: l3.biases.first_mut()?,
+            })
+        }
+
+        /// Read-only view.
+        #[inline(always)]
+        pub fn view(&self) -> Weights<'_> {
+            Weights {
+                w1: self.w1,
+                b1: self.b1,
+                w2: self.w2,
+                b2: self.b2,
+                w3: self.w3,
+                b3: *self.b3,
+            }
+        }
+    }
+
+    /// The sigmoid of every element (fixed length: vectorised with the
+    /// constants held in registers).
+    #[inline(always)]
+    pub fn sigmoid_all(v: &mut [f64]) {
+        for x in v.iter_mut() {
+            *x = bipolar_sigmoid(*x);
+        }
     }
 }

@@ -9,7 +9,7 @@
 //! every sum), so that the two can be compared; only the sigmoid is our own
 //! (see [`super::activation`]).
 
-use super::network::{Layer, Network};
+use super::network::{Layer, Network, paper};
 use super::rng::SplitMix64;
 use super::training_set::TrainingSet;
 use crate::{Error, Result};
@@ -172,6 +172,15 @@ impl Trainer {
     #[inline(always)]
     fn updates(&mut self, set: &TrainingSet) {
         let lr = self.config.learning_rate;
+        if let [l1, l2, l3] = self.network.layers_mut()
+            && let Some(mut w) = paper::WeightsMut::new(l1, l2, l3)
+        {
+            for &n in &self.order {
+                let p = &set.patterns[n];
+                train_pattern_paper(&mut w, &p.inputs, p.target, lr);
+            }
+            return;
+        }
         for n in 0..self.order.len() {
             let p = set.patterns[self.order[n]];
             train_pattern(
@@ -218,6 +227,112 @@ impl Trainer {
             curve,
         }
     }
+}
+
+/// [`train_pattern`] for the 3-20-20-1 shape: the same operations in the
+/// same order on fixed-size arrays.
+#[inline(always)]
+fn train_pattern_paper(w: &mut paper::WeightsMut<'_>, x: &[f64; 3], target: f64, lr: f64) {
+    use paper::H;
+    let (h1, h2, o) = w.view().forward_all(x);
+    let d3 = (target - o) * 0.5 * (1.0 - o * o);
+    let mut d2 = [0.0; H];
+    for ((d, &wi), &h) in d2.iter_mut().zip(w.w3.iter()).zip(&h2) {
+        let s = 0.0 + wi * d3;
+        *d = s * 0.5 * (1.0 - h * h);
+    }
+    let s1 = back_sums_20(w.w2, &d2);
+    let mut g1 = [0.0; H];
+    for ((g, &s), &h) in g1.iter_mut().zip(&s1).zip(&h1) {
+        *g = lr * (s * 0.5 * (1.0 - h * h));
+    }
+    // The first layer first: the next pattern waits for it.
+    for (column, &xj) in w.w1.iter_mut().zip(x) {
+        for (wi, &g) in column.iter_mut().zip(&g1) {
+            *wi += g * xj;
+        }
+    }
+    for (b, &g) in w.b1.iter_mut().zip(&g1) {
+        *b += g;
+    }
+    let mut g2 = [0.0; H];
+    for (g, &d) in g2.iter_mut().zip(&d2) {
+        *g = lr * d;
+    }
+    for (column, &xj) in w.w2.iter_mut().zip(&h1) {
+        for (wi, &g) in column.iter_mut().zip(&g2) {
+            *wi += g * xj;
+        }
+    }
+    for (b, &g) in w.b2.iter_mut().zip(&g2) {
+        *b += g;
+    }
+    let g3 = lr * d3;
+    for (wi, &xj) in w.w3.iter_mut().zip(&h2) {
+        *wi += g3 * xj;
+    }
+    *w.b3 += g3;
+}
+
+/// `s[j] = sum_i w[j][i] d[i]` for the 20x20 layer, each sum from `0.0`
+/// in the order `i = 0, 1, ...`, as [`back_propagate`] adds it.
+///
+/// With AVX2 the sums of four inputs `j` run in the four lanes of a vector:
+/// 4x4 blocks of products `w[j][i] d[i]` are transposed in registers so
+/// that lane `j` adds its own products in the order `i = 0, 1, ...`; the
+/// same operations as the plain loop, so the same bits.
+#[inline(always)]
+fn back_sums_20(w: &[[f64; paper::H]; paper::H], d: &[f64; paper::H]) -> [f64; paper::H] {
+    #[cfg(target_arch = "x86_64")]
+    if cfg!(target_feature = "avx2") || std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: AVX2 is present (checked, or enabled at compile time).
+        return unsafe { back_sums_20_avx2(w, d) };
+    }
+    back_sums_20_portable(w, d)
+}
+
+#[inline(always)]
+fn back_sums_20_portable(w: &[[f64; paper::H]; paper::H], d: &[f64; paper::H]) -> [f64; paper::H] {
+    let mut s = [0.0; paper::H];
+    for (sj, column) in s.iter_mut().zip(w) {
+        let mut acc = 0.0;
+        for (&wi, &di) in column.iter().zip(d) {
+            acc += wi * di;
+        }
+        *sj = acc;
+    }
+    s
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+fn back_sums_20_avx2(w: &[[f64; paper::H]; paper::H], d: &[f64; paper::H]) -> [f64; paper::H] {
+    use std::arch::x86_64::*;
+    let mut out = [0.0; paper::H];
+    // SAFETY: every load and store is of four f64 inside a [f64; 20]
+    // (offsets 0, 4, ..., 16), unaligned loads and stores.
+    unsafe {
+        let dv: [__m256d; 5] = std::array::from_fn(|b| _mm256_loadu_pd(d.as_ptr().add(4 * b)));
+        for jb in 0..5 {
+            let mut acc = _mm256_setzero_pd();
+            for (ib, &dvb) in dv.iter().enumerate() {
+                let p: [__m256d; 4] = std::array::from_fn(|l| {
+                    _mm256_mul_pd(_mm256_loadu_pd(w[4 * jb + l].as_ptr().add(4 * ib)), dvb)
+                });
+                let t0 = _mm256_unpacklo_pd(p[0], p[1]);
+                let t1 = _mm256_unpackhi_pd(p[0], p[1]);
+                let t2 = _mm256_unpacklo_pd(p[2], p[3]);
+                let t3 = _mm256_unpackhi_pd(p[2], p[3]);
+                acc = _mm256_add_pd(acc, _mm256_permute2f128_pd(t0, t2, 0x20));
+                acc = _mm256_add_pd(acc, _mm256_permute2f128_pd(t1, t3, 0x20));
+                acc = _mm256_add_pd(acc, _mm256_permute2f128_pd(t0, t2, 0x31));
+                acc = _mm256_add_pd(acc, _mm256_permute2f128_pd(t1, t3, 0x31));
+            }
+            _mm256_storeu_pd(out.as_mut_ptr().add(4 * jb), acc);
+        }
+    }
+    out
 }
 
 /// One backpropagation step on one pattern.
@@ -363,14 +478,24 @@ fn update_wide(layer: &mut Layer, delta: &[f64], input: &[f64], lr: f64) {
 
 /// RMS and maximum absolute error of `network` over `set`.
 pub fn evaluate(network: &Network, set: &TrainingSet) -> (f64, f64) {
-    // One pass per pattern: the passes are independent, so the processor
-    // overlaps them (measured faster than evaluating eight at a time).
+    // Eight passes at a time, side by side in vector lanes (the same bits as
+    // one at a time); the errors are summed in pattern order.
     let mut se = 0.0;
     let mut max: f64 = 0.0;
-    for p in &set.patterns {
-        let e = p.target - network.forward(p.inputs);
+    let mut add = |target: f64, output: f64| {
+        let e = target - output;
         se += e * e;
         max = max.max(e.abs());
+    };
+    let (blocks, rest) = set.patterns.as_chunks::<8>();
+    for q in blocks {
+        let y = network.forward_lanes(&q.each_ref().map(|p| p.inputs));
+        for (p, &y) in q.iter().zip(&y) {
+            add(p.target, y);
+        }
+    }
+    for p in rest {
+        add(p.target, network.forward(p.inputs));
     }
     ((se / set.len() as f64).sqrt(), max)
 }
