@@ -15,6 +15,7 @@ pub mod training_set;
 pub use activation::{bipolar_sigmoid, bipolar_sigmoid_derivative_from_output};
 pub use model_file::{ModelFile, TrainingInfo};
 pub use network::{Layer, Network};
+pub use network::{Scalar, ScalarNetwork};
 pub use rng::SplitMix64;
 pub use trainer::{EpochStats, TrainConfig, TrainOutcome, Trainer};
 pub use training_set::{PAPER_RHO, Pattern, TrainingSet};

@@ -373,6 +373,35 @@ impl Network {
         }
     }
 
+    /// The network's weights and biases rounded to `T` once, for repeated
+    /// passes in `T` ([`ScalarNetwork::forward`]).
+    pub fn to_scalar<T: Scalar>(&self) -> ScalarNetwork<T> {
+        ScalarNetwork::new(self)
+    }
+
+    /// The output computed in the scalar `T` for inputs in `T`: weights and
+    /// biases rounded to `T` (round to nearest), then per unit `s = b_i`,
+    /// `s = s + w_ij * x_j` for `j = 0, 1, ...`, `T::bipolar_sigmoid(s)`,
+    /// every operation rounded to `T`. `forward_with::<f64>` gives the same
+    /// bits as [`Network::forward`]; `forward_with::<f32>` is the binary32
+    /// pass of the floating-point DSP models. For many passes, round once
+    /// with [`Network::to_scalar`] (the same bits).
+    pub fn forward_with<T: Scalar>(&self, input: [T; 3]) -> T {
+        let mut x: Vec<T> = input.to_vec();
+        for layer in &self.layers {
+            x = (0..layer.outputs())
+                .map(|i| {
+                    let mut s = T::from_f64(layer.bias(i));
+                    for (j, &xj) in x.iter().enumerate() {
+                        s = s + T::from_f64(layer.weight(i, j)) * xj;
+                    }
+                    s.bipolar_sigmoid()
+                })
+                .collect();
+        }
+        x[0]
+    }
+
     /// Every activation of every layer for one input, for inspection and for
     /// the golden vectors of the hardware models: `result[k]` is layer `k`'s
     /// output.
@@ -384,6 +413,152 @@ impl Network {
             layer.forward(&cur, &mut out);
             trace.push(out.clone());
             cur = out;
+        }
+        trace
+    }
+}
+
+/// A number type the network can be evaluated in: the f64 reference and the
+/// binary32 (`f32`) arithmetic of the floating-point DSP models share one
+/// forward pass, [`ScalarNetwork::forward`], generic over it.
+///
+/// Each unit's sum is `b_i + w_i0 x_0 + w_i1 x_1 + ...` accumulated in that
+/// order, one rounding per multiply and per add (no fused multiply-add), then
+/// [`Scalar::bipolar_sigmoid`]; so the result is fixed to the bit by the
+/// type's IEEE-754 arithmetic and its sigmoid.
+pub trait Scalar: num_traits::Float + std::fmt::Debug {
+    /// The bipolar sigmoid `(1 - e^-x) / (1 + e^-x)` in this type.
+    fn bipolar_sigmoid(self) -> Self;
+    /// `x` rounded to this type (round to nearest, as `as` does).
+    fn from_f64(x: f64) -> Self;
+}
+
+impl Scalar for f64 {
+    /// The reference sigmoid, [`bipolar_sigmoid`]: `forward_with::<f64>`
+    /// gives the same bits as [`Network::forward`].
+    #[inline(always)]
+    fn bipolar_sigmoid(self) -> f64 {
+        bipolar_sigmoid(self)
+    }
+    #[inline(always)]
+    fn from_f64(x: f64) -> f64 {
+        x
+    }
+}
+
+impl Scalar for f32 {
+    /// In binary32: `sign(x) (-m / (2 + m))` with `m = expm1(-min(|x|, 40))`
+    /// from the C library's `expm1f` (through `f32::exp_m1`), each step
+    /// rounded to `f32`: the sigmoid of the TMS320C30/C40 float model.
+    #[inline(always)]
+    fn bipolar_sigmoid(self) -> f32 {
+        let m = (-self.abs().min(40.0)).exp_m1();
+        (-m / (2.0 + m)).copysign(self)
+    }
+    #[inline(always)]
+    fn from_f64(x: f64) -> f32 {
+        x as f32
+    }
+}
+
+/// A network with its weights and biases rounded to the scalar `T` once
+/// (round to nearest), for repeated passes in `T`: `Network::to_scalar`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScalarNetwork<T> {
+    /// Per layer: `(inputs, outputs, weights row by row: [i * inputs + j] from
+    /// input j to unit i, biases)`.
+    layers: Vec<(usize, usize, Vec<T>, Vec<T>)>,
+}
+
+impl<T: Scalar> ScalarNetwork<T> {
+    /// `network`'s weights and biases rounded to `T`.
+    pub fn new(network: &Network) -> Self {
+        ScalarNetwork {
+            layers: network
+                .layers()
+                .iter()
+                .map(|l| {
+                    let w = (0..l.outputs())
+                        .flat_map(|i| (0..l.inputs()).map(move |j| T::from_f64(l.weight(i, j))))
+                        .collect();
+                    let b = l.biases().iter().map(|&b| T::from_f64(b)).collect();
+                    (l.inputs(), l.outputs(), w, b)
+                })
+                .collect(),
+        }
+    }
+
+    /// Layer sizes, inputs first (`[3, 20, 20, 1]`).
+    pub fn shape(&self) -> Vec<usize> {
+        std::iter::once(self.layers[0].0)
+            .chain(self.layers.iter().map(|l| l.1))
+            .collect()
+    }
+
+    /// Weight from input `j` to unit `i` of layer `k`, in `T`.
+    pub fn weight(&self, k: usize, i: usize, j: usize) -> T {
+        let (inputs, _, w, _) = &self.layers[k];
+        w[i * inputs + j]
+    }
+
+    /// Bias of unit `i` of layer `k`, in `T`.
+    pub fn bias(&self, k: usize, i: usize) -> T {
+        self.layers[k].3[i]
+    }
+
+    /// The output in `T` for three inputs already in `T`: per layer, per
+    /// unit, `s = b_i`, then `s = s + w_ij * x_j` for `j = 0, 1, ...` (each
+    /// operation rounded to `T`), then `T::bipolar_sigmoid(s)`.
+    pub fn forward(&self, input: [T; 3]) -> T {
+        let width = self.layers.iter().map(|l| l.1).max().unwrap_or(1).max(3);
+        if width <= STACK_WIDTH {
+            let mut a = [T::zero(); STACK_WIDTH];
+            let mut b = [T::zero(); STACK_WIDTH];
+            self.forward_buffers(input, &mut a, &mut b)
+        } else {
+            self.forward_buffers(
+                input,
+                &mut vec![T::zero(); width],
+                &mut vec![T::zero(); width],
+            )
+        }
+    }
+
+    fn forward_buffers(&self, input: [T; 3], a: &mut [T], b: &mut [T]) -> T {
+        a[..3].copy_from_slice(&input);
+        let (mut x, mut y) = (a, b);
+        for (inputs, outputs, w, bias) in &self.layers {
+            for (i, (yi, row)) in y[..*outputs]
+                .iter_mut()
+                .zip(w.chunks_exact(*inputs))
+                .enumerate()
+            {
+                let mut s = bias[i];
+                for (&wij, &xj) in row.iter().zip(&x[..*inputs]) {
+                    s = s + wij * xj;
+                }
+                *yi = s.bipolar_sigmoid();
+            }
+            std::mem::swap(&mut x, &mut y);
+        }
+        x[0]
+    }
+
+    /// Every layer's activations in `T` for one input (`result[k]`: layer `k`).
+    pub fn forward_trace(&self, input: [T; 3]) -> Vec<Vec<T>> {
+        let mut trace: Vec<Vec<T>> = Vec::with_capacity(self.layers.len());
+        let mut x: Vec<T> = input.to_vec();
+        for (inputs, outputs, w, b) in &self.layers {
+            let mut y = Vec::with_capacity(*outputs);
+            for i in 0..*outputs {
+                let mut s = b[i];
+                for j in 0..*inputs {
+                    s = s + w[i * inputs + j] * x[j];
+                }
+                y.push(s.bipolar_sigmoid());
+            }
+            trace.push(y.clone());
+            x = y;
         }
         trace
     }
@@ -598,6 +773,114 @@ pub(crate) mod paper {
     pub fn sigmoid_all(v: &mut [f64]) {
         for x in v.iter_mut() {
             *x = bipolar_sigmoid(*x);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::net::{TrainingSet, default_model};
+
+    fn inputs() -> Vec<[f64; 3]> {
+        let mut x: Vec<[f64; 3]> = TrainingSet::paper()
+            .patterns
+            .iter()
+            .map(|p| p.inputs)
+            .collect();
+        // Beyond the training range too, where the sigmoids saturate.
+        x.extend([[3.0, -2.5, 7.0], [-40.0, 41.0, 0.0], [0.0, 0.0, 0.0]]);
+        x
+    }
+
+    /// The binary32 pass written out independently of the crate's code: the
+    /// same steps as the TMS320C30/C40 float model (weights rounded to f32,
+    /// `s = b`, `s += w x` in input order, `-m / (2 + m)` with
+    /// `m = expm1f(-min(|s|, 40))` and the sign of `s`).
+    fn f32_pass(net: &Network, x: [f32; 3], reverse: bool) -> f32 {
+        let mut v: Vec<f32> = x.to_vec();
+        for layer in net.layers() {
+            let rows = layer.rows();
+            let mut y = Vec::new();
+            for (i, row) in rows.iter().enumerate() {
+                let mut s = layer.biases()[i] as f32;
+                let order: Vec<usize> = if reverse {
+                    (0..row.len()).rev().collect()
+                } else {
+                    (0..row.len()).collect()
+                };
+                for j in order {
+                    s += row[j] as f32 * v[j];
+                }
+                let m = (-s.abs().min(40.0)).exp_m1();
+                y.push((-m / (2.0 + m)).copysign(s));
+            }
+            v = y;
+        }
+        v[0]
+    }
+
+    #[test]
+    fn the_generic_f32_pass_is_the_independent_binary32_computation_to_the_bit() {
+        let (_, net) = default_model().unwrap();
+        let rounded = net.to_scalar::<f32>();
+        let mut reversed_differs = 0;
+        for x in inputs() {
+            let x32 = x.map(|v| v as f32);
+            let expected = f32_pass(&net, x32, false);
+            assert_eq!(
+                net.forward_with::<f32>(x32).to_bits(),
+                expected.to_bits(),
+                "{x:?}"
+            );
+            assert_eq!(rounded.forward(x32).to_bits(), expected.to_bits(), "{x:?}");
+            if f32_pass(&net, x32, true).to_bits() != expected.to_bits() {
+                reversed_differs += 1;
+            }
+        }
+        // The comparison is sharp: summing in the other order changes bits.
+        assert!(reversed_differs > 10, "{reversed_differs}");
+    }
+
+    #[test]
+    fn the_generic_f64_pass_and_every_fast_path_give_the_reference_bits() {
+        let (_, net) = default_model().unwrap();
+        let rounded = net.to_scalar::<f64>();
+        let x = inputs();
+        for &xi in &x {
+            let y = net.forward(xi);
+            // The general layer-by-layer code, not the fixed-size kernel.
+            let trace = net.forward_trace(xi);
+            assert_eq!(trace[2][0].to_bits(), y.to_bits(), "{xi:?}");
+            assert_eq!(net.forward_with::<f64>(xi).to_bits(), y.to_bits());
+            assert_eq!(rounded.forward(xi).to_bits(), y.to_bits());
+            assert_eq!(net.forward_portable(xi).to_bits(), y.to_bits());
+        }
+        for block in x.as_chunks::<8>().0 {
+            let lanes = net.forward_lanes(block);
+            let quads = net.forward4(block[..4].try_into().unwrap());
+            for (k, xi) in block.iter().enumerate() {
+                assert_eq!(lanes[k].to_bits(), net.forward(*xi).to_bits(), "{xi:?}");
+                assert_eq!(
+                    net.forward_lanes_portable(block)[k].to_bits(),
+                    lanes[k].to_bits()
+                );
+                if k < 4 {
+                    assert_eq!(quads[k].to_bits(), lanes[k].to_bits());
+                }
+            }
+        }
+        // A shape without a fixed-size kernel takes the general path.
+        let mut other = Network::zeros(&[3, 5, 1]).unwrap();
+        for (k, layer) in other.layers_mut().iter_mut().enumerate() {
+            for (n, w) in layer.weights_by_input_mut().iter_mut().enumerate() {
+                *w = 0.1 * (n as f64 + 1.0) * if (n + k) % 2 == 0 { 1.0 } else { -1.0 };
+            }
+        }
+        let block = [x[0], x[7], x[100], x[200]];
+        for (k, y) in other.forward4(&block).iter().enumerate() {
+            assert_eq!(y.to_bits(), other.forward(block[k]).to_bits());
+            assert_eq!(y.to_bits(), other.forward_trace(block[k])[1][0].to_bits());
         }
     }
 }

@@ -499,3 +499,68 @@ pub fn evaluate(network: &Network, set: &TrainingSet) -> (f64, f64) {
     }
     ((se / set.len() as f64).sqrt(), max)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_vectorised_back_propagation_sums_are_the_plain_loop_to_the_bit() {
+        let mut rng = SplitMix64::new(3);
+        let mut reversed_differs = 0;
+        for _ in 0..200 {
+            let w: [[f64; paper::H]; paper::H] =
+                std::array::from_fn(|_| std::array::from_fn(|_| rng.next_symmetric(2.0)));
+            let d: [f64; paper::H] = std::array::from_fn(|_| rng.next_symmetric(0.3));
+            let fast = back_sums_20(&w, &d);
+            for j in 0..paper::H {
+                // Written out here: from 0, i = 0, 1, ..., 19.
+                let mut s = 0.0;
+                for i in 0..paper::H {
+                    s += w[j][i] * d[i];
+                }
+                assert_eq!(fast[j].to_bits(), s.to_bits());
+                assert_eq!(back_sums_20_portable(&w, &d)[j].to_bits(), s.to_bits());
+                let mut r = 0.0;
+                for i in (0..paper::H).rev() {
+                    r += w[j][i] * d[i];
+                }
+                if r.to_bits() != s.to_bits() {
+                    reversed_differs += 1;
+                }
+            }
+        }
+        // The comparison is sharp: another order of the adds changes bits.
+        assert!(reversed_differs > 100, "{reversed_differs}");
+    }
+
+    #[test]
+    fn the_fixed_size_step_is_the_general_step_to_the_bit() {
+        let set = TrainingSet::paper();
+        let mut trainer = Trainer::new(TrainConfig::default()).unwrap();
+        let mut general = trainer.network.clone();
+        let mut activations: Vec<Vec<f64>> = [3, 20, 20, 1].iter().map(|&n| vec![0.0; n]).collect();
+        let mut deltas: Vec<Vec<f64>> = [20, 20, 1].iter().map(|&n| vec![0.0; n]).collect();
+        for p in set.patterns.iter().take(50) {
+            train_pattern(
+                &mut general,
+                &mut activations,
+                &mut deltas,
+                &p.inputs,
+                p.target,
+                0.1,
+            );
+            let [l1, l2, l3] = trainer.network.layers_mut() else {
+                panic!("three layers")
+            };
+            let mut w = paper::WeightsMut::new(l1, l2, l3).unwrap();
+            train_pattern_paper(&mut w, &p.inputs, p.target, 0.1);
+            // Debug prints every f64 exactly (signs of zeros included).
+            assert_eq!(format!("{:?}", trainer.network), format!("{general:?}"));
+        }
+        assert_ne!(
+            trainer.network,
+            Trainer::new(TrainConfig::default()).unwrap().network
+        );
+    }
+}
