@@ -1,6 +1,7 @@
-//! Speed of the f64 network: one forward pass (goal: at most 150 ns) and one
-//! training epoch with the error evaluation the stopping rule needs (goal:
-//! 22,000 of them in at most 0.35 x the C peer's time; see docs/performance.md).
+//! Speed of the f64 network: one forward pass (goal: at most 100 ns), eight
+//! passes side by side in vector lanes, and one training epoch with the error
+//! evaluation the stopping rule needs (goal: 22,000 of them in at most 0.25 x
+//! the C peer's CPU time; see docs/performance.md).
 
 use std::hint::black_box;
 
@@ -21,6 +22,25 @@ fn forward(c: &mut Criterion) {
     });
 }
 
+fn forward_lanes(c: &mut Criterion) {
+    let (_, net) = default_model().expect("default model");
+    let set = TrainingSet::paper();
+    let blocks: Vec<[[f64; 3]; 8]> = set
+        .patterns
+        .as_chunks::<8>()
+        .0
+        .iter()
+        .map(|q| q.each_ref().map(|p| p.inputs))
+        .collect();
+    let mut k = 0;
+    c.bench_function("forward_lanes_8_patterns", |b| {
+        b.iter(|| {
+            k = (k + 1) % blocks.len();
+            black_box(net.forward_lanes(black_box(&blocks[k])))
+        })
+    });
+}
+
 fn epoch(c: &mut Criterion) {
     let set = TrainingSet::paper();
     let mut trainer = Trainer::new(TrainConfig::default()).expect("trainer");
@@ -32,5 +52,5 @@ fn epoch(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, forward, epoch);
+criterion_group!(benches, forward, forward_lanes, epoch);
 criterion_main!(benches);
