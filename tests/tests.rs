@@ -5,6 +5,7 @@ mod common;
 
 mod analog;
 mod chip_files;
+mod classical;
 mod cli;
 mod commands;
 mod conformance;

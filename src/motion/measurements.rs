@@ -1,9 +1,27 @@
-//! Sampled poses of one object: a CSV file with header `t,x,y,theta`
-//! (planar) or `t,x,y,z,theta,phi,psi` (spatial), uniformly sampled in time.
+//! Sampled poses of one object from a CSV file whose header names the DOFs
+//! present: `t,x,y,theta` (planar), `t,x,y,z,theta,phi,psi` (spatial) or
+//! `t,x,y,z` (a tracked point, no angles).
+//!
+//! Two readers:
+//! - [`read_csv`] / [`Measurements`]: planar or spatial files sampled
+//!   uniformly to one part in a million, refused otherwise (the generated
+//!   scenarios and the paper's experiments);
+//! - [`read_measurements`] / [`MeasurementFile`]: measurements as they come.
+//!   The period is the median step between rows. A step within the jitter
+//!   tolerance of it (default 1 % of the period) is accepted as it is; a
+//!   larger irregularity, a gap (a step over [`GAP_PERIODS`] periods) or time
+//!   that does not increase breaks the file into segments. Each break is
+//!   counted and reported ([`Break`]); every predictor restarts its window
+//!   (and its state) at the first row after a break, so nothing is ever
+//!   predicted from samples on both sides of one, and a prediction is scored
+//!   only against a measurement of its own segment.
 
+use std::ops::Range;
 use std::path::Path;
 
-use crate::predict::{ObjectKind, Prediction, Quantity};
+use serde::Serialize;
+
+use crate::predict::{Dof, DofSet, ObjectKind, OnlinePredictor, Prediction, Quantity, WINDOW_LEN};
 use crate::{Error, Result};
 
 /// Relative tolerance on the sampling period between rows.
@@ -97,22 +115,496 @@ impl Measurements {
     }
 }
 
-/// Reads a measurement CSV; errors name the file, the row and the column.
+/// Reads a planar or spatial measurement CSV sampled uniformly (to one part
+/// in a million); errors name the file, the row and the column.
 pub fn read_csv(path: &Path) -> Result<Measurements> {
     let source = path.display().to_string();
+    let (headers, times, samples) = read_columns(path, &source)?;
+    let names: Vec<&str> = headers[1..].iter().map(String::as_str).collect();
+    let kind = ObjectKind::from_columns(&names).ok_or_else(|| {
+        header_error(
+            &source,
+            &headers,
+            "t,x,y,theta (planar) or t,x,y,z,theta,phi,psi (spatial)",
+        )
+    })?;
+    Measurements::new(kind, times, samples, &source)
+}
+
+/// Default jitter tolerance, as a fraction of the period (1 %).
+pub const DEFAULT_JITTER_TOLERANCE: f64 = 0.01;
+
+/// A step longer than this many periods is a gap.
+pub const GAP_PERIODS: f64 = 1.5;
+
+/// Why the sampling breaks between two rows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BreakKind {
+    /// The step is longer than [`GAP_PERIODS`] periods.
+    Gap,
+    /// The step differs from the period by more than the jitter tolerance
+    /// without being a gap.
+    Irregular,
+    /// Time does not increase (a repeated or earlier time).
+    Backwards,
+}
+
+impl BreakKind {
+    /// `gap`, `irregular` or `backwards`.
+    pub fn name(self) -> &'static str {
+        match self {
+            BreakKind::Gap => "gap",
+            BreakKind::Irregular => "irregular",
+            BreakKind::Backwards => "backwards",
+        }
+    }
+}
+
+/// One break in the sampling: a new segment starts at sample `index`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Break {
+    /// Index of the first sample after the break.
+    pub index: usize,
+    /// Its row in the file (the header is row 1).
+    pub row: usize,
+    /// Its time, seconds.
+    pub time: f64,
+    /// The step from the previous row, seconds.
+    pub step: f64,
+    /// Why it is a break.
+    pub kind: BreakKind,
+}
+
+impl Break {
+    /// What happened, for messages: `gap of 0.08 s (4.0 periods)`, ...
+    pub fn describe(&self, period: f64) -> String {
+        match self.kind {
+            BreakKind::Gap => format!("gap of {} s ({:.2} periods)", self.step, self.step / period),
+            BreakKind::Irregular => format!(
+                "step {} s is {:.2} % off the period {period} s",
+                self.step,
+                100.0 * (self.step - period).abs() / period
+            ),
+            BreakKind::Backwards => format!(
+                "time {} s does not increase (previous row {} s)",
+                self.time,
+                self.time - self.step
+            ),
+        }
+    }
+}
+
+/// Measurements as they come: the DOFs the header names, the period taken
+/// as the median step, and the segments between breaks in the sampling.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeasurementFile {
+    /// The file (or input) name, for messages.
+    pub source: String,
+    /// The DOFs of the file, in column order.
+    pub dofs: DofSet,
+    /// Time of every sample, seconds, as measured.
+    pub times: Vec<f64>,
+    /// `samples[k]`: the DOF values of sample `k`, in column order.
+    pub samples: Vec<Vec<f64>>,
+    /// The sampling period, seconds: the median of the positive steps (the
+    /// first step when every step is within one part in a million of it).
+    pub period: f64,
+    /// The jitter tolerance, as a fraction of the period.
+    pub tolerance: f64,
+    /// Ranges of sample indices sampled regularly, in order; they cover
+    /// every sample.
+    pub segments: Vec<Range<usize>>,
+    /// Every break between segments, in order.
+    pub breaks: Vec<Break>,
+}
+
+/// A prediction made at one sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PredictedRow {
+    /// Index of the sample it was made at (the latest sample in).
+    pub sample: usize,
+    /// The instant it is for: that sample's time plus `horizon` periods.
+    pub time: f64,
+    /// Position, velocity, acceleration of every DOF.
+    pub prediction: Prediction,
+}
+
+/// Error of predictions against the measurements they predicted.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ErrorVsMeasured {
+    /// Periods ahead.
+    pub horizon: usize,
+    /// Predictions scored: those whose target sample lies in their segment.
+    pub steps: usize,
+    /// Root mean square over every scored step and every linear DOF, in the
+    /// file's length unit (mm for the Hawk-Eye file); 0 without linear DOFs.
+    pub position_rms: f64,
+    /// The largest such difference.
+    pub position_max: f64,
+    /// `position_rms` in % of the working range ([`MeasurementFile::working_range`]).
+    pub position_rms_pct: f64,
+    /// Root mean square over every scored step and every angle DOF,
+    /// degrees (differences wrapped into [-180, 180)); `None` without angles.
+    pub angle_rms: Option<f64>,
+}
+
+impl MeasurementFile {
+    /// Checks the values, takes the period as the median step and splits
+    /// the samples into segments; `tolerance` is the accepted jitter as a
+    /// fraction of the period, `source` names the input.
+    pub fn new(
+        dofs: DofSet,
+        times: Vec<f64>,
+        samples: Vec<Vec<f64>>,
+        tolerance: f64,
+        source: &str,
+    ) -> Result<Self> {
+        let row = |k: usize| k + 2;
+        if !(tolerance.is_finite() && (0.0..0.5).contains(&tolerance)) {
+            return Err(Error::invalid(
+                source,
+                "jitter tolerance",
+                format!(
+                    "{tolerance}: must be at least 0 and below 0.5 of the period (a step over {GAP_PERIODS} periods is a gap)"
+                ),
+            ));
+        }
+        if times.len() < WINDOW_LEN || times.len() != samples.len() {
+            return Err(Error::invalid(
+                source,
+                "rows",
+                format!(
+                    "{} samples: at least {WINDOW_LEN} are needed to predict",
+                    times.len().min(samples.len())
+                ),
+            ));
+        }
+        for (k, (t, s)) in times.iter().zip(&samples).enumerate() {
+            if !t.is_finite() {
+                return Err(Error::invalid(
+                    source,
+                    format!("row {}, column t", row(k)),
+                    format!("{t} is not finite"),
+                ));
+            }
+            if s.len() != dofs.len() {
+                return Err(Error::invalid(
+                    source,
+                    format!("row {}", row(k)),
+                    format!("{} values, expected {}", s.len(), dofs.len()),
+                ));
+            }
+            for (v, d) in s.iter().zip(dofs.as_slice()) {
+                if !v.is_finite() {
+                    return Err(Error::invalid(
+                        source,
+                        format!("row {}, column {}", row(k), d.name()),
+                        format!("{v} is not finite"),
+                    ));
+                }
+            }
+        }
+        let mut steps: Vec<f64> = times
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .filter(|&d| d > 0.0)
+            .collect();
+        if steps.is_empty() {
+            return Err(Error::invalid(
+                source,
+                "column t",
+                "time never increases: no sampling period",
+            ));
+        }
+        let first = times[1] - times[0];
+        let uniform = first > 0.0
+            && times
+                .windows(2)
+                .all(|w| ((w[1] - w[0]) - first).abs() <= PERIOD_TOLERANCE * first + 1e-12);
+        steps.sort_by(f64::total_cmp);
+        let n = steps.len();
+        let median = if n % 2 == 1 {
+            steps[n / 2]
+        } else {
+            0.5 * (steps[n / 2 - 1] + steps[n / 2])
+        };
+        // A file uniform to one part in a million keeps its first step as the
+        // period, as [`Measurements`] does, so that its predictions are the
+        // same bits whichever reader read it; the two differ by rounding only.
+        let period = if uniform { first } else { median };
+        let mut breaks = Vec::new();
+        let mut segments = Vec::new();
+        let mut start = 0;
+        for k in 1..times.len() {
+            let step = times[k] - times[k - 1];
+            let kind = if step <= 0.0 {
+                Some(BreakKind::Backwards)
+            } else if step > GAP_PERIODS * period {
+                Some(BreakKind::Gap)
+            } else if (step - period).abs() > tolerance * period {
+                Some(BreakKind::Irregular)
+            } else {
+                None
+            };
+            if let Some(kind) = kind {
+                breaks.push(Break {
+                    index: k,
+                    row: row(k),
+                    time: times[k],
+                    step,
+                    kind,
+                });
+                segments.push(start..k);
+                start = k;
+            }
+        }
+        segments.push(start..times.len());
+        let longest = segments.iter().map(|s| s.len()).max().unwrap_or(0);
+        if longest < WINDOW_LEN {
+            let listed: Vec<String> = breaks
+                .iter()
+                .take(3)
+                .map(|b| format!("row {}: {}", b.row, b.describe(period)))
+                .collect();
+            let more = if breaks.len() > 3 {
+                format!(" and {} more", breaks.len() - 3)
+            } else {
+                String::new()
+            };
+            return Err(Error::invalid(
+                source,
+                format!("row {}, column t", breaks[0].row),
+                format!(
+                    "no run of {WINDOW_LEN} uniformly sampled rows to predict from (the longest has {longest}; period {period} s, jitter tolerance {} %): {}{more}",
+                    100.0 * tolerance,
+                    listed.join("; ")
+                ),
+            ));
+        }
+        Ok(MeasurementFile {
+            source: source.to_string(),
+            dofs,
+            times,
+            samples,
+            period,
+            tolerance,
+            segments,
+            breaks,
+        })
+    }
+
+    /// How many samples.
+    pub fn len(&self) -> usize {
+        self.times.len()
+    }
+
+    /// Whether there is no sample (never true of a file that was read).
+    pub fn is_empty(&self) -> bool {
+        self.times.is_empty()
+    }
+
+    /// Breaks that are gaps.
+    pub fn gaps(&self) -> usize {
+        self.breaks
+            .iter()
+            .filter(|b| b.kind == BreakKind::Gap)
+            .count()
+    }
+
+    /// How many times the predictors restart: one per break, whatever its kind.
+    pub fn restarts(&self) -> usize {
+        self.breaks.len()
+    }
+
+    /// The largest departure of a step from the period inside a segment
+    /// (the jitter accepted), seconds.
+    pub fn max_jitter(&self) -> f64 {
+        self.segments
+            .iter()
+            .flat_map(|s| (s.start + 1..s.end).map(|k| self.times[k] - self.times[k - 1]))
+            .map(|d| (d - self.period).abs())
+            .fold(0.0, f64::max)
+    }
+
+    /// The working range: the largest extent (maximum minus minimum) of a
+    /// linear DOF over the file, in its length unit; 0 without linear DOFs.
+    pub fn working_range(&self) -> f64 {
+        self.dofs
+            .linear()
+            .map(|i| {
+                let (lo, hi) = self
+                    .samples
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+                        (lo.min(s[i]), hi.max(s[i]))
+                    });
+                hi - lo
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// The segment holding sample `k`.
+    pub fn segment_of(&self, k: usize) -> Option<&Range<usize>> {
+        self.segments.iter().find(|s| s.contains(&k))
+    }
+
+    /// Runs `predictor` along every segment, restarting it at each; one row
+    /// per prediction (from the sixth sample of each segment on).
+    pub fn predict(&self, predictor: &mut dyn OnlinePredictor) -> Result<Vec<PredictedRow>> {
+        if predictor.dofs() != self.dofs {
+            return Err(Error::invalid(
+                &self.source,
+                "header",
+                format!(
+                    "the file holds {}, the {} predictor was built for {}",
+                    self.dofs,
+                    predictor.method(),
+                    predictor.dofs()
+                ),
+            ));
+        }
+        let horizon = predictor.horizon() as f64;
+        let mut rows = Vec::new();
+        for segment in &self.segments {
+            predictor.restart();
+            for k in segment.clone() {
+                let Some(p) = predictor.push(&self.samples[k])? else {
+                    continue;
+                };
+                for q in Quantity::ALL {
+                    if let Some(i) = p.get(q).iter().position(|v| !v.is_finite()) {
+                        return Err(Error::invalid(
+                            &self.source,
+                            format!("row {}", k + 2),
+                            format!(
+                                "the predicted {} of {} is {}: the measurements are too large for double precision at this period",
+                                q.name(),
+                                self.dofs.as_slice()[i].name(),
+                                p.get(q)[i]
+                            ),
+                        ));
+                    }
+                }
+                rows.push(PredictedRow {
+                    sample: k,
+                    time: self.times[k] + horizon * self.period,
+                    prediction: p,
+                });
+            }
+        }
+        Ok(rows)
+    }
+
+    /// The error of `rows` (made `horizon` periods ahead) against the
+    /// measurement `horizon` rows later in the same segment; rows whose
+    /// target lies past the end of their segment are not scored.
+    pub fn error_vs_measured(&self, rows: &[PredictedRow], horizon: usize) -> ErrorVsMeasured {
+        let (mut steps, mut sq, mut max, mut asq, mut an) = (0usize, 0.0, 0.0f64, 0.0, 0usize);
+        let linear: Vec<usize> = self.dofs.linear().collect();
+        let angles: Vec<usize> = self.dofs.angles().collect();
+        for r in rows {
+            let target = r.sample + horizon;
+            match self.segment_of(r.sample) {
+                Some(s) if target < s.end => {}
+                _ => continue,
+            }
+            steps += 1;
+            let m = &self.samples[target];
+            for &i in &linear {
+                let d = r.prediction.position[i] - m[i];
+                sq += d * d;
+                max = max.max(d.abs());
+            }
+            for &i in &angles {
+                let d = crate::predict::window::wrap_degrees(r.prediction.position[i] - m[i]);
+                asq += d * d;
+                an += 1;
+            }
+        }
+        let count = steps * linear.len();
+        let position_rms = if count > 0 {
+            (sq / count as f64).sqrt()
+        } else {
+            0.0
+        };
+        let range = self.working_range();
+        ErrorVsMeasured {
+            horizon,
+            steps,
+            position_rms,
+            position_max: max,
+            position_rms_pct: if range > 0.0 {
+                100.0 * position_rms / range
+            } else {
+                0.0
+            },
+            angle_rms: (an > 0).then(|| (asq / an as f64).sqrt()),
+        }
+    }
+}
+
+/// Reads measurements as they come (see [`MeasurementFile`]), accepting
+/// jitter up to `tolerance` of the period; errors name the file, the row and
+/// the column.
+pub fn read_measurements(path: &Path, tolerance: f64) -> Result<MeasurementFile> {
+    let source = path.display().to_string();
+    let (headers, times, samples) = read_columns(path, &source)?;
+    let names: Vec<&str> = headers[1..].iter().map(String::as_str).collect();
+    let dofs = DofSet::NAMED
+        .into_iter()
+        .find(|set| {
+            set.as_slice()
+                .iter()
+                .map(|d| d.name())
+                .eq(names.iter().copied())
+        })
+        .ok_or_else(|| {
+            header_error(
+                &source,
+                &headers,
+                "t,x,y,theta (planar), t,x,y,z,theta,phi,psi (spatial) or t,x,y,z (a point)",
+            )
+        })?;
+    MeasurementFile::new(dofs, times, samples, tolerance, &source)
+}
+
+fn header_error(source: &str, headers: &[String], expected: &str) -> Error {
+    let names: Vec<&str> = headers.iter().skip(1).map(String::as_str).collect();
+    let unknown: Vec<&str> = names
+        .iter()
+        .copied()
+        .filter(|n| !Dof::ALL.iter().any(|d| d.name() == *n))
+        .collect();
+    let detail = if unknown.is_empty() {
+        "missing or misplaced columns".to_string()
+    } else {
+        format!("unknown column(s) {unknown:?}")
+    };
+    Error::invalid(
+        source,
+        "header",
+        format!("{headers:?}: {detail}; expected {expected}"),
+    )
+}
+
+type Columns = (Vec<String>, Vec<f64>, Vec<Vec<f64>>);
+
+/// The header, the times and the DOF values of a CSV whose first column is `t`.
+fn read_columns(path: &Path, source: &str) -> Result<Columns> {
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .from_path(path)
-        .map_err(|e| csv_error(&source, e))?;
+        .map_err(|e| csv_error(source, e))?;
     let headers: Vec<String> = reader
         .headers()
-        .map_err(|e| csv_error(&source, e))?
+        .map_err(|e| csv_error(source, e))?
         .iter()
         .map(str::to_string)
         .collect();
     if headers.first().map(String::as_str) != Some("t") {
         return Err(Error::invalid(
-            &source,
+            source,
             "header",
             format!(
                 "{:?}: the first column must be t",
@@ -120,31 +612,16 @@ pub fn read_csv(path: &Path) -> Result<Measurements> {
             ),
         ));
     }
-    let names: Vec<&str> = headers[1..].iter().map(String::as_str).collect();
-    let kind = ObjectKind::from_columns(&names).ok_or_else(|| {
-        let known = ["t", "x", "y", "z", "theta", "phi", "psi"];
-        let unknown: Vec<&str> = names.iter().copied().filter(|n| !known.contains(n)).collect();
-        let detail = if unknown.is_empty() {
-            "missing or misplaced columns".to_string()
-        } else {
-            format!("unknown column(s) {unknown:?}")
-        };
-        Error::invalid(
-            &source,
-            "header",
-            format!("{headers:?}: {detail}; expected t,x,y,theta (planar) or t,x,y,z,theta,phi,psi (spatial)"),
-        )
-    })?;
     let mut times = Vec::new();
     let mut samples = Vec::new();
     for (k, record) in reader.records().enumerate() {
-        let record = record.map_err(|e| csv_error(&source, e))?;
+        let record = record.map_err(|e| csv_error(source, e))?;
         let row = k + 2;
         let mut values = Vec::with_capacity(headers.len());
         for (field, name) in record.iter().zip(&headers) {
             let v: f64 = field.parse().map_err(|_| {
                 Error::invalid(
-                    &source,
+                    source,
                     format!("row {row}, column {name}"),
                     format!("{field:?} is not a number"),
                 )
@@ -154,7 +631,7 @@ pub fn read_csv(path: &Path) -> Result<Measurements> {
         times.push(values[0]);
         samples.push(values[1..].to_vec());
     }
-    Measurements::new(kind, times, samples, &source)
+    Ok((headers, times, samples))
 }
 
 fn csv_error(source: &str, e: csv::Error) -> Error {
@@ -170,6 +647,11 @@ fn csv_error(source: &str, e: csv::Error) -> Error {
 
 /// The header of a prediction CSV: `t`, positions, `v_` velocities, `a_` accelerations.
 pub fn prediction_header(kind: ObjectKind) -> Vec<String> {
+    prediction_header_for(kind.into())
+}
+
+/// The header of a prediction CSV for the DOFs of `dofs`.
+pub fn prediction_header_for(dofs: DofSet) -> Vec<String> {
     let mut h = vec!["t".to_string()];
     for q in Quantity::ALL {
         let prefix = match q {
@@ -177,7 +659,11 @@ pub fn prediction_header(kind: ObjectKind) -> Vec<String> {
             Quantity::Velocity => "v_",
             Quantity::Acceleration => "a_",
         };
-        h.extend(kind.dofs().iter().map(|d| format!("{prefix}{}", d.name())));
+        h.extend(
+            dofs.as_slice()
+                .iter()
+                .map(|d| format!("{prefix}{}", d.name())),
+        );
     }
     h
 }
@@ -188,9 +674,19 @@ pub fn write_predictions_csv<W: std::io::Write>(
     kind: ObjectKind,
     rows: &[(f64, Prediction)],
 ) -> Result<()> {
+    write_predictions_csv_for(writer, kind.into(), rows)
+}
+
+/// Writes predictions of the DOFs of `dofs` as CSV; from a
+/// [`MeasurementFile::predict`], pass `(row.time, row.prediction)`.
+pub fn write_predictions_csv_for<W: std::io::Write>(
+    writer: W,
+    dofs: DofSet,
+    rows: &[(f64, Prediction)],
+) -> Result<()> {
     let mut w = csv::Writer::from_writer(writer);
     let io = |e: csv::Error| Error::Unsupported(format!("writing predictions: {e}"));
-    w.write_record(prediction_header(kind)).map_err(io)?;
+    w.write_record(prediction_header_for(dofs)).map_err(io)?;
     for (t, p) in rows {
         let mut record = vec![t.to_string()];
         for q in Quantity::ALL {

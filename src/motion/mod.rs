@@ -6,6 +6,9 @@ pub mod measurements;
 pub mod noise;
 pub mod scenario;
 
-pub use measurements::{Measurements, read_csv, write_predictions_csv};
+pub use measurements::{
+    Break, BreakKind, ErrorVsMeasured, MeasurementFile, Measurements, PredictedRow, read_csv,
+    read_measurements, write_predictions_csv, write_predictions_csv_for,
+};
 pub use noise::{NoiseDistribution, NoiseSource};
 pub use scenario::{NoiseLevel, Sampled, Scenario, Trajectory};

@@ -1,20 +1,31 @@
 //! The paper's mathematics: the window of the six latest samples, the
 //! conditioning modules of Appendix B, the cubic displacement maps of
-//! Appendix A, and the predictor that runs them over every degree of freedom.
+//! Appendix A, and the predictor that runs them over every degree of freedom;
+//! beside them the classical predictors it is compared with (least-squares
+//! window fits, the alpha-beta-gamma tracker, Kalman filters), and the one
+//! choice of predictor ([`Method`]) that runs any of them sample by sample.
 //!
 //! Everything here is plain `f64`: it is the reference against which every
 //! hardware model is measured. The network lives in [`crate::net`] and plugs
 //! in through [`DisplacementMap`]; nothing here knows about it.
 
+pub mod abg;
 pub mod conditioning;
 pub mod cubic;
+pub mod kalman;
+pub mod least_squares;
+pub mod online;
 pub mod predictor;
 pub mod window;
 
+pub use abg::AlphaBetaGamma;
 pub use conditioning::{Quantity, Rho, RhoTable};
 pub use cubic::{ExactCubic, PaperCubic};
+pub use kalman::{KalmanCa, KalmanCv, KalmanParams};
+pub use least_squares::{FirWeights, FitDegree, LeastSquares};
+pub use online::{ClassicalParams, Method, OnlineConfig, OnlinePredictor};
 pub use predictor::{FloatPredictor, Prediction, StreamingPredictor};
-pub use window::{Dof, ObjectKind, WINDOW_LEN, Window};
+pub use window::{Dof, DofSet, ObjectKind, WINDOW_LEN, Window};
 
 /// A map from three normalised differences `(d1, d2, d3)` (latest first) to
 /// the normalised difference expected over the next sampling period.

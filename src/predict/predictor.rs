@@ -90,7 +90,7 @@ impl<M: DisplacementMap> FloatPredictor<M> {
     /// Runs every module on a full window; positions are given on the
     /// unwrapped branch of the window.
     fn predict_unwrapped(&self, window: &Window, out: &mut Prediction) -> Result<()> {
-        let dofs = window.kind().dofs().len();
+        let dofs = window.dofs().len();
         if !window.is_full() {
             return Err(Error::invalid(
                 "window",
@@ -162,11 +162,32 @@ pub struct StreamingPredictor<M> {
 impl<M: DisplacementMap> StreamingPredictor<M> {
     /// A streaming predictor for `kind`, predicting `horizon` periods ahead.
     pub fn new(predictor: FloatPredictor<M>, kind: super::ObjectKind, horizon: usize) -> Self {
+        Self::with_dofs(predictor, kind.into(), horizon)
+    }
+
+    /// A streaming predictor for the DOFs of `dofs` (`x,y,z`, ...),
+    /// predicting `horizon` periods ahead.
+    pub fn with_dofs(predictor: FloatPredictor<M>, dofs: super::DofSet, horizon: usize) -> Self {
         StreamingPredictor {
             predictor,
-            window: Window::new(kind),
+            window: Window::with_dofs(dofs),
             horizon,
         }
+    }
+
+    /// Forgets every sample: the window refills from the next one.
+    pub fn restart(&mut self) {
+        self.window.clear();
+    }
+
+    /// How many periods ahead it predicts.
+    pub fn horizon(&self) -> usize {
+        self.horizon
+    }
+
+    /// The float predictor it runs.
+    pub fn predictor(&self) -> &FloatPredictor<M> {
+        &self.predictor
     }
 
     /// Pushes one sample; returns the prediction once the window is full.

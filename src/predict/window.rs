@@ -1,5 +1,6 @@
 //! The six latest samples of every degree of freedom (DOF), latest first,
-//! with angles unwrapped across +-180 degrees so that differences stay small.
+//! with angles unwrapped across +-180 degrees so that differences stay small;
+//! and the sets of DOFs a measurement file may hold ([`DofSet`]).
 
 use serde::{Deserialize, Serialize};
 
@@ -38,6 +39,9 @@ impl Dof {
             Dof::Psi => "psi",
         }
     }
+
+    /// Every DOF, in the spatial column order.
+    pub const ALL: [Dof; 6] = [Dof::X, Dof::Y, Dof::Z, Dof::Theta, Dof::Phi, Dof::Psi];
 
     /// Whether this DOF is an angle in degrees (unwrapped across +-180).
     pub fn is_angle(self) -> bool {
@@ -85,10 +89,186 @@ impl ObjectKind {
     }
 }
 
+/// The named DOFs an input holds, in column order: the planar set
+/// `x,y,theta`, the spatial set `x,y,z,theta,phi,psi`, or any other set of
+/// three or six distinct DOFs (`x,y,z` for a tracked point without
+/// orientation).
+///
+/// Only the angle DOFs (`theta`, `phi`, `psi`) are unwrapped; the linear ones
+/// are taken as measured. A set runs on the module layout of the object kind
+/// with as many DOFs ([`DofSet::layout`]): three DOFs on the planar layout
+/// (9 modules), six on the spatial one (18 modules), so every implementation
+/// built for a kind runs any set of its size.
+#[derive(Clone, Copy, Debug, Eq, Serialize, Deserialize)]
+#[serde(try_from = "Vec<Dof>", into = "Vec<Dof>")]
+pub struct DofSet {
+    dofs: [Dof; 6],
+    len: u8,
+}
+
+impl DofSet {
+    /// The planar set `x,y,theta`.
+    pub const PLANAR: DofSet = DofSet {
+        dofs: [Dof::X, Dof::Y, Dof::Theta, Dof::X, Dof::X, Dof::X],
+        len: 3,
+    };
+    /// The spatial set `x,y,z,theta,phi,psi`.
+    pub const SPATIAL: DofSet = DofSet {
+        dofs: Dof::ALL,
+        len: 6,
+    };
+    /// A tracked point without orientation, `x,y,z`.
+    pub const POINT: DofSet = DofSet {
+        dofs: [Dof::X, Dof::Y, Dof::Z, Dof::X, Dof::X, Dof::X],
+        len: 3,
+    };
+    /// The sets a measurement file may name in its header, in that order.
+    pub const NAMED: [DofSet; 3] = [DofSet::PLANAR, DofSet::SPATIAL, DofSet::POINT];
+
+    /// The DOFs in `dofs`, in that order: three or six distinct ones.
+    pub fn new(dofs: &[Dof]) -> Result<Self> {
+        let names = || dofs.iter().map(|d| d.name()).collect::<Vec<_>>().join(",");
+        if dofs.len() != 3 && dofs.len() != 6 {
+            return Err(Error::invalid(
+                "dofs",
+                names(),
+                format!(
+                    "{} DOFs: the predictor runs on 3 (planar layout, 9 modules) or 6 (spatial layout, 18 modules); add a constant column for a DOF that does not move",
+                    dofs.len()
+                ),
+            ));
+        }
+        for (i, d) in dofs.iter().enumerate() {
+            if dofs[..i].contains(d) {
+                return Err(Error::invalid(
+                    "dofs",
+                    names(),
+                    format!("{} appears twice", d.name()),
+                ));
+            }
+        }
+        let mut all = [Dof::X; 6];
+        all[..dofs.len()].copy_from_slice(dofs);
+        Ok(DofSet {
+            dofs: all,
+            len: dofs.len() as u8,
+        })
+    }
+
+    /// The set whose column names are `names` (`x`, `theta`, ...), in order.
+    pub fn from_columns(names: &[&str]) -> Result<Self> {
+        let mut dofs = Vec::with_capacity(names.len());
+        for n in names {
+            let d = Dof::ALL
+                .into_iter()
+                .find(|d| d.name() == *n)
+                .ok_or_else(|| {
+                    Error::invalid(
+                        "dofs",
+                        names.join(","),
+                        format!(
+                            "unknown column {n:?}: the DOF columns are x, y, z, theta, phi, psi"
+                        ),
+                    )
+                })?;
+            dofs.push(d);
+        }
+        DofSet::new(&dofs)
+    }
+
+    /// The DOFs, in column order.
+    pub fn as_slice(&self) -> &[Dof] {
+        &self.dofs[..self.len as usize]
+    }
+
+    /// How many DOFs (3 or 6).
+    pub fn len(&self) -> usize {
+        self.len as usize
+    }
+
+    /// Always false: a set holds three or six DOFs.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The object kind whose module layout runs this set: planar for three
+    /// DOFs, spatial for six.
+    pub fn layout(&self) -> ObjectKind {
+        if self.len() == 3 {
+            ObjectKind::Planar
+        } else {
+            ObjectKind::Spatial
+        }
+    }
+
+    /// The object kind with exactly these DOFs in this order, if any.
+    pub fn kind(&self) -> Option<ObjectKind> {
+        [ObjectKind::Planar, ObjectKind::Spatial]
+            .into_iter()
+            .find(|k| k.dofs() == self.as_slice())
+    }
+
+    /// Column names joined by commas (`x,y,z`).
+    pub fn name(&self) -> String {
+        self.as_slice()
+            .iter()
+            .map(|d| d.name())
+            .collect::<Vec<_>>()
+            .join(",")
+    }
+
+    /// Indices of the linear DOFs (positions, in the input's length unit).
+    pub fn linear(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.len()).filter(|&i| !self.dofs[i].is_angle())
+    }
+
+    /// Indices of the angle DOFs (degrees).
+    pub fn angles(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.len()).filter(|&i| self.dofs[i].is_angle())
+    }
+}
+
+impl PartialEq for DofSet {
+    fn eq(&self, other: &Self) -> bool {
+        self.as_slice() == other.as_slice()
+    }
+}
+
+impl std::hash::Hash for DofSet {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        self.as_slice().hash(state);
+    }
+}
+
+impl From<ObjectKind> for DofSet {
+    fn from(kind: ObjectKind) -> Self {
+        DofSet::new(kind.dofs()).expect("an object kind has 3 or 6 distinct DOFs")
+    }
+}
+
+impl TryFrom<Vec<Dof>> for DofSet {
+    type Error = Error;
+    fn try_from(dofs: Vec<Dof>) -> Result<Self> {
+        DofSet::new(&dofs)
+    }
+}
+
+impl From<DofSet> for Vec<Dof> {
+    fn from(set: DofSet) -> Self {
+        set.as_slice().to_vec()
+    }
+}
+
+impl std::fmt::Display for DofSet {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.name())
+    }
+}
+
 /// The latest samples of every DOF of one object, latest first.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Window {
-    kind: ObjectKind,
+    dofs: DofSet,
     /// `history[dof][k]` = sample `k` periods ago, angles unwrapped.
     history: [[f64; WINDOW_LEN]; 6],
     /// Raw minus unwrapped value of the latest sample of each DOF (a multiple
@@ -101,35 +281,52 @@ pub struct Window {
 impl Window {
     /// An empty window for `kind`.
     pub fn new(kind: ObjectKind) -> Self {
+        Window::with_dofs(kind.into())
+    }
+
+    /// An empty window for the DOFs of `dofs`.
+    pub fn with_dofs(dofs: DofSet) -> Self {
         Window {
-            kind,
+            dofs,
             history: [[0.0; WINDOW_LEN]; 6],
             branch: [0.0; 6],
             filled: 0,
         }
     }
 
-    /// The kind of object.
+    /// The object kind whose module layout runs this window
+    /// ([`DofSet::layout`]: planar for three DOFs, spatial for six).
     pub fn kind(&self) -> ObjectKind {
-        self.kind
+        self.dofs.layout()
     }
 
-    /// Pushes one sample of every DOF (in [`ObjectKind::dofs`] order).
+    /// The DOFs of the window, in column order.
+    pub fn dofs(&self) -> DofSet {
+        self.dofs
+    }
+
+    /// Forgets every sample (a new segment of measurements begins).
+    pub fn clear(&mut self) {
+        self.filled = 0;
+        self.branch = [0.0; 6];
+    }
+
+    /// Pushes one sample of every DOF (in [`Window::dofs`] order).
     ///
     /// Angles are unwrapped: the new angle is moved by a multiple of 360
     /// degrees to the branch closest to the previous one.
     pub fn push(&mut self, values: &[f64]) -> Result<()> {
-        let dofs = self.kind.dofs();
+        let set = self.dofs;
+        let dofs = set.as_slice();
         if values.len() != dofs.len() {
+            let what = match set.kind() {
+                Some(kind) => format!("a {} object", kind.name()),
+                None => format!("the DOF set {set}"),
+            };
             return Err(Error::invalid(
                 "sample",
                 "values",
-                format!(
-                    "{} values given, a {} object has {}",
-                    values.len(),
-                    self.kind.name(),
-                    dofs.len()
-                ),
+                format!("{} values given, {what} has {}", values.len(), dofs.len()),
             ));
         }
         for (i, (&dof, &raw)) in dofs.iter().zip(values).enumerate() {
@@ -158,7 +355,7 @@ impl Window {
     /// Pushes a predicted sample already on the unwrapped branch (used to
     /// iterate predictions several periods ahead).
     pub(crate) fn push_unwrapped(&mut self, values: &[f64]) {
-        for (i, &v) in values.iter().enumerate().take(self.kind.dofs().len()) {
+        for (i, &v) in values.iter().enumerate().take(self.dofs.len()) {
             let h = &mut self.history[i];
             h.copy_within(0..WINDOW_LEN - 1, 1);
             h[0] = v;
