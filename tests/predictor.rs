@@ -121,3 +121,268 @@ fn predicted_angles_stay_on_the_branch_of_the_latest_measurement() {
     assert!((p.position[2] - -142.0).abs() < 1e-9, "{}", p.position[2]);
     assert!((p.velocity[2] - 200.0).abs() < 1e-6);
 }
+
+// ------------------------------------------------ measurements as they come
+
+mod measurements_as_they_come {
+    use std::path::PathBuf;
+
+    use crate::common::{temp_dir, write};
+    use anticipator::app::predict::predict_measurements;
+    use anticipator::motion::{BreakKind, read_csv, read_measurements};
+    use anticipator::predict::online::build;
+    use anticipator::predict::{
+        ClassicalParams, Dof, DofSet, Method, OnlineConfig, PaperCubic, Rho, RhoTable,
+    };
+
+    /// A CSV with `header` and one row per `(t, values)`.
+    fn csv(header: &str, rows: &[(f64, Vec<f64>)]) -> String {
+        let mut s = format!("{header}\n");
+        for (t, v) in rows {
+            let v: Vec<String> = v.iter().map(|x| x.to_string()).collect();
+            s.push_str(&format!("{t},{}\n", v.join(",")));
+        }
+        s
+    }
+
+    fn planar_rows(times: &[f64]) -> Vec<(f64, Vec<f64>)> {
+        times
+            .iter()
+            .map(|&t| (t, vec![100.0 * t, 50.0 * t * t, 30.0 * t]))
+            .collect()
+    }
+
+    fn cubic_config(dofs: DofSet, period: f64, rho: &RhoTable) -> OnlineConfig<'_> {
+        OnlineConfig {
+            dofs,
+            period,
+            horizon: 1,
+            rho,
+            classical: ClassicalParams::default(),
+            network: None,
+        }
+    }
+
+    #[test]
+    fn a_gap_restarts_the_window_and_is_counted() {
+        let dir = temp_dir();
+        // 12 samples, then 3 missing (a step of 4 periods), then 10.
+        let times: Vec<f64> = (0..12).chain(15..25).map(|k| k as f64 * 0.04).collect();
+        let path = write(&dir, "gap.csv", &csv("t,x,y,theta", &planar_rows(&times)));
+        let m = read_measurements(&path, 0.01).unwrap();
+        assert_eq!(m.segments, vec![0..12, 12..22]);
+        assert_eq!((m.gaps(), m.restarts()), (1, 1));
+        let b = m.breaks[0];
+        assert_eq!((b.index, b.row, b.kind), (12, 14, BreakKind::Gap));
+        assert!((b.step - 0.16).abs() < 1e-12);
+        assert!(b.describe(m.period).contains("4.00 periods"));
+        let rho = RhoTable::uniform(3, Rho::uniform(22.5));
+        let mut p = build(Method::Cubic, &cubic_config(m.dofs, m.period, &rho)).unwrap();
+        let rows = m.predict(p.as_mut()).unwrap();
+        let at: Vec<usize> = rows.iter().map(|r| r.sample).collect();
+        let want: Vec<usize> = (5..12).chain(17..22).collect();
+        assert_eq!(at, want, "no prediction from a window across the gap");
+        // Scoring: the last row of each segment has no measurement to meet.
+        let e = m.error_vs_measured(&rows, 1);
+        assert_eq!(e.steps, (12 - 6) + (10 - 6));
+        // The strict reader refuses the same file.
+        let strict = read_csv(&path).unwrap_err().to_string();
+        assert!(
+            strict.contains("row 14") && strict.contains("uniform"),
+            "{strict}"
+        );
+    }
+
+    #[test]
+    fn jitter_within_the_tolerance_is_accepted_and_beyond_it_reported() {
+        let dir = temp_dir();
+        let jitter = |k: usize, a: f64| k as f64 * 0.02 + if k % 2 == 1 { a } else { 0.0 };
+        // +-0.5 % of the period: one segment.
+        // 31 samples: 15 steps 0.1 ms long, 15 short, median 20 ms.
+        let small: Vec<f64> = (0..31).map(|k| jitter(k, 0.0001)).collect();
+        let path = write(&dir, "small.csv", &csv("t,x,y,theta", &planar_rows(&small)));
+        let m = read_measurements(&path, 0.01).unwrap();
+        assert_eq!((m.segments.len(), m.restarts()), (1, 0));
+        assert!((m.period - 0.02).abs() < 1e-12, "median step {}", m.period);
+        assert!((m.max_jitter() - 0.0001).abs() < 1e-9, "{}", m.max_jitter());
+        // The strict reader refuses it (the jitter the issue met on real data).
+        assert!(read_csv(&path).is_err());
+        // +-3 % at sample 11 only: two irregular steps, reported, not a gap.
+        let mut big: Vec<f64> = (0..30).map(|k| k as f64 * 0.02).collect();
+        big[11] += 0.0006;
+        let path = write(&dir, "big.csv", &csv("t,x,y,theta", &planar_rows(&big)));
+        let m = read_measurements(&path, 0.01).unwrap();
+        let kinds: Vec<(usize, BreakKind)> = m.breaks.iter().map(|b| (b.index, b.kind)).collect();
+        assert_eq!(
+            kinds,
+            vec![(11, BreakKind::Irregular), (12, BreakKind::Irregular)]
+        );
+        assert_eq!((m.gaps(), m.restarts()), (0, 2));
+        assert!(m.breaks[0].describe(m.period).contains("3.00 %"));
+        // The same file with a 5 % tolerance: one segment.
+        let m = read_measurements(&path, 0.05).unwrap();
+        assert_eq!(m.restarts(), 0);
+        // A tolerance that would overlap the gap threshold is refused.
+        let e = read_measurements(&path, 0.6).unwrap_err().to_string();
+        assert!(e.contains("jitter tolerance") && e.contains("0.6"), "{e}");
+    }
+
+    #[test]
+    fn time_going_backwards_restarts_and_is_reported() {
+        let dir = temp_dir();
+        let mut times: Vec<f64> = (0..20).map(|k| k as f64 * 0.04).collect();
+        times[10] = times[9]; // repeated time
+        for t in &mut times[11..] {
+            *t -= 0.2; // and a jump back
+        }
+        let path = write(&dir, "back.csv", &csv("t,x,y,theta", &planar_rows(&times)));
+        let m = read_measurements(&path, 0.01).unwrap();
+        let kinds: Vec<(usize, BreakKind)> = m.breaks.iter().map(|b| (b.index, b.kind)).collect();
+        assert_eq!(
+            kinds,
+            vec![(10, BreakKind::Backwards), (11, BreakKind::Backwards)]
+        );
+        assert_eq!(m.segments, vec![0..10, 10..11, 11..20]);
+        assert!(m.breaks[0].describe(m.period).contains("does not increase"));
+        assert_eq!(m.gaps(), 0);
+    }
+
+    #[test]
+    fn too_little_regular_sampling_is_refused_naming_the_breaks() {
+        let dir = temp_dir();
+        // Every other step doubled: no run of six rows.
+        let times: Vec<f64> = (0..12).map(|k| (k + k / 2) as f64 * 0.04).collect();
+        let path = write(
+            &dir,
+            "broken.csv",
+            &csv("t,x,y,theta", &planar_rows(&times)),
+        );
+        let e = read_measurements(&path, 0.01).unwrap_err().to_string();
+        assert!(
+            e.contains("broken.csv") && e.contains("uniformly sampled"),
+            "{e}"
+        );
+        assert!(e.contains("row 4") && e.contains("gap"), "{e}");
+        let path = write(
+            &dir,
+            "short.csv",
+            &csv("t,x,y,theta", &planar_rows(&[0.0, 0.1])),
+        );
+        let e = read_measurements(&path, 0.01).unwrap_err().to_string();
+        assert!(e.contains("2 samples") && e.contains('6'), "{e}");
+        let path = write(&dir, "phi.csv", "t,x,y,phi\n0,1,2,3\n");
+        let e = read_measurements(&path, 0.01).unwrap_err().to_string();
+        assert!(e.contains("header") && e.contains("t,x,y,z"), "{e}");
+        let path = write(
+            &dir,
+            "nan.csv",
+            &("t,x,y,z\n0,1,NaN,3\n".to_string() + &"1,1,1,1\n".repeat(6)),
+        );
+        let e = read_measurements(&path, 0.01).unwrap_err().to_string();
+        assert!(e.contains("row 2") && e.contains("column y"), "{e}");
+    }
+
+    #[test]
+    fn a_point_file_predicts_x_y_z_without_unwrapping_z() {
+        let dir = temp_dir();
+        // z moves 300 mm per sample: as an angle it would wrap to -60.
+        let rows: Vec<(f64, Vec<f64>)> = (0..10)
+            .map(|k| {
+                let t = k as f64 * 0.02;
+                (t, vec![10.0 * k as f64, -5.0, 300.0 * k as f64])
+            })
+            .collect();
+        let path = write(&dir, "point.csv", &csv("t,x,y,z", &rows));
+        let m = read_measurements(&path, 0.01).unwrap();
+        assert_eq!(m.dofs, DofSet::POINT);
+        assert_eq!(m.dofs.as_slice(), &[Dof::X, Dof::Y, Dof::Z]);
+        assert_eq!(m.dofs.angles().count(), 0);
+        let rho = RhoTable::uniform(3, Rho::uniform(1000.0));
+        for method in [Method::ExactCubic, Method::LsLine, Method::KalmanCv] {
+            let mut p = build(method, &cubic_config(m.dofs, m.period, &rho)).unwrap();
+            let out = m.predict(p.as_mut()).unwrap();
+            assert_eq!(out.len(), 5);
+            for r in &out {
+                let want = 300.0 * (r.sample + 1) as f64;
+                assert!(
+                    (r.prediction.position[2] - want).abs() < 1e-6,
+                    "{method}: {} vs {want}",
+                    r.prediction.position[2]
+                );
+                assert_eq!(r.prediction.dofs, 3);
+            }
+            let e = m.error_vs_measured(&out, 1);
+            assert!(e.position_rms < 1e-6 && e.angle_rms.is_none(), "{e:?}");
+        }
+        // The same numbers named as angles are unwrapped: the broken case.
+        let path = write(&dir, "angles.csv", &csv("t,x,y,theta", &rows));
+        let m = read_measurements(&path, 0.01).unwrap();
+        let mut p = build(Method::ExactCubic, &cubic_config(m.dofs, m.period, &rho)).unwrap();
+        let out = m.predict(p.as_mut()).unwrap();
+        assert!((out[0].prediction.position[2] - 1800.0).abs() > 1.0);
+    }
+
+    #[test]
+    fn a_uniform_file_gives_the_bits_of_the_uniform_reader() {
+        let dir = temp_dir();
+        let times: Vec<f64> = (0..40).map(|k| k as f64 * 0.04).collect();
+        let path = write(
+            &dir,
+            "uniform.csv",
+            &csv("t,x,y,theta", &planar_rows(&times)),
+        );
+        let old = read_csv(&path).unwrap();
+        let new = read_measurements(&path, 0.01).unwrap();
+        assert_eq!(new.period, old.period);
+        assert_eq!(new.dofs, DofSet::from(old.kind));
+        let rho = Rho::uniform(22.5);
+        let want = predict_measurements(&old, PaperCubic, rho, 1).unwrap();
+        let table = RhoTable::uniform(3, rho);
+        let mut p = build(Method::Cubic, &cubic_config(new.dofs, new.period, &table)).unwrap();
+        let got = new.predict(p.as_mut()).unwrap();
+        assert_eq!(got.len(), want.len());
+        for (g, (t, w)) in got.iter().zip(&want) {
+            assert_eq!(g.time, *t);
+            assert_eq!(g.prediction, *w);
+        }
+    }
+
+    #[test]
+    fn the_hawkeye_file_reads_with_its_real_jitter() {
+        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/hawkeye-ball-1.csv");
+        assert!(std::fs::metadata(&path).unwrap().len() < 1 << 20);
+        let m = read_measurements(&path, 0.01).unwrap();
+        assert_eq!(m.len(), 2969);
+        assert_eq!(m.dofs, DofSet::POINT);
+        assert_eq!((m.segments.len(), m.restarts()), (1, 0));
+        // Steps of 19.965-20.022 ms around a median of 19.999 ms (the README).
+        assert!((m.period - 0.019999).abs() < 2e-6, "{}", m.period);
+        assert!(m.max_jitter() > 2e-5 && m.max_jitter() < 0.002 * m.period);
+        // At a tolerance of 0.1 % the same jitter is reported.
+        let strict = read_measurements(&path, 0.001).unwrap();
+        assert!(strict.restarts() > 0 && strict.gaps() == 0);
+        assert!(
+            read_csv(&path).is_err(),
+            "the strict reader does not take it"
+        );
+    }
+
+    #[test]
+    fn dof_sets_are_three_or_six_distinct_dofs() {
+        assert!(DofSet::new(&[Dof::X, Dof::Y]).is_err());
+        assert!(DofSet::new(&[Dof::X, Dof::X, Dof::Z]).is_err());
+        let s = DofSet::new(&[Dof::Z, Dof::X, Dof::Psi]).unwrap();
+        assert_eq!(s.name(), "z,x,psi");
+        assert_eq!(s.angles().collect::<Vec<_>>(), vec![2]);
+        assert_eq!(s.kind(), None);
+        assert_eq!(s.layout().dofs().len(), 3);
+        let json = serde_json::to_string(&DofSet::POINT).unwrap();
+        assert_eq!(json, r#"["x","y","z"]"#);
+        assert_eq!(
+            serde_json::from_str::<DofSet>(&json).unwrap(),
+            DofSet::POINT
+        );
+        assert!(serde_json::from_str::<DofSet>(r#"["x","y"]"#).is_err());
+        assert_eq!(DofSet::SPATIAL.len(), 6);
+    }
+}
