@@ -633,6 +633,16 @@ fn hawkeye() -> MeasurementFile {
 
 /// One-step-ahead RMS error (mm) of `method` on the Hawk-Eye file.
 fn hawkeye_rms(method: Method, rho_position: f64) -> (f64, usize) {
+    hawkeye_rms_with(method, rho_position, 1, ClassicalParams::default())
+}
+
+/// RMS error (mm) `horizon` periods ahead against the measurement then.
+fn hawkeye_rms_with(
+    method: Method,
+    rho_position: f64,
+    horizon: usize,
+    classical: ClassicalParams,
+) -> (f64, usize) {
     let file = hawkeye();
     let (model, net) = default_model().unwrap();
     let rho = RhoTable::uniform(
@@ -643,10 +653,71 @@ fn hawkeye_rms(method: Method, rho_position: f64) -> (f64, usize) {
             acceleration: model.rho,
         },
     );
-    let mut p = build(method, &config(file.dofs, file.period, &rho, Some(&net))).unwrap();
+    let c = OnlineConfig {
+        horizon,
+        classical,
+        ..config(file.dofs, file.period, &rho, Some(&net))
+    };
+    let mut p = build(method, &c).unwrap();
     let rows = file.predict(p.as_mut()).unwrap();
-    let e = file.error_vs_measured(&rows, 1);
+    let e = file.error_vs_measured(&rows, horizon);
     (e.position_rms, e.steps)
+}
+
+#[test]
+fn hawkeye_errors_ahead_and_the_classical_parameters() {
+    // The figures of docs/real-data.md beyond one step: 5 periods ahead
+    // (100 ms), and how the classical predictors depend on their parameters.
+    let (model, _) = default_model().unwrap();
+    let d = ClassicalParams::default();
+    println!("5 periods ahead, RMS mm (rho-position 800 for the network):");
+    for m in Method::ALL {
+        let rho = if m == Method::Network {
+            800.0
+        } else {
+            model.rho
+        };
+        let (rms, steps) = hawkeye_rms_with(m, rho, 5, d);
+        assert_eq!(steps, 2969 - 10, "{m}");
+        println!("  {m:<13} {rms:8.2}");
+    }
+    println!("abg theta: RMS mm");
+    for theta in [0.2, 0.3, 0.4, 0.5, 0.6, 0.7] {
+        let (rms, _) = hawkeye_rms_with(
+            Method::Abg,
+            0.0 + model.rho,
+            1,
+            ClassicalParams {
+                abg_theta: theta,
+                ..d
+            },
+        );
+        println!("  {theta:.1} {rms:8.2}");
+    }
+    println!("kalman process sigma (mm/s^2), measurement sigma 5 mm: CV, CA RMS mm");
+    let mut cv_best = f64::INFINITY;
+    for q in [100.0, 1e3, 1e4, 3e4, 1e5, 3e5] {
+        let cv = KalmanParams {
+            measurement_sigma: 5.0,
+            process_sigma: q,
+        };
+        let (a, _) = hawkeye_rms_with(
+            Method::KalmanCv,
+            model.rho,
+            1,
+            ClassicalParams { kalman_cv: cv, ..d },
+        );
+        let (b, _) = hawkeye_rms_with(
+            Method::KalmanCa,
+            model.rho,
+            1,
+            ClassicalParams { kalman_ca: cv, ..d },
+        );
+        cv_best = cv_best.min(a);
+        println!("  {q:8.0} {a:8.2} {b:8.2}");
+    }
+    // The filters' error depends on their process noise: not a constant.
+    assert!(cv_best < hawkeye_rms(Method::KalmanCv, model.rho).0 + 1e-9);
 }
 
 #[test]
