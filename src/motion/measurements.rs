@@ -119,14 +119,15 @@ impl Measurements {
 /// in a million); errors name the file, the row and the column.
 pub fn read_csv(path: &Path) -> Result<Measurements> {
     let source = path.display().to_string();
-    let (headers, times, samples) = read_columns(path, &source)?;
-    let names: Vec<&str> = headers[1..].iter().map(String::as_str).collect();
-    let kind = ObjectKind::from_columns(&names).ok_or_else(|| {
-        header_error(
-            &source,
-            &headers,
-            "t,x,y,theta (planar) or t,x,y,z,theta,phi,psi (spatial)",
-        )
+    let (kind, times, samples) = read_columns(path, &source, |headers| {
+        let names: Vec<&str> = headers[1..].iter().map(String::as_str).collect();
+        ObjectKind::from_columns(&names).ok_or_else(|| {
+            header_error(
+                &source,
+                headers,
+                "t,x,y,theta (planar) or t,x,y,z,theta,phi,psi (spatial)",
+            )
+        })
     })?;
     Measurements::new(kind, times, samples, &source)
 }
@@ -549,23 +550,24 @@ impl MeasurementFile {
 /// the column.
 pub fn read_measurements(path: &Path, tolerance: f64) -> Result<MeasurementFile> {
     let source = path.display().to_string();
-    let (headers, times, samples) = read_columns(path, &source)?;
-    let names: Vec<&str> = headers[1..].iter().map(String::as_str).collect();
-    let dofs = DofSet::NAMED
-        .into_iter()
-        .find(|set| {
-            set.as_slice()
-                .iter()
-                .map(|d| d.name())
-                .eq(names.iter().copied())
-        })
-        .ok_or_else(|| {
-            header_error(
-                &source,
-                &headers,
-                "t,x,y,theta (planar), t,x,y,z,theta,phi,psi (spatial) or t,x,y,z (a point)",
-            )
-        })?;
+    let (dofs, times, samples) = read_columns(path, &source, |headers| {
+        let names: Vec<&str> = headers[1..].iter().map(String::as_str).collect();
+        DofSet::NAMED
+            .into_iter()
+            .find(|set| {
+                set.as_slice()
+                    .iter()
+                    .map(|d| d.name())
+                    .eq(names.iter().copied())
+            })
+            .ok_or_else(|| {
+                header_error(
+                    &source,
+                    headers,
+                    "t,x,y,theta (planar), t,x,y,z,theta,phi,psi (spatial) or t,x,y,z (a point)",
+                )
+            })
+    })?;
     MeasurementFile::new(dofs, times, samples, tolerance, &source)
 }
 
@@ -588,10 +590,13 @@ fn header_error(source: &str, headers: &[String], expected: &str) -> Error {
     )
 }
 
-type Columns = (Vec<String>, Vec<f64>, Vec<Vec<f64>>);
-
-/// The header, the times and the DOF values of a CSV whose first column is `t`.
-fn read_columns(path: &Path, source: &str) -> Result<Columns> {
+/// What `header` made of the header, the times and the DOF values of a CSV
+/// whose first column is `t`; the header is checked before any row is read.
+fn read_columns<T>(
+    path: &Path,
+    source: &str,
+    header: impl FnOnce(&[String]) -> Result<T>,
+) -> Result<(T, Vec<f64>, Vec<Vec<f64>>)> {
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .from_path(path)
@@ -612,6 +617,7 @@ fn read_columns(path: &Path, source: &str) -> Result<Columns> {
             ),
         ));
     }
+    let checked = header(&headers)?;
     let mut times = Vec::new();
     let mut samples = Vec::new();
     for (k, record) in reader.records().enumerate() {
@@ -631,7 +637,7 @@ fn read_columns(path: &Path, source: &str) -> Result<Columns> {
         times.push(values[0]);
         samples.push(values[1..].to_vec());
     }
-    Ok((headers, times, samples))
+    Ok((checked, times, samples))
 }
 
 fn csv_error(source: &str, e: csv::Error) -> Error {
