@@ -3,8 +3,8 @@ and numpy, for the Rust tests in tests/classical.rs (CI never runs this).
 
 Run from the repository root, in a virtual environment with filterpy and numpy:
 
-    python3 -m venv /tmp/venv && /tmp/venv/bin/pip install filterpy numpy
-    /tmp/venv/bin/python tests/data/classical/make_fixtures.py
+    python3 -m venv .venv && .venv/bin/pip install filterpy numpy
+    .venv/bin/python tests/data/classical/make_fixtures.py
 
 It writes tests/data/classical/fixtures.json, recording the Python, numpy and
 filterpy versions used. Two input signals: a noisy cubic (seeded) and the
