@@ -340,6 +340,14 @@ mod measurements_as_they_come {
         let table = RhoTable::uniform(3, rho);
         let mut p = build(Method::Cubic, &cubic_config(new.dofs, new.period, &table)).unwrap();
         let got = new.predict(p.as_mut()).unwrap();
+        let one_call = new
+            .predict_with(Method::Cubic, None, rho, ClassicalParams::default(), 1)
+            .unwrap();
+        assert_eq!(one_call, got);
+        assert!(
+            new.predict_with(Method::Network, None, rho, ClassicalParams::default(), 1)
+                .is_err()
+        );
         assert_eq!(got.len(), want.len());
         for (g, (t, w)) in got.iter().zip(&want) {
             assert_eq!(g.time, *t);

@@ -21,7 +21,10 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use crate::predict::{Dof, DofSet, ObjectKind, OnlinePredictor, Prediction, Quantity, WINDOW_LEN};
+use crate::predict::{
+    ClassicalParams, DisplacementMap, Dof, DofSet, Method, ObjectKind, OnlineConfig,
+    OnlinePredictor, Prediction, Quantity, Rho, RhoTable, WINDOW_LEN,
+};
 use crate::{Error, Result};
 
 /// Relative tolerance on the sampling period between rows.
@@ -495,6 +498,31 @@ impl MeasurementFile {
             }
         }
         Ok(rows)
+    }
+
+    /// Builds the predictor `method` for this file (its DOFs and period)
+    /// and runs it along every segment: what `predict` needs in one call.
+    /// `rho` applies to every DOF of the paper's modules; `network` is
+    /// needed by [`Method::Network`] only.
+    pub fn predict_with(
+        &self,
+        method: Method,
+        network: Option<&dyn DisplacementMap>,
+        rho: Rho,
+        classical: ClassicalParams,
+        horizon: usize,
+    ) -> Result<Vec<PredictedRow>> {
+        let rho = RhoTable::uniform(self.dofs.len(), rho);
+        let config = OnlineConfig {
+            dofs: self.dofs,
+            period: self.period,
+            horizon,
+            rho: &rho,
+            classical,
+            network,
+        };
+        let mut predictor = crate::predict::online::build(method, &config)?;
+        self.predict(predictor.as_mut())
     }
 
     /// The error of `rows` (made `horizon` periods ahead) against the
