@@ -6,6 +6,7 @@ mod common;
 mod analog;
 mod asm;
 mod chip_files;
+mod classical;
 mod cli;
 mod commands;
 mod conformance;
