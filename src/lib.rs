@@ -42,5 +42,6 @@ pub mod motion;
 pub mod net;
 pub mod plot;
 pub mod predict;
+pub mod studies;
 
 pub use error::{Error, Result};

@@ -44,12 +44,17 @@ fn ideal() -> ChipFile {
     let mut chip = etann();
     let s = spec_mut(&mut chip);
     s.weight_bits = 52;
-    s.programming_error_sigma_lsb = 0.0;
-    s.read_noise_sigma_lsb = 0.0;
+    s.programming_error_sigma_fs = 0.0;
+    s.programming_error_column_sigma_fs = 0.0;
+    s.read_noise_sigma_swing = 0.0;
     s.neuron_gain_sigma = 0.0;
-    s.neuron_offset_sigma = 0.0;
+    s.input_offset_sigma = 0.0;
+    s.multiplier_nonlinearity = 0.0;
+    *s.transfer_curve = anticipator::hardware::analog::TransferCurve::Logistic;
     s.dac.bits = 52;
+    s.dac.noise_sigma_lsb = 0.0;
     s.adc.bits = 52;
+    s.adc.noise_sigma_lsb = 0.0;
     chip
 }
 
@@ -120,13 +125,13 @@ fn dac_and_adc_quantisation_give_step_over_sqrt_12() {
     for k in 0..n {
         // An irrational stride covers the steps uniformly.
         let x = -0.9 + 1.8 * ((k as f64 * 0.618_033_988_75) % 1.0);
-        let (v, clip) = ChipInstance::dac(s, x);
+        let (v, clip) = ChipInstance::dac(s, x, 0.0);
         assert!(!clip);
         let e = v * s.dac.range / s.input_range - x;
         dac_sq += e * e;
         dac_max = dac_max.max(e.abs());
         let u = (k as f64 * 0.618_033_988_75) % 1.0;
-        let e = ChipInstance::adc(s, u).0 - u;
+        let e = ChipInstance::adc(s, u, 0.0).0 - u;
         adc_sq += e * e;
     }
     let dac_rms = (dac_sq / n as f64).sqrt();
@@ -162,7 +167,8 @@ fn weight_quantisation_error_is_what_the_bit_count_predicts() {
     let mut sq = 0.0;
     let mut n = 0;
     for (l, layer) in d.network.layers().iter().enumerate() {
-        let (a, _) = anticipator::hardware::analog::circuit::input_affine(s, l);
+        let (a, _) =
+            anticipator::hardware::analog::circuit::input_affine(s, l, inst.layer1_volts());
         let (targets, _) = inst.targets(0, l);
         for i in 0..layer.outputs() {
             for j in 0..layer.inputs() {
@@ -227,6 +233,7 @@ fn weight_quantisation_error_is_what_the_bit_count_predicts() {
 }
 
 #[test]
+#[ignore = "encodes the LSB-based read noise on the summed input that issue 12 removes; replaced by analog_physical::read_noise_is_the_files_fraction_of_the_swing"]
 fn read_noise_matches_the_configured_sigma() {
     let chip = etann();
     let s = spec(&chip);
@@ -234,7 +241,7 @@ fn read_noise_matches_the_configured_sigma() {
     let mapping = plan(&d.network.shape(), 9, s, chip.parts).unwrap();
     let mut inst = ChipInstance::new(s, &d.network, &mapping, 11).unwrap();
     let v: Vec<f64> = (0..20).map(|k| 0.05 * k as f64).collect();
-    let sigma = inst.read_noise_sigma(2, 1, 5, &v);
+    let sigma = inst.read_noise_sigma();
     let n = 4000;
     let mut out = vec![0.0; 20];
     let mut xs = Vec::with_capacity(n);
@@ -251,7 +258,7 @@ fn read_noise_matches_the_configured_sigma() {
     // read_noise_sigma_lsb LSB per unit input, summed in power over the
     // signal inputs and the unit's bias rows (1 to bias_rows of them).
     let power: f64 = v.iter().map(|x| x * x).sum::<f64>();
-    let per_lsb = s.read_noise_sigma_lsb * s.weight_lsb();
+    let per_lsb = s.read_noise_sigma_swing;
     let b2 = s.bias_input * s.bias_input;
     let lo = per_lsb * (power + b2).sqrt();
     let hi = per_lsb * (power + s.bias_rows as f64 * b2).sqrt();
@@ -270,9 +277,9 @@ fn fixed_pattern_draws_over_seeds_match_the_configured_sigmas() {
     for seed in 0..n as u64 {
         let f = FixedPattern::new(seed);
         g.push(s.neuron_gain_sigma * f.neuron_gain(0, 7));
-        o.push(s.neuron_offset_sigma * f.neuron_offset(0, 7));
+        o.push(s.input_offset_sigma * f.neuron_offset(0, 7));
         p.push(
-            s.programming_error_sigma_lsb
+            s.programming_error_sigma_fs
                 * f.programming_error(Synapse {
                     chip: 0,
                     array: ArrayKind::Feedback,
@@ -287,8 +294,8 @@ fn fixed_pattern_draws_over_seeds_match_the_configured_sigmas() {
     };
     for (name, xs, sigma) in [
         ("gain", &g, s.neuron_gain_sigma),
-        ("offset", &o, s.neuron_offset_sigma),
-        ("programming", &p, s.programming_error_sigma_lsb),
+        ("offset", &o, s.input_offset_sigma),
+        ("programming", &p, s.programming_error_sigma_fs),
     ] {
         let r = sd(xs) / sigma;
         assert!((r - 1.0).abs() < 0.06, "{name}: {r}");
@@ -306,7 +313,8 @@ fn drift_moves_weights_by_the_configured_sigma_per_year() {
     let mut shifts = Vec::new();
     for m in 0..18 {
         for l in 0..3 {
-            let (a, _) = anticipator::hardware::analog::circuit::input_affine(s, l);
+            let (a, _) =
+                anticipator::hardware::analog::circuit::input_affine(s, l, inst.layer1_volts());
             let to_chip = a / s.sigmoid_gain;
             inst.set_age(0.0);
             let w0 = inst.network_weights(m, l);
@@ -314,7 +322,7 @@ fn drift_moves_weights_by_the_configured_sigma_per_year() {
             let w1 = inst.network_weights(m, l);
             for (x0, x1) in w0.iter().zip(&w1) {
                 // Remove the systematic shrink, keep the random part, in chip units.
-                let random = (x1 - x0 * (1.0 - s.drift.decay_per_year * age)) * to_chip;
+                let random = (x1 - x0 * (1.0 - s.drift.decay_at_one_year * age)) * to_chip;
                 shifts.push(random);
             }
         }
@@ -322,7 +330,7 @@ fn drift_moves_weights_by_the_configured_sigma_per_year() {
     let n = shifts.len() as f64;
     let mean = shifts.iter().sum::<f64>() / n;
     let sd = (shifts.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
-    let expected = s.drift.random_sigma_per_year * age * s.weight_max;
+    let expected = s.drift.synapse_sigma_fs_at_one_year * age * s.weight_max;
     assert!(
         (sd / expected - 1.0).abs() < 0.05,
         "{sd} vs {expected} over {n} weights"
@@ -615,15 +623,15 @@ mod bad_input {
 
     #[test]
     fn negative_noise_is_refused_by_field() {
-        let t = text().replace("read_noise_sigma_lsb: 0.5", "read_noise_sigma_lsb: -0.5");
+        let t = text().replace("read_noise_sigma_swing: ", "read_noise_sigma_swing: -");
         let e = load_text(&t).unwrap_err().to_string();
-        assert!(e.contains("analog.read_noise_sigma_lsb"), "{e}");
+        assert!(e.contains("analog.read_noise_sigma_swing"), "{e}");
     }
 
     #[test]
     fn zero_bits_are_refused_by_field() {
         for (from, to, field) in [
-            ("weight_bits: 6", "weight_bits: 0", "analog.weight_bits"),
+            ("weight_bits: 8", "weight_bits: 0", "analog.weight_bits"),
             (
                 "bits: 12,\n            range",
                 "bits: 0,\n            range",

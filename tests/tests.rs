@@ -4,6 +4,7 @@
 mod common;
 
 mod analog;
+mod analog_physical;
 mod chip_files;
 mod cli;
 mod commands;

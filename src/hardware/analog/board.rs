@@ -150,12 +150,17 @@ impl EtannBoard {
             synapses as f64 * spec.weight_write_time_s,
             spec.weight_write_time_s
         ));
-        if instance.program_clipped() > 0 {
+        let clips = instance.programming_clips();
+        if clips.at_programming() > 0 {
             notes.push(format!(
-                "warning: {} weights or biases exceed the array's range (weight_max {}, sigmoid gain {}) and were clipped when programmed",
-                instance.program_clipped(),
+                "warning: {} weights or biases could not be stored when programmed ({} targets past the grid of weight_max {} at sigmoid gain {}, {} biases past the {} bias rows, {} weights taken past full scale by programming error); build-time clips, not counted with the run-time saturations",
+                clips.at_programming(),
+                clips.targets_clipped,
                 spec.weight_max,
-                spec.sigmoid_gain
+                spec.sigmoid_gain,
+                clips.biases_clipped,
+                spec.bias_rows,
+                clips.programming_clipped
             ));
         }
         let trained_range = TrainingSet::paper()
@@ -163,6 +168,14 @@ impl EtannBoard {
             .iter()
             .flat_map(|p| p.inputs)
             .fold(0.0f64, |m, x| m.max(x.abs()));
+        let (used, levels) = instance.levels_used(0);
+        let volts = instance.layer1_volts();
+        notes.push(format!(
+            "layer-1 input scale: conditioned inputs of +-{} (the DAC full scale) reach the chip as +-{volts:.4} of its +-{} input range, so the largest layer-1 weight uses {used} of {levels} levels; the +-{trained_range} the network was trained on spans +-{:.4}",
+            spec.dac.range,
+            spec.input_range,
+            trained_range * volts / spec.dac.range
+        ));
         if spec.dac.range < trained_range {
             notes.push(format!(
                 "warning: the DAC range +-{} is smaller than the +-{trained_range} the network was trained on: larger conditioned inputs are clipped (counted under 'dac'; the studies report the clipped fraction)",
@@ -175,7 +188,7 @@ impl EtannBoard {
             kind: ImplementationKind::AnalogArray,
             parts: mapping.chips,
             precision: format!(
-                "analog sums; {}-bit weights (+-{}), {}-bit DAC (+-{}), {}-bit ADC ({}..{}), read noise {} LSB, programming error {} LSB, gain sigma {}, offset sigma {}",
+                "analog sums; {}-bit weights (+-{}), {}-bit DAC (+-{}), {}-bit ADC ({}..{}); programming error {} + column {} of full scale, read noise {} of the swing, gain sigma {}, input offset {} of the input range, multiplier compression {}",
                 spec.weight_bits,
                 spec.weight_max,
                 spec.dac.bits,
@@ -183,10 +196,12 @@ impl EtannBoard {
                 spec.adc.bits,
                 spec.adc.low,
                 spec.adc.high,
-                spec.read_noise_sigma_lsb,
-                spec.programming_error_sigma_lsb,
+                spec.programming_error_sigma_fs,
+                spec.programming_error_column_sigma_fs,
+                spec.read_noise_sigma_swing,
                 spec.neuron_gain_sigma,
-                spec.neuron_offset_sigma
+                spec.input_offset_sigma,
+                spec.multiplier_nonlinearity
             ),
             tolerance,
             notes,
@@ -214,6 +229,12 @@ impl EtannBoard {
     /// Mutable access to the emulated chips (age, re-programming).
     pub fn instance_mut(&mut self) -> &mut ChipInstance {
         &mut self.instance
+    }
+
+    /// What programming (and the current drift) could not store:
+    /// build-time events, apart from the run-time counters.
+    pub fn programming_clips(&self) -> super::circuit::ProgrammingClips {
+        self.instance.programming_clips()
     }
 
     /// The fraction of DAC conversions clipped since the last reset.
@@ -305,49 +326,18 @@ pub fn build_board(
 
 #[cfg(test)]
 pub(crate) mod tests {
-    use super::super::{AdcSpec, DacSpec, DriftLaw, DriftSpec};
     use super::*;
 
     /// The shipped chip file's numbers, for unit tests.
     pub(crate) fn spec() -> AnalogArraySpec {
-        AnalogArraySpec {
-            neurons: 64,
-            signal_rows: 64,
-            bias_rows: 16,
-            weight_bits: 6,
-            weight_max: 1.0,
-            bias_input: 1.0,
-            input_range: 1.0,
-            output_low: 0.0,
-            output_high: 1.0,
-            sigmoid_gain: 4.0,
-            programming_error_sigma_lsb: 0.25,
-            read_noise_sigma_lsb: 0.5,
-            neuron_gain_sigma: 0.05,
-            neuron_offset_sigma: 0.01,
-            drift: Box::new(DriftSpec {
-                law: DriftLaw::Linear,
-                decay_per_year: 0.005,
-                random_sigma_per_year: 0.01,
-            }),
-            layer_time_s: 3e-6,
-            hold_time_s: 0.5e-6,
-            weight_write_time_s: 300e-6,
-            write_endurance_cycles: 10_000,
-            dac: Box::new(DacSpec {
-                bits: 12,
-                range: 1.0,
-                channels: 16,
-                conversion_time_s: 1e-6,
-            }),
-            adc: Box::new(AdcSpec {
-                bits: 12,
-                low: 0.0,
-                high: 1.0,
-                channels: 1,
-                conversion_time_s: 10e-6,
-            }),
-            host_io_cycles_per_word: 33,
+        let chip = crate::hardware::chip_file::ChipFile::parse(
+            include_str!("../../../chips/intel-80170nx.ron"),
+            std::path::Path::new("intel-80170nx.ron"),
+        )
+        .expect("the shipped chip file parses");
+        match chip.part {
+            crate::hardware::chip_file::Part::AnalogArray(s) => s,
+            _ => panic!("the shipped ETANN file is an analog array"),
         }
     }
 

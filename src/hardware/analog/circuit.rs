@@ -1,32 +1,56 @@
 //! One emulated chip instance (or board of them) with a network programmed
 //! on it: the fixed-pattern effects drawn once from the instance's seed
-//! (weight programming error, per-neuron sigmoid gain and offset, the
-//! direction each synapse drifts in), the programmed weights at a given age,
-//! the read noise drawn at every evaluation, and the DAC and ADC at the
-//! board boundary.
+//! (weight programming error per synapse and per column, per-neuron gain
+//! and input-referred offset, the directions each synapse and column drift
+//! in), the programmed weights at a given age and temperature, the read
+//! noise and converter noise drawn at every evaluation, and the DAC and ADC
+//! at the board boundary.
 //!
-//! Arithmetic of one layer (normalised volts, see `docs/etann.md`):
+//! Arithmetic of one layer (normalised volts, see `docs/etann.md`; every
+//! sigma is in physical units, none in weight LSBs):
 //! ```text
-//! s_i = sum_j W_ij v_j + bias_input * sum_r B_ir + n_i,
-//!       n_i ~ N(0, (read_sigma * lsb)^2 * (sum_j v_j^2 + #bias rows * bias_input^2))
-//! u_i = low + (high - low) / (1 + exp(-gain * (1 + e_i) * s_i)) + d_i (high - low)
+//! m(v)  = v (1 - k (v / input_range)^2)                 synapse multiplier
+//! s_i   = sum_j W_ij m(v_j) + sum_r B_ir m(bias_input)
+//! x_i   = gain (1 + e_i) (s_i + o_i)
+//! u_i   = low + (high - low) (T(x_i) + r z),   z ~ N(0, 1) at every read
+//! W     = clamp(Q(target) + weight_max (p z_s + p_c z_c))   at programming
+//! W(t)  = clamp(W (1 - decay f(t)) + weight_max (d z_d + d_c z_dc) f(t))
 //! ```
-//! with `W`, `B` the programmed weights (quantised, plus programming error,
-//! drifted, clamped to `+-weight_max`), `e_i`, `d_i` the neuron's gain and
-//! offset errors. The network's bipolar activation is recovered as
-//! `y = a u + c` with `a = 2 / (high - low)`, `c = -1 - a low`; the mapping
-//! folds `a` and `c` into the next layer's weights and biases, so the chip
-//! computes `f(x)` exactly when everything is ideal.
+//! with `Q` the weight grid of `weight_bits`, `T` the chip file's transfer
+//! curve, `e_i ~ N(0, neuron_gain_sigma^2)`, `o_i = input_offset_sigma *
+//! input_range * weight_max * z_o` (input-referred), `r` =
+//! `read_noise_sigma_swing`, `p`, `p_c` the programming sigmas per synapse
+//! and per column, `d`, `d_c` the drift sigmas at one year, `f(t)` the
+//! drift law's age factor ([`drift_age_factor`]). The network's bipolar
+//! activation is recovered as `y = a u + c` with `a = 2 / (high - low)`,
+//! `c = -1 - a low`; the mapping folds `a` and `c` into the next layer's
+//! weights and biases, so the chip computes `f(x)` exactly when everything
+//! is ideal (logistic curve, no noise, no mismatch, fine grids).
+//!
+//! Build-time events (targets past the grid, biases past the bias rows,
+//! programming error past full scale, drift past full scale at the current
+//! age) are kept in [`ProgrammingClips`], apart from the run-time counters
+//! (DAC, ADC, layer saturations) that [`ChipInstance::counters`] gives.
 //!
 //! Fixed-pattern draws are counter-based: the draw for a synapse depends
 //! only on the instance seed and the synapse's chip, array, row and column,
 //! so it does not change with the order of programming or evaluation.
 
+use serde::Serialize;
+
 use super::mapping::{ArrayKind, Mapping, Synapse};
-use super::{AnalogArraySpec, DriftLaw, levels_per_side};
+use super::{AnalogArraySpec, DriftLaw, DriftSpec, TransferCurve, levels_per_side};
 use crate::hardware::cost::Counters;
 use crate::net::{Network, SplitMix64, TrainingSet};
 use crate::{Error, Result};
+
+/// Programming error the bias rows and the layer-1 scaling leave room for,
+/// in total programming sigmas: a weight programmed at most `weight_max -
+/// 5 sigma` clips with probability below 3e-7.
+pub const PROGRAM_HEADROOM_SIGMAS: f64 = 5.0;
+
+/// Boltzmann's constant, eV per kelvin.
+pub const BOLTZMANN_EV_PER_K: f64 = 8.617_333_262e-5;
 
 /// A standard normal from a seeded generator (Box-Muller, cosine branch).
 pub fn gaussian(rng: &mut SplitMix64) -> f64 {
@@ -51,6 +75,8 @@ enum Draw {
     Drift = 2,
     NeuronGain = 3,
     NeuronOffset = 4,
+    ProgrammingColumn = 5,
+    DriftColumn = 6,
 }
 
 /// The fixed-pattern effects of one chip instance: standard normal draws,
@@ -58,6 +84,13 @@ enum Draw {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct FixedPattern {
     seed: u64,
+}
+
+fn array_word(a: ArrayKind) -> u64 {
+    match a {
+        ArrayKind::Input => 0,
+        ArrayKind::Feedback => 1,
+    }
 }
 
 impl FixedPattern {
@@ -81,11 +114,12 @@ impl FixedPattern {
     }
 
     fn synapse_words(s: Synapse) -> [u64; 4] {
-        let array = match s.array {
-            ArrayKind::Input => 0,
-            ArrayKind::Feedback => 1,
-        };
-        [s.chip as u64, array, s.row as u64, s.column as u64]
+        [
+            s.chip as u64,
+            array_word(s.array),
+            s.row as u64,
+            s.column as u64,
+        ]
     }
 
     /// Programming error of a synapse, in units of its sigma.
@@ -93,9 +127,25 @@ impl FixedPattern {
         self.draw(Draw::Programming, Self::synapse_words(s))
     }
 
+    /// Programming error common to a column of an array, in sigmas.
+    pub fn programming_column(&self, chip: usize, array: ArrayKind, column: usize) -> f64 {
+        self.draw(
+            Draw::ProgrammingColumn,
+            [chip as u64, array_word(array), column as u64, 0],
+        )
+    }
+
     /// Direction (and size, in sigmas) of a synapse's random drift.
     pub fn drift_direction(&self, s: Synapse) -> f64 {
         self.draw(Draw::Drift, Self::synapse_words(s))
+    }
+
+    /// Direction (in sigmas) of a column's common drift.
+    pub fn drift_column(&self, chip: usize, array: ArrayKind, column: usize) -> f64 {
+        self.draw(
+            Draw::DriftColumn,
+            [chip as u64, array_word(array), column as u64, 0],
+        )
     }
 
     /// Gain error of a neuron, in sigmas.
@@ -103,7 +153,7 @@ impl FixedPattern {
         self.draw(Draw::NeuronGain, [chip as u64, column as u64, 0, 0])
     }
 
-    /// Output offset of a neuron, in sigmas.
+    /// Input-referred offset of a neuron, in sigmas.
     pub fn neuron_offset(&self, chip: usize, column: usize) -> f64 {
         self.draw(Draw::NeuronOffset, [chip as u64, column as u64, 0, 0])
     }
@@ -122,36 +172,193 @@ pub fn quantise_symmetric(x: f64, step: f64, levels: f64) -> (f64, bool) {
     }
 }
 
-/// The age factor of the drift law at `age_years`.
-fn age_factor(law: DriftLaw, age_years: f64) -> f64 {
-    match law {
-        DriftLaw::Linear => age_years,
-        DriftLaw::SquareRoot => age_years.sqrt(),
+/// How much faster the weights age at `temperature_c` than at
+/// `reference_c`: `exp(Ea / k (1 / T_ref - 1 / T))`, temperatures in kelvin.
+pub fn arrhenius_factor(activation_energy_ev: f64, reference_c: f64, temperature_c: f64) -> f64 {
+    let t_ref = reference_c + 273.15;
+    let t = temperature_c + 273.15;
+    (activation_energy_ev / BOLTZMANN_EV_PER_K * (1.0 / t_ref - 1.0 / t)).exp()
+}
+
+/// The drift law's age factor at `age_years` and `temperature_c`: 0 when
+/// freshly programmed, 1 at one year at the reference temperature.
+pub fn drift_age_factor(drift: &DriftSpec, age_years: f64, temperature_c: f64) -> f64 {
+    let t = age_years.max(0.0)
+        * arrhenius_factor(
+            drift.activation_energy_ev,
+            drift.reference_temperature_c,
+            temperature_c,
+        );
+    match drift.law {
+        DriftLaw::Linear => t,
+        DriftLaw::SquareRoot => t.sqrt(),
+        DriftLaw::LogTime => {
+            let tau = drift.log_time_constant_years;
+            (t / tau).ln_1p() / (1.0 / tau).ln_1p()
+        }
     }
 }
 
-/// One programmed weight: its quantised target and its fixed-pattern draws.
+/// The state the weights have drifted to: an age, the temperature they aged
+/// at, and a scale of the chip file's drift rates (1 = as the file says; a
+/// study of the reprogramming interval over the drift rate varies it).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct DriftCondition {
+    /// Years since programming.
+    pub age_years: f64,
+    /// Temperature, degrees Celsius.
+    pub temperature_c: f64,
+    /// Multiplies the decay and the random drift sigmas.
+    pub rate_scale: f64,
+}
+
+impl DriftCondition {
+    /// Fresh weights at the chip file's operating temperature.
+    pub fn fresh(spec: &AnalogArraySpec) -> Self {
+        DriftCondition {
+            age_years: 0.0,
+            temperature_c: spec.drift.operating_temperature_c,
+            rate_scale: 1.0,
+        }
+    }
+}
+
+/// A drifted weight: `w` as programmed, its standard-normal drift draws
+/// (own, column), the age factor `f` (rate scale included). Charge loss
+/// shrinks towards zero and stops there.
+pub fn drifted_weight(spec: &AnalogArraySpec, w: f64, z: f64, z_column: f64, f: f64) -> f64 {
+    let d = &spec.drift;
+    w * (1.0 - d.decay_at_one_year * f).max(0.0)
+        + spec.weight_max
+            * (d.synapse_sigma_fs_at_one_year * z + d.column_sigma_fs_at_one_year * z_column)
+            * f
+}
+
+/// The headroom below `weight_max` that the bias rows and the layer-1
+/// scaling keep for programming error: [`PROGRAM_HEADROOM_SIGMAS`] total
+/// programming sigmas, at most half the full scale.
+pub fn program_headroom(spec: &AnalogArraySpec) -> f64 {
+    (PROGRAM_HEADROOM_SIGMAS * spec.programming_sigma()).min(0.5 * spec.weight_max)
+}
+
+/// The transfer curve of the chip file, ready to evaluate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Curve {
+    table: Option<CurveTable>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+struct CurveTable {
+    x0: f64,
+    h: f64,
+    u: Vec<f64>,
+    m: Vec<f64>,
+}
+
+impl Curve {
+    /// Prepares `curve` (for a table, the Fritsch-Carlson slopes).
+    pub fn new(curve: &TransferCurve) -> Self {
+        match curve {
+            TransferCurve::Logistic => Curve { table: None },
+            TransferCurve::Table { x_max, u } => {
+                let n = u.len();
+                let h = 2.0 * x_max / (n - 1) as f64;
+                let delta: Vec<f64> = u.windows(2).map(|w| (w[1] - w[0]) / h).collect();
+                let mut m = vec![0.0; n];
+                m[0] = delta[0];
+                m[n - 1] = delta[n - 2];
+                for k in 1..n - 1 {
+                    let (a, b) = (delta[k - 1], delta[k]);
+                    // Harmonic mean of the neighbouring secants (equal
+                    // spacing); zero at a flat step or an extremum keeps
+                    // the interpolant monotone.
+                    m[k] = if a * b <= 0.0 {
+                        0.0
+                    } else {
+                        2.0 * a * b / (a + b)
+                    };
+                }
+                Curve {
+                    table: Some(CurveTable {
+                        x0: -x_max,
+                        h,
+                        u: u.clone(),
+                        m,
+                    }),
+                }
+            }
+        }
+    }
+
+    /// The output fraction of the swing at `x`.
+    pub fn eval(&self, x: f64) -> f64 {
+        match &self.table {
+            None => 1.0 / (1.0 + (-x).exp()),
+            Some(t) => {
+                let n = t.u.len();
+                let p = (x - t.x0) / t.h;
+                if p.is_nan() || p <= 0.0 {
+                    return t.u[0];
+                }
+                if p >= (n - 1) as f64 {
+                    return t.u[n - 1];
+                }
+                let k = p.floor() as usize;
+                let s = p - k as f64;
+                let (s2, s3) = (s * s, s * s * s);
+                let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
+                let h10 = s3 - 2.0 * s2 + s;
+                let h01 = -2.0 * s3 + 3.0 * s2;
+                let h11 = s3 - s2;
+                h00 * t.u[k] + h10 * t.h * t.m[k] + h01 * t.u[k + 1] + h11 * t.h * t.m[k + 1]
+            }
+        }
+    }
+}
+
+/// One programmed weight: its quantised target, its value as programmed
+/// (target plus programming error, clamped) and its drift draws.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Cell {
     target: f64,
-    programming_z: f64,
+    programmed: f64,
     drift_z: f64,
+    drift_column_z: f64,
 }
 
+/// The standard-normal draws of one synapse: programming (own, column),
+/// drift (own, column).
+type Draws = [f64; 4];
+
 impl Cell {
-    fn effective(&self, spec: &AnalogArraySpec, factor: f64) -> (f64, bool) {
-        let lsb = spec.weight_lsb();
-        let programmed = self.target + spec.programming_error_sigma_lsb * lsb * self.programming_z;
-        let w = programmed * (1.0 - spec.drift.decay_per_year * factor)
-            + spec.drift.random_sigma_per_year * factor * spec.weight_max * self.drift_z;
-        // The floating-gate pair cannot store more than full scale.
-        if w > spec.weight_max {
-            (spec.weight_max, true)
-        } else if w < -spec.weight_max {
-            (-spec.weight_max, true)
-        } else {
-            (w, false)
+    /// Programs `target` with the draws `z`; whether programming error took
+    /// it past full scale.
+    fn new(spec: &AnalogArraySpec, target: f64, z: Draws) -> (Self, bool) {
+        let raw = target
+            + spec.weight_max
+                * (spec.programming_error_sigma_fs * z[0]
+                    + spec.programming_error_column_sigma_fs * z[1]);
+        let programmed = raw.clamp(-spec.weight_max, spec.weight_max);
+        (
+            Cell {
+                target,
+                programmed,
+                drift_z: z[2],
+                drift_column_z: z[3],
+            },
+            programmed != raw,
+        )
+    }
+
+    /// The weight at age factor `f`, and whether drift took it past full
+    /// scale (the floating-gate pair cannot store more).
+    fn at(&self, spec: &AnalogArraySpec, f: f64) -> (f64, bool) {
+        if f == 0.0 {
+            return (self.programmed, false);
         }
+        let w = drifted_weight(spec, self.programmed, self.drift_z, self.drift_column_z, f);
+        let c = w.clamp(-spec.weight_max, spec.weight_max);
+        (c, c != w)
     }
 }
 
@@ -162,19 +369,22 @@ struct CircuitLayer {
     outputs: usize,
     cells: Vec<Cell>,
     bias_cells: Vec<Vec<Cell>>,
-    /// `(programming, drift)` draws of every signal synapse, by unit.
-    signal_z: Vec<(f64, f64)>,
+    /// Draws of every signal synapse, by unit (`[i * inputs + j]`).
+    signal_z: Vec<Draws>,
     /// The same for every bias row of every unit.
-    bias_z: Vec<Vec<(f64, f64)>>,
-    /// Effective weights at the current age, by unit (`[i * inputs + j]`).
+    bias_z: Vec<Vec<Draws>>,
+    /// Effective weights at the current drift, by unit (`[i * inputs + j]`).
     weights: Vec<f64>,
-    /// `bias_input * sum_r B_ir` at the current age.
+    /// `sum_r B_ir m(bias_input)` at the current drift.
     bias: Vec<f64>,
+    /// `gain (1 + e_i)` of every unit's neuron.
     gain: Vec<f64>,
+    /// Input-referred offset `o_i` of every unit's neuron, on the summed input.
     offset: Vec<f64>,
 }
 
-/// Out-of-range events, counted without string look-ups in the hot loop.
+/// Out-of-range events at run time, counted without string look-ups in
+/// the hot loop.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub(crate) struct Tally {
     pub dac_clipped: u64,
@@ -182,8 +392,6 @@ pub(crate) struct Tally {
     pub adc_clipped: u64,
     pub adc_conversions: u64,
     pub layer_saturations: Vec<u64>,
-    pub program_clipped: u64,
-    pub drift_clipped: u64,
 }
 
 impl Tally {
@@ -191,8 +399,6 @@ impl Tally {
         let mut c = Counters::default();
         c.stage("dac").clipped = self.dac_clipped;
         c.stage("adc").clipped = self.adc_clipped;
-        c.stage("program").clipped = self.program_clipped;
-        c.stage("program").saturations = self.drift_clipped;
         for (l, &s) in self.layer_saturations.iter().enumerate() {
             c.stage(&format!("layer {}", l + 1)).saturations = s;
         }
@@ -210,19 +416,45 @@ impl Tally {
     }
 }
 
+/// What programming (and drift) could not store: build-time events, kept
+/// apart from the run-time counters.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct ProgrammingClips {
+    /// Weights whose target lies past the weight grid (the network asks for
+    /// more than full scale at this gain).
+    pub targets_clipped: u64,
+    /// Biases needing more than the column's bias rows hold.
+    pub biases_clipped: u64,
+    /// Weights the programming error took past full scale.
+    pub programming_clipped: u64,
+    /// Weights the drift at the current age took past full scale.
+    pub drift_saturated: u64,
+}
+
+impl ProgrammingClips {
+    /// Clips made when programming (not counting drift).
+    pub fn at_programming(&self) -> u64 {
+        self.targets_clipped + self.biases_clipped + self.programming_clipped
+    }
+}
+
 /// A board of emulated chips with every module's network programmed on it.
 #[derive(Clone, Debug)]
 pub struct ChipInstance {
     spec: AnalogArraySpec,
     seed: u64,
     pattern: FixedPattern,
+    curve: Curve,
     noise: SplitMix64,
-    age_years: f64,
+    drift: DriftCondition,
+    layer1_volts: f64,
     modules: Vec<Vec<CircuitLayer>>,
     pub(crate) tally: Tally,
+    clips: ProgrammingClips,
     /// Scratch: chip-side values of the current layer's inputs and outputs.
     scratch_in: Vec<f64>,
     scratch_out: Vec<f64>,
+    scratch_m: Vec<f64>,
 }
 
 /// The mean of every layer's inputs over the paper's 333 training inputs
@@ -253,20 +485,43 @@ fn input_means(network: &Network) -> Vec<Vec<f64>> {
 }
 
 /// The affine map `y = a v + c` from a layer's chip-side inputs to the
-/// network's activations: the DAC scaling for layer 1, the unipolar-to-
-/// bipolar map of the sigmoid after.
-pub fn input_affine(spec: &AnalogArraySpec, layer: usize) -> (f64, f64) {
+/// network's activations: the DAC scaling for layer 1 (its full-scale code
+/// gives `layer1_volts`), the unipolar-to-bipolar map of the sigmoid after.
+pub fn input_affine(spec: &AnalogArraySpec, layer: usize, layer1_volts: f64) -> (f64, f64) {
     if layer == 0 {
-        (spec.dac.range / spec.input_range, 0.0)
+        (spec.dac.range / layer1_volts, 0.0)
     } else {
         let a = 2.0 / (spec.output_high - spec.output_low);
         (a, -1.0 - a * spec.output_low)
     }
 }
 
+/// The chip voltage the DAC's full scale is set to for `network`: the
+/// smallest that lets the largest layer-1 weight reach `weight_max` minus
+/// the programming headroom (so layer 1 uses the weight levels), at most
+/// `input_range`.
+pub fn layer1_volts(spec: &AnalogArraySpec, network: &Network) -> f64 {
+    let largest = network
+        .layers()
+        .first()
+        .map(|l| {
+            l.weights_by_input()
+                .iter()
+                .fold(0.0f64, |m, w| m.max(w.abs()))
+        })
+        .unwrap_or(0.0);
+    let usable = spec.weight_max - program_headroom(spec);
+    let v = spec.dac.range * largest / (spec.sigmoid_gain * usable);
+    if v > 0.0 && v.is_finite() {
+        v.min(spec.input_range)
+    } else {
+        spec.input_range
+    }
+}
+
 impl ChipInstance {
     /// Programs `network` for every module placed by `mapping` on an
-    /// instance drawn from `seed`, at age 0.
+    /// instance drawn from `seed`, freshly programmed.
     pub fn new(
         spec: &AnalogArraySpec,
         network: &Network,
@@ -276,6 +531,7 @@ impl ChipInstance {
         let shape = network.shape();
         let mut modules = Vec::with_capacity(mapping.modules.len());
         let pattern = FixedPattern::new(seed);
+        let offset_scale = spec.input_offset_sigma * spec.input_range * spec.weight_max;
         for p in &mapping.modules {
             if p.layers.len() != network.layers().len() {
                 return Err(Error::Unsupported(format!(
@@ -302,26 +558,31 @@ impl ChipInstance {
                 let offset = pl
                     .columns
                     .iter()
-                    .map(|&c| {
-                        spec.neuron_offset_sigma
-                            * (spec.output_high - spec.output_low)
-                            * pattern.neuron_offset(p.chip, c)
-                    })
+                    .map(|&c| offset_scale * pattern.neuron_offset(p.chip, c))
                     .collect();
-                let z = |s: Synapse| (pattern.programming_error(s), pattern.drift_direction(s));
                 let mut signal_z = Vec::with_capacity(pl.columns.len() * pl.rows.len());
                 let mut bias_z = Vec::with_capacity(pl.columns.len());
                 for &column in &pl.columns {
-                    let site = |row| Synapse {
-                        chip: p.chip,
-                        array: pl.array,
-                        row,
-                        column,
+                    let pc = pattern.programming_column(p.chip, pl.array, column);
+                    let dc = pattern.drift_column(p.chip, pl.array, column);
+                    let z = |row| {
+                        let s = Synapse {
+                            chip: p.chip,
+                            array: pl.array,
+                            row,
+                            column,
+                        };
+                        [
+                            pattern.programming_error(s),
+                            pc,
+                            pattern.drift_direction(s),
+                            dc,
+                        ]
                     };
-                    signal_z.extend(pl.rows.iter().map(|&r| z(site(r))));
+                    signal_z.extend(pl.rows.iter().map(|&r| z(r)));
                     bias_z.push(
                         (0..spec.bias_rows as usize)
-                            .map(|r| z(site(spec.signal_rows as usize + r)))
+                            .map(|r| z(spec.signal_rows as usize + r))
                             .collect(),
                     );
                 }
@@ -344,15 +605,19 @@ impl ChipInstance {
             spec: spec.clone(),
             seed,
             pattern,
+            curve: Curve::new(&spec.transfer_curve),
             noise: SplitMix64::new(hash(&[seed, 0x4E4F_4953])),
-            age_years: 0.0,
+            drift: DriftCondition::fresh(spec),
+            layer1_volts: spec.input_range,
             modules,
             tally: Tally {
                 layer_saturations: vec![0; shape.len() - 1],
                 ..Tally::default()
             },
+            clips: ProgrammingClips::default(),
             scratch_in: vec![0.0; network.max_width()],
             scratch_out: vec![0.0; network.max_width()],
+            scratch_m: vec![0.0; network.max_width()],
         };
         instance.program(network)?;
         Ok(instance)
@@ -378,16 +643,33 @@ impl ChipInstance {
         self.modules.len()
     }
 
+    /// The chip voltage of the DAC's full-scale code, chosen at programming
+    /// by [`layer1_volts`] (at most `input_range`): conditioned inputs of
+    /// `+-dac.range` reach the chip as `+-layer1_volts`.
+    pub fn layer1_volts(&self) -> f64 {
+        self.layer1_volts
+    }
+
     /// Programs (or re-programs) `network` into every module: the targets
     /// are the network's weights folded with the affine maps and divided by
-    /// the nominal gain, quantised to the weight grid; clipped weights are
-    /// counted under `program`. Keeps the instance's fixed pattern and age.
+    /// the nominal gain, quantised to the weight grid, then written with
+    /// the instance's programming error. The bias of a column is split
+    /// over its bias rows, each at most `weight_max` minus the headroom
+    /// ([`program_headroom`]) so that programming error cannot clip it.
+    /// Keeps the instance's fixed pattern and drift condition; what could
+    /// not be stored is in [`ChipInstance::programming_clips`].
     pub fn program(&mut self, network: &Network) -> Result<()> {
         let spec = self.spec.clone();
         let lsb = spec.weight_lsb();
         let levels = levels_per_side(spec.weight_bits);
-        let mut clipped = 0u64;
+        let usable = spec.weight_max - program_headroom(&spec);
+        // The largest level a bias row is given: below the headroom, at
+        // least one step.
+        let row_max = ((usable / lsb).floor().min(levels)).max(1.0) * lsb;
+        let mut clips = ProgrammingClips::default();
         let means = input_means(network);
+        let v1 = layer1_volts(&spec, network);
+        let g = spec.sigmoid_gain;
         for layers in &mut self.modules {
             for (l, (cl, nl)) in layers.iter_mut().zip(network.layers()).enumerate() {
                 if cl.inputs != nl.inputs() || cl.outputs != nl.outputs() {
@@ -400,8 +682,7 @@ impl ChipInstance {
                         cl.inputs
                     )));
                 }
-                let (a, c) = input_affine(&spec, l);
-                let g = spec.sigmoid_gain;
+                let (a, c) = input_affine(&spec, l, v1);
                 cl.cells.clear();
                 cl.bias_cells.clear();
                 let m = &means[l];
@@ -416,62 +697,81 @@ impl ChipInstance {
                         let (target, clip) = quantise_symmetric(a * w / g, lsb, levels);
                         let programmed = target * g / a;
                         correction += c * programmed - (programmed - w) * mean;
-                        clipped += clip as u64;
-                        let (programming_z, drift_z) = cl.signal_z[i * cl.inputs + j];
-                        cl.cells.push(Cell {
-                            target,
-                            programming_z,
-                            drift_z,
-                        });
+                        clips.targets_clipped += clip as u64;
+                        let (cell, pclip) =
+                            Cell::new(&spec, target, cl.signal_z[i * cl.inputs + j]);
+                        clips.programming_clipped += pclip as u64;
+                        cl.cells.push(cell);
                     }
-                    // The bias, split over bias rows: full-scale rows, then
-                    // the remainder, so quantisation touches one row only.
+                    // The bias, split over bias rows: rows at the largest
+                    // level below the headroom, then the remainder, so
+                    // quantisation touches one row only.
                     let bias = (nl.bias(i) + correction) / g / spec.bias_input;
-                    let full = spec.weight_max;
                     let mut rest = bias;
                     let mut cells = Vec::new();
                     for r in 0..spec.bias_rows as usize {
                         if rest.abs() <= 0.5 * lsb {
                             break; // nothing left the grid can hold
                         }
-                        let (target, _) = quantise_symmetric(rest.clamp(-full, full), lsb, levels);
+                        let (target, _) =
+                            quantise_symmetric(rest.clamp(-row_max, row_max), lsb, levels);
                         rest -= target;
-                        let (programming_z, drift_z) = cl.bias_z[i][r];
-                        cells.push(Cell {
-                            target,
-                            programming_z,
-                            drift_z,
-                        });
+                        let (cell, pclip) = Cell::new(&spec, target, cl.bias_z[i][r]);
+                        clips.programming_clipped += pclip as u64;
+                        cells.push(cell);
                     }
                     if rest.abs() > 0.5 * lsb {
-                        clipped += 1;
+                        clips.biases_clipped += 1;
                     }
                     cl.bias_cells.push(cells);
                 }
             }
         }
-        self.tally.program_clipped = clipped;
-        self.set_age(self.age_years);
+        self.layer1_volts = v1;
+        self.clips = clips;
+        let drift = self.drift;
+        self.set_drift(drift);
         Ok(())
     }
 
-    /// Sets the time since programming, in years, and recomputes the
-    /// effective weights; weights driven past full scale are counted under
-    /// `program` (saturations).
+    /// Sets the time since programming, in years, at the chip file's
+    /// operating temperature and drift rates, and recomputes the effective
+    /// weights (see [`ChipInstance::set_drift`]).
     pub fn set_age(&mut self, age_years: f64) {
-        let age_years = if age_years.is_finite() {
-            age_years.max(0.0)
-        } else {
-            0.0
-        };
-        self.age_years = age_years;
-        let factor = age_factor(self.spec.drift.law, age_years);
+        self.set_drift(DriftCondition {
+            age_years,
+            ..DriftCondition::fresh(&self.spec)
+        });
+    }
+
+    /// Sets the drift condition (age, temperature, rate scale) and
+    /// recomputes the effective weights; weights driven past full scale
+    /// are counted in [`ProgrammingClips::drift_saturated`]. A negative or
+    /// non-finite age counts as fresh, a negative scale as none.
+    pub fn set_drift(&mut self, condition: DriftCondition) {
+        let mut condition = condition;
+        if !(condition.age_years.is_finite() && condition.age_years > 0.0) {
+            condition.age_years = 0.0;
+        }
+        if !(condition.rate_scale.is_finite() && condition.rate_scale > 0.0) {
+            condition.rate_scale = 0.0;
+        }
+        if !condition.temperature_c.is_finite() {
+            condition.temperature_c = self.spec.drift.operating_temperature_c;
+        }
+        self.drift = condition;
+        let f = drift_age_factor(
+            &self.spec.drift,
+            condition.age_years,
+            condition.temperature_c,
+        ) * condition.rate_scale;
+        let bias_m = self.multiplier(self.spec.bias_input);
         let mut saturated = 0u64;
         for layers in &mut self.modules {
             for cl in layers.iter_mut() {
                 cl.weights.clear();
                 for cell in &cl.cells {
-                    let (w, s) = cell.effective(&self.spec, factor);
+                    let (w, s) = cell.at(&self.spec, f);
                     saturated += s as u64;
                     cl.weights.push(w);
                 }
@@ -479,45 +779,62 @@ impl ChipInstance {
                 for cells in &cl.bias_cells {
                     let mut b = 0.0;
                     for cell in cells {
-                        let (w, s) = cell.effective(&self.spec, factor);
+                        let (w, s) = cell.at(&self.spec, f);
                         saturated += s as u64;
                         b += w;
                     }
-                    cl.bias.push(b * self.spec.bias_input);
+                    cl.bias.push(b * bias_m);
                 }
             }
         }
-        self.tally.drift_clipped = saturated;
+        self.clips.drift_saturated = saturated;
     }
 
-    /// The age set by [`ChipInstance::set_age`].
+    /// The age set by [`ChipInstance::set_age`] or
+    /// [`ChipInstance::set_drift`].
     pub fn age_years(&self) -> f64 {
-        self.age_years
+        self.drift.age_years
     }
 
-    /// Restarts the read-noise stream from the instance's seed.
+    /// The current drift condition.
+    pub fn drift_condition(&self) -> DriftCondition {
+        self.drift
+    }
+
+    /// Restarts the noise stream (read noise, converter noise) from the
+    /// instance's seed.
     pub fn reset_noise(&mut self) {
         self.noise = SplitMix64::new(hash(&[self.seed, 0x4E4F_4953]));
     }
 
-    /// Restarts the read-noise stream from `seed` mixed with the instance's.
+    /// Restarts the noise stream from `seed` mixed with the instance's.
     pub fn reseed_noise(&mut self, seed: u64) {
         self.noise = SplitMix64::new(hash(&[self.seed, 0x4E4F_4953, seed]));
     }
 
-    /// The DAC: a conditioned network input to the chip-side voltage, and
-    /// whether it was clipped.
-    pub fn dac(spec: &AnalogArraySpec, x: f64) -> (f64, bool) {
-        let (q, clip) = quantise_symmetric(x, spec.dac_step(), levels_per_side(spec.dac.bits));
-        (q * spec.input_range / spec.dac.range, clip)
+    /// The synapse multiplier's output for an input of `v` volts and a unit
+    /// weight: `v (1 - k (v / input_range)^2)`.
+    pub fn multiplier(&self, v: f64) -> f64 {
+        let r = v / self.spec.input_range;
+        v * (1.0 - self.spec.multiplier_nonlinearity * r * r)
     }
 
-    /// The ADC: a neuron output voltage to the converted voltage, and
-    /// whether it was clipped.
-    pub fn adc(spec: &AnalogArraySpec, u: f64) -> (f64, bool) {
+    /// The DAC: a conditioned network input, with `noise_lsb` DAC LSBs of
+    /// noise added before rounding, to the quantised input in the same
+    /// units, and whether it was clipped. The chip sees it times
+    /// `layer1_volts / dac.range`.
+    pub fn dac(spec: &AnalogArraySpec, x: f64, noise_lsb: f64) -> (f64, bool) {
+        let step = spec.dac_step();
+        quantise_symmetric(x + noise_lsb * step, step, levels_per_side(spec.dac.bits))
+    }
+
+    /// The ADC: a neuron output voltage, with `noise_lsb` ADC LSBs of noise
+    /// added before rounding, to the converted voltage, and whether it was
+    /// clipped.
+    pub fn adc(spec: &AnalogArraySpec, u: f64, noise_lsb: f64) -> (f64, bool) {
         let step = spec.adc_step();
         let codes = (2f64).powi(spec.adc.bits as i32) - 1.0;
-        let k = ((u - spec.adc.low) / step).round();
+        let k = ((u - spec.adc.low) / step + noise_lsb).round();
         if k < 0.0 {
             (spec.adc.low, true)
         } else if k > codes {
@@ -527,50 +844,54 @@ impl ChipInstance {
         }
     }
 
-    /// Standard deviation of the read noise on the summed input of `unit`
-    /// of `layer` of `module` for chip-side inputs `v`.
-    pub fn read_noise_sigma(&self, module: usize, layer: usize, unit: usize, v: &[f64]) -> f64 {
-        let cl = &self.modules[module][layer];
-        let rows = cl.bias_cells[unit].len() as f64;
-        let power: f64 = v.iter().map(|x| x * x).sum::<f64>()
-            + rows * self.spec.bias_input * self.spec.bias_input;
-        self.spec.read_noise_sigma_lsb * self.spec.weight_lsb() * power.sqrt()
-    }
-
-    /// Summed inputs `s_i` (read noise included) of `layer` of `module` for
-    /// chip-side inputs `v`, into `out`.
-    pub fn summed_inputs(&mut self, module: usize, layer: usize, v: &[f64], out: &mut [f64]) {
-        let spec_noise = self.spec.read_noise_sigma_lsb * self.spec.weight_lsb();
-        let bias_power = self.spec.bias_input * self.spec.bias_input;
-        let cl = &self.modules[module][layer];
-        let input_power: f64 = v.iter().map(|x| x * x).sum();
-        for (i, o) in out.iter_mut().enumerate().take(cl.outputs) {
-            let w = &cl.weights[i * cl.inputs..(i + 1) * cl.inputs];
-            let mut s = cl.bias[i];
-            for (wij, vj) in w.iter().zip(v) {
-                s += wij * vj;
-            }
-            if spec_noise > 0.0 {
-                // Independent noise on every synapse current sums to one
-                // Gaussian of the summed variance.
-                let rows = cl.bias_cells[i].len() as f64;
-                let sigma = spec_noise * (input_power + rows * bias_power).sqrt();
-                s += sigma * gaussian(&mut self.noise);
-            }
-            *o = s;
+    fn draw(&mut self, sigma: f64) -> f64 {
+        if sigma > 0.0 {
+            sigma * gaussian(&mut self.noise)
+        } else {
+            0.0
         }
     }
 
-    /// Neuron outputs `u_i` (volts) of `layer` of `module` from chip-side
-    /// inputs `v`, into `out`; outputs past the rails are clamped and counted.
-    fn layer_outputs(&mut self, module: usize, layer: usize, v: &[f64], out: &mut [f64]) {
+    /// Standard deviation of a neuron's output noise, volts.
+    pub fn read_noise_sigma(&self) -> f64 {
+        self.spec.read_noise_sigma_swing * (self.spec.output_high - self.spec.output_low)
+    }
+
+    /// Summed inputs `s_i` (before offset and gain) of `layer` of `module`
+    /// for chip-side inputs `v`, into `out`.
+    pub fn summed_inputs(&mut self, module: usize, layer: usize, v: &[f64], out: &mut [f64]) {
+        let mut m = std::mem::take(&mut self.scratch_m);
+        m.resize(v.len(), 0.0);
+        for (mj, &vj) in m.iter_mut().zip(v) {
+            *mj = self.multiplier(vj);
+        }
+        let cl = &self.modules[module][layer];
+        for (i, o) in out.iter_mut().enumerate().take(cl.outputs) {
+            let w = &cl.weights[i * cl.inputs..(i + 1) * cl.inputs];
+            let mut s = cl.bias[i];
+            for (wij, mj) in w.iter().zip(&m) {
+                s += wij * mj;
+            }
+            *o = s;
+        }
+        self.scratch_m = m;
+    }
+
+    /// Neuron outputs `u_i` (volts, read noise included) of `layer` of
+    /// `module` from chip-side inputs `v`, into `out`; outputs past the
+    /// rails are clamped and counted.
+    pub fn neuron_outputs(&mut self, module: usize, layer: usize, v: &[f64], out: &mut [f64]) {
         self.summed_inputs(module, layer, v, out);
         let (lo, hi) = (self.spec.output_low, self.spec.output_high);
-        let cl = &self.modules[module][layer];
+        let noise = self.spec.read_noise_sigma_swing;
+        let n = self.modules[module][layer].outputs;
         let mut saturated = 0;
-        for ((o, &gain), &offset) in out.iter_mut().zip(&cl.gain).zip(&cl.offset) {
-            let x = gain * *o;
-            let u = lo + (hi - lo) / (1.0 + (-x).exp()) + offset;
+        for (i, o) in out.iter_mut().enumerate().take(n) {
+            let cl = &self.modules[module][layer];
+            let x = cl.gain[i] * (*o + cl.offset[i]);
+            let frac = self.curve.eval(x);
+            let z = self.draw(noise);
+            let u = lo + (hi - lo) * (frac + z);
             *o = if u > hi {
                 saturated += 1;
                 hi
@@ -594,45 +915,47 @@ impl ChipInstance {
         inputs: [f64; 3],
         trace: Option<&mut Vec<Vec<f64>>>,
     ) -> f64 {
-        let spec = &self.spec;
         let mut v = std::mem::take(&mut self.scratch_in);
         let mut u = std::mem::take(&mut self.scratch_out);
+        let to_volts = self.layer1_volts / self.spec.dac.range;
         for (k, &x) in inputs.iter().enumerate() {
-            let (volts, clip) = Self::dac(spec, x);
+            let z = self.draw(self.spec.dac.noise_sigma_lsb);
+            let (q, clip) = Self::dac(&self.spec, x, z);
             self.tally.dac_clipped += clip as u64;
-            v[k] = volts;
+            v[k] = q * to_volts;
         }
         self.tally.dac_conversions += 3;
         let layers = self.modules[module].len();
         let mut n_in = 3;
         let mut trace = trace;
+        let (a, c) = input_affine(&self.spec, 1, self.layer1_volts);
         for l in 0..layers {
             let n_out = self.modules[module][l].outputs;
-            self.layer_outputs(module, l, &v[..n_in], &mut u[..n_out]);
+            self.neuron_outputs(module, l, &v[..n_in], &mut u[..n_out]);
             if let Some(t) = trace.as_deref_mut() {
-                let (a, c) = input_affine(&self.spec, 1);
-                t.push(
-                    u[..n_out]
-                        .iter()
-                        .map(|&x| a * Self::adc(&self.spec, x).0 + c)
-                        .collect(),
-                );
+                let mut row = Vec::with_capacity(n_out);
+                for &x in &u[..n_out] {
+                    let z = self.draw(self.spec.adc.noise_sigma_lsb);
+                    row.push(a * Self::adc(&self.spec, x, z).0 + c);
+                }
+                t.push(row);
             }
             std::mem::swap(&mut v, &mut u);
             n_in = n_out;
         }
-        let (volts, clip) = Self::adc(&self.spec, v[0]);
+        let z = self.draw(self.spec.adc.noise_sigma_lsb);
+        let (volts, clip) = Self::adc(&self.spec, v[0], z);
         self.tally.adc_clipped += clip as u64;
         self.tally.adc_conversions += 1;
-        let (a, c) = input_affine(&self.spec, 1);
         let y = a * volts + c;
         self.scratch_in = v;
         self.scratch_out = u;
         y
     }
 
-    /// The programmed (quantised, pre-error) weights of `layer` of `module`
-    /// in chip units, by unit, and the quantised bias-row sums.
+    /// The quantised targets of `layer` of `module` in chip units, by unit
+    /// (`[i * inputs + j]`), and the quantised bias-row sums times
+    /// `bias_input`.
     pub fn targets(&self, module: usize, layer: usize) -> (Vec<f64>, Vec<f64>) {
         let cl = &self.modules[module][layer];
         (
@@ -644,10 +967,52 @@ impl ChipInstance {
         )
     }
 
+    /// The quantised targets of every bias row of every unit of `layer` of
+    /// `module`, chip units.
+    pub fn bias_row_targets(&self, module: usize, layer: usize) -> Vec<Vec<f64>> {
+        self.modules[module][layer]
+            .bias_cells
+            .iter()
+            .map(|cells| cells.iter().map(|c| c.target).collect())
+            .collect()
+    }
+
+    /// The effective signal weights of `layer` of `module` at the current
+    /// drift, chip units, by unit (`[i * inputs + j]`).
+    pub fn chip_weights(&self, module: usize, layer: usize) -> &[f64] {
+        &self.modules[module][layer].weights
+    }
+
+    /// The effective weight of every bias row of every unit of `layer` of
+    /// `module` at the current drift, chip units.
+    pub fn bias_row_weights(&self, module: usize, layer: usize) -> Vec<Vec<f64>> {
+        let f = drift_age_factor(
+            &self.spec.drift,
+            self.drift.age_years,
+            self.drift.temperature_c,
+        ) * self.drift.rate_scale;
+        self.modules[module][layer]
+            .bias_cells
+            .iter()
+            .map(|cells| cells.iter().map(|c| c.at(&self.spec, f).0).collect())
+            .collect()
+    }
+
+    /// The gains `gain (1 + e_i)` of the neurons of `layer` of `module`.
+    pub fn neuron_gains(&self, module: usize, layer: usize) -> &[f64] {
+        &self.modules[module][layer].gain
+    }
+
+    /// The input-referred offsets `o_i` of the neurons of `layer` of
+    /// `module`, on the summed input (chip units).
+    pub fn neuron_offsets(&self, module: usize, layer: usize) -> &[f64] {
+        &self.modules[module][layer].offset
+    }
+
     /// The weights of `layer` of `module` as the network sees them: the
     /// effective chip weights unfolded (`g W / a`); for tests and reports.
     pub fn network_weights(&self, module: usize, layer: usize) -> Vec<f64> {
-        let (a, _) = input_affine(&self.spec, layer);
+        let (a, _) = input_affine(&self.spec, layer, self.layer1_volts);
         self.modules[module][layer]
             .weights
             .iter()
@@ -655,8 +1020,8 @@ impl ChipInstance {
             .collect()
     }
 
-    /// Counters since the last reset (programming clips stay until the next
-    /// programming).
+    /// Run-time counters since the last reset (DAC, ADC, layers); the
+    /// build-time clips are in [`ChipInstance::programming_clips`].
     pub fn counters(&self) -> Counters {
         self.tally.counters()
     }
@@ -671,10 +1036,30 @@ impl ChipInstance {
         (self.tally.dac_conversions, self.tally.dac_clipped)
     }
 
-    /// Weights clipped at programming (past `weight_max`, or a bias past
-    /// the bias rows).
+    /// What programming and the current drift could not store.
+    pub fn programming_clips(&self) -> ProgrammingClips {
+        self.clips
+    }
+
+    /// Weights clipped when programmed (targets past the grid, biases past
+    /// the bias rows, programming error past full scale), drift not
+    /// counted.
     pub fn program_clipped(&self) -> u64 {
-        self.tally.program_clipped
+        self.clips.at_programming()
+    }
+
+    /// The largest number of weight levels a signal weight of `layer` uses
+    /// over every module, against the levels per side of the grid.
+    pub fn levels_used(&self, layer: usize) -> (u64, u64) {
+        let lsb = self.spec.weight_lsb();
+        let used = self
+            .modules
+            .iter()
+            .flat_map(|m| m[layer].cells.iter())
+            .map(|c| (c.target.abs() / lsb).round() as u64)
+            .max()
+            .unwrap_or(0);
+        (used, levels_per_side(self.spec.weight_bits) as u64)
     }
 }
 

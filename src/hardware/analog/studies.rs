@@ -550,15 +550,11 @@ pub fn drift_study(
         chip: chip.name.clone(),
         chips_sampled,
         model: format!(
-            "{:?}: weights shrink by {} and shift randomly by sigma {} of full scale per {}year",
+            "{:?}: weights shrink by {} and shift randomly by sigma {} (per synapse) and {} (per column) of full scale at one year",
             spec.drift.law,
-            spec.drift.decay_per_year,
-            spec.drift.random_sigma_per_year,
-            if spec.drift.law == super::DriftLaw::SquareRoot {
-                "sqrt "
-            } else {
-                ""
-            }
+            spec.drift.decay_at_one_year,
+            spec.drift.synapse_sigma_fs_at_one_year,
+            spec.drift.column_sigma_fs_at_one_year,
         ),
         points,
         budget_pct,
@@ -925,20 +921,22 @@ pub fn error_budget(chip: &ChipFile, deployment: &Deployment) -> Result<ErrorBud
     let spec = spec_of(chip)?;
     let mut ideal = spec.clone();
     ideal.weight_bits = 52;
-    ideal.programming_error_sigma_lsb = 0.0;
-    ideal.read_noise_sigma_lsb = 0.0;
+    ideal.programming_error_sigma_fs = 0.0;
+    ideal.programming_error_column_sigma_fs = 0.0;
+    ideal.read_noise_sigma_swing = 0.0;
     ideal.neuron_gain_sigma = 0.0;
-    ideal.neuron_offset_sigma = 0.0;
+    ideal.input_offset_sigma = 0.0;
+    ideal.multiplier_nonlinearity = 0.0;
+    *ideal.transfer_curve = super::TransferCurve::Logistic;
+    ideal.dac.noise_sigma_lsb = 0.0;
+    ideal.adc.noise_sigma_lsb = 0.0;
     ideal.dac.bits = 52;
     ideal.adc.bits = 52;
-    // Programming error and read noise are in LSBs of the real grid.
     let with = |f: &dyn Fn(&mut AnalogArraySpec)| {
         let mut s = ideal.clone();
         f(&mut s);
         s
     };
-    // Programming error and read noise are given in LSBs of the real grid.
-    let lsb_ratio = spec.weight_lsb() / ideal.weight_lsb();
     let cases: Vec<(&str, AnalogArraySpec)> = vec![
         (
             "weight quantisation",
@@ -946,11 +944,14 @@ pub fn error_budget(chip: &ChipFile, deployment: &Deployment) -> Result<ErrorBud
         ),
         (
             "programming error",
-            with(&|s| s.programming_error_sigma_lsb = spec.programming_error_sigma_lsb * lsb_ratio),
+            with(&|s| {
+                s.programming_error_sigma_fs = spec.programming_error_sigma_fs;
+                s.programming_error_column_sigma_fs = spec.programming_error_column_sigma_fs;
+            }),
         ),
         (
             "read noise",
-            with(&|s| s.read_noise_sigma_lsb = spec.read_noise_sigma_lsb * lsb_ratio),
+            with(&|s| s.read_noise_sigma_swing = spec.read_noise_sigma_swing),
         ),
         (
             "neuron gain",
@@ -958,7 +959,7 @@ pub fn error_budget(chip: &ChipFile, deployment: &Deployment) -> Result<ErrorBud
         ),
         (
             "neuron offset",
-            with(&|s| s.neuron_offset_sigma = spec.neuron_offset_sigma),
+            with(&|s| s.input_offset_sigma = spec.input_offset_sigma),
         ),
         ("dac", with(&|s| s.dac.bits = spec.dac.bits)),
         ("adc", with(&|s| s.adc.bits = spec.adc.bits)),
