@@ -1107,4 +1107,33 @@ mod tests {
         );
         assert_ne!(a.programming_error(s), a.drift_direction(s));
     }
+
+    #[test]
+    fn a_straight_table_interpolates_to_a_straight_line() {
+        // u = 0.5 + x / 8 sampled on -2..2: the cubic Hermite with secant
+        // slopes reproduces a line exactly; beyond the table, the ends.
+        let c = Curve::new(&TransferCurve::Table {
+            x_max: 2.0,
+            u: vec![0.25, 0.375, 0.5, 0.625, 0.75],
+        });
+        for k in 0..=40 {
+            let x = -2.0 + 0.1 * k as f64;
+            assert!((c.eval(x) - (0.5 + x / 8.0)).abs() < 1e-15, "{x}");
+        }
+        assert_eq!(c.eval(-5.0), 0.25);
+        assert_eq!(c.eval(5.0), 0.75);
+        assert_eq!(c.eval(f64::NAN), 0.25);
+    }
+
+    #[test]
+    fn a_flat_step_stays_flat_between_its_points() {
+        let c = Curve::new(&TransferCurve::Table {
+            x_max: 2.0,
+            u: vec![0.0, 0.5, 0.5, 0.5, 1.0],
+        });
+        for k in 0..=10 {
+            let x = -1.0 + 0.2 * k as f64;
+            assert!((c.eval(x) - 0.5).abs() < 1e-15, "{x}: {}", c.eval(x));
+        }
+    }
 }
