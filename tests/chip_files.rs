@@ -183,8 +183,10 @@ fn kinds_and_the_modules_below_them_import_no_chip_file_registry_or_kind() {
         for entry in std::fs::read_dir(root.join(kind)).unwrap() {
             let path = entry.unwrap().path();
             let text = std::fs::read_to_string(&path).unwrap();
+            // Unit tests may load a whole chip file; the layering is the model's.
+            let text = text.split("#[cfg(test)]").next().unwrap_or_default();
             let submodule = path.file_name().is_some_and(|n| n != "mod.rs");
-            for m in hardware_modules_named(&text, submodule) {
+            for m in hardware_modules_named(text, submodule) {
                 assert!(
                     !above.contains(&m.as_str()) && (m == kind || !kinds.contains(&m.as_str())),
                     "{} imports hardware::{m}",

@@ -170,63 +170,85 @@ impl ChipInLoop for BareInstance {
     }
 }
 
-/// Each non-ideal effect of `spec` alone, the others ideal (52-bit weights
-/// and converters, no noise, no mismatch), then `all` of them (the spec
-/// itself): `(effect, spec)` in that order.
+/// Each non-ideal effect of `spec` alone, the others ideal
+/// ([`ideal_spec`]), then `all` of them (the spec itself): `(effect, spec)`
+/// in that order.
 pub fn effects_alone(spec: &AnalogArraySpec) -> Vec<(&'static str, AnalogArraySpec)> {
-    let mut ideal = spec.clone();
-    ideal.weight_bits = 52;
-    ideal.programming_error_sigma_lsb = 0.0;
-    ideal.read_noise_sigma_lsb = 0.0;
-    ideal.neuron_gain_sigma = 0.0;
-    ideal.neuron_offset_sigma = 0.0;
-    ideal.dac.bits = 52;
-    ideal.adc.bits = 52;
-    let with = |f: &dyn Fn(&mut AnalogArraySpec)| {
-        let mut s = ideal.clone();
-        f(&mut s);
-        s
-    };
-    // Programming error and read noise are given in LSBs of the real grid.
-    let lsb_ratio = spec.weight_lsb() / ideal.weight_lsb();
+    let ideal = ideal_spec(spec);
+    let mut cases: Vec<(&'static str, AnalogArraySpec)> = effects()
+        .into_iter()
+        .map(|(name, copy)| {
+            let mut s = ideal.clone();
+            copy(&mut s, spec);
+            (name, s)
+        })
+        .collect();
+    cases.push(("all", spec.clone()));
+    cases
+}
+
+/// The spec with every non-ideality off: logistic curve, 52-bit weights and
+/// converters, no noise, no mismatch, no nonlinearity, no drift.
+pub fn ideal_spec(spec: &AnalogArraySpec) -> AnalogArraySpec {
+    use super::TransferCurve;
+    let mut s = spec.clone();
+    s.weight_bits = 52;
+    *s.transfer_curve = TransferCurve::Logistic;
+    s.programming_error_sigma_fs = 0.0;
+    s.programming_error_column_sigma_fs = 0.0;
+    s.read_noise_sigma_swing = 0.0;
+    s.neuron_gain_sigma = 0.0;
+    s.input_offset_sigma = 0.0;
+    s.multiplier_nonlinearity = 0.0;
+    s.drift.decay_at_one_year = 0.0;
+    s.drift.synapse_sigma_fs_at_one_year = 0.0;
+    s.drift.column_sigma_fs_at_one_year = 0.0;
+    s.dac.bits = 52;
+    s.dac.noise_sigma_lsb = 0.0;
+    s.adc.bits = 52;
+    s.adc.noise_sigma_lsb = 0.0;
+    s
+}
+
+/// Copies one effect from the chip file's spec (second) onto another.
+pub type CopyEffect = fn(&mut AnalogArraySpec, &AnalogArraySpec);
+
+/// The effects the ENOB budget and the error budget turns on one at a time: a name and how to
+/// copy it from the chip file's spec onto the ideal one.
+pub fn effects() -> Vec<(&'static str, CopyEffect)> {
     vec![
-        (
-            "weight quantisation",
-            with(&|s| s.weight_bits = spec.weight_bits),
-        ),
-        (
-            "programming error",
-            with(&|s| s.programming_error_sigma_lsb = spec.programming_error_sigma_lsb * lsb_ratio),
-        ),
-        (
-            "read noise",
-            with(&|s| s.read_noise_sigma_lsb = spec.read_noise_sigma_lsb * lsb_ratio),
-        ),
-        (
-            "neuron gain",
-            with(&|s| s.neuron_gain_sigma = spec.neuron_gain_sigma),
-        ),
-        (
-            "neuron offset",
-            with(&|s| s.neuron_offset_sigma = spec.neuron_offset_sigma),
-        ),
-        ("dac", with(&|s| s.dac.bits = spec.dac.bits)),
-        ("adc", with(&|s| s.adc.bits = spec.adc.bits)),
-        ("all", spec.clone()),
+        ("weight quantisation", |s, f| s.weight_bits = f.weight_bits),
+        ("programming error", |s, f| {
+            s.programming_error_sigma_fs = f.programming_error_sigma_fs;
+            s.programming_error_column_sigma_fs = f.programming_error_column_sigma_fs;
+        }),
+        ("read noise", |s, f| {
+            s.read_noise_sigma_swing = f.read_noise_sigma_swing
+        }),
+        ("neuron gain", |s, f| {
+            s.neuron_gain_sigma = f.neuron_gain_sigma
+        }),
+        ("input offset", |s, f| {
+            s.input_offset_sigma = f.input_offset_sigma
+        }),
+        ("transfer curve", |s, f| {
+            s.transfer_curve = f.transfer_curve.clone()
+        }),
+        ("multiplier nonlinearity", |s, f| {
+            s.multiplier_nonlinearity = f.multiplier_nonlinearity
+        }),
+        ("dac", |s, f| s.dac = f.dac.clone()),
+        ("adc", |s, f| s.adc = f.adc.clone()),
     ]
 }
 
 /// The drift model of `spec`, in words.
 pub fn drift_model(spec: &AnalogArraySpec) -> String {
     format!(
-        "{:?}: weights shrink by {} and shift randomly by sigma {} of full scale per {}year",
+        "{:?}: weights shrink by {} and shift randomly by sigma {} (per synapse) and {} (per column) of full scale at one year",
         spec.drift.law,
-        spec.drift.decay_per_year,
-        spec.drift.random_sigma_per_year,
-        if spec.drift.law == super::DriftLaw::SquareRoot {
-            "sqrt "
-        } else {
-            ""
-        }
+        spec.drift.decay_at_one_year,
+        spec.drift.synapse_sigma_fs_at_one_year,
+        spec.drift.column_sigma_fs_at_one_year,
     )
 }
