@@ -1,5 +1,5 @@
 //! The random numbers of training: SplitMix64, the generator the C peer in
-//! `shared/peers/` uses, drawn the same way, so that both programs start from
+//! `docs/peer/train_reference.c` uses, drawn the same way, so that both programs start from
 //! the same weights and present the patterns in the same orders for a seed.
 //!
 //! - `next_u64`: Steele, Lea and Flood's SplitMix64 (2014);

@@ -4,7 +4,7 @@
 //! after every epoch and training stops once its maximum is at most the
 //! target, or at the epoch cap.
 //!
-//! The arithmetic follows the C peer in `shared/peers/` operation for
+//! The arithmetic follows the C peer `docs/peer/train_reference.c` operation for
 //! operation (same initial draws, same presentation orders, same order of
 //! every sum), so that the two can be compared; only the sigmoid is our own
 //! (see [`super::activation`]).
