@@ -38,11 +38,13 @@ pub mod error;
 pub mod experiments;
 pub mod hardware;
 pub mod harness;
+pub mod io;
 pub mod motion;
 pub mod net;
 pub mod plot;
 pub mod predict;
 pub mod render;
 pub mod studies;
+pub mod work;
 
 pub use error::{Error, Result};

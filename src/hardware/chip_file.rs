@@ -91,7 +91,9 @@ pub struct ChipFile {
     /// neural chip); `None` where the part does everything.
     #[serde(default)]
     pub host: Option<HostSpec>,
-    /// Provenance of every number, by field path.
+    /// Provenance of every number, by field path (a key given twice is
+    /// refused, not silently replaced).
+    #[serde(deserialize_with = "unique_keys")]
     pub sources: BTreeMap<String, Source>,
 }
 
@@ -116,7 +118,7 @@ impl ChipFile {
 
     /// Reads, parses and validates a chip file.
     pub fn load(path: &Path) -> Result<LoadedChip> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::io::read_capped(path, crate::io::MAX_TEXT_FILE, "chip file")?;
         let chip = Self::parse(&text, path)?;
         chip.validate(&path.display().to_string())?;
         Ok(LoadedChip {
@@ -220,6 +222,39 @@ impl ChipFile {
             p = &p[..p.rfind(['.', '['])?];
         }
     }
+}
+
+/// Deserializes a map, refusing a key that comes twice (serde's own map
+/// impl keeps the last silently). Every map of a chip file goes through it.
+fn unique_keys<'de, D, V>(d: D) -> std::result::Result<BTreeMap<String, V>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    V: Deserialize<'de>,
+{
+    struct Unique<V>(std::marker::PhantomData<V>);
+    impl<'de, V: Deserialize<'de>> serde::de::Visitor<'de> for Unique<V> {
+        type Value = BTreeMap<String, V>;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a map with unique keys")
+        }
+        fn visit_map<A: serde::de::MapAccess<'de>>(
+            self,
+            mut map: A,
+        ) -> std::result::Result<Self::Value, A::Error> {
+            let mut out = BTreeMap::new();
+            while let Some(key) = map.next_key::<String>()? {
+                if out.contains_key(&key) {
+                    return Err(serde::de::Error::custom(format!(
+                        "duplicate key {key:?}: each path has one source"
+                    )));
+                }
+                let value = map.next_value()?;
+                out.insert(key, value);
+            }
+            Ok(out)
+        }
+    }
+    d.deserialize_map(Unique(std::marker::PhantomData))
 }
 
 fn numeric_paths(v: &serde_json::Value, path: String, out: &mut Vec<String>) {

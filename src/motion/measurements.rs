@@ -627,8 +627,7 @@ fn read_columns<T>(
 ) -> Result<(T, Vec<f64>, Vec<Vec<f64>>)> {
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
-        .from_path(path)
-        .map_err(|e| csv_error(source, e))?;
+        .from_reader(crate::io::LineCapped::open(path)?);
     let headers: Vec<String> = reader
         .headers()
         .map_err(|e| csv_error(source, e))?

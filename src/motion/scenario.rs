@@ -398,7 +398,7 @@ impl Scenario {
 
     /// Reads and validates a scenario RON file.
     pub fn load(path: &Path) -> Result<Scenario> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::io::read_capped(path, crate::io::MAX_TEXT_FILE, "scenario file")?;
         let s: Scenario = ron::from_str(&text).map_err(|e| Error::Parse {
             path: path.to_path_buf(),
             location: format!("{}:{}", e.span.start.line, e.span.start.col),

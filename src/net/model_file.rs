@@ -25,6 +25,9 @@ pub const FORMAT: &str = "anticipator-model";
 pub const VERSION: u32 = 1;
 /// The only activation the network has.
 pub const ACTIVATION: &str = "bipolar_sigmoid";
+/// The most layers a model may have (the paper's has 3); it also bounds
+/// every per-layer list of a chip file.
+pub const MAX_LAYERS: usize = 16;
 
 /// One layer as written in a file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -154,6 +157,12 @@ impl ModelFile {
         if self.layers.is_empty() {
             return bad("layers".into(), "no layers".into());
         }
+        if self.layers.len() > MAX_LAYERS {
+            return bad(
+                "layers".into(),
+                format!("{} layers: at most {MAX_LAYERS}", self.layers.len()),
+            );
+        }
         let mut expected_inputs = 3;
         let mut layers = Vec::with_capacity(self.layers.len());
         for (k, l) in self.layers.iter().enumerate() {
@@ -222,7 +231,7 @@ impl ModelFile {
 
     /// Reads and checks a model file; returns the file and its network.
     pub fn load(path: &Path) -> Result<(Self, Network)> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::io::read_capped(path, crate::io::MAX_TEXT_FILE, "model file")?;
         let file = Self::parse(&text, path)?;
         let network = file.network(&path.display().to_string())?;
         Ok((file, network))
