@@ -14,7 +14,17 @@ use anticipator::{Error, app, render};
 mod cli;
 
 /// The library's name of a command option -> the flag that sets it.
-const FLAGS: [(&str, &str); 13] = [
+const FLAGS: [(&str, &str); 23] = [
+    ("learning_rate", "--learning-rate"),
+    ("target_error", "--target-error"),
+    ("init_scale", "--init-scale"),
+    ("max_epochs", "--max-epochs"),
+    ("hidden", "--hidden"),
+    ("tuning_chips", "--tuning-chips"),
+    ("held_out_chips", "--held-out-chips"),
+    ("epochs", "--epochs"),
+    ("runs", "--runs"),
+    ("max_work", "--max-work"),
     ("scenario", "--scenario"),
     ("object", "--object"),
     ("period", "--period"),
@@ -52,7 +62,12 @@ fn in_flag_terms(e: Error) -> anyhow::Error {
     }
     match flag(&field) {
         Some("--object") if source_name == "options" => anyhow::anyhow!("--object {message}"),
-        Some(f) if matches!(source_name.as_str(), "options" | "predict" | "sweep") => {
+        Some(f)
+            if matches!(
+                source_name.as_str(),
+                "options" | "predict" | "sweep" | "training" | "retraining" | "table1"
+            ) =>
+        {
             Error::invalid(source_name, f, message).into()
         }
         _ => Error::invalid(source_name, field, message).into(),

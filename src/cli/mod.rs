@@ -13,7 +13,11 @@ mod job;
 
 /// The job the command line asks for and the format to print its outcome in.
 pub fn parse() -> (anticipator::app::Job, anticipator::render::Format) {
-    Cli::parse().command.into_job()
+    let cli = Cli::parse();
+    if let Some(limit) = cli.max_work {
+        anticipator::work::set_limit(limit);
+    }
+    cli.command.into_job()
 }
 
 #[derive(Parser, Debug)]
@@ -25,6 +29,10 @@ pub fn parse() -> (anticipator::app::Job, anticipator::render::Format) {
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Raise (or lower) the work budget: the most weight visits a command
+    /// may estimate before it starts (default 2e11; docs/reliability.md).
+    #[arg(long, global = true)]
+    max_work: Option<std::num::NonZeroU64>,
 }
 
 #[derive(Subcommand, Debug)]

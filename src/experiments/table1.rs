@@ -107,6 +107,19 @@ impl Table1Config {
     /// Runs per row by default: enough that every position variance has a
     /// relative standard error below 1 % (about two significant digits).
     pub const DEFAULT_RUNS: usize = 200;
+
+    /// Refuses a run count outside `1..=MAX_RUNS`; every path that runs
+    /// rows calls it before it allocates anything from `runs`.
+    pub fn check(&self) -> Result<()> {
+        if self.runs == 0 || self.runs > MAX_RUNS {
+            return Err(Error::invalid(
+                "table1",
+                "runs",
+                format!("{}: between 1 and {MAX_RUNS} runs per row", self.runs),
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// Output format of [`Table1`].
@@ -336,6 +349,25 @@ fn runs_for(scenario: &Scenario, runs: usize) -> usize {
     runs * REFERENCE_PREDICTIONS.div_ceil(predictions).max(1)
 }
 
+/// The work budget of `runs` runs (crate::work): every run predicts the
+/// reference length's steps, each step one network pass per DOF.
+fn check_work(runs: u64, network: &Network) -> Result<()> {
+    let weights: u64 = network
+        .layers()
+        .iter()
+        .map(|l| ((l.inputs() + 1) * l.outputs()) as u64)
+        .sum();
+    crate::work::check(
+        "table1",
+        &[
+            ("runs", runs),
+            ("predictions", REFERENCE_PREDICTIONS as u64),
+            ("DOFs", 3),
+            ("weights", weights),
+        ],
+    )
+}
+
 fn run_seed(seed: u64, row: usize, run: usize) -> u64 {
     SplitMix64::new(seed ^ ((row as u64) << 40) ^ (run as u64)).next_u64()
 }
@@ -405,13 +437,7 @@ pub fn evaluate_row(
     row: usize,
     network: &Network,
 ) -> Result<Row> {
-    if config.runs == 0 || config.runs > MAX_RUNS {
-        return Err(Error::invalid(
-            "table1",
-            "runs",
-            format!("{}: between 1 and {MAX_RUNS} runs per row", config.runs),
-        ));
-    }
+    config.check()?;
     if scenario.object.dofs().len() != 3 {
         return Err(Error::Unsupported(format!(
             "table rows are planar; {} is not",
@@ -424,6 +450,7 @@ pub fn evaluate_row(
         level,
     };
     let n = runs_for(scenario, config.runs);
+    check_work(n as u64, network)?;
     let summaries: Vec<RunSummary> = (0..n)
         .into_par_iter()
         .map(|run| {
@@ -449,17 +476,16 @@ pub const MAX_RUNS: usize = 100_000;
 
 /// Computes Table I with `network`.
 pub fn table1_with(config: &Table1Config, network: &Network) -> Result<Table1> {
-    if config.runs == 0 {
-        return Err(Error::invalid(
-            "table1",
-            "runs",
-            "0: at least one run per row is needed",
-        ));
-    }
+    config.check()?;
     let prepared: Vec<Prepared> = TABLE1_ROWS
         .iter()
         .map(|&(name, pp, op)| prepare(name, pp, op))
         .collect::<Result<_>>()?;
+    let row_runs: u64 = prepared
+        .iter()
+        .map(|p| runs_for(&p.scenario, config.runs) as u64)
+        .sum();
+    check_work(row_runs, network)?;
     let runs = config.runs;
     let jobs: Vec<(usize, usize)> = prepared
         .iter()

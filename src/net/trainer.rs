@@ -45,28 +45,89 @@ impl Default for TrainConfig {
 }
 
 impl TrainConfig {
-    /// Checks every field.
+    /// Largest learning rate accepted (the paper's is 0.1).
+    pub const MAX_LEARNING_RATE: f64 = 100.0;
+    /// Largest initial weight scale accepted (the paper's is 1).
+    pub const MAX_INIT_SCALE: f64 = 100.0;
+    /// Most epochs accepted (the paper's run takes 5,602).
+    pub const MAX_EPOCHS: usize = 10_000_000;
+    /// Most weights and biases of a network (32 MiB of f64).
+    pub const MAX_WEIGHTS: u64 = 4 << 20;
+
+    /// Checks every field, then the work budget: `max_epochs` x the
+    /// paper's patterns x the weights and biases (see [`crate::work`]).
     pub fn validate(&self) -> Result<()> {
         let bad = |field: &str, message: String| Err(Error::invalid("training", field, message));
-        if !(self.learning_rate.is_finite() && self.learning_rate > 0.0) {
+        // Ranges documented in docs/reliability.md (issue 16).
+        if !(self.learning_rate.is_finite()
+            && self.learning_rate > 0.0
+            && self.learning_rate <= Self::MAX_LEARNING_RATE)
+        {
             return bad(
                 "learning_rate",
-                format!("{} is not a positive number", self.learning_rate),
+                format!(
+                    "{:?}: learning_rate must be in (0, {}]",
+                    self.learning_rate,
+                    Self::MAX_LEARNING_RATE
+                ),
             );
         }
-        if !(self.target_error.is_finite() && self.target_error >= 0.0) {
+        if !(self.target_error.is_finite() && (0.0..=1.0).contains(&self.target_error)) {
             return bad(
                 "target_error",
-                format!("{} is not a non-negative number", self.target_error),
+                format!(
+                    "{:?}: target_error must be in [0, 1] (the largest normalised error)",
+                    self.target_error
+                ),
             );
         }
-        if !(self.init_scale.is_finite() && self.init_scale > 0.0) {
+        if !(self.init_scale.is_finite()
+            && self.init_scale > 0.0
+            && self.init_scale <= Self::MAX_INIT_SCALE)
+        {
             return bad(
                 "init_scale",
-                format!("{} is not a positive number", self.init_scale),
+                format!(
+                    "{:?}: init_scale must be in (0, {}]",
+                    self.init_scale,
+                    Self::MAX_INIT_SCALE
+                ),
             );
         }
-        Network::zeros(&self.shape).map(|_| ())
+        if self.max_epochs > Self::MAX_EPOCHS {
+            return bad(
+                "max_epochs",
+                format!("{}: at most {}", self.max_epochs, Self::MAX_EPOCHS),
+            );
+        }
+        let layers = self.shape.len().saturating_sub(1);
+        if layers > super::model_file::MAX_LAYERS {
+            return bad(
+                "hidden",
+                format!("{layers} layers: at most {}", super::model_file::MAX_LAYERS),
+            );
+        }
+        let weights = self.shape.windows(2).fold(0u64, |n, w| {
+            n.saturating_add(((w[0] as u64).saturating_add(1)).saturating_mul(w[1] as u64))
+        });
+        if weights > Self::MAX_WEIGHTS {
+            return bad(
+                "hidden",
+                format!(
+                    "{weights} weights and biases: at most {}",
+                    Self::MAX_WEIGHTS
+                ),
+            );
+        }
+        Network::zeros(&self.shape)?;
+        crate::work::check(
+            "training",
+            &[
+                ("epochs", self.max_epochs as u64),
+                ("patterns", super::TrainingSet::paper().len() as u64),
+                ("weights", weights),
+            ],
+        )
     }
 }
 

@@ -488,9 +488,36 @@ pub fn retrain(
     if settings.held_out_chips == 0 {
         return bad("held_out_chips", "0: measure on at least one instance");
     }
-    if settings.tuning_chips > MAX_INSTANCES || settings.held_out_chips > MAX_INSTANCES {
-        return bad("tuning_chips", "too many instances: at most 100000 each");
+    for (field, n) in [
+        ("tuning_chips", settings.tuning_chips),
+        ("held_out_chips", settings.held_out_chips),
+    ] {
+        if n > MAX_INSTANCES {
+            return Err(Error::invalid(
+                "retraining",
+                field,
+                format!("{n}: at most {MAX_INSTANCES} instances"),
+            ));
+        }
     }
+    // The work budget (crate::work): every epoch runs every pattern through
+    // every tuning instance; measuring runs them through the held-out ones.
+    let weights: u64 = deployment
+        .network
+        .layers()
+        .iter()
+        .map(|l| ((l.inputs() + 1) * l.outputs()) as u64)
+        .sum();
+    let patterns = TrainingSet::paper().len() as u64;
+    crate::work::check(
+        "retraining",
+        &[
+            ("epochs", settings.epochs as u64),
+            ("patterns", patterns),
+            ("tuning instances", settings.tuning_chips as u64),
+            ("weights", weights),
+        ],
+    )?;
     if settings.batch == 0 {
         return bad("batch", "0 patterns per batch");
     }
