@@ -51,3 +51,16 @@ pub fn float_in(source: &str, path: &str, value: f64, lo: f64, hi: f64) -> Resul
     }
     Ok(())
 }
+
+/// Refuses a list at `path` longer than `max` entries (bounded before
+/// anything walks or copies it; issue 16).
+pub fn list_len(source: &str, path: &str, len: usize, max: usize) -> Result<()> {
+    if len > max {
+        return Err(Error::invalid(
+            source,
+            path,
+            format!("{len} entries: at most {max}"),
+        ));
+    }
+    Ok(())
+}

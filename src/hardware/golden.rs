@@ -52,6 +52,43 @@ impl VectorInputs {
         }
     }
 
+    /// Checks what every kind relies on, the same for all: a finite,
+    /// positive period; samples of 3 or 6 finite values, every row as wide
+    /// as the first (errors name `config.samples[row]`).
+    pub fn check(&self) -> Result<()> {
+        let bad = |field: String, message: String| {
+            Err(Error::invalid("vectors manifest", field, message))
+        };
+        if !(self.period.is_finite() && self.period > 0.0) {
+            return bad(
+                "config.period".into(),
+                format!("{}: a positive sampling period in seconds", self.period),
+            );
+        }
+        let width = self.samples.first().map_or(0, Vec::len);
+        if width != 3 && width != 6 {
+            return bad(
+                "config.samples[0]".into(),
+                format!("{width} values: 3 (planar) or 6 (spatial) per row"),
+            );
+        }
+        for (r, row) in self.samples.iter().enumerate() {
+            if row.len() != width {
+                return bad(
+                    format!("config.samples[{r}]"),
+                    format!("{} values, the first row has {width}", row.len()),
+                );
+            }
+            if let Some(c) = row.iter().position(|v| !v.is_finite()) {
+                return bad(
+                    format!("config.samples[{r}][{c}]"),
+                    format!("{}: not a finite number", row[c]),
+                );
+            }
+        }
+        Ok(())
+    }
+
     /// The model of these inputs on the chip's kind; `source` names the
     /// chip file in errors.
     fn model(&self, source: &str) -> Result<Box<dyn VectorModel>> {
@@ -103,6 +140,7 @@ pub fn rebuild(manifest: &Manifest) -> Result<Box<dyn VectorModel>> {
             format!("not a {} configuration: {e}", manifest.kind),
         )
     })?;
+    inputs.check()?;
     let chip = &inputs.chip;
     chip.validate(&chip.name)?;
     if chip.part.path_prefix() != manifest.kind {

@@ -303,9 +303,9 @@ fn header_text(name: &str, tables: &[Table]) -> String {
 
 /// Reads a table's CSV file, checked against its manifest entry.
 fn read_table(dir: &Path, e: &TableEntry) -> Result<Table> {
-    let path = dir.join(&e.file);
+    let path = confined(dir, &format!("tables[{}].file", e.name), &e.file)?;
     let src = path.display().to_string();
-    let text = std::fs::read_to_string(&path).map_err(|err| Error::io(&path, err))?;
+    let text = crate::io::read_capped(&path, crate::io::MAX_TABLE_FILE, "vectors table")?;
     let mut lines = text.lines();
     let header: Vec<String> = lines
         .next()
@@ -357,10 +357,36 @@ fn read_table(dir: &Path, e: &TableEntry) -> Result<Table> {
     })
 }
 
+/// `name`, a path found in the manifest of `dir` at `field`, resolved
+/// inside `dir` only: refused if absolute, if it has a `..` (or any
+/// component but a plain name), or if it resolves (through a symlink)
+/// outside the directory; the error names the manifest and the entry.
+pub fn confined(dir: &Path, field: &str, name: &str) -> Result<PathBuf> {
+    let manifest = dir.join(MANIFEST).display().to_string();
+    let refuse = |why: &str| Err(Error::invalid(&manifest, field, format!("{name:?}: {why}")));
+    let relative = Path::new(name);
+    if name.is_empty() {
+        return refuse("empty path");
+    }
+    if !relative
+        .components()
+        .all(|c| matches!(c, std::path::Component::Normal(_)))
+    {
+        return refuse("a path inside the vectors directory is needed (no absolute path, no ..)");
+    }
+    let path = dir.join(relative);
+    if let (Ok(root), Ok(real)) = (dir.canonicalize(), path.canonicalize())
+        && !real.starts_with(&root)
+    {
+        return refuse("resolves (through a symlink) outside the vectors directory");
+    }
+    Ok(path)
+}
+
 /// Reads a vectors directory's manifest.
 pub fn read_manifest(dir: &Path) -> Result<Manifest> {
     let path = dir.join(MANIFEST);
-    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+    let text = crate::io::read_capped(&path, crate::io::MAX_TEXT_FILE, "vectors manifest")?;
     let m: Manifest = serde_json::from_str(&text).map_err(|e| Error::Parse {
         path: path.clone(),
         location: format!("{}:{}", e.line(), e.column()),
@@ -388,7 +414,21 @@ pub fn verify_with(
     rebuild: impl Fn(&Manifest) -> Result<Box<dyn VectorModel>>,
 ) -> Result<VerifySummary> {
     let manifest = read_manifest(dir)?;
-    let model = rebuild(&manifest)?;
+    confined(dir, "header", &manifest.header)?;
+    for (k, e) in manifest.tables.iter().enumerate() {
+        confined(dir, &format!("tables[{k}].file"), &e.file)?;
+    }
+    let model = rebuild(&manifest).map_err(|e| match e {
+        // Name the manifest the configuration came from.
+        Error::Invalid {
+            source_name,
+            field,
+            message,
+        } if source_name == "vectors manifest" => {
+            Error::invalid(dir.join(MANIFEST).display().to_string(), field, message)
+        }
+        e => e,
+    })?;
     let fresh = model.tables()?;
     if fresh.len() != manifest.tables.len() {
         return Err(Error::invalid(
@@ -405,6 +445,13 @@ pub fn verify_with(
     let mut loaded = Vec::new();
     for (e, f) in manifest.tables.iter().zip(&fresh) {
         let src = dir.join(&e.file).display().to_string();
+        if e.c_type != f.c_type {
+            return Err(Error::invalid(
+                dir.join(MANIFEST).display().to_string(),
+                format!("tables[{}].c_type", e.name),
+                format!("{:?}, the model writes {:?}", e.c_type, f.c_type),
+            ));
+        }
         if e.name != f.name || e.columns != f.columns {
             return Err(Error::invalid(
                 &src,
@@ -439,8 +486,8 @@ pub fn verify_with(
         values += t.rows.len() * t.columns.len();
         loaded.push(t);
     }
-    let header = dir.join(&manifest.header);
-    let text = std::fs::read_to_string(&header).map_err(|e| Error::io(&header, e))?;
+    let header = confined(dir, "header", &manifest.header)?;
+    let text = crate::io::read_capped(&header, crate::io::MAX_TABLE_FILE, "vectors header")?;
     let expected = header_text(&manifest.name, &fresh);
     if text != expected {
         let line = text

@@ -217,6 +217,7 @@ impl PartKind for DigitalUnitSpec {
                 "empty: list the functions the table can hold",
             ));
         }
+        check::list_len(source, &p("activation.functions"), a.functions.len(), 4)?;
         check::int_in(
             source,
             &p("activation.index_bits"),

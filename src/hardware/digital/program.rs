@@ -222,12 +222,41 @@ impl QuantizedNetwork {
                         "not finite",
                     ));
                 }
+                // One rule for every digital part (docs/reliability.md): a
+                // value the part cannot represent is refused, as the C25
+                // refuses it unless its chip file opts into saturation.
+                if b.abs() > b_top as f64 {
+                    return Err(Error::invalid(
+                        "network",
+                        format!("layers[{k}].biases[{i}]"),
+                        format!(
+                            "{}: the {}-bit bias register holds at most {} at this layer's scale 2^{}",
+                            layer.bias(i),
+                            spec.bias_bits,
+                            b_top as f64 / acc_scale,
+                            fx + fw
+                        ),
+                    ));
+                }
                 let bq = (b as i64).clamp(-b_top, b_top);
                 clipped_b += usize::from(bq as f64 != b);
                 biases.push(bq);
                 let mut bound = bq.abs();
                 for j in 0..layer.inputs() {
-                    let wq = ((layer.weight(i, j) * scale).round() as i64).clamp(-w_top, w_top);
+                    let w = (layer.weight(i, j) * scale).round();
+                    if !(w.abs() <= w_top as f64) {
+                        return Err(Error::invalid(
+                            "network",
+                            format!("layers[{k}].weights[{i}][{j}]"),
+                            format!(
+                                "{}: the {}-bit weights hold at most {} (refused, as the C25 refuses a weight it cannot represent)",
+                                layer.weight(i, j),
+                                spec.weight_bits,
+                                w_top as f64 / scale
+                            ),
+                        ));
+                    }
+                    let wq = (w as i64).clamp(-w_top, w_top);
                     clipped_w += usize::from(wq as f64 != (layer.weight(i, j) * scale).round());
                     weights.push(wq);
                     bound += wq.abs() * x_max;

@@ -290,6 +290,16 @@ impl FixedSpec {
                 "empty: at least mode 0 is needed",
             ));
         }
+        // Lists are bounded before anything walks them (issue 16): four
+        // modes at most, one format entry per layer at most.
+        check::list_len(source, &p("product_shifts"), self.product_shifts.len(), 4)?;
+        let layers = crate::net::model_file::MAX_LAYERS;
+        if let Some(w) = &self.formats.weight_frac_bits {
+            check::list_len(source, &p("formats.weight_frac_bits"), w.len(), layers)?;
+        }
+        if let Some(s) = &self.formats.product_shift {
+            check::list_len(source, &p("formats.product_shift"), s.len(), layers)?;
+        }
         for (i, &s) in self.product_shifts.iter().enumerate() {
             if ![0, 1, 4, -6].contains(&s) {
                 return Err(Error::invalid(
