@@ -15,5 +15,7 @@ mod decisions;
 mod digital;
 mod dsp;
 mod experiments;
+mod fuzz_regressions;
+mod hostile;
 mod network;
 mod predictor;

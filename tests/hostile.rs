@@ -1,0 +1,386 @@
+//! Hostile input (issue 16): one test per row of the issue's table, each a
+//! bad input that once panicked, ran without bound or was accepted, now
+//! refused with a message naming the file, field, row or flag (small caps
+//! stand in where the real cap would be slow). See docs/reliability.md.
+
+use std::path::Path;
+
+use crate::common::{run_cli, stderr, temp_dir, write};
+use anticipator::experiments::table1::MAX_RUNS;
+use anticipator::experiments::{Table1Config, evaluate_row, table1_with};
+use anticipator::hardware::chip_file::ChipFile;
+use anticipator::hardware::golden::verify;
+use anticipator::motion::scenario::Scenario;
+use anticipator::net::{ModelFile, TrainConfig};
+use serde_json::Value;
+
+/// Runs the binary, expects it to fail, and returns its standard error.
+fn refused(args: &[&str]) -> String {
+    let o = run_cli(args);
+    let e = stderr(&o);
+    assert!(!o.status.success(), "{args:?} was accepted: {e}");
+    assert_eq!(o.status.code(), Some(1), "{args:?}: {e}");
+    assert!(!e.contains("panicked"), "{args:?}: {e}");
+    e
+}
+
+fn text(path: &str) -> String {
+    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(path)).unwrap()
+}
+
+#[test]
+fn table1_runs_past_the_limit_are_refused_on_every_path() {
+    for runs in ["18446744073709551615", "100001"] {
+        let e = refused(&["experiment", "table1", "--runs", runs]);
+        assert!(e.contains("--runs") && e.contains("100000"), "{e}");
+    }
+    let (_, net) = anticipator::net::default_model().unwrap();
+    let config = Table1Config {
+        runs: MAX_RUNS + 1,
+        ..Table1Config::default()
+    };
+    assert!(table1_with(&config, &net).is_err());
+    let s = Scenario::builtin("modulated-circle").unwrap();
+    let rho = s.rho_table();
+    let row = evaluate_row(&s, &rho, s.noise, &config, 0, &net);
+    assert!(row.unwrap_err().to_string().contains("100000"));
+    let config = Table1Config {
+        runs: usize::MAX,
+        ..Table1Config::default()
+    };
+    assert!(evaluate_row(&s, &rho, s.noise, &config, 0, &net).is_err());
+}
+
+#[test]
+fn every_file_reader_refuses_a_file_past_its_cap_with_size_and_cap() {
+    let dir = temp_dir();
+    let cap = anticipator::io::MAX_TEXT_FILE;
+    // Valid-looking start, then padding past the cap.
+    let mut big = text("chips/ti-tms320c25.ron");
+    big.push_str(&" ".repeat(cap as usize));
+    let chip = write(&dir, "big.ron", &big);
+    let e = ChipFile::load(&chip).unwrap_err().to_string();
+    assert!(
+        e.contains("bytes") && e.contains(&format!("{cap}-byte cap")),
+        "{e}"
+    );
+    let model = write(&dir, "big.json", &big);
+    let e = ModelFile::load(&model).unwrap_err().to_string();
+    assert!(
+        e.contains(&format!("{cap}-byte cap of a model file")),
+        "{e}"
+    );
+    let e = Scenario::load(&chip).unwrap_err().to_string();
+    assert!(
+        e.contains(&format!("{cap}-byte cap of a scenario file")),
+        "{e}"
+    );
+    let vectors = dir.path().join("vectors");
+    std::fs::create_dir(&vectors).unwrap();
+    std::fs::write(vectors.join("manifest.json"), &big).unwrap();
+    let e = verify(&vectors).unwrap_err().to_string();
+    assert!(
+        e.contains(&format!("{cap}-byte cap of a vectors manifest")),
+        "{e}"
+    );
+}
+
+#[test]
+fn dev_zero_is_refused_quickly_by_every_reader() {
+    if !Path::new("/dev/zero").exists() {
+        return;
+    }
+    let e = refused(&["predict", "--input", "/dev/zero"]);
+    assert!(e.contains("/dev/zero") && e.contains("cap"), "{e}");
+    let zero = Path::new("/dev/zero");
+    assert!(
+        ChipFile::load(zero)
+            .unwrap_err()
+            .to_string()
+            .contains("cap")
+    );
+    assert!(ModelFile::load(Path::new("/dev/zero")).is_err());
+    assert!(
+        Scenario::load(zero)
+            .unwrap_err()
+            .to_string()
+            .contains("cap")
+    );
+}
+
+#[test]
+fn long_list_fields_of_a_chip_file_are_capped_in_validation() {
+    let c25 = text("chips/ti-tms320c25.ron");
+    let long = vec!["0"; 1000].join(", ");
+    let bad = c25.replace(
+        "product_shifts: [0, 1, 4, -6]",
+        &format!("product_shifts: [{long}]"),
+    );
+    assert_ne!(bad, c25, "the C25 file lists its modes");
+    let chip = ChipFile::parse(&bad, Path::new("long.ron")).unwrap();
+    let e = chip.validate("long.ron").unwrap_err().to_string();
+    assert!(
+        e.contains("dsp.product_shifts") && e.contains("1000 entries: at most 4"),
+        "{e}"
+    );
+    // The shipped file passes: the cap is not below what it needs.
+    let ok = ChipFile::parse(&c25, Path::new("c25.ron")).unwrap();
+    ok.validate("c25.ron").unwrap();
+}
+
+#[test]
+fn a_model_with_too_many_layers_is_refused() {
+    let mut m: Value = serde_json::from_str(&text("src/net/default_model.json")).unwrap();
+    let one = serde_json::json!({"weights": [[0.5]], "biases": [0.0]});
+    let layers = m["layers"].as_array_mut().unwrap();
+    let last = layers.pop().unwrap();
+    // 3 -> 20 -> 20, then 20 one-unit layers would be 1 -> 1 each.
+    layers.push(serde_json::json!({"weights": [vec![0.1; 20]], "biases": [0.0]}));
+    for _ in 0..20 {
+        layers.push(one.clone());
+    }
+    drop(last);
+    let file: ModelFile = serde_json::from_value(m).unwrap();
+    let e = file.network("deep.json").unwrap_err().to_string();
+    assert!(e.contains("layers") && e.contains("at most 16"), "{e}");
+}
+
+#[test]
+fn the_work_budget_refuses_with_estimate_and_limit_and_max_work_moves_it() {
+    // Retraining through 100000 instances (within the per-flag limit).
+    let e = refused(&["analog", "retrain", "--tuning-chips", "100000"]);
+    assert!(
+        e.contains("--max-work") && e.contains("100000 tuning instances"),
+        "{e}"
+    );
+    assert!(e.contains("2.000e11"), "the limit is in the message: {e}");
+    // Training a wide network for the default epochs.
+    let e = refused(&["train", "--hidden", "1024,1024"]);
+    assert!(
+        e.contains("22000 epochs x 333 patterns x 1054721 weights"),
+        "{e}"
+    );
+    // Epochs without end.
+    let e = refused(&["analog", "retrain", "--epochs", "1000000000000"]);
+    assert!(e.contains("1000000000000 epochs"), "{e}");
+    let e = refused(&[
+        "train",
+        "--max-epochs",
+        "1000000000000",
+        "--target-error",
+        "0",
+    ]);
+    assert!(
+        e.contains("--max-epochs") && e.contains("at most 10000000"),
+        "{e}"
+    );
+    // --max-work lowers (or raises) the limit: the paper's run is refused
+    // under a limit of 1000.
+    let e = refused(&["train", "--max-work", "1000", "--max-epochs", "10"]);
+    assert!(e.contains("1.000e3"), "{e}");
+    let e = refused(&["experiment", "table1", "--runs", "1", "--max-work", "1000"]);
+    assert!(
+        e.contains("--max-work") && e.contains("runs x 244 predictions"),
+        "{e}"
+    );
+}
+
+#[test]
+fn hidden_layers_are_capped_in_count_and_in_total_weights() {
+    let e = refused(&["train", "--hidden", &vec!["4096"; 64].join(",")]);
+    assert!(e.contains("--hidden") && e.contains("at most 16"), "{e}");
+    let e = refused(&["train", "--hidden", "4096,4096"]);
+    assert!(
+        e.contains("--hidden") && e.contains("weights and biases"),
+        "{e}"
+    );
+    let wide = TrainConfig {
+        shape: vec![3, 2048, 2048, 1],
+        ..TrainConfig::default()
+    };
+    assert!(wide.validate().unwrap_err().to_string().contains("4206593"));
+}
+
+#[test]
+fn a_duplicate_key_in_sources_is_refused() {
+    let c25 = text("chips/ti-tms320c25.ron");
+    let entry = "\"dsp.cycle_ns\": (kind: Assumed, confidence: Low, reference: \"the second\"),\n";
+    let bad = c25.replacen(
+        "    sources: {\n",
+        &format!("    sources: {{\n        {entry}"),
+        1,
+    );
+    assert_ne!(bad, c25);
+    let e = ChipFile::parse(&bad, Path::new("dup.ron"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("dup.ron:") && e.contains("duplicate key \"dsp.cycle_ns\""),
+        "{e}"
+    );
+    // The same file with distinct keys still parses.
+    ChipFile::parse(&c25, Path::new("c25.ron")).unwrap();
+}
+
+/// A CNU vectors directory and its manifest as JSON.
+fn cnu_vectors(dir: &tempfile::TempDir) -> (std::path::PathBuf, Value) {
+    let out = dir.path().join("v");
+    let o = run_cli(&[
+        "vectors",
+        "--chip",
+        "chips/ns-cnu3232s.ron",
+        "--samples",
+        "8",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let m = serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap());
+    (out, m.unwrap())
+}
+
+fn verify_with_manifest(dir: &Path, m: &Value) -> String {
+    std::fs::write(dir.join("manifest.json"), serde_json::to_string(m).unwrap()).unwrap();
+    verify(dir).unwrap_err().to_string()
+}
+
+#[test]
+fn verify_reads_only_inside_the_vectors_directory() {
+    let tmp = temp_dir();
+    let (dir, manifest) = cnu_vectors(&tmp);
+    verify(&dir).unwrap();
+    let secret = write(&tmp, "secret.h", "SECRET FIRST LINE\n");
+    for (field, value) in [
+        ("header", "/etc/passwd".to_string()),
+        ("header", "../secret.h".to_string()),
+        ("header", secret.display().to_string()),
+    ] {
+        let mut m = manifest.clone();
+        m[field] = Value::String(value.clone());
+        let e = verify_with_manifest(&dir, &m);
+        assert!(
+            e.contains("manifest.json") && e.contains("header"),
+            "{value}: {e}"
+        );
+        assert!(e.contains("inside the vectors directory"), "{e}");
+        assert!(!e.contains("SECRET") && !e.contains("root:"), "{e}");
+    }
+    let mut m = manifest.clone();
+    m["tables"][1]["file"] = Value::String("../../etc/passwd".into());
+    let e = verify_with_manifest(&dir, &m);
+    assert!(
+        e.contains("tables[1].file") && e.contains("../../etc/passwd"),
+        "{e}"
+    );
+    // A symlink that leaves the folder.
+    #[cfg(unix)]
+    {
+        std::os::unix::fs::symlink(&secret, dir.join("link.h")).unwrap();
+        let mut m = manifest.clone();
+        m["header"] = Value::String("link.h".into());
+        let e = verify_with_manifest(&dir, &m);
+        assert!(e.contains("header") && e.contains("symlink"), "{e}");
+        assert!(!e.contains("SECRET"), "{e}");
+    }
+    // Deliberately good: the manifest as written verifies.
+    std::fs::write(
+        dir.join("manifest.json"),
+        serde_json::to_string(&manifest).unwrap(),
+    )
+    .unwrap();
+    verify(&dir).unwrap();
+}
+
+#[test]
+fn verify_checks_period_samples_and_c_type_of_the_cnu_manifest() {
+    let tmp = temp_dir();
+    let (dir, manifest) = cnu_vectors(&tmp);
+    for period in [0.0, -0.04] {
+        let mut m = manifest.clone();
+        m["config"]["period"] = serde_json::json!(period);
+        let e = verify_with_manifest(&dir, &m);
+        assert!(
+            e.contains("manifest.json") && e.contains("config.period"),
+            "{period}: {e}"
+        );
+    }
+    let mut m = manifest.clone();
+    m["config"]["samples"][3].as_array_mut().unwrap().pop();
+    let e = verify_with_manifest(&dir, &m);
+    assert!(
+        e.contains("manifest.json") && e.contains("config.samples[3]"),
+        "{e}"
+    );
+    let mut m = manifest.clone();
+    let k = m["tables"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .position(|t| t["c_type"] == "int16")
+        .expect("the CNU writes int16 weights");
+    m["tables"][k]["c_type"] = Value::String("int32".into());
+    let e = verify_with_manifest(&dir, &m);
+    assert!(e.contains("c_type") && e.contains("Int16"), "{e}");
+}
+
+#[test]
+fn a_weight_the_part_cannot_represent_is_refused_by_the_cnu_as_by_the_c25() {
+    let tmp = temp_dir();
+    let mut m: Value = serde_json::from_str(&text("src/net/default_model.json")).unwrap();
+    m["layers"][0]["weights"][0][0] = serde_json::json!(1e308);
+    let model = write(&tmp, "huge.json", &serde_json::to_string(&m).unwrap());
+    for chip in ["chips/ns-cnu3232s.ron", "chips/ti-tms320c25.ron"] {
+        let out = tmp.path().join(chip.replace('/', "_"));
+        let e = refused(&[
+            "vectors",
+            "--chip",
+            chip,
+            "--model",
+            model.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(e.contains("1e308") || e.contains("weight"), "{chip}: {e}");
+        assert!(
+            !out.join("manifest.json").exists(),
+            "{chip}: nothing written"
+        );
+    }
+    let e = refused(&[
+        "vectors",
+        "--chip",
+        "chips/ns-cnu3232s.ron",
+        "--model",
+        model.to_str().unwrap(),
+        "--out",
+        tmp.path().join("x").to_str().unwrap(),
+    ]);
+    assert!(e.contains("layers[0].weights[0][0]"), "{e}");
+}
+
+#[test]
+fn float_flags_are_range_checked_and_named_by_flag() {
+    for flag in ["--learning-rate", "--init-scale", "--target-error"] {
+        for v in ["1e308", "NaN", "inf"] {
+            let e = refused(&["train", flag, v]);
+            assert!(e.contains(flag), "{flag} {v}: {e}");
+        }
+    }
+    // In range: accepted by validation (no training run here).
+    let ok = TrainConfig {
+        learning_rate: 100.0,
+        init_scale: 100.0,
+        target_error: 1.0,
+        ..TrainConfig::default()
+    };
+    ok.validate().unwrap();
+}
+
+#[test]
+fn held_out_chips_past_the_limit_names_held_out_chips() {
+    let e = refused(&["analog", "retrain", "--held-out-chips", "10000000000"]);
+    assert!(
+        e.contains("--held-out-chips") && !e.contains("tuning"),
+        "{e}"
+    );
+}
