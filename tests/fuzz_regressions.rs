@@ -61,9 +61,12 @@ fn scenario(data: &[u8]) {
     let _ = Scenario::load(&path);
 }
 
+/// A target's name and what it runs.
+type Target = (&'static str, fn(&[u8]));
+
 #[test]
 fn every_kept_crash_input_is_handled_without_a_panic() {
-    let targets: [(&str, fn(&[u8])); 4] = [
+    let targets: [Target; 4] = [
         ("chip_file", chip_file),
         ("model_file", model_file),
         ("measurements", measurements),

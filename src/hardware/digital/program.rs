@@ -14,6 +14,10 @@ use super::{ActivationFunction, DigitalUnitSpec, Overflow, Rounding};
 use crate::net::Network;
 use crate::{Error, Result};
 
+/// Values past 2^53 LSBs (where f64 stops holding every integer) are
+/// refused rather than saturated.
+const EXACT: f64 = 9_007_199_254_740_992.0;
+
 /// One layer, quantised.
 #[derive(Clone, Debug, PartialEq)]
 pub struct QuantizedLayer {
@@ -222,19 +226,18 @@ impl QuantizedNetwork {
                         "not finite",
                     ));
                 }
-                // One rule for every digital part (docs/reliability.md): a
-                // value the part cannot represent is refused, as the C25
-                // refuses it unless its chip file opts into saturation.
-                if b.abs() > b_top as f64 {
+                // A bias past 2^53 LSBs is no rounding matter: refused (a
+                // value within that saturates to the register, counted and
+                // warned; docs/reliability.md).
+                if b.is_nan() || b.abs() > EXACT {
                     return Err(Error::invalid(
                         "network",
                         format!("layers[{k}].biases[{i}]"),
                         format!(
-                            "{}: the {}-bit bias register holds at most {} at this layer's scale 2^{}",
+                            "{}: far past the {}-bit bias register (at most {})",
                             layer.bias(i),
                             spec.bias_bits,
-                            b_top as f64 / acc_scale,
-                            fx + fw
+                            b_top as f64 / acc_scale
                         ),
                     ));
                 }
@@ -244,12 +247,12 @@ impl QuantizedNetwork {
                 let mut bound = bq.abs();
                 for j in 0..layer.inputs() {
                     let w = (layer.weight(i, j) * scale).round();
-                    if !(w.abs() <= w_top as f64) {
+                    if w.is_nan() || w.abs() > EXACT {
                         return Err(Error::invalid(
                             "network",
                             format!("layers[{k}].weights[{i}][{j}]"),
                             format!(
-                                "{}: the {}-bit weights hold at most {} (refused, as the C25 refuses a weight it cannot represent)",
+                                "{}: far past what the {}-bit weights hold (at most {}); refused, not clipped",
                                 layer.weight(i, j),
                                 spec.weight_bits,
                                 w_top as f64 / scale
