@@ -87,7 +87,7 @@ mod tests {
             e.contains("1000000 epochs x 333 patterns x 501000 weights"),
             "{e}"
         );
-        assert!(e.contains("1.668e17") && e.contains("2.000e11"), "{e}");
+        assert!(e.contains("1.668e14") && e.contains("2.000e11"), "{e}");
         assert!(
             check(
                 "training",
