@@ -14,6 +14,10 @@ use super::{ActivationFunction, DigitalUnitSpec, Overflow, Rounding};
 use crate::net::Network;
 use crate::{Error, Result};
 
+/// Values past 2^53 LSBs (where f64 stops holding every integer) are
+/// refused rather than saturated.
+const EXACT: f64 = 9_007_199_254_740_992.0;
+
 /// One layer, quantised.
 #[derive(Clone, Debug, PartialEq)]
 pub struct QuantizedLayer {
@@ -222,12 +226,40 @@ impl QuantizedNetwork {
                         "not finite",
                     ));
                 }
+                // A bias past 2^53 LSBs is no rounding matter: refused (a
+                // value within that saturates to the register, counted and
+                // warned; docs/reliability.md).
+                if b.is_nan() || b.abs() > EXACT {
+                    return Err(Error::invalid(
+                        "network",
+                        format!("layers[{k}].biases[{i}]"),
+                        format!(
+                            "{}: far past the {}-bit bias register (at most {})",
+                            layer.bias(i),
+                            spec.bias_bits,
+                            b_top as f64 / acc_scale
+                        ),
+                    ));
+                }
                 let bq = (b as i64).clamp(-b_top, b_top);
                 clipped_b += usize::from(bq as f64 != b);
                 biases.push(bq);
                 let mut bound = bq.abs();
                 for j in 0..layer.inputs() {
-                    let wq = ((layer.weight(i, j) * scale).round() as i64).clamp(-w_top, w_top);
+                    let w = (layer.weight(i, j) * scale).round();
+                    if w.is_nan() || w.abs() > EXACT {
+                        return Err(Error::invalid(
+                            "network",
+                            format!("layers[{k}].weights[{i}][{j}]"),
+                            format!(
+                                "{}: far past what the {}-bit weights hold (at most {}); refused, not clipped",
+                                layer.weight(i, j),
+                                spec.weight_bits,
+                                w_top as f64 / scale
+                            ),
+                        ));
+                    }
+                    let wq = (w as i64).clamp(-w_top, w_top);
                     clipped_w += usize::from(wq as f64 != (layer.weight(i, j) * scale).round());
                     weights.push(wq);
                     bound += wq.abs() * x_max;
