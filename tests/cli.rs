@@ -391,3 +391,169 @@ fn the_compare_csv_has_one_line_per_row_and_empty_fields_for_absent_values() {
          \"chip, rev B\",chips/x.ron,2,0.00001,1.5,0.000025,true,false\n"
     );
 }
+
+const HAWKEYE: &str = "tests/data/hawkeye-ball-1.csv";
+
+/// Rows of a `t,x,y,z` file: `(t, x)` with y = z = 0.
+fn point_csv(rows: &[(f64, f64)]) -> String {
+    let mut s = String::from("t,x,y,z\n");
+    for (t, x) in rows {
+        s.push_str(&format!("{t},{x},0,0\n"));
+    }
+    s
+}
+
+#[test]
+fn predict_runs_every_method_on_the_hawkeye_file_with_clean_times() {
+    for method in [
+        "network",
+        "cubic",
+        "exact-cubic",
+        "ls-line",
+        "ls-quadratic",
+        "ls-cubic",
+        "abg",
+        "kalman-cv",
+        "kalman-ca",
+    ] {
+        let o = run_cli(&["predict", "--input", HAWKEYE, "--method", method]);
+        assert!(o.status.success(), "{method}: {}", stderr(&o));
+        let out = stdout(&o);
+        let mut lines = out.lines();
+        assert_eq!(lines.next().unwrap(), "t,x,y,z,v_x,v_y,v_z,a_x,a_y,a_z");
+        // Row 7 of the file is t = 0.100075; one period (0.019999 s) on.
+        let first = lines.next().unwrap();
+        assert!(first.starts_with("0.120074,"), "{method}: {first}");
+        assert_eq!(lines.count() + 1, 2969 - 5, "{method}");
+        let e = stderr(&o);
+        assert!(
+            e.contains("2969 samples") && e.contains("0 gap(s), 0 restart(s)"),
+            "{method}: {e}"
+        );
+        assert!(e.contains("position RMS"), "{method}: {e}");
+    }
+}
+
+#[test]
+fn a_gap_restarts_the_window_and_is_counted() {
+    // 20 samples at 0.04 s; from the 11th on, 0.09 s later: one gap of
+    // 0.13 s (3.25 periods) at row 12.
+    let rows: Vec<(f64, f64)> = (0..20)
+        .map(|k| {
+            let t = k as f64 * 0.04 + if k >= 10 { 0.09 } else { 0.0 };
+            (t, 3.0 * k as f64)
+        })
+        .collect();
+    let dir = temp_dir();
+    let input = write(&dir, "gap.csv", &point_csv(&rows));
+    let o = run_cli(&[
+        "predict",
+        "--input",
+        input.to_str().unwrap(),
+        "--method",
+        "ls-line",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains("1 gap(s), 1 restart(s)"), "{e}");
+    assert!(
+        e.contains("restart at row 12") && e.contains("gap of"),
+        "{e}"
+    );
+    let times: Vec<f64> = stdout(&o)
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    // Five predictions from each segment of ten; none across the gap.
+    assert_eq!(times.len(), 10);
+    assert!((times[4] - 0.40).abs() < 1e-12, "{times:?}");
+    assert!((times[5] - (0.64 + 0.09)).abs() < 1e-12, "{times:?}");
+    // The same steps as a refusal case: with only 8 rows no segment holds
+    // six samples (tested in predict_refuses_bad_measurements_...).
+}
+
+#[test]
+fn jitter_within_the_tolerance_is_accepted_and_beyond_it_restarts() {
+    // Every other step 0.1 ms long: 0.25 % of the 0.04 s period.
+    let rows: Vec<(f64, f64)> = (0..30)
+        .map(|k| {
+            let j = if k % 2 == 1 { 1e-4 } else { 0.0 };
+            (k as f64 * 0.04 + j, k as f64)
+        })
+        .collect();
+    let dir = temp_dir();
+    let input = write(&dir, "jitter.csv", &point_csv(&rows));
+    let path = input.to_str().unwrap();
+    let o = run_cli(&["predict", "--input", path, "--method", "cubic"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("0 restart(s)"), "{}", stderr(&o));
+    assert_eq!(stdout(&o).lines().count(), 1 + 25);
+    let o = run_cli(&[
+        "predict",
+        "--input",
+        path,
+        "--method",
+        "cubic",
+        "--jitter-tolerance",
+        "0.001",
+    ]);
+    // Every step is now a break: no run of six samples is left.
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(
+        e.contains("jitter.csv") && e.contains("% off the period"),
+        "{e}"
+    );
+}
+
+#[test]
+fn rho_auto_keeps_the_conditioned_inputs_in_the_training_domain() {
+    use anticipator::motion::read_measurements;
+    use anticipator::predict::{Rho, RhoTable};
+    // 100 samples at 1 per step (the leading part rho auto looks at), then
+    // 50 at 2 per step: position inputs of 2 fall outside 0.8 * (1 / 0.8).
+    let mut rows = Vec::new();
+    for k in 0..150 {
+        let x = if k <= 99 {
+            k as f64
+        } else {
+            99.0 + 2.0 * (k - 99) as f64
+        };
+        rows.push((k as f64 * 0.04, x));
+    }
+    let dir = temp_dir();
+    let input = write(&dir, "speed.csv", &point_csv(&rows));
+    let file = read_measurements(&input, 0.01).unwrap();
+    let fallback = Rho {
+        position: 22.5,
+        velocity: 22.5,
+        acceleration: 22.5,
+    };
+    let rho = file.auto_rho(fallback);
+    assert!((rho.0[0].position - 1.0 / 0.8).abs() < 1e-12);
+    assert_eq!(rho.0[0].velocity, 22.5, "no curvature in the lead");
+    let d = file.out_of_domain(&rho);
+    // Windows end at samples 5..=149 (145, nine inputs each); the first
+    // differences of 2 start at sample 100: 50 + 49 + 48 inputs.
+    assert_eq!((d[0].inputs, d[0].outside), (145 * 9, 147));
+    assert_eq!(d[1].outside, 0);
+    // The real file: rho auto keeps every DOF within 1.5 %, where the
+    // paper's rho leaves a fifth or more outside.
+    let file = read_measurements(std::path::Path::new(HAWKEYE), 0.01).unwrap();
+    for share in file.out_of_domain(&file.auto_rho(fallback)) {
+        assert!(share.fraction < 0.015, "{share:?}");
+    }
+    for share in file.out_of_domain(&RhoTable::uniform(3, fallback)) {
+        assert!(share.fraction > 0.19, "{share:?}");
+    }
+    let o = run_cli(&["predict", "--input", HAWKEYE, "--rho", "auto"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("rho auto"), "{}", stderr(&o));
+    let o = run_cli(&["predict", "--input", HAWKEYE]);
+    assert!(
+        stderr(&o).contains("warning: 34.0 % of the network's inputs for x"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -7,7 +7,7 @@ pub use crate::render::Output;
 use std::path::PathBuf;
 
 use super::analog::AnalogSetup;
-use super::predict::{Method, PredictJob};
+use super::predict::{Method, PredictJob, RhoChoice};
 use super::train::TrainJob;
 use super::vectors::VectorsJob;
 use crate::experiments::table1::Table1Config;
@@ -135,6 +135,11 @@ pub enum Job {
         horizon: usize,
         /// Rho of the position, velocity and acceleration modules; `None`: the model's.
         rho: [Option<f64>; 3],
+        /// `--rho auto`: each DOF's rho from the leading samples (the
+        /// factors above where a quantity does not move there).
+        rho_auto: bool,
+        /// Accepted sampling jitter, as a fraction of the period.
+        jitter_tolerance: f64,
         /// Write the predictions here instead of into the outcome.
         output: Option<PathBuf>,
     },
@@ -334,33 +339,51 @@ pub fn run(job: Job, progress: &dyn Progress) -> Result<Outcome> {
             method,
             horizon,
             rho,
+            rho_auto,
+            jitter_tolerance,
             output,
         } => {
             let (file, network) = crate::net::load_model(model.as_deref())?;
+            let given = Rho {
+                position: rho[0].unwrap_or(file.rho),
+                velocity: rho[1].unwrap_or(file.rho),
+                acceleration: rho[2].unwrap_or(file.rho),
+            };
             let job = PredictJob {
                 input,
                 method,
                 network: Some(network),
-                rho: Rho {
-                    position: rho[0].unwrap_or(file.rho),
-                    velocity: rho[1].unwrap_or(file.rho),
-                    acceleration: rho[2].unwrap_or(file.rho),
+                rho: if rho_auto {
+                    RhoChoice::Auto(given)
+                } else {
+                    RhoChoice::Fixed(given)
                 },
                 horizon,
+                jitter_tolerance,
             };
-            let (m, rows) = super::predict::run(&job)?;
-            match output {
+            let done = super::predict::run(&job)?;
+            let dofs = done.file.dofs;
+            let output = match output {
                 Some(path) => {
                     let f = std::fs::File::create(&path).map_err(|e| Error::io(&path, e))?;
-                    crate::motion::write_predictions_csv(
+                    crate::motion::write_predictions_csv_for(
                         std::io::BufWriter::new(f),
-                        m.kind,
-                        &rows,
+                        dofs,
+                        &done.rows,
                     )?;
-                    Ok(Outcome::ok(Output::Nothing))
+                    Output::Nothing
                 }
-                None => Ok(Outcome::ok(Output::Predictions { kind: m.kind, rows })),
-            }
+                None => Output::Predictions {
+                    dofs,
+                    rows: done.rows,
+                },
+            };
+            Ok(Outcome {
+                output,
+                notes: done.notes,
+                diagnostics: vec![],
+                failed: false,
+            })
         }
         Job::Report {
             run,

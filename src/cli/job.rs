@@ -31,6 +31,22 @@ impl TextFormatArg {
     }
 }
 
+impl MethodArg {
+    pub(super) fn method(self) -> Method {
+        match self {
+            MethodArg::Network => Method::Network,
+            MethodArg::Cubic => Method::Cubic,
+            MethodArg::ExactCubic => Method::ExactCubic,
+            MethodArg::LsLine => Method::LsLine,
+            MethodArg::LsQuadratic => Method::LsQuadratic,
+            MethodArg::LsCubic => Method::LsCubic,
+            MethodArg::Abg => Method::Abg,
+            MethodArg::KalmanCv => Method::KalmanCv,
+            MethodArg::KalmanCa => Method::KalmanCa,
+        }
+    }
+}
+
 impl AnalogArgs {
     fn job(self, study: AnalogStudy) -> (Job, Format) {
         let format = self.format.format();
@@ -73,17 +89,24 @@ impl Command {
                 (Job::Train(job), format)
             }
             Command::Predict(a) => {
-                let method = match a.method {
-                    MethodArg::Network => Method::Network,
-                    MethodArg::Cubic => Method::Cubic,
-                    MethodArg::ExactCubic => Method::ExactCubic,
+                let method = a.method.method();
+                let (auto, uniform) = match a.rho {
+                    Some(RhoArg::Auto) => (true, None),
+                    Some(RhoArg::Value(v)) => (false, Some(v)),
+                    None => (false, None),
                 };
                 let job = Job::Predict {
                     model: a.model,
                     input: a.input,
                     method,
                     horizon: a.horizon,
-                    rho: [a.rho_position, a.rho_velocity, a.rho_acceleration],
+                    rho: [
+                        a.rho_position.or(uniform),
+                        a.rho_velocity.or(uniform),
+                        a.rho_acceleration.or(uniform),
+                    ],
+                    rho_auto: auto,
+                    jitter_tolerance: a.jitter_tolerance,
                     output: a.output,
                 };
                 (job, Format::Csv)

@@ -417,6 +417,28 @@ enum MethodArg {
     Network,
     Cubic,
     ExactCubic,
+    LsLine,
+    LsQuadratic,
+    LsCubic,
+    Abg,
+    KalmanCv,
+    KalmanCa,
+}
+
+/// `--rho`: `auto`, or one factor for every module.
+#[derive(Clone, Copy, Debug)]
+enum RhoArg {
+    Auto,
+    Value(f64),
+}
+
+fn parse_rho(s: &str) -> Result<RhoArg, String> {
+    if s == "auto" {
+        return Ok(RhoArg::Auto);
+    }
+    s.parse::<f64>()
+        .map(RhoArg::Value)
+        .map_err(|_| format!("{s:?}: expected auto or a number"))
 }
 
 #[derive(clap::Args, Debug)]
@@ -424,15 +446,24 @@ struct PredictArgs {
     /// The trained model (.ron or .json); the built-in default model if omitted.
     #[arg(long)]
     model: Option<PathBuf>,
-    /// Measurement CSV: t,x,y,theta or t,x,y,z,theta,phi,psi.
+    /// Measurement CSV: t,x,y,theta, t,x,y,z,theta,phi,psi or t,x,y,z.
     #[arg(long)]
     input: PathBuf,
     /// Write predictions here instead of standard output.
     #[arg(long)]
     output: Option<PathBuf>,
-    /// The displacement map.
+    /// The predictor.
     #[arg(long, value_enum, default_value = "network")]
     method: MethodArg,
+    /// Accepted sampling jitter, as a fraction of the period; a larger
+    /// irregularity, a gap or time going backwards restarts the window.
+    #[arg(long, default_value_t = 0.01)]
+    jitter_tolerance: f64,
+    /// `auto`: each DOF's rho from the first 50 samples (their largest
+    /// module input maps to 0.8, the training domain); or one rho for every
+    /// module (the --rho-* flags override it).
+    #[arg(long, value_parser = parse_rho)]
+    rho: Option<RhoArg>,
     /// Periods ahead, by iterating the one-period prediction.
     #[arg(long, default_value_t = 1)]
     horizon: usize,

@@ -573,6 +573,206 @@ impl MeasurementFile {
     }
 }
 
+/// How many leading samples of a file `--rho auto` looks at: the first 100
+/// (2 s at the Hawk-Eye file's 50 Hz; a rho from its first second, slow
+/// rolling only, leaves 9 % of the x inputs outside the domain).
+/// Differences are taken inside a segment only.
+pub const AUTO_RHO_SAMPLES: usize = 100;
+
+/// The largest magnitude of a conditioned input the paper's network was
+/// trained on: differences up to 18 (degrees) divided by rho = 22.5.
+pub const TRAINING_DOMAIN: f64 = 18.0 / crate::net::training_set::PAPER_RHO;
+
+/// How many of one DOF's conditioned inputs fell outside the training
+/// domain (|input / rho| > [`TRAINING_DOMAIN`]), the three modules pooled.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DomainShare {
+    /// The DOF (`x`, `theta`, ...).
+    pub dof: String,
+    /// Conditioned inputs seen: nine per window (three per module).
+    pub inputs: usize,
+    /// Those outside the domain.
+    pub outside: usize,
+    /// `outside / inputs` (0 when no input was seen).
+    pub fraction: f64,
+}
+
+impl MeasurementFile {
+    /// The six latest values of DOF `i` at sample `k` (latest first), angles
+    /// unwrapped across the window, or `None` when the window would reach
+    /// back past the start of `k`'s segment.
+    fn window_at(&self, i: usize, k: usize) -> Option<[f64; 6]> {
+        let segment = self.segment_of(k)?;
+        if k < segment.start + WINDOW_LEN - 1 {
+            return None;
+        }
+        let angle = self.dofs.as_slice()[i].is_angle();
+        let mut p = [0.0; 6];
+        p[0] = self.samples[k][i];
+        for j in 1..6 {
+            let raw = self.samples[k - j][i];
+            p[j] = if angle {
+                p[j - 1] - crate::predict::window::wrap_degrees(p[j - 1] - raw)
+            } else {
+                raw
+            };
+        }
+        Some(p)
+    }
+
+    /// `--rho auto`: the normalisation factors from the first
+    /// [`AUTO_RHO_SAMPLES`] samples, so that the largest magnitude of each
+    /// module's inputs there (first differences for the position module,
+    /// second and third for the velocity and acceleration modules) maps to
+    /// [`TRAINING_DOMAIN`], as the paper's 18 maps to 0.8 with rho = 22.5.
+    /// The maximum is pooled over the DOFs of one unit (every linear DOF
+    /// shares one set of factors, every angle another): a point moves in
+    /// any direction, and the fastest axis of the leading samples tells the
+    /// speed the others will reach better than each axis alone (on the
+    /// Hawk-Eye file, per axis, 4.7 % of the y inputs fall outside the
+    /// domain; pooled, 1.2 %). A quantity whose inputs are all zero there
+    /// keeps `fallback`.
+    pub fn auto_rho(&self, fallback: Rho) -> RhoTable {
+        let lead = self.len().min(AUTO_RHO_SAMPLES);
+        let max_of = |angle: bool| {
+            let mut max = [0.0f64; 3];
+            for (i, d) in self.dofs.as_slice().iter().enumerate() {
+                if d.is_angle() != angle {
+                    continue;
+                }
+                for k in 0..lead {
+                    if let Some(p) = self.window_at(i, k) {
+                        for (m, q) in max.iter_mut().zip(Quantity::ALL) {
+                            for x in q.precondition(&p) {
+                                *m = m.max(x.abs());
+                            }
+                        }
+                    }
+                }
+            }
+            let pick = |m: f64, f: f64| {
+                if m > 0.0 && m.is_finite() {
+                    m / TRAINING_DOMAIN
+                } else {
+                    f
+                }
+            };
+            Rho {
+                position: pick(max[0], fallback.position),
+                velocity: pick(max[1], fallback.velocity),
+                acceleration: pick(max[2], fallback.acceleration),
+            }
+        };
+        let (linear, angle) = (max_of(false), max_of(true));
+        RhoTable(
+            self.dofs
+                .as_slice()
+                .iter()
+                .map(|d| if d.is_angle() { angle } else { linear })
+                .collect(),
+        )
+    }
+
+    /// Per DOF, the share of the conditioned inputs of every window of the
+    /// file (all three modules) that fell outside the training domain with
+    /// the factors `rho`.
+    pub fn out_of_domain(&self, rho: &RhoTable) -> Vec<DomainShare> {
+        self.dofs
+            .as_slice()
+            .iter()
+            .enumerate()
+            .map(|(i, d)| {
+                let r = rho.0.get(i).copied().unwrap_or(rho.0[0]);
+                let (mut inputs, mut outside) = (0usize, 0usize);
+                for k in 0..self.len() {
+                    if let Some(p) = self.window_at(i, k) {
+                        for q in Quantity::ALL {
+                            for x in q.precondition(&p) {
+                                inputs += 1;
+                                if (x / r.get(q)).abs() > TRAINING_DOMAIN {
+                                    outside += 1;
+                                }
+                            }
+                        }
+                    }
+                }
+                DomainShare {
+                    dof: d.name().to_string(),
+                    inputs,
+                    outside,
+                    fraction: if inputs > 0 {
+                        outside as f64 / inputs as f64
+                    } else {
+                        0.0
+                    },
+                }
+            })
+            .collect()
+    }
+
+    /// The decimals of the input's time column (see [`time_decimals`]).
+    pub fn time_decimals(&self) -> usize {
+        time_decimals(&self.times)
+    }
+
+    /// The lines `predict` writes on standard error about the sampling:
+    /// samples, period, jitter accepted, then every break (at most ten listed).
+    pub fn sampling_notes(&self) -> Vec<String> {
+        let mut notes = vec![format!(
+            "{}: {} samples of {}, period {} s, largest jitter accepted {:.3} % (tolerance {} %); {} gap(s), {} restart(s)",
+            self.source,
+            self.len(),
+            self.dofs,
+            round_time(self.period, self.time_decimals()),
+            100.0 * self.max_jitter() / self.period,
+            100.0 * self.tolerance,
+            self.gaps(),
+            self.restarts()
+        )];
+        for b in self.breaks.iter().take(10) {
+            notes.push(format!(
+                "  restart at row {} (t = {} s): {}",
+                b.row,
+                b.time,
+                b.describe(self.period)
+            ));
+        }
+        if self.breaks.len() > 10 {
+            notes.push(format!("  ... and {} more", self.breaks.len() - 10));
+        }
+        notes
+    }
+}
+
+/// The precision of a time column: the median, over the times, of the
+/// decimals in the shortest text that reads back as the same `f64` (6 for
+/// the Hawk-Eye file's `0.020079`), at most 12.
+pub fn time_decimals(times: &[f64]) -> usize {
+    let mut d: Vec<usize> = times
+        .iter()
+        .map(|t| {
+            let s = format!("{t}");
+            match s.find('.') {
+                Some(p) if !s.contains('e') => s.len() - p - 1,
+                _ => 0,
+            }
+        })
+        .collect();
+    if d.is_empty() {
+        return 12;
+    }
+    d.sort_unstable();
+    d[d.len() / 2].min(12)
+}
+
+/// `t` rounded to `decimals` decimals (a predicted instant `t0 + K T` comes
+/// out as `0.24000000000000002`; written at the input's precision it is `0.24`).
+pub fn round_time(t: f64, decimals: usize) -> f64 {
+    let f = 10f64.powi(decimals as i32);
+    let r = (t * f).round() / f;
+    if r.is_finite() { r } else { t }
+}
+
 /// Reads measurements as they come (see [`MeasurementFile`]), accepting
 /// jitter up to `tolerance` of the period; errors name the file, the row and
 /// the column.

@@ -73,9 +73,9 @@ pub fn render(output: &Output, format: Format) -> Result<String> {
                 Ok(s)
             }
         },
-        (Output::Predictions { kind, rows }, _) => {
+        (Output::Predictions { dofs, rows }, _) => {
             let mut bytes = Vec::new();
-            crate::motion::write_predictions_csv(&mut bytes, *kind, rows)?;
+            crate::motion::write_predictions_csv_for(&mut bytes, *dofs, rows)?;
             String::from_utf8(bytes).map_err(|e| Error::Unsupported(e.to_string()))
         }
         (Output::Report(r), f) => report::render(r, f),

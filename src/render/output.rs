@@ -8,7 +8,7 @@ use crate::hardware::vectors::{VectorsSummary, VerifySummary};
 use crate::harness::Report;
 use crate::harness::budget::LatencyBudget;
 use crate::net::paper_training::TrainSummary;
-use crate::predict::{ObjectKind, Prediction};
+use crate::predict::{DofSet, Prediction};
 use crate::studies::compare::Comparison;
 use crate::studies::sweep::Sweep;
 use crate::studies::{DriftReport, ErrorBudget, MonteCarloReport, RetrainReport};
@@ -27,8 +27,8 @@ pub enum Output {
     },
     /// `predict`: the predictions.
     Predictions {
-        /// Object kind of the input.
-        kind: ObjectKind,
+        /// The DOFs of the input.
+        dofs: DofSet,
         /// `(time, prediction)` rows.
         rows: Vec<(f64, Prediction)>,
     },
