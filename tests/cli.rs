@@ -557,3 +557,46 @@ fn rho_auto_keeps_the_conditioned_inputs_in_the_training_domain() {
         stderr(&o)
     );
 }
+
+#[test]
+fn the_error_at_use_grows_with_the_vision_latency_on_a_curved_path() {
+    use anticipator::motion::measurements::periods_at_use;
+    use anticipator::motion::read_measurements;
+    use anticipator::predict::{ClassicalParams, Method, Rho, RhoTable};
+    // Independent of the model: ceil(L / T), at least one period.
+    assert_eq!(periods_at_use(0.0, 0.04), 1);
+    assert_eq!(periods_at_use(0.04, 0.04), 1);
+    assert_eq!(periods_at_use(0.041, 0.04), 2);
+    assert_eq!(periods_at_use(0.2, 0.04), 5);
+    // A circle of 200 mm at 36 deg/s sampled at 25 Hz; the implementation
+    // takes 5 ms, the vision latency grows.
+    let dir = temp_dir();
+    let input = write(&dir, "circle.csv", &modulated_circle_csv(120));
+    let file = read_measurements(&input, 0.01).unwrap();
+    let rho = RhoTable::uniform(
+        3,
+        Rho {
+            position: 40.0,
+            velocity: 22.5,
+            acceleration: 22.5,
+        },
+    );
+    for method in [Method::Cubic, Method::LsLine, Method::KalmanCv] {
+        let errors: Vec<f64> = [0.0, 0.04, 0.08, 0.16]
+            .iter()
+            .map(|lv| {
+                let e = file
+                    .error_at_use(method, None, &rho, ClassicalParams::default(), lv + 0.005)
+                    .unwrap();
+                assert!(
+                    (e.delay_seconds - 0.04 * periods_at_use(lv + 0.005, 0.04) as f64).abs()
+                        < 1e-12
+                );
+                e.position_rms_mm
+            })
+            .collect();
+        for w in errors.windows(2) {
+            assert!(w[1] > w[0], "{method}: {errors:?}");
+        }
+    }
+}

@@ -744,6 +744,63 @@ impl MeasurementFile {
     }
 }
 
+/// The error at the time the answer is used (docs/real-data.md): the
+/// answer for the sample at `t0` reaches the robot at `t0 + delay`
+/// (vision plus implementation latency); it is scored as the prediction
+/// for the first sampling instant at or after then, `K = ceil(delay / T)`
+/// periods ahead (at least 1), against the measurement at that instant.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ErrorAtUse {
+    /// `K T`: the delay rounded up to the sampling grid, seconds.
+    pub delay_seconds: f64,
+    /// RMS over scored steps and linear DOFs, in the file's unit.
+    pub position_rms_mm: f64,
+    /// The same in % of the working range.
+    pub position_rms_pct: f64,
+}
+
+/// The periods ahead an answer delayed by `delay` seconds must predict:
+/// `ceil(delay / period)`, at least 1 (a tolerance of one part in a
+/// million keeps a delay of exactly K periods at K).
+pub fn periods_at_use(delay: f64, period: f64) -> usize {
+    let k = (delay / period * (1.0 - 1e-6)).ceil();
+    if k.is_finite() && k >= 1.0 {
+        k as usize
+    } else {
+        1
+    }
+}
+
+impl MeasurementFile {
+    /// [`ErrorAtUse`] of `method` for an answer delayed by `delay` seconds.
+    pub fn error_at_use(
+        &self,
+        method: Method,
+        network: Option<&dyn DisplacementMap>,
+        rho: &RhoTable,
+        classical: ClassicalParams,
+        delay: f64,
+    ) -> Result<ErrorAtUse> {
+        let k = periods_at_use(delay, self.period);
+        let config = OnlineConfig {
+            dofs: self.dofs,
+            period: self.period,
+            horizon: k,
+            rho,
+            classical,
+            network,
+        };
+        let mut predictor = crate::predict::online::build(method, &config)?;
+        let rows = self.predict(predictor.as_mut())?;
+        let e = self.error_vs_measured(&rows, k);
+        Ok(ErrorAtUse {
+            delay_seconds: k as f64 * self.period,
+            position_rms_mm: e.position_rms,
+            position_rms_pct: e.position_rms_pct,
+        })
+    }
+}
+
 /// The precision of a time column: the median, over the times, of the
 /// decimals in the shortest text that reads back as the same `f64` (6 for
 /// the Hawk-Eye file's `0.020079`), at most 12.
