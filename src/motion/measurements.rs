@@ -228,7 +228,8 @@ pub struct MeasurementFile {
 pub struct PredictedRow {
     /// Index of the sample it was made at (the latest sample in).
     pub sample: usize,
-    /// The instant it is for: that sample's time plus `horizon` periods.
+    /// The instant it is for: that sample's time plus `horizon` periods,
+    /// at the precision of the file's times ([`time_decimals`]).
     pub time: f64,
     /// Position, velocity, acceleration of every DOF.
     pub prediction: Prediction,
@@ -469,6 +470,7 @@ impl MeasurementFile {
             ));
         }
         let horizon = predictor.horizon() as f64;
+        let decimals = self.time_decimals();
         let mut rows = Vec::new();
         for segment in &self.segments {
             predictor.restart();
@@ -492,7 +494,7 @@ impl MeasurementFile {
                 }
                 rows.push(PredictedRow {
                     sample: k,
-                    time: self.times[k] + horizon * self.period,
+                    time: round_time(self.times[k] + horizon * self.period, decimals),
                     prediction: p,
                 });
             }
