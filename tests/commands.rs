@@ -635,3 +635,56 @@ fn experiment_and_figures_run_and_refuse_bad_input() {
         &["gif"],
     );
 }
+
+/// `analog enob`: the shipped file lands at the published 6 bits (Eppler et
+/// al. 1998) within +-0.5, the JSON says how many instances it measured, and
+/// a chip file with three times the read noise falls out of the band (the same
+/// comparator, a deliberately broken case).
+#[test]
+fn analog_enob_reports_the_published_six_bits_and_refuses_bad_input() {
+    let in_band = |j: &serde_json::Value| {
+        let n = j["neuron_enob"].as_f64().unwrap();
+        (5.5..=6.5).contains(&n)
+    };
+    let j = json(&ok(&[
+        "analog",
+        "enob",
+        "--chips-sampled",
+        "6",
+        "--format",
+        "json",
+    ]));
+    assert_eq!(j["chips_sampled"].as_u64(), Some(6));
+    assert!(in_band(&j), "{j}");
+    let net = j["network_enob"].as_f64().unwrap();
+    assert!(net > 2.0 && net < j["neuron_enob"].as_f64().unwrap(), "{j}");
+    let shipped = std::fs::read_to_string("chips/intel-80170nx.ron").unwrap();
+    assert!(shipped.contains("read_noise_sigma_swing: 0.00273,"));
+    let dir = temp_dir();
+    let noisy = write(
+        &dir,
+        "noisy.ron",
+        &shipped.replace(
+            "read_noise_sigma_swing: 0.00273,",
+            "read_noise_sigma_swing: 0.00819,",
+        ),
+    );
+    let bad = json(&ok(&[
+        "analog",
+        "enob",
+        "--chip",
+        noisy.to_str().unwrap(),
+        "--chips-sampled",
+        "6",
+        "--format",
+        "json",
+    ]));
+    assert!(!in_band(&bad), "{bad}");
+    let md = stdout(&ok(&["analog", "enob", "--chips-sampled", "2"]));
+    assert!(
+        md.contains("one neuron") && md.contains("2 chip instances"),
+        "{md}"
+    );
+    refused(&["analog", "enob", "--chips-sampled", "0"], &["chips"]);
+    refused(&["analog", "enob", "--chip", C25], &["AnalogArray"]);
+}

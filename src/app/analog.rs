@@ -116,3 +116,16 @@ pub fn error_budget(setup: &AnalogSetup) -> Result<studies::ErrorBudget> {
     let p = setup.prepare()?;
     studies::error_budget(&p.chip, &p.deployment)
 }
+
+/// The effective number of bits of one neuron and of the network deployed
+/// on the scenario's object, over `chips_sampled` instances.
+pub fn enob(setup: &AnalogSetup, chips_sampled: usize) -> Result<crate::studies::enob::EnobReport> {
+    let p = setup.prepare()?;
+    crate::studies::enob::enob(
+        &p.chip,
+        &setup.network,
+        setup.scenario.object.modules(),
+        chips_sampled,
+        setup.seed,
+    )
+}

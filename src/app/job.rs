@@ -115,6 +115,11 @@ pub enum AnalogStudy {
     },
     /// The error of each non-ideal effect alone.
     ErrorBudget,
+    /// Effective number of bits of one neuron and of the network.
+    Enob {
+        /// Instances.
+        chips_sampled: usize,
+    },
 }
 
 /// One command, its values checked by type (the library checks the rest
@@ -574,6 +579,9 @@ fn analog(
         }
         AnalogStudy::ErrorBudget => Outcome::ok(Output::ErrorBudget(Box::new(
             super::analog::error_budget(&setup)?,
+        ))),
+        AnalogStudy::Enob { chips_sampled } => Outcome::ok(Output::Enob(Box::new(
+            super::analog::enob(&setup, chips_sampled)?,
         ))),
     })
 }

@@ -200,6 +200,10 @@ impl Command {
             Command::Analog(AnalogCommand::ErrorBudget { common }) => {
                 common.job(AnalogStudy::ErrorBudget)
             }
+            Command::Analog(AnalogCommand::Enob {
+                common,
+                chips_sampled,
+            }) => common.job(AnalogStudy::Enob { chips_sampled }),
         }
     }
 }

@@ -146,6 +146,14 @@ enum AnalogCommand {
         #[command(flatten)]
         common: AnalogArgs,
     },
+    /// Effective number of bits of one neuron and of the whole network.
+    Enob {
+        #[command(flatten)]
+        common: AnalogArgs,
+        /// Emulated chip instances.
+        #[arg(long, default_value_t = 20)]
+        chips_sampled: usize,
+    },
 }
 
 #[derive(Subcommand, Debug)]

@@ -116,9 +116,15 @@ pub fn render(output: &Output, format: Format) -> Result<String> {
         (Output::Retrain(r), Format::Json) => pretty(r),
         (Output::ErrorBudget(r), Format::Markdown) => Ok(r.to_markdown()),
         (Output::ErrorBudget(r), Format::Json) => pretty(r),
+        (Output::Enob(r), Format::Markdown) => Ok(r.to_markdown()),
+        (Output::Enob(r), Format::Json) => pretty(r),
         (Output::Budgets(_), f) => Err(unsupported("the budget", f)),
         (
-            Output::MonteCarlo(_) | Output::Drift(_) | Output::Retrain(_) | Output::ErrorBudget(_),
+            Output::MonteCarlo(_)
+            | Output::Drift(_)
+            | Output::Retrain(_)
+            | Output::ErrorBudget(_)
+            | Output::Enob(_),
             f,
         ) => Err(unsupported("an analog study", f)),
     }

@@ -10,6 +10,7 @@ use crate::harness::budget::LatencyBudget;
 use crate::net::paper_training::TrainSummary;
 use crate::predict::{ObjectKind, Prediction};
 use crate::studies::compare::Comparison;
+use crate::studies::enob::EnobReport;
 use crate::studies::sweep::Sweep;
 use crate::studies::{DriftReport, ErrorBudget, MonteCarloReport, RetrainReport};
 
@@ -58,4 +59,6 @@ pub enum Output {
     Retrain(Box<RetrainReport>),
     /// `analog error-budget`.
     ErrorBudget(Box<ErrorBudget>),
+    /// `analog enob`.
+    Enob(Box<EnobReport>),
 }
