@@ -29,6 +29,7 @@ fn config(object: ObjectKind, chips: bool) -> HarnessConfig {
         seed: 1,
         noise: None,
         include_cubic_references: chips,
+        chips_sampled: 1,
     }
 }
 

@@ -14,7 +14,7 @@ use anticipator::{Error, app, render};
 mod cli;
 
 /// The library's name of a command option -> the flag that sets it.
-const FLAGS: [(&str, &str); 13] = [
+const FLAGS: [(&str, &str); 14] = [
     ("scenario", "--scenario"),
     ("object", "--object"),
     ("period", "--period"),
@@ -28,6 +28,7 @@ const FLAGS: [(&str, &str); 13] = [
     ("sweep parameter", "--param"),
     ("noise", "--noise"),
     ("format", "--format"),
+    ("chips_sampled", "--chips-sampled"),
 ];
 
 fn flag(term: &str) -> Option<&'static str> {

@@ -789,3 +789,94 @@ fn print_figures() {
         studies::retrain(&chip, &d, &p, Some(&range), &RetrainSettings::default()).unwrap();
     println!("{}\n(host time {:?})", r.to_markdown(), t.elapsed());
 }
+
+/// The harness over `chips_sampled` analog instances on `scenario`.
+fn harness_over(
+    chips_sampled: usize,
+    seed: u64,
+    scenario: &str,
+) -> anticipator::harness::ImplementationReport {
+    use anticipator::harness::{HarnessConfig, run};
+    use anticipator::motion::Scenario;
+    let config = HarnessConfig {
+        chips: vec![chip_path("intel-80170nx.ron")],
+        loaded_chips: vec![],
+        scenarios: vec![Scenario::resolve(scenario).unwrap()],
+        network: default_model().unwrap().1,
+        period: None,
+        vision_latency: 0.02,
+        seed,
+        noise: None,
+        include_cubic_references: false,
+        chips_sampled,
+    };
+    let r = run(&config).unwrap();
+    assert!(r.failures.is_empty(), "{:?}", r.failures);
+    r.implementations[1].clone()
+}
+
+/// `chips_sampled` in the harness: the spread of 20 instances equals the
+/// mean, nearest-rank p95 and worst computed here from 20 single-instance
+/// runs (one per instance seed), p95 and worst differ, the pooled RMS is the
+/// quadratic mean of the instances' (one scenario, equal step counts), and
+/// a run with 1 instance carries no spread. Broken case: the same statistics
+/// from the seeds shifted by one instance do not match.
+#[test]
+fn harness_spread_over_instances_matches_single_instance_runs() {
+    use anticipator::harness::instance_seed;
+    let n = 20;
+    let many = harness_over(n, 3, "packaging");
+    let one = harness_over(1, 3, "packaging");
+    assert!(one.instances.is_none());
+    let spread = many.instances.clone().expect("an analog part has a spread");
+    assert_eq!(spread.count, n);
+    let stats = |shift: usize| {
+        let mut v: Vec<f64> = (0..n)
+            .map(|k| {
+                harness_over(1, instance_seed(3, k + shift), "packaging")
+                    .accuracy_loss
+                    .position
+                    .rms_pct
+            })
+            .collect();
+        let mean = v.iter().sum::<f64>() / n as f64;
+        let quad = (v.iter().map(|x| x * x).sum::<f64>() / n as f64).sqrt();
+        v.sort_by(f64::total_cmp);
+        (mean, v[18], v[19], quad)
+    };
+    let (mean, p95, worst, quad) = stats(0);
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1e-300);
+    let p = spread.position_rms_pct;
+    assert!(
+        close(p.mean, mean) && close(p.p95, p95) && close(p.worst, worst),
+        "{p:?}"
+    );
+    assert!(
+        p.p95 < p.worst,
+        "20 instances: p95 {} and worst {} differ",
+        p.p95,
+        p.worst
+    );
+    assert!(close(many.accuracy_loss.position.rms_pct, quad));
+    let (bm, bp, bw, _) = stats(1);
+    assert!(
+        !(close(p.mean, bm) && close(p.p95, bp) && close(p.worst, bw)),
+        "shifted seeds must not match"
+    );
+}
+
+/// The harness's instances give the same bits on one thread and on two.
+#[test]
+fn harness_instances_are_bit_identical_over_thread_counts() {
+    let on = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| harness_over(6, 9, "circle"))
+    };
+    let a = on(1);
+    let b = on(2);
+    assert_eq!(a, b);
+    assert_ne!(a, harness_over(6, 10, "circle"), "another seed differs");
+}

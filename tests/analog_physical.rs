@@ -738,6 +738,7 @@ fn mean_report_loss(chip: &ChipFile, seeds: u64) -> f64 {
             seed,
             noise: None,
             include_cubic_references: false,
+            chips_sampled: 1,
         };
         let r = run(&config).unwrap();
         assert!(r.failures.is_empty(), "{:?}", r.failures);

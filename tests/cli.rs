@@ -373,6 +373,7 @@ fn the_compare_csv_has_one_line_per_row_and_empty_fields_for_absent_values() {
         latency_seconds: latency,
         pareto: latency.is_some(),
         fits,
+        instances: None,
     };
     let c = Comparison {
         rows: vec![

@@ -688,3 +688,52 @@ fn analog_enob_reports_the_published_six_bits_and_refuses_bad_input() {
     refused(&["analog", "enob", "--chips-sampled", "0"], &["chips"]);
     refused(&["analog", "enob", "--chip", C25], &["AnalogArray"]);
 }
+
+/// `--chips-sampled` on the commands that run the harness: an analog row
+/// carries the spread of N instances (the Markdown row says mean and p95),
+/// 1 gives the single draw with no spread, 0 is refused by flag name.
+#[test]
+fn chips_sampled_gives_analog_rows_their_spread() {
+    let etann = "chips/intel-80170nx.ron";
+    let j = json(&ok(&[
+        "report",
+        "--chips",
+        etann,
+        "--scenario",
+        "circle",
+        "--chips-sampled",
+        "3",
+        "--format",
+        "json",
+    ]));
+    let analog = &j["implementations"][3];
+    assert_eq!(analog["instances"]["count"].as_u64(), Some(3), "{analog}");
+    let p = &analog["instances"]["position_rms_pct"];
+    assert!(p["mean"].as_f64().unwrap() <= p["worst"].as_f64().unwrap());
+    let single = json(&ok(&[
+        "report",
+        "--chips",
+        etann,
+        "--scenario",
+        "circle",
+        "--chips-sampled",
+        "1",
+        "--format",
+        "json",
+    ]));
+    assert!(single["implementations"][3].get("instances").is_none());
+    let md = stdout(&ok(&[
+        "compare",
+        "--chips",
+        etann,
+        "--scenario",
+        "circle",
+        "--chips-sampled",
+        "3",
+    ]));
+    assert!(md.contains("(3 instances)") && md.contains("p95"), "{md}");
+    refused(
+        &["budget", "--chip", etann, "--chips-sampled", "0"],
+        &["--chips-sampled"],
+    );
+}

@@ -79,6 +79,7 @@ fn config(scenario: &str, period: Option<f64>, vision_latency: f64) -> HarnessCo
         seed: 1,
         noise: None,
         include_cubic_references: false,
+        chips_sampled: 1,
     }
 }
 

@@ -915,6 +915,7 @@ fn noisy_c25_report(scenario: &str) -> anticipator::harness::ImplementationRepor
         vision_latency: 0.02,
         seed: 1,
         include_cubic_references: false,
+        chips_sampled: 1,
     };
     let report = harness::run(&cfg).unwrap();
     assert!(report.failures.is_empty(), "{:?}", report.failures);

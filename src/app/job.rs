@@ -34,6 +34,8 @@ pub struct RunSpec {
     pub seed: u64,
     /// Trained model file (default: the built-in model).
     pub model: Option<PathBuf>,
+    /// Emulated instances of each analog part (1: the single draw of `seed`).
+    pub chips_sampled: usize,
 }
 
 impl RunSpec {
@@ -55,6 +57,7 @@ impl RunSpec {
             seed: self.seed,
             noise: self.noise,
             include_cubic_references,
+            chips_sampled: self.chips_sampled,
         };
         Ok(config)
     }

@@ -228,6 +228,9 @@ struct RunArgs {
     /// Trained model (default: the built-in model).
     #[arg(long)]
     model: Option<PathBuf>,
+    /// Emulated instances of each analog part; its row shows mean and p95 (1: one draw).
+    #[arg(long, default_value_t = 20)]
+    chips_sampled: usize,
 }
 
 impl RunArgs {
@@ -241,6 +244,7 @@ impl RunArgs {
             noise: self.noise.map(NoiseArg::distribution),
             seed: self.seed,
             model: self.model,
+            chips_sampled: self.chips_sampled,
         }
     }
 }

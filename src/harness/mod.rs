@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::hardware::chip_file::{ChipFile, LoadedChip};
+use crate::hardware::chip_file::{ChipFile, LoadedChip, Part};
 use crate::hardware::{
     self, Counters, Deployment, FloatReference, Implementation, ImplementationInfo, StepCost,
 };
@@ -180,6 +180,62 @@ pub struct HarnessConfig {
     /// Also report the paper's cubic and the exact cubic (in f64) as
     /// reference points.
     pub include_cubic_references: bool,
+    /// Emulated instances of each analog part (an `AnalogArray` chip file),
+    /// at least 1: instance 0 has `seed` (so 1 gives the single draw), the
+    /// others [`instance_seed`]. Digital parts and the references run once.
+    pub chips_sampled: usize,
+}
+
+/// The most analog instances one harness run takes.
+pub const MAX_CHIPS_SAMPLED: usize = 10_000;
+
+/// The seed of analog instance `k` of a run with `seed`: `seed` itself for
+/// instance 0, then SplitMix64's output function on `seed + k * golden`
+/// (independent streams, the same for any thread count).
+pub fn instance_seed(seed: u64, k: usize) -> u64 {
+    if k == 0 {
+        return seed;
+    }
+    let mut z = seed.wrapping_add((k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The spread of an analog part over its emulated instances.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct InstanceSpread {
+    /// Instances run.
+    pub count: usize,
+    /// Position RMS loss (pooled over DOFs and scenarios, % of range) of
+    /// each instance: mean, 95th percentile (nearest rank) and worst.
+    pub position_rms_pct: SpreadStats,
+}
+
+/// Mean, 95th percentile (nearest rank) and worst of a sample.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SpreadStats {
+    /// Mean.
+    pub mean: f64,
+    /// 95th percentile, nearest rank: the `ceil(0.95 n)`-th smallest.
+    pub p95: f64,
+    /// Largest.
+    pub worst: f64,
+}
+
+impl SpreadStats {
+    /// The statistics of `values` (not empty).
+    pub fn of(values: &[f64]) -> SpreadStats {
+        let mut v = values.to_vec();
+        v.sort_by(f64::total_cmp);
+        let n = v.len().max(1);
+        let rank = ((0.95 * n as f64).ceil() as usize).clamp(1, n);
+        SpreadStats {
+            mean: v.iter().sum::<f64>() / n as f64,
+            p95: v.get(rank - 1).copied().unwrap_or(0.0),
+            worst: v.last().copied().unwrap_or(0.0),
+        }
+    }
 }
 
 /// One stage of the latency, averaged over the steps.
@@ -254,6 +310,12 @@ pub struct ImplementationReport {
     pub counters: Counters,
     /// Notes of the implementation.
     pub notes: Vec<String>,
+    /// An analog part run over more than one instance: the spread. The
+    /// accuracy keys above then pool every instance's steps (RMS over all
+    /// of them, max the largest of any), the counters are summed over the
+    /// instances, latency and notes are instance 0's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub instances: Option<InstanceSpread>,
 }
 
 /// A chip file that could not be loaded, built or run.
@@ -338,7 +400,27 @@ impl HarnessConfig {
                 format!("{} s: must be between 0 and 3600", self.vision_latency),
             ));
         }
+        if !(1..=MAX_CHIPS_SAMPLED).contains(&self.chips_sampled) {
+            return Err(Error::invalid(
+                "options",
+                "chips_sampled",
+                format!(
+                    "{}: between 1 and {MAX_CHIPS_SAMPLED} instances",
+                    self.chips_sampled
+                ),
+            ));
+        }
         Ok(first.object)
+    }
+}
+
+impl Source {
+    /// Instances to run: `chips_sampled` for an analog array, else 1.
+    fn instances(&self, chips_sampled: usize) -> usize {
+        match self {
+            Source::Chip(c) if matches!(c.chip.part, Part::AnalogArray(_)) => chips_sampled,
+            _ => 1,
+        }
     }
 }
 
@@ -377,18 +459,29 @@ pub fn run(config: &HarnessConfig) -> Result<Report> {
             .cloned()
             .map(|c| Source::Chip(Box::new(c))),
     );
-    let pairs: Vec<(usize, usize)> = (0..sources.len())
-        .flat_map(|i| (0..scenarios.len()).map(move |j| (i, j)))
+    // (source, instance, scenario) in a fixed order; the parallel map keeps
+    // it, so the result does not depend on the thread count.
+    let counts: Vec<usize> = sources
+        .iter()
+        .map(|s| s.instances(config.chips_sampled))
         .collect();
-    let runs: Vec<Result<ScenarioRun>> = pairs
+    let n_scenarios = scenarios.len();
+    let triples: Vec<(usize, usize, usize)> = (0..sources.len())
+        .flat_map(|i| (0..counts[i]).flat_map(move |k| (0..n_scenarios).map(move |j| (i, k, j))))
+        .collect();
+    let runs: Vec<Result<ScenarioRun>> = triples
         .par_iter()
-        .map(|&(i, j)| run_one(&sources[i], &scenarios[j], config))
+        .map(|&(i, k, j)| {
+            let seed = instance_seed(config.seed, k);
+            run_one(&sources[i], &scenarios[j], config, seed)
+        })
         .collect();
     let mut implementations = Vec::new();
+    let mut start = 0;
     for (i, source) in sources.iter().enumerate() {
-        let mine: Vec<&Result<ScenarioRun>> = runs[i * scenarios.len()..(i + 1) * scenarios.len()]
-            .iter()
-            .collect();
+        let len = counts[i] * scenarios.len();
+        let mine: Vec<&Result<ScenarioRun>> = runs[start..start + len].iter().collect();
+        start += len;
         if let Some(Err(e)) = mine.iter().find(|r| r.is_err()) {
             match source {
                 Source::Chip(c) => failures.push(Failure {
@@ -404,7 +497,28 @@ pub fn run(config: &HarnessConfig) -> Result<Report> {
             continue;
         }
         let ok: Vec<&ScenarioRun> = mine.iter().filter_map(|r| r.as_ref().ok()).collect();
-        implementations.push(summarise(&ok, config.vision_latency));
+        let mut report = summarise(&ok, config.vision_latency);
+        if counts[i] > 1 {
+            let per_instance: Vec<f64> = ok
+                .chunks(scenarios.len())
+                .map(|runs| {
+                    let mut loss = metrics::AccuracyAccumulator::default();
+                    for r in runs {
+                        loss.merge(&r.loss);
+                    }
+                    loss.stats().position.rms_pct
+                })
+                .collect();
+            let first = summarise(&ok[..scenarios.len()], config.vision_latency);
+            report.latency = first.latency;
+            report.budget = first.budget;
+            report.notes = first.notes;
+            report.instances = Some(InstanceSpread {
+                count: counts[i],
+                position_rms_pct: SpreadStats::of(&per_instance),
+            });
+        }
+        implementations.push(report);
     }
     failures.sort_by(|a, b| a.chip_file.cmp(&b.chip_file));
     Ok(Report {
@@ -420,6 +534,7 @@ fn build(
     source: &Source,
     scenario: &Scenario,
     config: &HarnessConfig,
+    seed: u64,
 ) -> Result<Box<dyn Implementation>> {
     let rho = scenario.rho_table();
     let period = scenario.period;
@@ -442,7 +557,7 @@ fn build(
                 kind: scenario.object,
                 period,
                 rho,
-                seed: config.seed,
+                seed,
             };
             hardware::build(&c.chip, Some(&c.path), &deployment).map_err(|e| {
                 // Name the file once: most models' errors already start with it.
@@ -458,8 +573,13 @@ fn build(
     })
 }
 
-fn run_one(source: &Source, scenario: &Scenario, config: &HarnessConfig) -> Result<ScenarioRun> {
-    let mut imp = build(source, scenario, config)?;
+fn run_one(
+    source: &Source,
+    scenario: &Scenario,
+    config: &HarnessConfig,
+    instance_seed: u64,
+) -> Result<ScenarioRun> {
+    let mut imp = build(source, scenario, config, instance_seed)?;
     let reference = FloatPredictor::new(
         config.network.clone(),
         scenario.rho_table(),
@@ -551,6 +671,7 @@ fn summarise(runs: &[&ScenarioRun], vision_latency: f64) -> ImplementationReport
         latency,
         counters,
         notes: info.notes,
+        instances: None,
     }
 }
 

@@ -19,10 +19,16 @@ pub fn markdown(comparison: &Comparison) -> String {
     for r in &comparison.rows {
         let _ = writeln!(
             s,
-            "| {} | {} | {:.3e} | {:.4} | {} | {} | {} |",
+            "| {} | {} | {} | {:.4} | {} | {} | {} |",
             r.name,
             r.parts,
-            r.accuracy_loss_pct,
+            match &r.instances {
+                Some(i) => format!(
+                    "mean {:.3e}, p95 {:.3e} ({} instances)",
+                    i.position_rms_pct.mean, i.position_rms_pct.p95, i.count
+                ),
+                None => format!("{:.3e}", r.accuracy_loss_pct),
+            },
             r.error_vs_truth_pct,
             r.latency_seconds
                 .map_or("- (reference)".into(), |l| format!("{:.2}", l * 1e6)),

@@ -67,7 +67,15 @@ fn markdown(report: &Report) -> String {
             r.name,
             r.parts,
             r.precision,
-            pct(r.accuracy_loss.position.rms_pct),
+            match &r.instances {
+                Some(i) => format!(
+                    "mean {}, p95 {} ({} instances)",
+                    pct(i.position_rms_pct.mean),
+                    pct(i.position_rms_pct.p95),
+                    i.count
+                ),
+                None => pct(r.accuracy_loss.position.rms_pct),
+            },
             pct(r.accuracy_loss.position.max_pct),
             pct(r.accuracy_loss.velocity.rms_pct),
             pct(r.accuracy_loss.acceleration.rms_pct),

@@ -29,6 +29,10 @@ pub struct CompareRow {
     pub pareto: bool,
     /// Whether it meets the latency budget.
     pub fits: Option<bool>,
+    /// An analog part over several instances: the spread of its position
+    /// RMS loss (`accuracy_loss_pct` then pools every instance).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub instances: Option<crate::harness::InstanceSpread>,
 }
 
 /// The comparison.
@@ -74,6 +78,7 @@ pub fn compare(report: &Report) -> Comparison {
             latency_seconds: r.latency.modelled.then_some(r.latency.seconds),
             pareto: front.contains(&i),
             fits: r.latency.modelled.then_some(r.budget.fits),
+            instances: r.instances.clone(),
         })
         .collect();
     Comparison {
