@@ -77,21 +77,26 @@ pub fn monte_carlo(setup: &AnalogSetup, chips_sampled: usize) -> Result<studies:
     )
 }
 
-/// Accuracy at `ages_years` and the reprogramming interval for `budget_pct`.
+/// Accuracy at `ages_years`, the reprogramming interval for `budget_pct`,
+/// and the interval over `rate_scales` x `budgets`.
 pub fn drift(
     setup: &AnalogSetup,
     ages_years: &[f64],
     budget_pct: f64,
+    rate_scales: &[f64],
+    budgets: &[f64],
     chips_sampled: usize,
 ) -> Result<studies::DriftReport> {
     let p = setup.prepare()?;
-    studies::drift_study(
+    studies::drift_family(
         &p.chip,
         &p.deployment,
         &p.samples,
         Some(&p.working_range),
         ages_years,
         budget_pct,
+        rate_scales,
+        budgets,
         chips_sampled,
     )
 }

@@ -106,6 +106,10 @@ pub enum AnalogStudy {
         ages: Vec<f64>,
         /// Largest position RMS loss of the worst instance, % of range.
         budget: f64,
+        /// Drift rate scales of the interval curve.
+        rate_scales: Vec<f64>,
+        /// Budgets (%) of the interval curve.
+        budgets: Vec<f64>,
         /// Instances.
         chips_sampled: usize,
     },
@@ -562,11 +566,15 @@ fn analog(
         AnalogStudy::Drift {
             ages,
             budget,
+            rate_scales,
+            budgets,
             chips_sampled,
         } => Outcome::ok(Output::Drift(Box::new(super::analog::drift(
             &setup,
             &ages,
             budget,
+            &rate_scales,
+            &budgets,
             chips_sampled,
         )?))),
         AnalogStudy::Retrain { settings, out } => {

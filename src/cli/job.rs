@@ -175,10 +175,14 @@ impl Command {
                 common,
                 ages,
                 budget,
+                rate_scales,
+                budgets,
                 chips_sampled,
             }) => common.job(AnalogStudy::Drift {
                 ages,
                 budget,
+                rate_scales,
+                budgets,
                 chips_sampled,
             }),
             Command::Analog(AnalogCommand::Retrain {

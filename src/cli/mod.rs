@@ -120,6 +120,12 @@ enum AnalogCommand {
         /// Accuracy budget: largest position RMS loss of the worst instance, % of range.
         #[arg(long, default_value_t = 3.0)]
         budget: f64,
+        /// Drift rate scales (x the chip file's rates) of the interval curve, comma separated.
+        #[arg(long, value_delimiter = ',', default_value = "0.25,0.5,1,2,4")]
+        rate_scales: Vec<f64>,
+        /// Accuracy budgets (%) of the interval curve, comma separated.
+        #[arg(long, value_delimiter = ',', default_value = "1,2,3,5")]
+        budgets: Vec<f64>,
         /// Emulated chip instances.
         #[arg(long, default_value_t = 20)]
         chips_sampled: usize,

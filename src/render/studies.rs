@@ -103,6 +103,40 @@ impl DriftReport {
                 self.budget_pct
             ),
         };
+        if !self.interval_curve.is_empty() {
+            let mut budgets: Vec<f64> = Vec::new();
+            let mut scales: Vec<f64> = Vec::new();
+            for p in &self.interval_curve {
+                if !budgets.contains(&p.budget_pct) {
+                    budgets.push(p.budget_pct);
+                }
+                if !scales.contains(&p.drift_rate_scale) {
+                    scales.push(p.drift_rate_scale);
+                }
+            }
+            s += "\nReprogramming interval (years; the worst instance's RMS loss first exceeds the budget) over the drift rate (x the file's) and the budget:\n\n| rate scale |";
+            for b in &budgets {
+                s += &format!(" {b} % |");
+            }
+            s += "\n|---|";
+            s += &"---|".repeat(budgets.len());
+            s += "\n";
+            for sc in &scales {
+                s += &format!("| {sc} |");
+                for b in &budgets {
+                    let cell = self
+                        .interval_curve
+                        .iter()
+                        .find(|p| p.drift_rate_scale == *sc && p.budget_pct == *b)
+                        .map_or("-".to_string(), |p| {
+                            p.interval_years
+                                .map_or("> 100".to_string(), |y| format!("{y:.3}"))
+                        });
+                    s += &format!(" {cell} |");
+                }
+                s += "\n";
+            }
+        }
         s
     }
 }

@@ -22,7 +22,7 @@ use serde::Serialize;
 use crate::hardware::Deployment;
 use crate::hardware::analog::AnalogArraySpec;
 use crate::hardware::analog::instances::{
-    BareInstance, BoardInstance, ChipInLoop, drift_model, effects_alone,
+    BareInstance, BoardInstance, ChipInLoop, DriftCondition, drift_model, effects_alone,
 };
 use crate::hardware::chip_file::{ChipFile, Part};
 use crate::hardware::cost::Stage;
@@ -259,6 +259,135 @@ pub struct DriftReport {
     /// First age (years) at which the worst instance exceeds the budget:
     /// the reprogramming interval; `None` if not within 100 years.
     pub reprogramming_interval_years: Option<f64>,
+    /// The reprogramming interval over drift rate scales (multiplying the
+    /// chip file's decay and drift sigmas, under the file's law and at its
+    /// operating temperature) and accuracy budgets.
+    pub interval_curve: Vec<IntervalPoint>,
+}
+
+/// One point of the reprogramming-interval curve.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct IntervalPoint {
+    /// Scale of the chip file's drift rates.
+    pub drift_rate_scale: f64,
+    /// Budget on the worst instance's position RMS loss, % of range.
+    pub budget_pct: f64,
+    /// First age at which the worst instance exceeds the budget; `None`
+    /// if not within 100 years (0 if already over when fresh).
+    pub interval_years: Option<f64>,
+}
+
+/// The first age at which `worst_at(age)` exceeds each of `budgets`: a
+/// log grid of quarter decades from one hour to 100 years (evaluated once
+/// and shared by the budgets), then 12 geometric bisections.
+fn intervals(
+    budgets: &[f64],
+    worst_at: &mut dyn FnMut(f64) -> Result<f64>,
+) -> Result<Vec<Option<f64>>> {
+    let hour = 1.0 / (365.25 * 24.0);
+    let mut grid: Vec<(f64, f64)> = vec![(0.0, worst_at(0.0)?)];
+    for k in 0..=((100.0f64 / hour).log10() * 4.0).ceil() as i32 {
+        let a = (hour * 10f64.powf(k as f64 / 4.0)).min(100.0);
+        grid.push((a, worst_at(a)?));
+    }
+    let mut out = Vec::new();
+    for &b in budgets {
+        let Some(i) = grid.iter().position(|&(_, w)| w > b) else {
+            out.push(None);
+            continue;
+        };
+        if i == 0 {
+            out.push(Some(0.0));
+            continue;
+        }
+        let (mut below, mut above) = (grid[i - 1].0, grid[i].0);
+        for _ in 0..12 {
+            let mid = if below > 0.0 {
+                (below * above).sqrt()
+            } else {
+                0.5 * above
+            };
+            if worst_at(mid)? > b {
+                above = mid;
+            } else {
+                below = mid;
+            }
+        }
+        out.push(Some(above));
+    }
+    Ok(out)
+}
+
+/// [`drift_study`] plus the reprogramming-interval curve over every
+/// (`rate_scales` x `budgets`) pair, all on the same instances and read
+/// noise draws.
+#[allow(clippy::too_many_arguments)]
+pub fn drift_family(
+    chip: &ChipFile,
+    deployment: &Deployment,
+    samples: &[Vec<f64>],
+    working_range: Option<&[f64]>,
+    ages_years: &[f64],
+    budget_pct: f64,
+    rate_scales: &[f64],
+    budgets: &[f64],
+    chips_sampled: usize,
+) -> Result<DriftReport> {
+    if let Some(r) = rate_scales.iter().find(|r| !(r.is_finite() && **r > 0.0)) {
+        return Err(Error::invalid(
+            "drift study",
+            "rate_scales",
+            format!("{r}: a drift rate scale is positive"),
+        ));
+    }
+    if let Some(b) = budgets.iter().find(|b| !(b.is_finite() && **b > 0.0)) {
+        return Err(Error::invalid(
+            "drift study",
+            "budgets",
+            format!("{b} % is not a positive budget"),
+        ));
+    }
+    let mut report = drift_study(
+        chip,
+        deployment,
+        samples,
+        working_range,
+        ages_years,
+        budget_pct,
+        chips_sampled,
+    )?;
+    let spec = analog_spec(chip)?;
+    let path = ReferencePath::new(deployment, samples, working_range)?;
+    let mut boards = instance_seeds(deployment.seed, chips_sampled)
+        .into_iter()
+        .map(|s| BoardInstance::new(analog_spec(chip)?, chip, deployment, s))
+        .collect::<Result<Vec<_>>>()?;
+    for &scale in rate_scales {
+        let mut worst_at = |age: f64| -> Result<f64> {
+            let l: Vec<f64> = boards
+                .iter_mut()
+                .map(|b| {
+                    b.set_drift(DriftCondition {
+                        age_years: age,
+                        rate_scale: scale,
+                        ..DriftCondition::fresh(spec)
+                    });
+                    b.reset_noise();
+                    let seed = b.seed();
+                    measure(b, &path, seed).map(|a| a.position_rms_pct)
+                })
+                .collect::<Result<_>>()?;
+            Ok(Spread::of(&l).worst)
+        };
+        for (&b, interval) in budgets.iter().zip(intervals(budgets, &mut worst_at)?) {
+            report.interval_curve.push(IntervalPoint {
+                drift_rate_scale: scale,
+                budget_pct: b,
+                interval_years: interval,
+            });
+        }
+    }
+    Ok(report)
 }
 
 fn losses_at(boards: &mut [BoardInstance], path: &ReferencePath, age: f64) -> Result<Vec<f64>> {
@@ -366,6 +495,7 @@ pub fn drift_study(
         points,
         budget_pct,
         reprogramming_interval_years: interval,
+        interval_curve: vec![],
     })
 }
 

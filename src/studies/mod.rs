@@ -14,7 +14,7 @@ pub mod enob;
 pub mod sweep;
 
 pub use analog::{
-    AccuracyLoss, DriftPoint, DriftReport, ErrorBudget, HeldOut, LatencyReport, MAX_INSTANCES,
-    MonteCarloReport, RetrainReport, RetrainSettings, Spread, accuracy_loss, drift_study,
-    error_budget, instance_seeds, monte_carlo, retrain, step_latency,
+    AccuracyLoss, DriftPoint, DriftReport, ErrorBudget, HeldOut, IntervalPoint, LatencyReport,
+    MAX_INSTANCES, MonteCarloReport, RetrainReport, RetrainSettings, Spread, accuracy_loss,
+    drift_family, drift_study, error_budget, instance_seeds, monte_carlo, retrain, step_latency,
 };

@@ -10,6 +10,7 @@
 use super::AnalogArraySpec;
 use super::board::{EtannBoard, build_board};
 use super::circuit::ChipInstance;
+pub use super::circuit::DriftCondition;
 use super::mapping::plan;
 use crate::Result;
 use crate::hardware::Implementation;
@@ -90,6 +91,15 @@ impl BoardInstance {
     /// reset.
     pub fn dac_clipped_fraction(&self) -> f64 {
         self.board.accelerator().dac_clipped_fraction()
+    }
+
+    /// Sets the drift condition (age, temperature, scale of the file's
+    /// drift rates): the weights drift to it.
+    pub fn set_drift(&mut self, condition: DriftCondition) {
+        self.board
+            .accelerator_mut()
+            .instance_mut()
+            .set_drift(condition);
     }
 
     /// Sets the time since programming (years): the weights drift to it.
