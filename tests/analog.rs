@@ -880,3 +880,49 @@ fn harness_instances_are_bit_identical_over_thread_counts() {
     assert_eq!(a, b);
     assert_ne!(a, harness_over(6, 10, "circle"), "another seed differs");
 }
+
+/// The interval curve follows the drift law of the chip file: the drifted
+/// weights depend on the age factor times the rate scale, so under the
+/// Linear law (f = t) doubling the rate halves the interval, and under the
+/// SquareRoot law (f = sqrt t) it quarters it (independent of the model:
+/// from the law's formula). Broken case: the Linear ratio under the
+/// SquareRoot law is off by a factor of two.
+#[test]
+fn interval_curve_scales_as_the_drift_law_says() {
+    use anticipator::hardware::analog::DriftLaw;
+    let d = deployment(ObjectKind::Planar, 5);
+    let p = path(ObjectKind::Planar, 60);
+    let run = |law: DriftLaw| {
+        let mut chip = etann();
+        spec_mut(&mut chip).drift.law = law;
+        let fresh = studies::monte_carlo(&chip, &d, &p, None, 2)
+            .unwrap()
+            .position_rms_pct
+            .worst;
+        let b = 2.0 * fresh;
+        let r =
+            studies::drift_family(&chip, &d, &p, None, &[0.0], b, &[1.0, 2.0], &[b], 2).unwrap();
+        assert_eq!(r.interval_curve.len(), 2);
+        assert_eq!(r.interval_curve[1].drift_rate_scale, 2.0);
+        let j = serde_json::to_value(&r).unwrap();
+        assert!(
+            j["interval_curve"][0]["interval_years"].as_f64().is_some(),
+            "{j}"
+        );
+        let t1 = r.interval_curve[0]
+            .interval_years
+            .expect("crosses twice the fresh loss");
+        let t2 = r.interval_curve[1]
+            .interval_years
+            .expect("crosses twice the fresh loss");
+        t1 / t2
+    };
+    let linear = run(DriftLaw::Linear);
+    assert!((linear - 2.0).abs() < 0.01 * 2.0, "Linear: ratio {linear}");
+    let sqrt = run(DriftLaw::SquareRoot);
+    assert!((sqrt - 4.0).abs() < 0.01 * 4.0, "SquareRoot: ratio {sqrt}");
+    assert!(
+        (sqrt - 2.0).abs() > 0.5,
+        "the Linear expectation fails here"
+    );
+}
