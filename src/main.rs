@@ -14,7 +14,7 @@ use anticipator::{Error, app, render};
 mod cli;
 
 /// The library's name of a command option -> the flag that sets it.
-const FLAGS: [(&str, &str); 23] = [
+const FLAGS: [(&str, &str); 24] = [
     ("learning_rate", "--learning-rate"),
     ("target_error", "--target-error"),
     ("init_scale", "--init-scale"),
@@ -38,6 +38,7 @@ const FLAGS: [(&str, &str); 23] = [
     ("sweep parameter", "--param"),
     ("noise", "--noise"),
     ("format", "--format"),
+    ("chips_sampled", "--chips-sampled"),
 ];
 
 fn flag(term: &str) -> Option<&'static str> {

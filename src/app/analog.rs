@@ -77,21 +77,26 @@ pub fn monte_carlo(setup: &AnalogSetup, chips_sampled: usize) -> Result<studies:
     )
 }
 
-/// Accuracy at `ages_years` and the reprogramming interval for `budget_pct`.
+/// Accuracy at `ages_years`, the reprogramming interval for `budget_pct`,
+/// and the interval over `rate_scales` x `budgets`.
 pub fn drift(
     setup: &AnalogSetup,
     ages_years: &[f64],
     budget_pct: f64,
+    rate_scales: &[f64],
+    budgets: &[f64],
     chips_sampled: usize,
 ) -> Result<studies::DriftReport> {
     let p = setup.prepare()?;
-    studies::drift_study(
+    studies::drift_family(
         &p.chip,
         &p.deployment,
         &p.samples,
         Some(&p.working_range),
         ages_years,
         budget_pct,
+        rate_scales,
+        budgets,
         chips_sampled,
     )
 }
@@ -115,4 +120,17 @@ pub fn retrain(
 pub fn error_budget(setup: &AnalogSetup) -> Result<studies::ErrorBudget> {
     let p = setup.prepare()?;
     studies::error_budget(&p.chip, &p.deployment)
+}
+
+/// The effective number of bits of one neuron and of the network deployed
+/// on the scenario's object, over `chips_sampled` instances.
+pub fn enob(setup: &AnalogSetup, chips_sampled: usize) -> Result<crate::studies::enob::EnobReport> {
+    let p = setup.prepare()?;
+    crate::studies::enob::enob(
+        &p.chip,
+        &setup.network,
+        setup.scenario.object.modules(),
+        chips_sampled,
+        setup.seed,
+    )
 }

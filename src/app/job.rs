@@ -34,6 +34,8 @@ pub struct RunSpec {
     pub seed: u64,
     /// Trained model file (default: the built-in model).
     pub model: Option<PathBuf>,
+    /// Emulated instances of each analog part (1: the single draw of `seed`).
+    pub chips_sampled: usize,
 }
 
 impl RunSpec {
@@ -55,6 +57,7 @@ impl RunSpec {
             seed: self.seed,
             noise: self.noise,
             include_cubic_references,
+            chips_sampled: self.chips_sampled,
         };
         Ok(config)
     }
@@ -103,6 +106,10 @@ pub enum AnalogStudy {
         ages: Vec<f64>,
         /// Largest position RMS loss of the worst instance, % of range.
         budget: f64,
+        /// Drift rate scales of the interval curve.
+        rate_scales: Vec<f64>,
+        /// Budgets (%) of the interval curve.
+        budgets: Vec<f64>,
         /// Instances.
         chips_sampled: usize,
     },
@@ -115,6 +122,11 @@ pub enum AnalogStudy {
     },
     /// The error of each non-ideal effect alone.
     ErrorBudget,
+    /// Effective number of bits of one neuron and of the network.
+    Enob {
+        /// Instances.
+        chips_sampled: usize,
+    },
 }
 
 /// One command, its values checked by type (the library checks the rest
@@ -577,11 +589,15 @@ fn analog(
         AnalogStudy::Drift {
             ages,
             budget,
+            rate_scales,
+            budgets,
             chips_sampled,
         } => Outcome::ok(Output::Drift(Box::new(super::analog::drift(
             &setup,
             &ages,
             budget,
+            &rate_scales,
+            &budgets,
             chips_sampled,
         )?))),
         AnalogStudy::Retrain { settings, out } => {
@@ -597,6 +613,9 @@ fn analog(
         }
         AnalogStudy::ErrorBudget => Outcome::ok(Output::ErrorBudget(Box::new(
             super::analog::error_budget(&setup)?,
+        ))),
+        AnalogStudy::Enob { chips_sampled } => Outcome::ok(Output::Enob(Box::new(
+            super::analog::enob(&setup, chips_sampled)?,
         ))),
     })
 }

@@ -198,10 +198,14 @@ impl Command {
                 common,
                 ages,
                 budget,
+                rate_scales,
+                budgets,
                 chips_sampled,
             }) => common.job(AnalogStudy::Drift {
                 ages,
                 budget,
+                rate_scales,
+                budgets,
                 chips_sampled,
             }),
             Command::Analog(AnalogCommand::Retrain {
@@ -223,6 +227,10 @@ impl Command {
             Command::Analog(AnalogCommand::ErrorBudget { common }) => {
                 common.job(AnalogStudy::ErrorBudget)
             }
+            Command::Analog(AnalogCommand::Enob {
+                common,
+                chips_sampled,
+            }) => common.job(AnalogStudy::Enob { chips_sampled }),
         }
     }
 }

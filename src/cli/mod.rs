@@ -128,6 +128,12 @@ enum AnalogCommand {
         /// Accuracy budget: largest position RMS loss of the worst instance, % of range.
         #[arg(long, default_value_t = 3.0)]
         budget: f64,
+        /// Drift rate scales (x the chip file's rates) of the interval curve, comma separated.
+        #[arg(long, value_delimiter = ',', default_value = "0.25,0.5,1,2,4")]
+        rate_scales: Vec<f64>,
+        /// Accuracy budgets (%) of the interval curve, comma separated.
+        #[arg(long, value_delimiter = ',', default_value = "1,2,3,5")]
+        budgets: Vec<f64>,
         /// Emulated chip instances.
         #[arg(long, default_value_t = 20)]
         chips_sampled: usize,
@@ -153,6 +159,14 @@ enum AnalogCommand {
     ErrorBudget {
         #[command(flatten)]
         common: AnalogArgs,
+    },
+    /// Effective number of bits of one neuron and of the whole network.
+    Enob {
+        #[command(flatten)]
+        common: AnalogArgs,
+        /// Emulated chip instances.
+        #[arg(long, default_value_t = 20)]
+        chips_sampled: usize,
     },
 }
 
@@ -228,6 +242,9 @@ struct RunArgs {
     /// Trained model (default: the built-in model).
     #[arg(long)]
     model: Option<PathBuf>,
+    /// Emulated instances of each analog part; its row shows mean and p95 (1: one draw).
+    #[arg(long, default_value_t = 20)]
+    chips_sampled: usize,
 }
 
 impl RunArgs {
@@ -241,6 +258,7 @@ impl RunArgs {
             noise: self.noise.map(NoiseArg::distribution),
             seed: self.seed,
             model: self.model,
+            chips_sampled: self.chips_sampled,
         }
     }
 }
