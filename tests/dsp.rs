@@ -1014,3 +1014,158 @@ fn each_arithmetic_takes_only_the_fields_its_model_uses() {
         Part::Dsp(DspSpec::Float(_))
     ));
 }
+
+// ---- The memory map ----
+
+/// What a compiled program puts where the chip file's map has no RAM (a
+/// register, a reserved address) or over the vectors: one line each.
+fn misplaced(
+    program: &anticipator::hardware::dsp::compile::Program,
+    spec: &FixedSpec,
+) -> Vec<String> {
+    let map = spec.memory.map.as_ref().expect("the chip file has a map");
+    // RAM per the chip file, address by address (not the compiler's helper).
+    let mut ram = vec![false; 0x1_0000];
+    for b in map.data_blocks.iter().chain(map.external_data.iter()) {
+        for a in b.start..b.start + b.words {
+            ram[a as usize] = true;
+        }
+    }
+    let mut bad = Vec::new();
+    for &(a, _) in &program.data_init {
+        if !ram[a as usize] {
+            bad.push(format!("initial data word at 0x{a:04X}"));
+        }
+    }
+    for op in &program.ops {
+        let direct = match anticipator::hardware::dsp::compile::operand(op) {
+            Some(Addr::Direct(a)) => Some(a),
+            _ => None,
+        };
+        let pointer = match op {
+            Op::Lrlk(_, a) => Some(*a),
+            _ => None,
+        };
+        for a in direct.into_iter().chain(pointer) {
+            if !ram[a as usize] {
+                bad.push(format!("{op}"));
+            }
+        }
+    }
+    for &(a, _) in &program.program_init {
+        if (a as u32) < map.vector_words || a as u32 >= spec.memory.program_words {
+            bad.push(format!("program word at 0x{a:04X}"));
+        }
+    }
+    let l = &program.layout;
+    if (l.code_origin as u32) < map.vector_words
+        || l.code_origin as u32 + l.code_words > spec.memory.program_words
+    {
+        bad.push(format!("code at 0x{:04X}", l.code_origin));
+    }
+    bad
+}
+
+#[test]
+fn the_program_keeps_off_the_registers_reserved_space_and_vectors() {
+    let (_, network) = default_model().unwrap();
+    for chip in ["ti-tms320c25.ron", "ti-tms320c50.ron"] {
+        let spec = dsp_spec(&load(chip));
+        let plan = FixedPlan::new(&spec, "map", &network, &circle_rho(), 3, PERIOD).unwrap();
+        let mut emu = Emulator::new(plan, &spec, 3, 1).unwrap();
+        let program = emu.units[0].program.clone();
+        assert_eq!(misplaced(&program, &spec), Vec::<String>::new(), "{chip}");
+        // The C25's data starts in B0 at 200h (data page 4), past the registers.
+        let map = spec.memory.map.as_ref().unwrap();
+        assert_eq!(program.layout.samples as u32, map.data_blocks[0].start);
+        assert!(program.ops.iter().any(|op| matches!(op, Op::Ldpk(_))));
+        // After a run nothing was written outside RAM.
+        let s: Vec<[i32; 6]> = (0..3)
+            .map(|i| std::array::from_fn(|k| (i + 1) * 4096 * (k as i32 - 2)))
+            .collect();
+        emu.run(&s).unwrap();
+        let bus = &emu.units[0].bus;
+        for a in 0..0x1_0000u32 {
+            if bus.data[a as usize] != 0 {
+                assert!(map.is_data(a), "{chip}: data word 0x{a:04X} written");
+            }
+        }
+        // The checker catches a word on a register, on reserved space and
+        // on a vector.
+        let mut broken = program.clone();
+        broken.data_init.push((0x0004, 1));
+        broken.data_init.push((0x0090, 1));
+        broken.program_init.push((0x0002, 1));
+        assert_eq!(misplaced(&broken, &spec).len(), 3, "{chip}");
+    }
+}
+
+#[test]
+fn a_model_too_large_for_on_chip_ram_is_refused() {
+    let spec = dsp_spec(&load("ti-tms320c25.ron"));
+    let hidden = 140;
+    let rows = |n_in: usize, n_out: usize| {
+        let r: Vec<Vec<f64>> = (0..n_out).map(|_| vec![0.01; n_in]).collect();
+        Layer::from_rows(&r, &vec![0.0; n_out]).unwrap()
+    };
+    let network =
+        Network::from_layers(vec![rows(3, hidden), rows(hidden, hidden), rows(hidden, 1)]).unwrap();
+    let plan = FixedPlan::new(&spec, "big", &network, &circle_rho(), 3, PERIOD).unwrap();
+    let e = match Emulator::new(plan, &spec, 3, 1) {
+        Err(e) => e.to_string(),
+        Ok(_) => panic!("3-{hidden}-{hidden}-1 should not fit the C25's RAM"),
+    };
+    assert!(
+        e.contains("data words") && e.contains("B0") && e.contains("does not fit"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_bad_memory_map_is_refused_naming_the_field() {
+    for (from, to, field) in [
+        (
+            "(name: \"B2\", start: 0x0060, words: 32)",
+            "(name: \"B2\", start: 0x0004, words: 32)",
+            "dsp.memory.map.data_blocks[2]",
+        ),
+        (
+            "(name: \"B1\", start: 0x0300, words: 256)",
+            "(name: \"B1\", start: 0x02F0, words: 256)",
+            "dsp.memory.map.data_blocks[1]",
+        ),
+        (
+            "(name: \"B1\", start: 0x0300, words: 256)",
+            "(name: \"B1\", start: 0xFF80, words: 256)",
+            "dsp.memory.map.data_blocks[1]",
+        ),
+        (
+            "data_wait_states: 0",
+            "data_wait_states: 99",
+            "dsp.memory.map.data_wait_states",
+        ),
+        (
+            "program_wait_states: 0",
+            "program_wait_states: 16",
+            "dsp.memory.map.program_wait_states",
+        ),
+        (
+            "vector_words: 32",
+            "vector_words: 5000",
+            "dsp.memory.map.vector_words",
+        ),
+    ] {
+        let e = validated(&[(from, to)]).unwrap_err().to_string();
+        assert!(e.contains(field), "{to}: {e}");
+    }
+    // The shipped map is valid, and a program larger than program memory
+    // is refused by name.
+    assert!(validated(&[]).is_ok());
+    let (_, network) = default_model().unwrap();
+    let chip = validated(&[("program_words: 4096", "program_words: 2000")]).unwrap();
+    let e = match build(&chip, None, &deployment(network)) {
+        Err(e) => e.to_string(),
+        Ok(_) => panic!("2000 program words should not fit"),
+    };
+    assert!(e.contains("dsp.memory.program_words"), "{e}");
+}

@@ -967,6 +967,7 @@ pub fn from_core(op: &Op) -> Option<Source> {
         Op::Lark(r, k) => I::Lark(r, k),
         Op::Lrlk(r, k) => I::Lrlk(r, k),
         Op::Larp(k) => I::Larp(k),
+        Op::Ldpk(k) => I::Ldpk(k),
         Op::Rptk(k) => I::Imm(ImmOp::Rptk, k),
         Op::Rpt(a) => I::Mem(MemOp::Rpt, m(a)),
         Op::Subc(a) => I::Mem(MemOp::Subc, m(a)),

@@ -15,6 +15,7 @@ use std::collections::BTreeMap;
 use super::arith::{Overflow, Rounding};
 use super::core::{Addr, Op};
 use super::plan::FixedPlan;
+use super::{Memory, MemoryMap};
 use crate::predict::Quantity;
 use crate::{Error, Result};
 
@@ -66,6 +67,11 @@ pub struct Layout {
     pub code_words: u32,
     /// Program words: weights and sigmoid table.
     pub table_words: u32,
+    /// Program address of the sigmoid table (the weights follow it): just
+    /// past the reset and interrupt vectors.
+    pub table_origin: u16,
+    /// Program address of the first instruction (after the tables).
+    pub code_origin: u16,
 }
 
 /// A compiled program and its layout.
@@ -83,17 +89,59 @@ pub struct Program {
     pub modules: Vec<usize>,
 }
 
+/// The data allocator: fills the map's RAM regions in order (contiguous
+/// blocks merged, an allocation never straddles two regions); what does
+/// not fit is counted in `missing` and refused at the end.
 struct Data {
+    regions: Vec<(u32, u32)>,
+    region: usize,
     next: u32,
+    used: u32,
+    missing: u32,
     init: Vec<(u16, i16)>,
     constants: BTreeMap<i16, u16>,
 }
 
 impl Data {
+    fn new(map: Option<&MemoryMap>, data_words: u32) -> Self {
+        let mut regions: Vec<(u32, u32)> = Vec::new();
+        match map {
+            Some(m) => {
+                for b in m.usable() {
+                    match regions.last_mut() {
+                        Some(last) if last.1 == b.start => last.1 = b.start + b.words,
+                        _ => regions.push((b.start, b.start + b.words)),
+                    }
+                }
+            }
+            None => regions.push((0, data_words.min(0x1_0000))),
+        }
+        let next = regions.first().map_or(0, |r| r.0);
+        Data {
+            regions,
+            region: 0,
+            next,
+            used: 0,
+            missing: 0,
+            init: Vec::new(),
+            constants: BTreeMap::new(),
+        }
+    }
     fn alloc(&mut self, words: u32) -> u16 {
-        let a = self.next;
-        self.next += words;
-        a as u16
+        while let Some(&(_, end)) = self.regions.get(self.region) {
+            if self.next + words <= end {
+                let a = self.next;
+                self.next += words;
+                self.used += words;
+                return a as u16;
+            }
+            self.region += 1;
+            if let Some(&(start, _)) = self.regions.get(self.region) {
+                self.next = start;
+            }
+        }
+        self.missing += words;
+        0
     }
     fn constant(&mut self, v: i16) -> u16 {
         if let Some(&a) = self.constants.get(&v) {
@@ -204,14 +252,18 @@ fn pm_code(shift: i32) -> u8 {
 }
 
 /// Compiles the modules `modules` (indices into `plan.modules`) for a part
-/// with `data_words` of data memory and `program_words` of program memory.
+/// with the memory `memory`: data in the map's RAM blocks (never on a
+/// register or reserved address), the tables in program memory past the
+/// vectors, the code after them.
 pub fn compile(
     plan: &FixedPlan,
     modules: &[usize],
     dofs: usize,
-    data_words: u32,
-    program_words: u32,
+    memory: &Memory,
 ) -> Result<Program> {
+    let data_words = memory.data_words;
+    let program_words = memory.program_words;
+    let map = memory.map.as_deref();
     let n_layers = plan.layers.len();
     if n_layers + 2 > super::core::MAX_STAGES {
         return Err(Error::Unsupported(format!(
@@ -220,11 +272,7 @@ pub fn compile(
         )));
     }
     let rounding = plan.rounding;
-    let mut d = Data {
-        next: 0,
-        init: Vec::new(),
-        constants: BTreeMap::new(),
-    };
+    let mut d = Data::new(map, data_words);
     let samples = d.alloc(12 * dofs as u32);
     let outputs = d.alloc(2 * plan.modules.len() as u32);
     let mut layer_buffers = vec![d.alloc(3)];
@@ -233,9 +281,9 @@ pub fn compile(
     }
     let mut biases = Vec::new();
     for l in &plan.layers {
-        let base = d.next as u16;
-        for &b in &l.biases {
-            d.word(b);
+        let base = d.alloc(l.biases.len() as u32);
+        for (k, &b) in l.biases.iter().enumerate() {
+            d.init.push((base + k as u16, b));
         }
         biases.push(base);
     }
@@ -250,13 +298,14 @@ pub fn compile(
     // The saturating input store doubles ACC through these two words.
     let doubling = d.alloc(2);
 
-    // Program memory: the sigmoid table, then the weights.
+    // Program memory: the vectors, the sigmoid table, the weights, the code.
     let mut program_init = Vec::new();
-    let table_base: u16 = 0;
+    let table_origin: u32 = map.map_or(0, |m| m.vector_words);
+    let table_base = table_origin as u16;
     for (k, &v) in plan.table.iter().enumerate() {
         program_init.push((table_base + k as u16, v));
     }
-    let mut next_pm = plan.table.len() as u32;
+    let mut next_pm = table_origin + plan.table.len() as u32;
     let mut weight_base = Vec::new();
     for l in &plan.layers {
         weight_base.push(next_pm as u16);
@@ -265,8 +314,8 @@ pub fn compile(
         }
         next_pm += l.weights.len() as u32;
     }
-    let table_words = next_pm;
-    if table_words > 32767 {
+    let table_words = next_pm - table_origin;
+    if next_pm > 32767 {
         return Err(Error::Unsupported(format!(
             "the DSP tables take {table_words} program words: more than the 32K TBLR can address with a positive index"
         )));
@@ -562,28 +611,41 @@ pub fn compile(
         c.ops[at as usize] = Op::Call(net);
     }
 
-    let code_words: u32 = c.ops.iter().map(Op::words).sum();
-    let data_used = d.next;
-    if data_used > data_words {
+    let ops = paged(c.ops)?;
+    let code_words: u32 = ops.iter().map(Op::words).sum();
+    let data_used = d.used + d.missing;
+    let capacity: u32 = d.regions.iter().map(|r| r.1 - r.0).sum();
+    if d.missing > 0 || data_used > data_words {
+        let room = capacity.min(data_words);
+        let where_ = match map {
+            Some(m) => m
+                .usable()
+                .iter()
+                .map(|b| format!("{} 0x{:04X}..0x{:04X}", b.name, b.start, b.start + b.words))
+                .collect::<Vec<_>>()
+                .join(", "),
+            None => format!("0x0000..0x{:04X}", data_words),
+        };
         return Err(Error::Unsupported(format!(
-            "the DSP program needs {data_used} data words (samples {}, outputs {}, activations {}, biases, constants and temporaries), the part has {data_words}: {} too many",
+            "the DSP program needs {data_used} data words (samples {}, outputs {}, activations {}, biases, constants and temporaries); dsp.memory.data_words and the RAM of dsp.memory.map ({where_}) hold {room}: {} too many, the model does not fit",
             12 * dofs,
             2 * plan.modules.len(),
             3 + plan.layers.iter().map(|l| l.outputs).sum::<usize>(),
-            data_used - data_words
+            data_used.saturating_sub(room)
         )));
     }
-    if code_words + table_words > program_words {
+    let vector_words = table_origin;
+    if vector_words + code_words + table_words > program_words {
         return Err(Error::Unsupported(format!(
-            "the DSP program needs {} program words (code {code_words}, sigmoid table {}, weights {}), the part has {program_words}: {} too many",
-            code_words + table_words,
+            "the DSP program needs {} program words (vectors {vector_words}, code {code_words}, sigmoid table {}, weights {}), dsp.memory.program_words is {program_words}: {} too many",
+            vector_words + code_words + table_words,
             plan.table.len(),
             table_words as usize - plan.table.len(),
-            code_words + table_words - program_words
+            vector_words + code_words + table_words - program_words
         )));
     }
     Ok(Program {
-        ops: c.ops,
+        ops,
         data_init: d.init,
         program_init,
         layout: Layout {
@@ -593,7 +655,151 @@ pub fn compile(
             data_words: data_used,
             code_words,
             table_words,
+            table_origin: table_base,
+            code_origin: (table_origin + table_words) as u16,
         },
         modules: modules.to_vec(),
     })
+}
+
+/// The data operand of `op`, if it has one.
+pub fn operand(op: &Op) -> Option<Addr> {
+    match *op {
+        Op::Lac(a, _)
+        | Op::Add(a, _)
+        | Op::Sub(a, _)
+        | Op::Addh(a)
+        | Op::Subh(a)
+        | Op::Adds(a)
+        | Op::Subs(a)
+        | Op::Zalh(a)
+        | Op::Zalr(a)
+        | Op::Sach(a, ..)
+        | Op::Sacl(a, ..)
+        | Op::Lt(a)
+        | Op::Lta(a)
+        | Op::Mpy(a)
+        | Op::Mpyu(a)
+        | Op::Mac(_, a)
+        | Op::Macd(_, a)
+        | Op::Rpt(a)
+        | Op::Subc(a)
+        | Op::Tblr(a) => Some(a),
+        _ => None,
+    }
+}
+
+/// The data page (`address >> 7`) a direct operand of `op` needs.
+pub fn direct_page(op: &Op) -> Option<u16> {
+    match operand(op) {
+        Some(Addr::Direct(x)) => Some(x >> 7),
+        _ => None,
+    }
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Dp {
+    Unvisited,
+    Known(u16),
+    Unknown,
+}
+
+fn meet(a: Dp, b: Dp) -> Dp {
+    match (a, b) {
+        (Dp::Unvisited, x) | (x, Dp::Unvisited) => x,
+        (Dp::Known(p), Dp::Known(q)) if p == q => a,
+        _ => Dp::Unknown,
+    }
+}
+
+/// Inserts `LDPK` where a direct operand's page is not the one DP is known
+/// to hold: a forward data-flow pass over the control flow (branches meet,
+/// a subroutine's entry meets its callers, DP is unknown after a `CALL`
+/// returns and at the start). A repeated instruction's page is loaded
+/// before its `RPTK`. Branch targets are renumbered.
+fn paged(ops: Vec<Op>) -> Result<Vec<Op>> {
+    let n = ops.len();
+    let need = |i: usize| -> Option<u16> {
+        match ops[i] {
+            Op::Rptk(_) => ops.get(i + 1).and_then(direct_page),
+            Op::Rpt(_) => {
+                let p = direct_page(&ops[i]);
+                match (p, ops.get(i + 1).and_then(direct_page)) {
+                    (Some(a), Some(b)) if a != b => None,
+                    (a, b) => a.or(b),
+                }
+            }
+            ref op => direct_page(op),
+        }
+    };
+    for (i, op) in ops.iter().enumerate() {
+        if let (Op::Rpt(_), Some(a), Some(b)) =
+            (op, direct_page(op), ops.get(i + 1).and_then(direct_page))
+            && a != b
+        {
+            return Err(Error::Unsupported(format!(
+                "instruction {i}: RPT on data page {a} repeats an instruction on page {b}"
+            )));
+        }
+    }
+    let mut state = vec![Dp::Unvisited; n + 1];
+    state[0] = Dp::Unknown;
+    let mut work: Vec<usize> = vec![0];
+    let push = |state: &mut Vec<Dp>, work: &mut Vec<usize>, t: usize, v: Dp| {
+        if t <= n {
+            let m = meet(state[t], v);
+            if m != state[t] {
+                state[t] = m;
+                work.push(t);
+            }
+        }
+    };
+    while let Some(i) = work.pop() {
+        if i >= n {
+            continue;
+        }
+        let out = match need(i) {
+            Some(p) => Dp::Known(p),
+            None => state[i],
+        };
+        match ops[i] {
+            Op::B(t) => push(&mut state, &mut work, t as usize, out),
+            Op::Banz(t) | Op::Bgez(t) | Op::Blz(t) | Op::Bz(t) | Op::Bnz(t) => {
+                push(&mut state, &mut work, t as usize, out);
+                push(&mut state, &mut work, i + 1, out);
+            }
+            Op::Call(t) => {
+                push(&mut state, &mut work, t as usize, out);
+                push(&mut state, &mut work, i + 1, Dp::Unknown);
+            }
+            Op::Ret | Op::Idle => {}
+            _ => push(&mut state, &mut work, i + 1, out),
+        }
+    }
+    let mut new_index = Vec::with_capacity(n + 1);
+    let mut out = Vec::with_capacity(n + n / 4);
+    for (i, &op) in ops.iter().enumerate() {
+        new_index.push(out.len() as u16);
+        if let Some(p) = need(i)
+            && state[i] != Dp::Known(p)
+        {
+            out.push(Op::Ldpk(p));
+        }
+        out.push(op);
+    }
+    new_index.push(out.len() as u16);
+    let re = |t: u16| new_index[t as usize];
+    for op in &mut out {
+        *op = match *op {
+            Op::B(t) => Op::B(re(t)),
+            Op::Banz(t) => Op::Banz(re(t)),
+            Op::Bgez(t) => Op::Bgez(re(t)),
+            Op::Blz(t) => Op::Blz(re(t)),
+            Op::Bz(t) => Op::Bz(re(t)),
+            Op::Bnz(t) => Op::Bnz(re(t)),
+            Op::Call(t) => Op::Call(re(t)),
+            other => other,
+        };
+    }
+    Ok(out)
 }

@@ -23,7 +23,9 @@ pub const MAX_STAGES: usize = 8;
 /// An operand in data memory.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Addr {
-    /// Direct: a full 16-bit data address (DP paging is not modelled).
+    /// Direct: the data address the compiler means, a full 16-bit address.
+    /// The core addresses `DP : low 7 bits` as the chip does, so the
+    /// program must have loaded DP with the address's page (`LDPK`).
     Direct(u16),
     /// `*`: the address in the current auxiliary register.
     Ind,
@@ -108,6 +110,8 @@ pub enum Op {
     Lrlk(u8, u16),
     /// `LARP k`: ARP = k.
     Larp(u8),
+    /// `LDPK k`: DP = k (9 bits: the data page of direct operands).
+    Ldpk(u16),
     /// `RPTK k`: the next instruction runs k + 1 times.
     Rptk(u8),
     /// `RPT dma`: the next instruction runs (low 8 bits of word) + 1 times.
@@ -293,6 +297,8 @@ pub struct Core {
     pub ar: [u16; 8],
     /// Auxiliary register pointer.
     pub arp: u8,
+    /// Data page pointer (9 bits): direct operands address `DP << 7 | dma`.
+    pub dp: u16,
     /// Product shift mode (0..=3).
     pub pm: u8,
     /// Overflow mode: saturate when set.
@@ -367,7 +373,7 @@ impl Core {
     #[inline(always)]
     fn address(&mut self, a: Addr) -> u16 {
         match a {
-            Addr::Direct(x) => x,
+            Addr::Direct(x) => (self.dp << 7) | (x & 0x7F),
             Addr::Ind => self.ar[self.arp as usize & 7],
             Addr::IndInc => {
                 let r = &mut self.ar[self.arp as usize & 7];
@@ -610,6 +616,7 @@ impl Core {
             Op::Lark(r, k) => self.ar[r as usize & 7] = k as u16,
             Op::Lrlk(r, k) => self.ar[r as usize & 7] = k,
             Op::Larp(k) => self.arp = k & 7,
+            Op::Ldpk(k) => self.dp = k & 0x1FF,
             Op::Subc(a) => {
                 let a = self.address(a);
                 let d = ((bus.read(a) as u16 as u32) << 15) as i32;
@@ -736,6 +743,7 @@ impl std::fmt::Display for Op {
             Op::Lark(r, k) => write!(f, "LARK  AR{r},{k}"),
             Op::Lrlk(r, k) => write!(f, "LRLK  AR{r},0x{k:04X}"),
             Op::Larp(k) => write!(f, "LARP  {k}"),
+            Op::Ldpk(k) => write!(f, "LDPK  {k}"),
             Op::Rptk(k) => write!(f, "RPTK  {k}"),
             Op::Rpt(a) => write!(f, "RPT   {a}"),
             Op::Subc(a) => write!(f, "SUBC  {a}"),

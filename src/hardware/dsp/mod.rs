@@ -91,10 +91,135 @@ pub struct SigmoidTable {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Memory {
-    /// Data memory words (RAM).
+    /// Data memory words (RAM) the program may use.
     pub data_words: u32,
-    /// Program memory words (code plus the coefficient and sigmoid tables).
+    /// Program memory words (vectors, code and the coefficient and sigmoid tables).
     pub program_words: u32,
+    /// The address map (`None`: one flat data RAM from address 0 and no
+    /// vectors, for a hypothetical part).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub map: Option<Box<MemoryMap>>,
+}
+
+/// A named range of data addresses.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Block {
+    /// Name (`B0`, `B1`, `B2`, `DRR`...).
+    pub name: String,
+    /// First address.
+    pub start: u32,
+    /// Number of words.
+    pub words: u32,
+}
+
+impl Block {
+    fn end(&self) -> u32 {
+        self.start + self.words
+    }
+}
+
+/// The data and program address map of a fixed-point part (TMS320C25:
+/// memory-mapped registers at data 0-5, B2 at 60h-7Fh, B0 at 200h-2FFh
+/// while configured as data (CNFD, the reset state), B1 at 300h-3FFh,
+/// external data from 800h; reset and interrupt vectors at program 0-1Fh).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MemoryMap {
+    /// Memory-mapped registers (never used for data).
+    pub registers: Vec<Block>,
+    /// On-chip data RAM blocks, in the order the compiler fills them.
+    pub data_blocks: Vec<Block>,
+    /// External data memory (`None`: none on the board).
+    #[serde(default)]
+    pub external_data: Option<Block>,
+    /// Wait states of each external data access.
+    #[serde(default)]
+    pub data_wait_states: u32,
+    /// Wait states of each program-memory access (fetch, `TBLR`, `MAC` operand).
+    #[serde(default)]
+    pub program_wait_states: u32,
+    /// Program words 0.. reserved for the reset vector (a branch to the
+    /// initialisation) and the interrupt vectors, which stay free.
+    pub vector_words: u32,
+}
+
+impl MemoryMap {
+    /// The blocks the compiler may place data in, in order: the on-chip
+    /// ones, then the external one.
+    pub fn usable(&self) -> Vec<Block> {
+        let mut v = self.data_blocks.clone();
+        v.extend(self.external_data.clone());
+        v
+    }
+
+    /// Whether data address `a` is RAM the compiler may use.
+    pub fn is_data(&self, a: u32) -> bool {
+        self.usable().iter().any(|b| a >= b.start && a < b.end())
+    }
+
+    /// Checks the map: blocks inside the 64K data space, no two overlapping,
+    /// no RAM block over a register, wait states 0..=15, room for the vectors.
+    pub fn validate(&self, source: &str, prefix: &str, program_words: u32) -> Result<()> {
+        let mut all: Vec<(String, &Block)> = Vec::new();
+        for (i, b) in self.registers.iter().enumerate() {
+            all.push((format!("{prefix}.registers[{i}]"), b));
+        }
+        for (i, b) in self.data_blocks.iter().enumerate() {
+            all.push((format!("{prefix}.data_blocks[{i}]"), b));
+        }
+        if let Some(b) = &self.external_data {
+            all.push((format!("{prefix}.external_data"), b));
+        }
+        for (field, b) in &all {
+            if b.words == 0 || b.end() > 0x1_0000 {
+                return Err(Error::invalid(
+                    source,
+                    field.clone(),
+                    format!(
+                        "{} at 0x{:X}, {} words: a block must have words and end inside the 64K data space",
+                        b.name, b.start, b.words
+                    ),
+                ));
+            }
+        }
+        for (i, (fa, a)) in all.iter().enumerate() {
+            for (fb, b) in &all[i + 1..] {
+                if a.start < b.end() && b.start < a.end() {
+                    return Err(Error::invalid(
+                        source,
+                        fb.clone(),
+                        format!(
+                            "{} (0x{:04X}..0x{:04X}) overlaps {} (0x{:04X}..0x{:04X}, {fa})",
+                            b.name,
+                            b.start,
+                            b.end(),
+                            a.name,
+                            a.start,
+                            a.end()
+                        ),
+                    ));
+                }
+            }
+        }
+        for (field, w) in [
+            ("data_wait_states", self.data_wait_states),
+            ("program_wait_states", self.program_wait_states),
+        ] {
+            check::int_in(source, &format!("{prefix}.{field}"), w as u64, 0, 15)?;
+        }
+        if self.vector_words < 2 || self.vector_words >= program_words {
+            return Err(Error::invalid(
+                source,
+                format!("{prefix}.vector_words"),
+                format!(
+                    "{}: the vectors need at least the 2-word reset branch and must leave program memory ({program_words} words) for the code",
+                    self.vector_words
+                ),
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// Cycles per instruction class of the fixed-point core (see `docs/dsp.md`).
@@ -258,6 +383,9 @@ impl FixedSpec {
             1,
             1 << 16,
         )?;
+        if let Some(map) = &self.memory.map {
+            map.validate(source, &p("memory.map"), self.memory.program_words)?;
+        }
 
         if self.word_bits != 16 {
             return Err(Error::invalid(
@@ -607,6 +735,13 @@ struct MemorySection {
         skip_serializing_if = "Option::is_none"
     )]
     program_words: Option<u32>,
+    #[serde(
+        default,
+        deserialize_with = "present",
+        serialize_with = "plain",
+        skip_serializing_if = "Option::is_none"
+    )]
+    map: Option<Box<MemoryMap>>,
 }
 
 /// A field given without `Some`: present.
@@ -671,6 +806,7 @@ impl TryFrom<DspSection> for DspSpec {
                             .memory
                             .program_words
                             .ok_or_else(|| need("memory.program_words", "its program memory"))?,
+                        map: f.memory.map,
                     },
                     cycles: *f.cycles.ok_or_else(|| need("cycles", "its cycle table"))?,
                 }))
@@ -685,6 +821,7 @@ impl TryFrom<DspSection> for DspSpec {
                     ("formats", f.formats.is_some()),
                     ("sigmoid", f.sigmoid.is_some()),
                     ("memory.program_words", f.memory.program_words.is_some()),
+                    ("memory.map", f.memory.map.is_some()),
                     ("cycles", f.cycles.is_some()),
                 ] {
                     if given {
@@ -727,6 +864,7 @@ impl From<DspSpec> for DspSection {
                 memory: MemorySection {
                     data_words: s.memory.data_words,
                     program_words: Some(s.memory.program_words),
+                    map: s.memory.map,
                 },
                 cycles: Some(Box::new(s.cycles)),
                 float_cycles: None,
@@ -746,6 +884,7 @@ impl From<DspSpec> for DspSection {
                 memory: MemorySection {
                     data_words: s.data_words,
                     program_words: None,
+                    map: None,
                 },
                 cycles: None,
                 float_cycles: Some(Box::new(s.float_cycles)),

@@ -67,13 +67,7 @@ impl Emulator {
         let costs = CycleTable::from_spec(&spec.cycles);
         let mut units = Vec::new();
         for group in split_modules(plan.modules.len(), parts) {
-            let program = compile(
-                &plan,
-                &group,
-                dofs,
-                spec.memory.data_words,
-                spec.memory.program_words,
-            )?;
+            let program = compile(&plan, &group, dofs, &spec.memory)?;
             let mut bus = OnChip::new(costs);
             for &(a, v) in &program.data_init {
                 bus.data[a as usize] = v;
