@@ -670,3 +670,88 @@ fn out_of_range_operands_and_bad_text_are_refused() {
         ))
     );
 }
+
+// ---- The loadable image ----
+
+/// `program.img` read back: (program words, data words), by address.
+fn read_image(text: &str) -> Result<(Vec<u16>, Vec<u16>), String> {
+    let (mut pm, mut dm) = (vec![0u16; 0x1_0000], vec![0u16; 0x1_0000]);
+    for (n, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap().trim();
+        if line.is_empty() {
+            continue;
+        }
+        let f: Vec<&str> = line.split_whitespace().collect();
+        let hex = |s: &str| {
+            (s.len() == 4)
+                .then(|| u16::from_str_radix(s, 16).ok())
+                .flatten()
+                .ok_or(format!("line {}: {s} is not 4 hex digits", n + 1))
+        };
+        match f.as_slice() {
+            ["p", a, w] => pm[hex(a)? as usize] = hex(w)?,
+            ["d", a, w] => dm[hex(a)? as usize] = hex(w)?,
+            _ => return Err(format!("line {}: {line}", n + 1)),
+        }
+    }
+    Ok((pm, dm))
+}
+
+/// The image's code, decoded from `origin`, against the program's
+/// instructions: the first address where they differ.
+fn first_difference(
+    program: &anticipator::hardware::dsp::compile::Program,
+    pm: &[u16],
+) -> Option<usize> {
+    let origin = program.layout.code_origin;
+    let base = Context::for_ops(&program.ops, origin, None).unwrap();
+    let mut at = origin as usize;
+    for op in &program.ops {
+        let Some(source) = asm::from_core(op) else {
+            continue;
+        };
+        let ctx = Context {
+            dp: direct_page(&source).or(Some(0)),
+            ..base.clone()
+        };
+        let want = asm::resolve(&source, &ctx).unwrap();
+        match asm::decode(&pm[at..]) {
+            Ok((got, n)) if got == want => at += n,
+            _ => return Some(at),
+        }
+    }
+    None
+}
+
+#[test]
+fn the_image_holds_the_reset_vector_tables_code_and_data() {
+    let program = c25_program("division: Reciprocal");
+    let text = program.image().unwrap();
+    let (pm, dm) = read_image(&text).unwrap();
+    // Reset vector: B to the code (B is FF80h, then the address: SPRU014).
+    let origin = program.layout.code_origin;
+    assert_eq!(&pm[0..2], &[0xFF80, origin]);
+    // The interrupt vectors 0002h-001Fh stay free.
+    assert!(pm[2..0x20].iter().all(|&w| w == 0));
+    for &(a, v) in &program.program_init {
+        assert_eq!(pm[a as usize], v as u16, "p {a:04X}");
+    }
+    for &(a, v) in &program.data_init {
+        assert_eq!(dm[a as usize], v as u16, "d {a:04X}");
+    }
+    assert_eq!(first_difference(&program, &pm), None);
+    // Words past the code are 0.
+    let end = origin as usize + program.layout.code_words as usize;
+    assert!(pm[end..].iter().all(|&w| w == 0));
+    // An edited word is found at its address.
+    let mut edited = pm.clone();
+    edited[origin as usize + 7] ^= 0x0100;
+    let at = first_difference(&program, &edited).unwrap();
+    assert!(
+        at <= origin as usize + 7 && at + 1 >= origin as usize + 6,
+        "{at:04X}"
+    );
+    // Bad lines are refused.
+    assert!(read_image("p 12 0000").is_err());
+    assert!(read_image("x 0012 0000").is_err());
+}

@@ -52,6 +52,52 @@ impl Program {
     }
 }
 
+impl Program {
+    /// The whole memory after loading, as `program.img` (docs/dsp.md): one
+    /// word per line, `p ADDR WORD` (program) or `d ADDR WORD` (data), four
+    /// hex digits each, `#` comments; a word not listed is 0. Program
+    /// address 0 holds the reset vector, `B` to the code (`code_origin`,
+    /// the step's entry); the tables follow the vectors; the code is
+    /// encoded by `asm.rs`, each direct operand on the page its `LDPK` set.
+    pub fn image(&self) -> Result<String> {
+        use super::asm::{self, BranchOp, Context, Ind, Instr};
+        let origin = self.layout.code_origin;
+        let mut s = format!(
+            "# anticipator DSP image: entry (step) at p {origin:04X}; reset vector B {origin:04X}\n\
+             # p ADDR WORD: program memory, d ADDR WORD: data memory (hex); words not listed are 0\n"
+        );
+        let reset = asm::encode(&Instr::Branch(BranchOp::B, origin, Ind::Plain, None))?;
+        for (k, w) in reset.as_slice().iter().enumerate() {
+            s.push_str(&format!("p {k:04X} {w:04X}\n"));
+        }
+        let mut pm = self.program_init.clone();
+        pm.sort_by_key(|&(a, _)| a);
+        for (a, v) in pm {
+            s.push_str(&format!("p {a:04X} {:04X}\n", v as u16));
+        }
+        let base = Context::for_ops(&self.ops, origin, None)?;
+        let mut at = origin as u32;
+        for op in &self.ops {
+            let ctx = Context {
+                dp: direct_page(op),
+                ..base.clone()
+            };
+            if let Some(words) = asm::encode_core(op, &ctx)? {
+                for w in words.as_slice() {
+                    s.push_str(&format!("p {at:04X} {w:04X}\n"));
+                    at += 1;
+                }
+            }
+        }
+        let mut dm = self.data_init.clone();
+        dm.sort_by_key(|&(a, _)| a);
+        for (a, v) in dm {
+            s.push_str(&format!("d {a:04X} {:04X}\n", v as u16));
+        }
+        Ok(s)
+    }
+}
+
 /// Where things are in data memory.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Layout {

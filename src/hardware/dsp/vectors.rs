@@ -71,7 +71,8 @@ impl VectorModel for DspVectors {
         self.chip.name.clone()
     }
 
-    /// `program_<n>.asm`: the program of DSP `n`, for reading.
+    /// `program_<n>.asm`: the program of DSP `n`, for reading; and its
+    /// loadable image `program.img` (`program_<n>.img` with several DSPs).
     fn listings(&self) -> Result<Vec<(String, String)>> {
         let dofs = self.path.object_kind()?.dofs().len();
         let emu = Emulator::new(
@@ -80,12 +81,17 @@ impl VectorModel for DspVectors {
             dofs,
             self.chip.parts.max() as usize,
         )?;
-        Ok(emu
-            .units
-            .iter()
-            .enumerate()
-            .map(|(n, unit)| (format!("program_{n}.asm"), unit.program.listing()))
-            .collect())
+        let mut files = Vec::new();
+        for (n, unit) in emu.units.iter().enumerate() {
+            files.push((format!("program_{n}.asm"), unit.program.listing()));
+            let image = if emu.units.len() == 1 {
+                "program.img".to_string()
+            } else {
+                format!("program_{n}.img")
+            };
+            files.push((image, unit.program.image()?));
+        }
+        Ok(files)
     }
 
     fn tables(&self) -> Result<Vec<Table>> {
