@@ -11,40 +11,12 @@
 //! are far below the network's own error (see `docs/dsp.md`).
 
 use super::FloatCycles;
-use crate::net::Network;
+use crate::net::ScalarNetwork;
 use crate::predict::Quantity;
 
-/// The network in `f32`.
-#[derive(Clone, Debug)]
-pub struct FloatNetwork {
-    /// Per layer: `(inputs, outputs, weights row-major, biases)`.
-    pub layers: Vec<(usize, usize, Vec<f32>, Vec<f32>)>,
-}
-
-impl FloatNetwork {
-    /// Rounds every weight to `f32`.
-    pub fn new(network: &Network) -> Self {
-        FloatNetwork {
-            layers: network
-                .layers()
-                .iter()
-                .map(|l| {
-                    let w = (0..l.outputs())
-                        .flat_map(|i| (0..l.inputs()).map(move |j| l.weight(i, j) as f32))
-                        .collect();
-                    let b = l.biases().iter().map(|&b| b as f32).collect();
-                    (l.inputs(), l.outputs(), w, b)
-                })
-                .collect(),
-        }
-    }
-}
-
-/// The bipolar sigmoid in `f32`: `-m / (2 + m)` with `m = expm1(-|x|)`, sign of `x`.
-pub fn sigmoid_f32(x: f32) -> f32 {
-    let m = (-x.abs().min(40.0)).exp_m1();
-    (-m / (2.0 + m)).copysign(x)
-}
+/// The network in `f32`: the crate's one forward pass, generic over the
+/// scalar ([`crate::net::Scalar`]), with every weight rounded to `f32`.
+pub type FloatNetwork = ScalarNetwork<f32>;
 
 /// One module in `f32`; adds its cycles to `cycles` (per stage).
 pub fn run_module(
@@ -73,21 +45,13 @@ pub fn run_module(
         Quantity::Acceleration => 18,
     };
     cycles[0] += c.module_overhead as u64 + (n + 3) * c.memory as u64 + (adds + 3) * c.op as u64;
-    let mut x: Vec<f32> = d.iter().map(|&v| v * inv_rho).collect();
-    for (k, (inputs, outputs, w, b)) in net.layers.iter().enumerate() {
-        let mut y = Vec::with_capacity(*outputs);
-        for i in 0..*outputs {
-            let mut s = b[i];
-            for j in 0..*inputs {
-                s += w[i * inputs + j] * x[j];
-            }
-            y.push(sigmoid_f32(s));
-        }
-        cycles[k + 1] += *outputs as u64
-            * (c.unit_overhead as u64 + *inputs as u64 * c.mac as u64 + c.sigmoid as u64);
-        x = y;
+    let shape = net.shape();
+    for (k, pair) in shape.windows(2).enumerate() {
+        let (inputs, outputs) = (pair[0] as u64, pair[1] as u64);
+        cycles[k + 1] +=
+            outputs * (c.unit_overhead as u64 + inputs * c.mac as u64 + c.sigmoid as u64);
     }
-    let out = x[0] * rho;
+    let out = net.forward(d.map(|v| v * inv_rho)) * rho;
     let post = cycles.len() - 1;
     let v = match q {
         Quantity::Position => {

@@ -358,8 +358,8 @@ impl FloatDspModel {
                 format!("{} entries for {dofs} DOFs", deployment.rho.0.len()),
             ));
         }
-        let net = FloatNetwork::new(&deployment.network);
-        let stages = stage_names(net.layers.len());
+        let net = deployment.network.to_scalar::<f32>();
+        let stages = stage_names(net.shape().len() - 1);
         let mut counters = Counters::default();
         for s in &stages {
             counters.stage(s);
