@@ -609,13 +609,11 @@ mod bad_input {
     use super::*;
 
     fn text() -> String {
-        std::fs::read_to_string(chip_path("intel-80170nx.ron")).unwrap()
+        crate::common::chip_text("intel-80170nx.ron")
     }
 
     fn load_text(t: &str) -> anticipator::Result<ChipFile> {
-        let c = ChipFile::parse(t, Path::new("test.ron"))?;
-        c.validate("test.ron")?;
-        Ok(c)
+        crate::common::load_chip_text(t)
     }
 
     #[test]

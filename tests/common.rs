@@ -33,3 +33,21 @@ pub fn write(dir: &tempfile::TempDir, name: &str, text: &str) -> PathBuf {
     std::fs::write(&p, text).expect("write test file");
     p
 }
+
+/// The text of a shipped chip file, for tests that edit it.
+pub fn chip_text(name: &str) -> String {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("chips")
+        .join(name);
+    std::fs::read_to_string(path).unwrap()
+}
+
+/// Parses and validates an edited chip file's text, named `test.ron` in errors.
+pub fn load_chip_text(
+    text: &str,
+) -> anticipator::Result<anticipator::hardware::chip_file::ChipFile> {
+    let chip =
+        anticipator::hardware::chip_file::ChipFile::parse(text, std::path::Path::new("test.ron"))?;
+    chip.validate("test.ron")?;
+    Ok(chip)
+}
