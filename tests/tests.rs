@@ -15,6 +15,7 @@ mod decisions;
 mod digital;
 mod dsp;
 mod experiments;
+mod float_dsp;
 mod fuzz_regressions;
 mod hostile;
 mod network;

@@ -510,21 +510,37 @@ impl<T: Scalar> ScalarNetwork<T> {
     /// unit, `s = b_i`, then `s = s + w_ij * x_j` for `j = 0, 1, ...` (each
     /// operation rounded to `T`), then `T::bipolar_sigmoid(s)`.
     pub fn forward(&self, input: [T; 3]) -> T {
+        self.forward_with_sigmoid(input, T::bipolar_sigmoid)
+    }
+
+    /// [`ScalarNetwork::forward`] with `sigmoid` in place of
+    /// `T::bipolar_sigmoid` (a DSP's table-driven sigmoid, say): the same
+    /// sums in the same order.
+    #[inline]
+    pub fn forward_with_sigmoid(&self, input: [T; 3], sigmoid: impl Fn(T) -> T) -> T {
         let width = self.layers.iter().map(|l| l.1).max().unwrap_or(1).max(3);
         if width <= STACK_WIDTH {
             let mut a = [T::zero(); STACK_WIDTH];
             let mut b = [T::zero(); STACK_WIDTH];
-            self.forward_buffers(input, &mut a, &mut b)
+            self.forward_buffers(input, &mut a, &mut b, &sigmoid)
         } else {
             self.forward_buffers(
                 input,
                 &mut vec![T::zero(); width],
                 &mut vec![T::zero(); width],
+                &sigmoid,
             )
         }
     }
 
-    fn forward_buffers(&self, input: [T; 3], a: &mut [T], b: &mut [T]) -> T {
+    #[inline(always)]
+    fn forward_buffers(
+        &self,
+        input: [T; 3],
+        a: &mut [T],
+        b: &mut [T],
+        sigmoid: &impl Fn(T) -> T,
+    ) -> T {
         a[..3].copy_from_slice(&input);
         let (mut x, mut y) = (a, b);
         for (inputs, outputs, w, bias) in &self.layers {
@@ -537,7 +553,7 @@ impl<T: Scalar> ScalarNetwork<T> {
                 for (&wij, &xj) in row.iter().zip(&x[..*inputs]) {
                     s = s + wij * xj;
                 }
-                *yi = s.bipolar_sigmoid();
+                *yi = sigmoid(s);
             }
             std::mem::swap(&mut x, &mut y);
         }

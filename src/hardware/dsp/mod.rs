@@ -258,6 +258,16 @@ pub struct FloatCycles {
     pub memory: u32,
     /// Overhead per module (call, return, pointer setup).
     pub module_overhead: u32,
+    /// The instructions of one unit (bias load, repeat setup, the repeated
+    /// multiply-add, store; the sigmoid apart), each with its cycles: when
+    /// given, a unit's cost is counted from it, and `unit_overhead` and
+    /// `mac` must agree with it (float part only; see `float.rs`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub unit_sequence: Vec<float::FloatInstruction>,
+    /// A table-driven sigmoid instead of the exact evaluation (whose
+    /// cycles `sigmoid` gives) (float part only; see `float.rs`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sigmoid_table: Option<float::FloatSigmoidTable>,
 }
 
 /// Parameters of the part, as the chip file gives them: a fixed-point part
@@ -579,6 +589,7 @@ impl FloatSpec {
                 100_000,
             )?;
         }
+        float::validate_cycles(c, source, prefix)?;
         Ok(())
     }
 }
@@ -637,10 +648,11 @@ impl PartKind for DspSpec {
                     .kind
                     .modules()
                     .div_ceil(chip.parts().max().max(1) as usize);
-                let needed = params + 6 * dofs + 2 * net.max_width() + 3 * per_part;
+                let table = float::table_words(&spec.float_cycles);
+                let needed = params + 6 * dofs + 2 * net.max_width() + 3 * per_part + table;
                 if needed > spec.data_words as usize {
                     return Err(Error::Unsupported(format!(
-                        "{}: the float model needs {needed} data words (weights {params}, samples {}, buffers {}, results {}), dsp.memory.data_words is {}",
+                        "{}: the float model needs {needed} data words (weights {params}, samples {}, buffers {}, results {}, sigmoid table {table}), dsp.memory.data_words is {}",
                         chip.name(),
                         6 * dofs,
                         2 * net.max_width(),
