@@ -7,7 +7,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 
-use anticipator::net::{TrainConfig, Trainer, TrainingSet, default_model};
+use anticipator::net::{Isa, TrainConfig, Trainer, TrainingSet, default_model};
 
 fn forward(c: &mut Criterion) {
     let (_, net) = default_model().expect("default model");
@@ -20,6 +20,23 @@ fn forward(c: &mut Criterion) {
             black_box(net.forward(black_box(inputs[k])))
         })
     });
+    // The same pass compiled for each instruction set, back to back (the
+    // machine is shared: compare these with each other, not across runs).
+    for (name, isa) in [
+        ("forward_isa_portable", Isa::Portable),
+        ("forward_isa_avx2", Isa::Avx2),
+        ("forward_isa_avx512", Isa::Avx512),
+    ] {
+        if net.forward_on(isa, inputs[0]).is_none() {
+            continue;
+        }
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                k = (k + 1) % inputs.len();
+                black_box(net.forward_on(isa, black_box(inputs[k])))
+            })
+        });
+    }
 }
 
 fn forward_lanes(c: &mut Criterion) {

@@ -15,7 +15,7 @@ pub mod training_set;
 
 pub use activation::{bipolar_sigmoid, bipolar_sigmoid_derivative_from_output};
 pub use model_file::{ModelFile, TrainingInfo};
-pub use network::{Layer, Network};
+pub use network::{Isa, Layer, Network};
 pub use network::{Scalar, ScalarNetwork};
 pub use paper_training::train_paper_network;
 pub use rng::SplitMix64;

@@ -273,11 +273,42 @@ impl Network {
     /// the same to the bit either way.
     #[inline]
     pub fn forward(&self, input: [f64; 3]) -> f64 {
+        // AVX2, not AVX-512: one pass compiled for AVX-512 measured about
+        // 2.2 x slower than for AVX2 back to back (docs/performance.md).
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU has just been checked for AVX2.
             return unsafe { self.forward_avx2(input) };
         }
+        self.forward_portable(input)
+    }
+
+    /// [`Network::forward`] compiled for one instruction set, `None` where
+    /// the CPU lacks it: the same bits from each (no fused multiply-add in
+    /// any), which the tests check; benches compare their speed.
+    pub fn forward_on(&self, isa: Isa, input: [f64; 3]) -> Option<f64> {
+        match isa {
+            Isa::Portable => Some(self.forward_portable(input)),
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2 if std::arch::is_x86_feature_detected!("avx2") => {
+                // SAFETY: the CPU has just been checked for AVX2.
+                Some(unsafe { self.forward_avx2(input) })
+            }
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx512
+                if std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("avx512vl") =>
+            {
+                // SAFETY: the CPU has just been checked for AVX-512F and VL.
+                Some(unsafe { self.forward_avx512(input) })
+            }
+            _ => None,
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,avx512f,avx512vl")]
+    fn forward_avx512(&self, input: [f64; 3]) -> f64 {
         self.forward_portable(input)
     }
 
@@ -416,6 +447,18 @@ impl Network {
         }
         trace
     }
+}
+
+/// An instruction set a forward pass can be compiled for
+/// ([`Network::forward_on`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Isa {
+    /// Baseline code for the target (SSE2 on x86-64).
+    Portable,
+    /// x86-64 AVX2 (four f64 to a vector).
+    Avx2,
+    /// x86-64 AVX-512F/VL (eight f64 to a vector).
+    Avx512,
 }
 
 /// A number type the network can be evaluated in: the f64 reference and the
@@ -871,6 +914,11 @@ mod tests {
             assert_eq!(net.forward_with::<f64>(xi).to_bits(), y.to_bits());
             assert_eq!(rounded.forward(xi).to_bits(), y.to_bits());
             assert_eq!(net.forward_portable(xi).to_bits(), y.to_bits());
+            for isa in [Isa::Portable, Isa::Avx2, Isa::Avx512] {
+                if let Some(v) = net.forward_on(isa, xi) {
+                    assert_eq!(v.to_bits(), y.to_bits(), "{isa:?} {xi:?}");
+                }
+            }
         }
         for block in x.as_chunks::<8>().0 {
             let lanes = net.forward_lanes(block);
