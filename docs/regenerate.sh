@@ -5,3 +5,5 @@
 set -e
 cd "$(dirname "$0")/.."
 cargo run --release -- experiment docs --dir docs
+# Every study figure of docs/etann.md, from the CLI (a few minutes).
+sh docs/etann-studies.sh > docs/etann-studies.md

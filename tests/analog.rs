@@ -182,6 +182,261 @@ fn fixed_pattern_draws_over_seeds_match_the_configured_sigmas() {
         let r = sd(xs) / sigma;
         assert!((r - 1.0).abs() < 0.06, "{name}: {r}");
     }
+    // Every built instance: the deviations of its programmed weights and
+    // bias rows from their targets, its neuron gains and offsets, against
+    // the sigmas read from the chip file's text.
+    let file = FileSigmas::read();
+    let insts: Vec<ChipInstance> = (0..4).map(|k| built(s, 18, 300 + k)).collect();
+    programming_spread(&insts, s.weight_max, &file).unwrap();
+    neuron_spread(&insts, s, &file).unwrap();
+    // Mutations: each sigma mis-applied by x1.3 in the built instances must
+    // fail the same comparator held to the file's numbers.
+    let mutated = |f: &dyn Fn(&mut AnalogArraySpec)| -> Vec<ChipInstance> {
+        let mut m = s.clone();
+        f(&mut m);
+        (0..4).map(|k| built(&m, 18, 300 + k)).collect()
+    };
+    let e = programming_spread(
+        &mutated(&|m| m.programming_error_sigma_fs *= 1.3),
+        s.weight_max,
+        &file,
+    );
+    assert!(e.is_err(), "synapse sigma x1.3 passed");
+    let e = programming_spread(
+        &mutated(&|m| m.programming_error_column_sigma_fs *= 1.3),
+        s.weight_max,
+        &file,
+    );
+    assert!(e.is_err(), "column sigma x1.3 passed");
+    let e = neuron_spread(&mutated(&|m| m.neuron_gain_sigma *= 1.3), s, &file);
+    assert!(e.is_err(), "gain sigma x1.3 passed");
+    let e = neuron_spread(&mutated(&|m| m.input_offset_sigma *= 1.3), s, &file);
+    assert!(e.is_err(), "offset sigma x1.3 passed");
+    let e = neuron_spread(&mutated(&|m| m.input_offset_sigma /= 1.3), s, &file);
+    assert!(e.is_err(), "offset sigma / 1.3 passed");
+}
+
+/// The sigmas of the shipped chip file, read from its text (not through
+/// the model's types), by field name.
+struct FileSigmas {
+    synapse: f64,
+    column: f64,
+    gain: f64,
+    offset: f64,
+    drift_synapse: f64,
+    drift_column: f64,
+    decay: f64,
+    law: String,
+}
+
+impl FileSigmas {
+    fn read() -> Self {
+        let text = std::fs::read_to_string(chip_path("intel-80170nx.ron")).unwrap();
+        let field = |name: &str| -> String {
+            let key = format!("{name}:");
+            let line = text
+                .lines()
+                .find(|l| l.trim_start().starts_with(&key))
+                .unwrap_or_else(|| panic!("{name} not in the chip file"));
+            line.trim_start()[key.len()..]
+                .trim()
+                .trim_end_matches(',')
+                .to_string()
+        };
+        let num = |name: &str| -> f64 { field(name).parse().unwrap() };
+        FileSigmas {
+            synapse: num("programming_error_sigma_fs"),
+            column: num("programming_error_column_sigma_fs"),
+            gain: num("neuron_gain_sigma"),
+            offset: num("input_offset_sigma"),
+            drift_synapse: num("synapse_sigma_fs_at_one_year"),
+            drift_column: num("column_sigma_fs_at_one_year"),
+            decay: num("decay_at_one_year"),
+            law: field("law"),
+        }
+    }
+}
+
+/// `network` placed for `modules` modules and programmed into the instance
+/// of `seed` of `s`.
+fn built(s: &AnalogArraySpec, modules: usize, seed: u64) -> ChipInstance {
+    let (_, network) = default_model().unwrap();
+    let mapping = plan(&network.shape(), modules, s, Parts::AsNeeded(8)).unwrap();
+    ChipInstance::new(s, &network, &mapping, seed).unwrap()
+}
+
+/// The two-sided band of `chi2(dof) / dof` at 4.5 standard deviations
+/// (Wilson-Hilferty: `chi2/dof ~ (1 - a + z sqrt(a))^3`, `a = 2 / (9 dof)`;
+/// a false failure about once in 150,000 seeds).
+fn chi_square_band(dof: f64) -> (f64, f64) {
+    let (z, a) = (4.5, 2.0 / (9.0 * dof));
+    (
+        (1.0 - a - z * a.sqrt()).powi(3),
+        (1.0 - a + z * a.sqrt()).powi(3),
+    )
+}
+
+/// Columns of deviations `d = sigma z_s + column z_c` (one `Vec` per
+/// column, clipped cells left out) against a per-synapse sigma and a
+/// per-column sigma, both absolute: the within-column sum of squares over
+/// `sigma^2` is chi-square with `sum (n - 1)` degrees of freedom, and each
+/// column mean over `sqrt(column^2 + sigma^2 / n)` is a unit normal, so
+/// their squares sum to a chi-square with one degree per column.
+fn column_spread(name: &str, columns: &[Vec<f64>], sigma: f64, column: f64) -> Result<(), String> {
+    let (mut within, mut within_dof, mut means, mut cols) = (0.0f64, 0usize, 0.0f64, 0usize);
+    for c in columns.iter().filter(|c| c.len() >= 2) {
+        let n = c.len();
+        let mean = c.iter().sum::<f64>() / n as f64;
+        within += c.iter().map(|x| (x - mean).powi(2)).sum::<f64>();
+        within_dof += n - 1;
+        means += mean * mean / (column * column + sigma * sigma / n as f64);
+        cols += 1;
+    }
+    let check = |what: &str, ratio: f64, dof: usize| {
+        let (lo, hi) = chi_square_band(dof as f64);
+        if ratio < lo || ratio > hi {
+            Err(format!(
+                "{name} {what}: sample variance / file's = {ratio:.4}, outside {lo:.4}..{hi:.4} ({dof} dof)"
+            ))
+        } else {
+            Ok(())
+        }
+    };
+    check(
+        "per synapse",
+        within / (sigma * sigma) / within_dof as f64,
+        within_dof,
+    )?;
+    check("per column", means / cols as f64, cols)
+}
+
+/// Every signal synapse and bias row of every instance, one column per
+/// (module, layer, neuron): programmed minus target (chip units, age 0),
+/// against the file's programming sigmas (fractions of `weight_max`).
+fn programming_spread(
+    insts: &[ChipInstance],
+    weight_max: f64,
+    file: &FileSigmas,
+) -> Result<(), String> {
+    let mut columns = Vec::new();
+    for inst in insts {
+        for m in 0..inst.modules() {
+            for l in 0..3 {
+                let (w, t) = (inst.chip_weights(m, l), inst.targets(m, l).0);
+                let (bw, bt) = (inst.bias_row_weights(m, l), inst.bias_row_targets(m, l));
+                let inputs = w.len() / bt.len();
+                for i in 0..bt.len() {
+                    let cells = (0..inputs)
+                        .map(|j| (w[i * inputs + j], t[i * inputs + j]))
+                        .chain(bw[i].iter().copied().zip(bt[i].iter().copied()));
+                    columns.push(
+                        cells
+                            .filter(|(x, _)| x.abs() < weight_max)
+                            .map(|(x, t)| x - t)
+                            .collect(),
+                    );
+                }
+            }
+        }
+    }
+    column_spread(
+        "programming error",
+        &columns,
+        file.synapse * weight_max,
+        file.column * weight_max,
+    )
+}
+
+/// The neurons' gain errors (relative) and input-referred offsets (over
+/// `input_range * weight_max`, the file's unit) against the file's sigmas:
+/// mean-zero draws, so `sum x^2 / sigma^2` is chi-square with one degree
+/// per neuron. Layers 1 and 3 are distinct neurons (2 re-uses 1's).
+fn neuron_spread(
+    insts: &[ChipInstance],
+    s: &AnalogArraySpec,
+    file: &FileSigmas,
+) -> Result<(), String> {
+    let (mut g, mut o) = (Vec::new(), Vec::new());
+    for inst in insts {
+        for m in 0..inst.modules() {
+            for l in [0, 2] {
+                g.extend(
+                    inst.neuron_gains(m, l)
+                        .iter()
+                        .map(|x| x / s.sigmoid_gain - 1.0),
+                );
+                o.extend(
+                    inst.neuron_offsets(m, l)
+                        .iter()
+                        .map(|x| x / (s.input_range * s.weight_max)),
+                );
+            }
+        }
+    }
+    for (name, xs, sigma) in [("gain", &g, file.gain), ("offset", &o, file.offset)] {
+        let ratio = xs.iter().map(|x| (x / sigma).powi(2)).sum::<f64>() / xs.len() as f64;
+        let (lo, hi) = chi_square_band(xs.len() as f64);
+        if ratio < lo || ratio > hi {
+            return Err(format!(
+                "{name}: sample variance / file's = {ratio:.4}, outside {lo:.4}..{hi:.4} ({} neurons)",
+                xs.len()
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The drift of every instance from age 0 to `age` (Linear law at the
+/// reference temperature: factor `f = age`): `W(t) - W(0) (1 - decay f)`,
+/// cells clipped at either age left out, one column per neuron, against
+/// the file's drift sigmas times `f` (fractions of `weight_max`).
+fn drift_spread(
+    insts: &mut [ChipInstance],
+    age: f64,
+    weight_max: f64,
+    file: &FileSigmas,
+) -> Result<(), String> {
+    let mut columns = Vec::new();
+    for inst in insts.iter_mut() {
+        inst.set_age(0.0);
+        let fresh: Vec<Vec<(Vec<f64>, Vec<Vec<f64>>)>> = (0..inst.modules())
+            .map(|m| {
+                (0..3)
+                    .map(|l| {
+                        (
+                            inst.chip_weights(m, l).to_vec(),
+                            inst.bias_row_weights(m, l),
+                        )
+                    })
+                    .collect()
+            })
+            .collect();
+        inst.set_age(age);
+        for (m, layers) in fresh.iter().enumerate() {
+            for (l, (w0, b0)) in layers.iter().enumerate() {
+                let (w1, b1) = (inst.chip_weights(m, l), inst.bias_row_weights(m, l));
+                let inputs = w0.len() / b0.len();
+                for i in 0..b0.len() {
+                    let cells = (0..inputs)
+                        .map(|j| (w0[i * inputs + j], w1[i * inputs + j]))
+                        .chain(b0[i].iter().copied().zip(b1[i].iter().copied()));
+                    columns.push(
+                        cells
+                            .filter(|(a, b)| a.abs() < weight_max && b.abs() < weight_max)
+                            .map(|(a, b)| b - a * (1.0 - file.decay * age))
+                            .collect(),
+                    );
+                }
+            }
+        }
+        inst.set_age(0.0);
+    }
+    column_spread(
+        "drift",
+        &columns,
+        file.drift_synapse * age * weight_max,
+        file.drift_column * age * weight_max,
+    )
 }
 
 #[test]
@@ -218,6 +473,33 @@ fn drift_moves_weights_by_the_configured_sigma_per_year() {
         "{sd} vs {expected} over {n} weights"
     );
     assert!(mean.abs() < 4.0 * expected / n.sqrt(), "{mean}");
+    // Every synapse and bias row of built instances, against the sigmas
+    // read from the chip file's text, per synapse and per column.
+    let file = FileSigmas::read();
+    assert_eq!(file.law, "Linear", "the comparator assumes f = age");
+    let mut insts: Vec<ChipInstance> = (0..4).map(|k| built(s, 18, 500 + k)).collect();
+    drift_spread(&mut insts, age, s.weight_max, &file).unwrap();
+    for (name, f) in [
+        (
+            "synapse drift sigma x1.3",
+            &(|m: &mut AnalogArraySpec| m.drift.synapse_sigma_fs_at_one_year *= 1.3)
+                as &dyn Fn(&mut AnalogArraySpec),
+        ),
+        ("column drift sigma x1.3", &|m| {
+            m.drift.column_sigma_fs_at_one_year *= 1.3
+        }),
+        ("synapse drift sigma / 1.3", &|m| {
+            m.drift.synapse_sigma_fs_at_one_year /= 1.3
+        }),
+    ] {
+        let mut m = s.clone();
+        f(&mut m);
+        let mut insts: Vec<ChipInstance> = (0..4).map(|k| built(&m, 18, 500 + k)).collect();
+        assert!(
+            drift_spread(&mut insts, age, s.weight_max, &file).is_err(),
+            "{name} passed"
+        );
+    }
 }
 
 #[test]
@@ -389,6 +671,22 @@ fn monte_carlo_reports_mean_p95_worst_over_instances() {
     assert_eq!(seeds.len(), 12, "each instance from its own seed");
     let rms = &r.position_rms_pct;
     assert!(rms.mean > 0.0 && rms.mean <= rms.p95 && rms.p95 <= rms.worst);
+    // With 40 instances the nearest-rank p95 is the 38th of 40, not the
+    // worst: the spread is seen.
+    let r40 = studies::monte_carlo(&chip, &d, &path(ObjectKind::Planar, 80), None, 40).unwrap();
+    let rms = &r40.position_rms_pct;
+    assert!(
+        rms.mean > 0.0 && rms.mean <= rms.p95 && rms.p95 < rms.worst,
+        "{rms:?}"
+    );
+    let mut v: Vec<f64> = r40.instances.iter().map(|a| a.position_rms_pct).collect();
+    v.sort_by(f64::total_cmp);
+    assert_eq!((rms.p95, rms.worst), (v[37], v[39]));
+    assert_eq!(
+        r40.instances[..12],
+        r.instances[..],
+        "instance k is the same chip"
+    );
     assert_eq!(r.chips_used, 3);
     assert_eq!(r.passes_per_step, 3);
     assert!(r.to_markdown().contains("| RMS (worst DOF) |"));
@@ -422,8 +720,12 @@ fn drift_grows_with_age_and_gives_a_reprogramming_interval() {
     );
 }
 
+/// Retraining through 3 instances with the default rate improves the
+/// training RMS and the path loss of 3 other instances (measured: 0.0335 ->
+/// 0.0294, 12 %; path 3.28 -> 2.79 %); the f64 network's own error (0.005)
+/// is the floor it cannot pass. Broken case: the old rate of 1.0 makes the
+/// held-out instances worse.
 #[test]
-#[ignore = "issue 12: with the calibrated chip (training RMS 0.034, was 0.16) the retraining's learning rate 1.0 overshoots and does not recover in 30 epochs (0.034 -> 0.115); the overshoot is older (main: 0.166 -> 0.309 after one epoch). The studies' settings need retuning; the merger replaces it"]
 fn retraining_through_the_chip_improves_held_out_instances() {
     let chip = etann();
     let d = deployment(ObjectKind::Planar, 2024);
@@ -431,16 +733,22 @@ fn retraining_through_the_chip_improves_held_out_instances() {
         tuning_chips: 3,
         held_out_chips: 3,
         epochs: 30,
-        learning_rate: 1.0,
         ..RetrainSettings::default()
     };
     let p = path(ObjectKind::Planar, 40);
     let (r, _net) = studies::retrain(&chip, &d, &p, None, &settings).unwrap();
-    assert!(
-        r.after.training_rms.mean < 0.85 * r.before.training_rms.mean,
-        "{}",
-        r.to_markdown()
-    );
+    let improved = |r: &studies::RetrainReport| {
+        r.after.training_rms.mean < 0.92 * r.before.training_rms.mean
+            && r.after.path_rms_pct.mean < r.before.path_rms_pct.mean
+    };
+    assert!(improved(&r), "{}", r.to_markdown());
+    assert!(r.after.training_rms.mean > r.float_training_rms);
+    let overshoot = RetrainSettings {
+        learning_rate: 1.0,
+        ..settings.clone()
+    };
+    let (bad, _) = studies::retrain(&chip, &d, &p, None, &overshoot).unwrap();
+    assert!(!improved(&bad), "{}", bad.to_markdown());
     assert!(serde_json::to_string(&r).unwrap().contains("\"after\""));
     let (r2, _) = studies::retrain(&chip, &d, &p, None, &settings).unwrap();
     assert_eq!(r, r2, "seeded and deterministic");
@@ -462,20 +770,123 @@ fn working_range_sets_the_percentages() {
     assert!(narrow.position_rms_pooled_pct <= narrow.position_rms_pct);
 }
 
+/// The error budget names the chip file's non-idealities, in order, with
+/// `all` last and largest; the converters' lines are what their step and
+/// noise predict from the file's numbers. The ADC's error is read directly
+/// (network units `2 / (high - low)` per volt): `2 / (2^bits - 1)` steps of
+/// the output, RMS `sqrt(1/12 + noise^2)` steps. The DAC's error passes
+/// through the network, so it is compared as a ratio to the weight grid's:
+/// the DAC step over its half range, `sqrt(1/12 + noise^2)`, against the
+/// weight step over `weight_max`, `sqrt(1/12)`. Broken cases: a 10-bit ADC
+/// and an 8-bit DAC fail the comparators held to the shipped file's numbers.
 #[test]
-#[ignore = "issue 12: asserts the DAC error is below 1 % of 6-bit weight quantisation; the shipped grid is 8 bits now (0.00011 vs 0.0039, 2.8 %). The merger replaces it"]
 fn error_budget_names_each_effect_and_all_is_largest() {
     let chip = etann();
-    let b = studies::error_budget(&chip, &deployment(ObjectKind::Planar, 1)).unwrap();
+    let s = spec(&chip).clone();
+    let d = deployment(ObjectKind::Planar, 1);
+    let b = studies::error_budget(&chip, &d).unwrap();
     let names: Vec<&str> = b.effects.iter().map(|e| e.0.as_str()).collect();
-    assert_eq!(names.len(), 8);
-    assert_eq!(names[7], "all");
-    let all = b.effects[7].1;
-    for (name, rms, _) in &b.effects[..7] {
+    assert_eq!(
+        names,
+        [
+            "weight quantisation",
+            "programming error",
+            "read noise",
+            "neuron gain",
+            "input offset",
+            "transfer curve",
+            "multiplier nonlinearity",
+            "dac",
+            "adc",
+            "all"
+        ]
+    );
+    let all = b.effects[9].1;
+    for (name, rms, max) in &b.effects[..9] {
         assert!(*rms > 0.0 && *rms < all, "{name}: {rms} vs all {all}");
+        assert!(max >= rms, "{name}");
     }
-    // 12-bit converters are far below 6-bit weights.
-    assert!(b.effects[5].1 < 0.01 * b.effects[0].1);
+    let rms_of =
+        |b: &studies::ErrorBudget, name: &str| b.effects.iter().find(|e| e.0 == name).unwrap().1;
+    let adc_expected = 2.0 / ((2f64).powi(s.adc.bits as i32) - 1.0)
+        * (1.0 / 12.0 + s.adc.noise_sigma_lsb.powi(2)).sqrt();
+    let adc_ok = |b: &studies::ErrorBudget| (rms_of(b, "adc") / adc_expected - 1.0).abs() < 0.15;
+    assert!(adc_ok(&b), "adc {} vs {adc_expected}", rms_of(&b, "adc"));
+    let dac_step = s.dac.range / ((2f64).powi(s.dac.bits as i32 - 1) - 1.0);
+    let weight_step = 1.0 / ((2f64).powi(s.weight_bits as i32 - 1) - 1.0);
+    let ratio_expected = dac_step / s.dac.range
+        * (1.0 / 12.0 + s.dac.noise_sigma_lsb.powi(2)).sqrt()
+        / (weight_step * (1.0 / 12.0f64).sqrt());
+    let dac_ok = |b: &studies::ErrorBudget| {
+        let r = rms_of(b, "dac") / rms_of(b, "weight quantisation");
+        r > 0.5 * ratio_expected && r < 2.0 * ratio_expected
+    };
+    assert!(
+        dac_ok(&b),
+        "dac / weights {} vs {ratio_expected}",
+        rms_of(&b, "dac") / rms_of(&b, "weight quantisation")
+    );
+    let mut broken = chip.clone();
+    spec_mut(&mut broken).adc.bits = 10;
+    spec_mut(&mut broken).dac.bits = 8;
+    let bb = studies::error_budget(&broken, &d).unwrap();
+    assert!(!adc_ok(&bb), "a 10-bit ADC passed");
+    assert!(!dac_ok(&bb), "an 8-bit DAC passed");
+}
+
+/// `weight_bits` changes the accuracy loss only through quantisation: with
+/// read noise the only non-ideality (logistic curve, no mismatch, 52-bit
+/// converters), the loss read noise adds (in quadrature over the
+/// quantisation-only loss of the same instance) is the same at 6 and at 12
+/// weight bits within the band of its spread over the instances (4.5
+/// standard errors of the paired difference). Broken case: read noise in
+/// weight LSBs (the old meaning: sigma scaled by the step ratio at 6 bits).
+#[test]
+fn noise_only_loss_is_the_same_at_6_and_12_weight_bits() {
+    let file = spec(&etann()).clone();
+    let d = deployment(ObjectKind::Planar, 31);
+    let p = path(ObjectKind::Planar, 60);
+    let n = 8;
+    let losses = |bits: u32, sigma: f64| -> Vec<f64> {
+        let mut chip = ideal();
+        let s = spec_mut(&mut chip);
+        s.weight_bits = bits;
+        s.read_noise_sigma_swing = sigma;
+        studies::monte_carlo(&chip, &d, &p, None, n)
+            .unwrap()
+            .instances
+            .iter()
+            .map(|a| a.position_rms_pooled_pct)
+            .collect()
+    };
+    let noise_part = |bits: u32, sigma: f64| -> Vec<f64> {
+        let quiet = losses(bits, 0.0);
+        losses(bits, sigma)
+            .iter()
+            .zip(&quiet)
+            .map(|(l, q)| (l * l - q * q).max(0.0).sqrt())
+            .collect()
+    };
+    let within = |a: &[f64], b: &[f64]| -> Result<(), String> {
+        let diff: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+        let m = diff.iter().sum::<f64>() / n as f64;
+        let sd = (diff.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
+        let band = 4.5 * sd / (n as f64).sqrt();
+        if m.abs() <= band {
+            Ok(())
+        } else {
+            Err(format!(
+                "mean paired difference {m:.3e} outside +-{band:.3e}"
+            ))
+        }
+    };
+    let n12 = noise_part(12, file.read_noise_sigma_swing);
+    let n6 = noise_part(6, file.read_noise_sigma_swing);
+    assert!(n12.iter().all(|x| *x > 0.0), "{n12:?}");
+    within(&n6, &n12).unwrap();
+    let lsb_ratio = ((2f64).powi(11) - 1.0) / ((2f64).powi(5) - 1.0);
+    let wrong = noise_part(6, file.read_noise_sigma_swing * lsb_ratio);
+    assert!(within(&wrong, &n12).is_err(), "LSB-based read noise passed");
 }
 
 #[test]
@@ -803,4 +1214,134 @@ fn interval_curve_scales_as_the_drift_law_says() {
         (sqrt - 2.0).abs() > 0.5,
         "the Linear expectation fails here"
     );
+}
+
+/// Monte Carlo, drift and error budget give the same bits on one thread and
+/// on two (each instance from its precomputed seed, results in order).
+/// Broken case: another seed differs.
+#[test]
+fn analog_studies_are_bit_identical_over_thread_counts() {
+    let chip = etann();
+    let d = deployment(ObjectKind::Planar, 12);
+    let p = path(ObjectKind::Planar, 40);
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| {
+                let mc = studies::monte_carlo(&chip, &d, &p, None, 6).unwrap();
+                let drift =
+                    studies::drift_family(&chip, &d, &p, None, &[0.0, 1.0], 5.0, &[1.0], &[5.0], 3)
+                        .unwrap();
+                let budget = studies::error_budget(&chip, &d).unwrap();
+                (
+                    serde_json::to_string(&mc).unwrap(),
+                    serde_json::to_string(&drift).unwrap(),
+                    serde_json::to_string(&budget).unwrap(),
+                )
+            })
+    };
+    let (one, two) = (run(1), run(2));
+    assert_eq!(one, two);
+    let other =
+        studies::monte_carlo(&chip, &deployment(ObjectKind::Planar, 13), &p, None, 6).unwrap();
+    assert_ne!(
+        one.0,
+        serde_json::to_string(&other).unwrap(),
+        "another seed differs"
+    );
+}
+
+/// `analog drift --out`: the interval-curve figure is written (PNG and SVG,
+/// non-empty) and its series are the JSON's `interval_curve`, point for
+/// point: one line per budget, x the rate scale, y the interval. Broken
+/// case: a JSON with one interval changed does not match.
+#[test]
+fn drift_interval_figure_is_written_and_matches_the_json() {
+    use anticipator::plot::PanelKind;
+    let chip = etann();
+    let d = deployment(ObjectKind::Planar, 5);
+    let p = path(ObjectKind::Planar, 40);
+    let r = studies::drift_family(
+        &chip,
+        &d,
+        &p,
+        None,
+        &[0.0],
+        3.0,
+        &[1.0, 2.0],
+        &[2.0, 4.0],
+        2,
+    )
+    .unwrap();
+    let dir = std::env::temp_dir().join(format!("anticipator-drift-fig-{}", std::process::id()));
+    let written = anticipator::app::analog::write_drift_figures(&r, &dir).unwrap();
+    assert_eq!(written.len(), 2);
+    for f in &written {
+        assert!(
+            std::fs::metadata(f).unwrap().len() > 1000,
+            "{}",
+            f.display()
+        );
+    }
+    assert!(written[1].extension().unwrap() == "svg");
+    let svg = std::fs::read_to_string(&written[1]).unwrap();
+    assert!(svg.contains("budget 2 %") && svg.contains("budget 4 %"));
+    std::fs::remove_dir_all(&dir).ok();
+    let json = serde_json::to_value(&r).unwrap();
+    let matches = |json: &serde_json::Value| -> bool {
+        let fig = anticipator::render::studies::interval_figure(&r);
+        let PanelKind::Chart2d {
+            series,
+            log_x,
+            log_y,
+            ..
+        } = &fig.panels[0].kind
+        else {
+            return false;
+        };
+        let mut from_json: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+        for pt in json["interval_curve"].as_array().unwrap() {
+            let b = pt["budget_pct"].as_f64().unwrap();
+            let label = format!("budget {b} %");
+            if !from_json.iter().any(|(l, _)| *l == label) {
+                from_json.push((label.clone(), vec![]));
+            }
+            if let Some(y) = pt["interval_years"].as_f64().filter(|y| *y > 0.0) {
+                let x = pt["drift_rate_scale"].as_f64().unwrap();
+                from_json
+                    .iter_mut()
+                    .find(|(l, _)| *l == label)
+                    .unwrap()
+                    .1
+                    .push((x, y));
+            }
+        }
+        *log_x
+            && *log_y
+            && series.len() == from_json.len()
+            && series.iter().zip(&from_json).all(|(s, (label, pts))| {
+                s.label.starts_with(label.as_str()) && s.paths == vec![pts.clone()]
+            })
+    };
+    assert!(matches(&json), "{json}");
+    assert!(
+        json["interval_curve"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|p| p["interval_years"].as_f64().is_some()),
+        "some interval is drawn"
+    );
+    let mut broken = json.clone();
+    let first = broken["interval_curve"]
+        .as_array_mut()
+        .unwrap()
+        .iter_mut()
+        .find(|p| p["interval_years"].as_f64().is_some())
+        .unwrap();
+    let y = first["interval_years"].as_f64().unwrap();
+    first["interval_years"] = serde_json::json!(y * 1.01);
+    assert!(!matches(&broken));
 }

@@ -2,15 +2,46 @@
 //! accuracy spread over emulated chip instances (Monte Carlo), weight drift
 //! with age and the reprogramming interval, chip-in-the-loop retraining,
 //! and the error budget of each non-ideal effect.
+//!
+//! Their default path is the study scenario `etann-study`
+//! ([`STUDY_SCENARIO`], built in from `scenarios/etann-study.ron`): the
+//! paper's modulated circle at 30 deg/s on which `docs/etann.md` reports.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use crate::hardware::Deployment;
 use crate::hardware::chip_file::{ChipFile, Part};
 use crate::motion::{NoiseDistribution, NoiseLevel, Scenario};
 use crate::net::Network;
+use crate::plot::FigureFormat;
 use crate::studies::analog as studies;
 use crate::{Error, Result};
+
+/// The name of the analog studies' default scenario.
+pub const STUDY_SCENARIO: &str = "etann-study";
+
+/// The text of `scenarios/etann-study.ron`, built into the binary.
+const STUDY_SCENARIO_RON: &str = include_str!("../../scenarios/etann-study.ron");
+
+/// The study scenario ([`STUDY_SCENARIO`]), parsed and validated.
+pub fn study_scenario() -> Result<Scenario> {
+    let s: Scenario = ron::from_str(STUDY_SCENARIO_RON).map_err(|e| Error::Parse {
+        path: PathBuf::from("scenarios/etann-study.ron"),
+        location: format!("{}:{}", e.span.start.line, e.span.start.col),
+        message: e.code.to_string(),
+    })?;
+    s.validate("scenarios/etann-study.ron")?;
+    Ok(s)
+}
+
+/// [`STUDY_SCENARIO`], a built-in scenario name, or a scenario RON file.
+pub fn resolve_scenario(name_or_path: &str) -> Result<Scenario> {
+    if name_or_path == STUDY_SCENARIO {
+        study_scenario()
+    } else {
+        Scenario::resolve(name_or_path)
+    }
+}
 
 /// The part, the model and the path every study runs on.
 #[derive(Clone, Debug)]
@@ -99,6 +130,18 @@ pub fn drift(
         budgets,
         chips_sampled,
     )
+}
+
+/// Draws the reprogramming-interval curve of `report` into `dir` as
+/// `drift-interval.png` and `drift-interval.svg`; returns the paths written.
+pub fn write_drift_figures(report: &studies::DriftReport, dir: &Path) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    [FigureFormat::Png, FigureFormat::Svg]
+        .into_iter()
+        .map(|f| {
+            crate::render::studies::write_interval_plot(report, &dir.join("drift-interval"), f)
+        })
+        .collect()
 }
 
 /// Chip-in-the-loop retraining.

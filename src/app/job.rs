@@ -112,6 +112,8 @@ pub enum AnalogStudy {
         budgets: Vec<f64>,
         /// Instances.
         chips_sampled: usize,
+        /// Where to draw the interval curve (`drift-interval.png`, `.svg`).
+        out: Option<PathBuf>,
     },
     /// Chip-in-the-loop retraining.
     Retrain {
@@ -579,7 +581,7 @@ fn analog(
     let setup = AnalogSetup {
         chip: chip.unwrap_or_else(|| harness::default_chip_dir().join("intel-80170nx.ron")),
         network: crate::net::load_model(model.as_deref())?.1,
-        scenario: Scenario::resolve(scenario)?,
+        scenario: super::analog::resolve_scenario(scenario)?,
         seed,
     };
     Ok(match study {
@@ -592,14 +594,20 @@ fn analog(
             rate_scales,
             budgets,
             chips_sampled,
-        } => Outcome::ok(Output::Drift(Box::new(super::analog::drift(
-            &setup,
-            &ages,
-            budget,
-            &rate_scales,
-            &budgets,
-            chips_sampled,
-        )?))),
+            out,
+        } => {
+            let r =
+                super::analog::drift(&setup, &ages, budget, &rate_scales, &budgets, chips_sampled)?;
+            let written = match &out {
+                Some(dir) => super::analog::write_drift_figures(&r, dir)?,
+                None => vec![],
+            };
+            let mut outcome = Outcome::ok(Output::Drift(Box::new(r)));
+            for p in written {
+                outcome.notes.push(format!("wrote {}", p.display()));
+            }
+            outcome
+        }
         AnalogStudy::Retrain { settings, out } => {
             let (r, net) = super::analog::retrain(&setup, &settings)?;
             let mut outcome = Outcome::ok(Output::Retrain(Box::new(r)));

@@ -201,12 +201,14 @@ impl Command {
                 rate_scales,
                 budgets,
                 chips_sampled,
+                out,
             }) => common.job(AnalogStudy::Drift {
                 ages,
                 budget,
                 rate_scales,
                 budgets,
                 chips_sampled,
+                out,
             }),
             Command::Analog(AnalogCommand::Retrain {
                 common,

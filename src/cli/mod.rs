@@ -97,8 +97,8 @@ struct AnalogArgs {
     /// Trained model (default: the built-in model).
     #[arg(long)]
     model: Option<PathBuf>,
-    /// Built-in scenario name or scenario RON file.
-    #[arg(long, default_value = "modulated-circle")]
+    /// Built-in scenario name or scenario RON file (default: etann-study, the ETANN studies' path).
+    #[arg(long, default_value = "etann-study")]
     scenario: String,
     /// Seed from which every instance's seed is drawn.
     #[arg(long, default_value_t = 1)]
@@ -137,6 +137,9 @@ enum AnalogCommand {
         /// Emulated chip instances.
         #[arg(long, default_value_t = 20)]
         chips_sampled: usize,
+        /// Draw the interval curve into this directory (drift-interval.png, .svg).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Chip-in-the-loop retraining, measured on instances not used for it.
     Retrain {

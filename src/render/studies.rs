@@ -1,11 +1,17 @@
 //! Markdown of the studies: the analog array's accuracy loss of one
 //! instance, Monte Carlo over instances, drift, retraining, error budget and
-//! step latency, and the parameter sweep.
+//! step latency, and the parameter sweep; the figure of the drift study's
+//! reprogramming-interval curve ([`interval_figure`]).
 
 use crate::studies::analog::{
     AccuracyLoss, DriftReport, ErrorBudget, LatencyReport, MonteCarloReport, RetrainReport,
 };
 use crate::studies::sweep::Sweep;
+
+use std::path::{Path, PathBuf};
+
+use crate::Result;
+use crate::plot::{Figure, FigureFormat, LineStyle, Panel, Series, colors};
 
 impl AccuracyLoss {
     /// The figures as Markdown.
@@ -251,4 +257,85 @@ impl Sweep {
         }
         s
     }
+}
+
+/// The reprogramming-interval curve of a drift study as a figure: interval
+/// (years, log) over the drift rate scale (x the chip file's rates, log),
+/// one line per accuracy budget, in the order of `report.interval_curve`.
+/// Points with no interval within 100 years, or already over the budget
+/// when fresh (interval 0, which a log axis cannot show), are left out; the
+/// legend says how many. The series are the JSON's `interval_curve`, point
+/// for point.
+pub fn interval_figure(report: &DriftReport) -> Figure {
+    let palette = [
+        colors::NETWORK,
+        colors::CUBIC,
+        colors::EXACT,
+        colors::REAL,
+        (120, 0, 160),
+        (200, 120, 0),
+        colors::MEASURED,
+    ];
+    let mut budgets: Vec<f64> = Vec::new();
+    for p in &report.interval_curve {
+        if !budgets.contains(&p.budget_pct) {
+            budgets.push(p.budget_pct);
+        }
+    }
+    let series = budgets
+        .iter()
+        .enumerate()
+        .map(|(i, &b)| {
+            let of_budget: Vec<_> = report
+                .interval_curve
+                .iter()
+                .filter(|p| p.budget_pct == b)
+                .collect();
+            let points: Vec<(f64, f64)> = of_budget
+                .iter()
+                .filter_map(|p| match p.interval_years {
+                    Some(y) if y > 0.0 => Some((p.drift_rate_scale, y)),
+                    _ => None,
+                })
+                .collect();
+            let left_out = of_budget.len() - points.len();
+            let label = if left_out == 0 {
+                format!("budget {b} %")
+            } else {
+                format!("budget {b} % ({left_out} scale(s) not within 0-100 years)")
+            };
+            Series::line(label, points, LineStyle::Solid, palette[i % palette.len()])
+        })
+        .collect();
+    let panel = Panel::chart(
+        format!(
+            "Reprogramming interval, worst of {} instances ({} law)",
+            report.chips_sampled,
+            report.model.split(':').next().unwrap_or("")
+        ),
+        "drift rate scale (x the chip file's rates, log)",
+        "reprogramming interval (years, log)",
+        series,
+    )
+    .with_log_x()
+    .with_log_y();
+    Figure::new(
+        format!(
+            "{}: when the drifted weights exceed the budget",
+            report.chip
+        ),
+        vec![panel],
+        1,
+        (900, 600),
+    )
+}
+
+/// Writes [`interval_figure`] to `path` (its extension replaced by the
+/// format's); returns the path written.
+pub fn write_interval_plot(
+    report: &DriftReport,
+    path: &Path,
+    format: FigureFormat,
+) -> Result<PathBuf> {
+    interval_figure(report).save(path, format)
 }

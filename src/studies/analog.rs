@@ -17,6 +17,7 @@
 //! generates the paper's generic path. The chips are reached only through
 //! [`crate::hardware::analog::instances`].
 
+use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::hardware::Deployment;
@@ -192,23 +193,29 @@ pub fn monte_carlo(
         ));
     }
     let path = ReferencePath::new(deployment, samples, working_range)?;
-    let mut instances = Vec::with_capacity(chips_sampled);
-    let mut stages = Vec::new();
-    let mut chips_used = 0;
-    let mut passes = 0;
-    for seed in instance_seeds(deployment.seed, chips_sampled) {
-        let mut board = BoardInstance::new(analog_spec(chip)?, chip, deployment, seed)?;
-        if stages.is_empty() {
-            let mut out = Prediction::new(deployment.kind.dofs().len());
-            stages = board
-                .implementation()
-                .predict(&path.windows[0], &mut out)?
-                .stages;
-            chips_used = board.chips_used();
-            passes = board.passes_per_step();
-        }
-        instances.push(measure(&mut board, &path, seed)?);
-    }
+    let spec = analog_spec(chip)?;
+    // The stages and the mapping of one step, from the first instance
+    // (every instance has the same).
+    let (stages, chips_used, passes) = {
+        let seed = instance_seeds(deployment.seed, 1)[0];
+        let mut board = BoardInstance::new(spec, chip, deployment, seed)?;
+        let mut out = Prediction::new(deployment.kind.dofs().len());
+        let stages = board
+            .implementation()
+            .predict(&path.windows[0], &mut out)?
+            .stages;
+        (stages, board.chips_used(), board.passes_per_step())
+    };
+    // One task per instance, each from its own precomputed seed and with
+    // its own noise stream; results collected in instance order, so the
+    // report has the same bits for any thread count.
+    let instances = instance_seeds(deployment.seed, chips_sampled)
+        .into_par_iter()
+        .map(|seed| {
+            let mut board = BoardInstance::new(spec, chip, deployment, seed)?;
+            measure(&mut board, &path, seed)
+        })
+        .collect::<Result<Vec<_>>>()?;
     let rms: Vec<f64> = instances.iter().map(|a| a.position_rms_pct).collect();
     let max: Vec<f64> = instances.iter().map(|a| a.position_max_pct).collect();
     let pooled: Vec<f64> = instances
@@ -365,7 +372,7 @@ pub fn drift_family(
     for &scale in rate_scales {
         let mut worst_at = |age: f64| -> Result<f64> {
             let l: Vec<f64> = boards
-                .iter_mut()
+                .par_iter_mut()
                 .map(|b| {
                     b.set_drift(DriftCondition {
                         age_years: age,
@@ -392,7 +399,7 @@ pub fn drift_family(
 
 fn losses_at(boards: &mut [BoardInstance], path: &ReferencePath, age: f64) -> Result<Vec<f64>> {
     boards
-        .iter_mut()
+        .par_iter_mut()
         .map(|b| {
             b.set_age(age);
             b.reset_noise();
@@ -508,7 +515,8 @@ pub struct RetrainSettings {
     pub held_out_chips: usize,
     /// Passes over the paper's 333 training patterns.
     pub epochs: usize,
-    /// Learning rate of the mean gradient of a batch.
+    /// Learning rate of the mean gradient of a batch at the first epoch;
+    /// it falls linearly to zero over the epochs.
     pub learning_rate: f64,
     /// Patterns between two re-programmings of the chips.
     pub batch: usize,
@@ -522,7 +530,7 @@ impl Default for RetrainSettings {
             tuning_chips: 4,
             held_out_chips: 8,
             epochs: 40,
-            learning_rate: 1.0,
+            learning_rate: 0.1,
             batch: 37,
             seed: 1,
         }
@@ -581,15 +589,18 @@ fn held_out(
     seeds: &[u64],
     set: &TrainingSet,
 ) -> Result<HeldOut> {
-    let mut train = Vec::new();
-    let mut path_loss = Vec::new();
-    for &seed in seeds {
-        let mut board = BoardInstance::new(analog_spec(chip)?, chip, deployment, seed)?;
-        board.program(network)?;
-        path_loss.push(measure(&mut board, path, seed)?.position_rms_pct);
-        board.reset_noise();
-        train.push(training_rms(&mut board, set));
-    }
+    let (path_loss, train): (Vec<f64>, Vec<f64>) = seeds
+        .par_iter()
+        .map(|&seed| {
+            let mut board = BoardInstance::new(analog_spec(chip)?, chip, deployment, seed)?;
+            board.program(network)?;
+            let loss = measure(&mut board, path, seed)?.position_rms_pct;
+            board.reset_noise();
+            Ok((loss, training_rms(&mut board, set)))
+        })
+        .collect::<Result<Vec<_>>>()?
+        .into_iter()
+        .unzip();
     Ok(HeldOut {
         training_rms: Spread::of(&train),
         path_rms_pct: Spread::of(&path_loss),
@@ -684,7 +695,11 @@ pub fn retrain(
     let mut reprogrammings = 0;
     let mut presented = 0usize;
     let mut in_batch = 0usize;
-    for _ in 0..settings.epochs {
+    for epoch in 0..settings.epochs {
+        // The rate falls linearly to zero over the epochs: the gradients
+        // carry the chips' read noise, and a constant rate leaves the
+        // weights wherever the last noisy batches took them.
+        let rate = settings.learning_rate * (1.0 - epoch as f64 / settings.epochs as f64);
         rng.shuffle(&mut order);
         for &pi in &order {
             let p = set.patterns[pi];
@@ -725,11 +740,7 @@ pub fn retrain(
             }
             in_batch += 1;
             if in_batch == settings.batch {
-                apply(
-                    &mut net,
-                    &mut grads,
-                    settings.learning_rate / in_batch as f64,
-                );
+                apply(&mut net, &mut grads, rate / in_batch as f64);
                 for c in &mut chips {
                     c.program(&net)?;
                 }
@@ -739,11 +750,8 @@ pub fn retrain(
         }
     }
     if in_batch > 0 {
-        apply(
-            &mut net,
-            &mut grads,
-            settings.learning_rate / in_batch as f64,
-        );
+        let last = settings.learning_rate / settings.epochs.max(1) as f64;
+        apply(&mut net, &mut grads, last / in_batch as f64);
         reprogrammings += 1;
     }
     let after = held_out(chip, deployment, &net, &path, held_seeds, &set)?;
@@ -802,21 +810,26 @@ pub fn error_budget(chip: &ChipFile, deployment: &Deployment) -> Result<ErrorBud
     let spec = analog_spec(chip)?;
     let set = TrainingSet::paper();
     let modules = deployment.kind.modules();
-    let mut effects = Vec::new();
-    for (name, s) in effects_alone(spec) {
-        let mut inst = BareInstance::new(&s, chip, &deployment.network, modules, deployment.seed)?;
-        let (mut sq, mut max, mut n) = (0.0f64, 0.0f64, 0usize);
-        for m in 0..modules {
-            for p in &set.patterns {
-                let e =
-                    (inst.forward(m, p.inputs, None) - deployment.network.forward(p.inputs)).abs();
-                sq += e * e;
-                max = max.max(e);
-                n += 1;
+    // One task per effect, collected in the order of `effects_alone`.
+    let effects = effects_alone(spec)
+        .into_par_iter()
+        .map(|(name, s)| {
+            let mut inst =
+                BareInstance::new(&s, chip, &deployment.network, modules, deployment.seed)?;
+            let (mut sq, mut max, mut n) = (0.0f64, 0.0f64, 0usize);
+            for m in 0..modules {
+                for p in &set.patterns {
+                    let e = (inst.forward(m, p.inputs, None)
+                        - deployment.network.forward(p.inputs))
+                    .abs();
+                    sq += e * e;
+                    max = max.max(e);
+                    n += 1;
+                }
             }
-        }
-        effects.push((name.to_string(), (sq / n as f64).sqrt(), max));
-    }
+            Ok((name.to_string(), (sq / n as f64).sqrt(), max))
+        })
+        .collect::<Result<Vec<_>>>()?;
     Ok(ErrorBudget {
         chip: chip.name.clone(),
         effects,
