@@ -386,6 +386,9 @@ fn neuron_spread(
     Ok(())
 }
 
+/// The signal weights and the bias rows of one layer, chip units.
+type LayerWeights = (Vec<f64>, Vec<Vec<f64>>);
+
 /// The drift of every instance from age 0 to `age` (Linear law at the
 /// reference temperature: factor `f = age`): `W(t) - W(0) (1 - decay f)`,
 /// cells clipped at either age left out, one column per neuron, against
@@ -399,7 +402,7 @@ fn drift_spread(
     let mut columns = Vec::new();
     for inst in insts.iter_mut() {
         inst.set_age(0.0);
-        let fresh: Vec<Vec<(Vec<f64>, Vec<Vec<f64>>)>> = (0..inst.modules())
+        let fresh: Vec<Vec<LayerWeights>> = (0..inst.modules())
             .map(|m| {
                 (0..3)
                     .map(|l| {
