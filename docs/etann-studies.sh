@@ -1,6 +1,6 @@
 #!/bin/sh
 # Regenerates every study figure of docs/etann.md from the CLI, on the
-# ETANN study scenario (scenarios/etann-study.ron, built in as
+# ETANN study scenario (src/motion/scenarios/etann-study.ron, built in as
 # `etann-study`, the analog studies' default), seed 1, shipped chip file.
 # Prints Markdown: docs/regenerate.sh writes it to docs/etann-studies.md,
 # which docs/etann.md cites section by section; the drift study's interval

@@ -4,7 +4,7 @@
 //! and the error budget of each non-ideal effect.
 //!
 //! Their default path is the study scenario `etann-study`
-//! ([`STUDY_SCENARIO`], built in from `scenarios/etann-study.ron`): the
+//! ([`STUDY_SCENARIO`], built in from `src/motion/scenarios/etann-study.ron`): the
 //! paper's modulated circle at 30 deg/s on which `docs/etann.md` reports.
 
 use std::path::{Path, PathBuf};
@@ -20,17 +20,17 @@ use crate::{Error, Result};
 /// The name of the analog studies' default scenario.
 pub const STUDY_SCENARIO: &str = "etann-study";
 
-/// The text of `scenarios/etann-study.ron`, built into the binary.
-const STUDY_SCENARIO_RON: &str = include_str!("../../scenarios/etann-study.ron");
+/// The text of `src/motion/scenarios/etann-study.ron`, built into the binary.
+const STUDY_SCENARIO_RON: &str = include_str!("../motion/scenarios/etann-study.ron");
 
 /// The study scenario ([`STUDY_SCENARIO`]), parsed and validated.
 pub fn study_scenario() -> Result<Scenario> {
     let s: Scenario = ron::from_str(STUDY_SCENARIO_RON).map_err(|e| Error::Parse {
-        path: PathBuf::from("scenarios/etann-study.ron"),
+        path: PathBuf::from("src/motion/scenarios/etann-study.ron"),
         location: format!("{}:{}", e.span.start.line, e.span.start.col),
         message: e.code.to_string(),
     })?;
-    s.validate("scenarios/etann-study.ron")?;
+    s.validate("src/motion/scenarios/etann-study.ron")?;
     Ok(s)
 }
 
