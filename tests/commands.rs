@@ -78,7 +78,7 @@ fn compare_writes_table_plots_and_formats() {
         "compare", "--chips", "chips", "--format", "json", "--object", "spatial",
     ]));
     let rows = j["rows"].as_array().unwrap();
-    assert_eq!(rows.len(), 3 + 7, "three references and every chip file");
+    assert_eq!(rows.len(), 3 + 8, "three references and every chip file");
     assert!(rows.iter().any(|r| r["pareto"] == true));
     assert!(!j["scenarios"].as_array().unwrap().is_empty());
     let csv = stdout(&ok(&[
@@ -333,7 +333,7 @@ fn budget_reports_stages_and_strict_fails_ci() {
         "spatial",
     ]));
     let all = j.as_array().unwrap();
-    assert_eq!(all.len(), 7, "every chip file");
+    assert_eq!(all.len(), 8, "every chip file");
     for b in all {
         let sum: f64 = b["lines"]
             .as_array()

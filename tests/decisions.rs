@@ -335,7 +335,7 @@ fn compare_marks_the_front_and_draws_titled_plots() {
         .iter()
         .filter(|r| r.latency_seconds.is_some())
         .collect();
-    assert_eq!(chips.len(), 7);
+    assert_eq!(chips.len(), 8);
     for r in &chips {
         let dominated = chips.iter().any(|o| {
             dominates(
