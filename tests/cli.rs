@@ -374,6 +374,14 @@ fn the_compare_csv_has_one_line_per_row_and_empty_fields_for_absent_values() {
         pareto: latency.is_some(),
         fits,
         instances: None,
+        method: "network".into(),
+        position_rms_mm: None,
+        error_at_use: anticipator::harness::ErrorAtUse {
+            delay_seconds: 0.04,
+            position_rms_mm: 0.0,
+            position_rms_pct: 0.0,
+        },
+        host_operations: None,
     };
     let c = Comparison {
         rows: vec![

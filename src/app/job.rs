@@ -63,6 +63,28 @@ impl RunSpec {
     }
 }
 
+/// `report --input`: a measured file and how to read and normalise it.
+#[derive(Clone, Debug)]
+pub struct MeasuredInput {
+    /// The CSV file.
+    pub input: PathBuf,
+    /// Normalisation of the paper's modules.
+    pub rho: MeasuredRho,
+    /// Accepted sampling jitter, as a fraction of the period.
+    pub jitter_tolerance: f64,
+}
+
+/// `--rho` of `report --input`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum MeasuredRho {
+    /// The model's factor.
+    Model,
+    /// One factor for every module.
+    Value(f64),
+    /// Each DOF's factors from the leading samples.
+    Auto,
+}
+
 /// The scenarios `names` (built-in names or files), or the default set of
 /// `object` when there are none. With both, every scenario must be of kind
 /// `object`: the error names the option `object`, the kind asked for and
@@ -167,6 +189,8 @@ pub enum Job {
         vision_latency: f64,
         /// Include the cubic reference rows.
         cubic: bool,
+        /// `--input`: run on this measured file instead of the scenarios.
+        measured: Option<MeasuredInput>,
     },
     /// The latency budget of one period.
     Budget {
@@ -326,6 +350,46 @@ fn harness_run(config: &HarnessConfig, progress: &dyn Progress) -> Result<Report
     report
 }
 
+fn measured_run(
+    run: &RunSpec,
+    chips: Vec<PathBuf>,
+    vision_latency: f64,
+    m: MeasuredInput,
+    progress: &dyn Progress,
+) -> Result<Report> {
+    let (file, network) = crate::net::load_model(run.model.as_deref())?;
+    let model = crate::predict::Rho {
+        position: file.rho,
+        velocity: file.rho,
+        acceleration: file.rho,
+    };
+    let rho = match m.rho {
+        MeasuredRho::Model => harness::measured::RhoSpec::Fixed(model),
+        MeasuredRho::Value(v) => harness::measured::RhoSpec::Fixed(crate::predict::Rho {
+            position: v,
+            velocity: v,
+            acceleration: v,
+        }),
+        MeasuredRho::Auto => harness::measured::RhoSpec::Auto(model),
+    };
+    let config = harness::measured::MeasuredConfig {
+        input: m.input,
+        jitter_tolerance: m.jitter_tolerance,
+        rho,
+        chips,
+        loaded_chips: vec![],
+        network,
+        vision_latency,
+        seed: run.seed,
+        chips_sampled: run.chips_sampled,
+        classical: crate::predict::ClassicalParams::default(),
+    };
+    progress.begin("running implementations on the measured file", None);
+    let report = harness::measured::run(&config);
+    progress.end();
+    report
+}
+
 /// Runs `job`.
 pub fn run(job: Job, progress: &dyn Progress) -> Result<Outcome> {
     match job {
@@ -403,10 +467,16 @@ pub fn run(job: Job, progress: &dyn Progress) -> Result<Outcome> {
             period,
             vision_latency,
             cubic,
+            measured,
         } => {
             let chips = harness::chip_paths_or_default(&chips)?;
-            let config = run.config(chips, period, vision_latency, cubic)?;
-            let report = harness_run(&config, progress)?;
+            let report = match measured {
+                Some(m) => measured_run(&run, chips, vision_latency, m, progress)?,
+                None => {
+                    let config = run.config(chips, period, vision_latency, cubic)?;
+                    harness_run(&config, progress)?
+                }
+            };
             let diagnostics = failures(&report);
             Ok(Outcome {
                 failed: !diagnostics.is_empty(),
@@ -512,6 +582,8 @@ pub fn run(job: Job, progress: &dyn Progress) -> Result<Outcome> {
             let mut comparison = crate::studies::compare::compare(&report);
             if let Some(dir) = &out {
                 comparison.write_plots(dir)?;
+                let latency = crate::render::latency_figure::write(&report, dir)?;
+                comparison.figures.extend(latency);
             }
             let diagnostics = failures(&report);
             Ok(Outcome {

@@ -9,5 +9,6 @@ pub mod train;
 pub mod vectors;
 
 pub use job::{
-    AnalogStudy, Job, Outcome, Output, Progress, Quiet, RunSpec, failure_text, run, scenarios_for,
+    AnalogStudy, Job, MeasuredInput, MeasuredRho, Outcome, Output, Progress, Quiet, RunSpec,
+    failure_text, run, scenarios_for,
 };

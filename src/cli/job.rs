@@ -118,6 +118,15 @@ impl Command {
                     period: a.period,
                     vision_latency: a.vision_latency,
                     cubic: !a.no_cubic,
+                    measured: a.input.map(|input| anticipator::app::MeasuredInput {
+                        input,
+                        rho: match a.rho {
+                            Some(RhoArg::Auto) => anticipator::app::MeasuredRho::Auto,
+                            Some(RhoArg::Value(v)) => anticipator::app::MeasuredRho::Value(v),
+                            None => anticipator::app::MeasuredRho::Model,
+                        },
+                        jitter_tolerance: a.jitter_tolerance,
+                    }),
                 };
                 (job, a.format.format())
             }

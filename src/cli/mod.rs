@@ -368,6 +368,17 @@ struct ReportArgs {
     /// Leave out the paper's cubic and exact cubic reference rows.
     #[arg(long)]
     no_cubic: bool,
+    /// A measurement CSV (t,x,y,theta, t,x,y,z,theta,phi,psi or t,x,y,z) to
+    /// run every implementation and predictor on instead of the scenarios.
+    #[arg(long)]
+    input: Option<PathBuf>,
+    /// With --input: `auto` (each DOF's rho from the first 100 samples) or
+    /// one rho for every module (default: the model's).
+    #[arg(long, value_parser = parse_rho, requires = "input")]
+    rho: Option<RhoArg>,
+    /// With --input: accepted sampling jitter, as a fraction of the period.
+    #[arg(long, default_value_t = 0.01)]
+    jitter_tolerance: f64,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]

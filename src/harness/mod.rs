@@ -11,8 +11,10 @@
 //! harness's own [`metrics::Accumulator`].
 
 pub mod budget;
+pub mod measured;
 pub mod metrics;
 pub mod pareto;
+pub(crate) mod track;
 
 use std::path::{Path, PathBuf};
 
@@ -23,10 +25,12 @@ use crate::hardware::chip_file::{ChipFile, LoadedChip, Part};
 use crate::hardware::{
     self, Counters, Deployment, FloatReference, Implementation, ImplementationInfo, StepCost,
 };
+pub use crate::motion::measurements::ErrorAtUse;
 use crate::motion::{NoiseDistribution, NoiseLevel, Scenario};
 use crate::net::Network;
 use crate::predict::{
-    ExactCubic, FloatPredictor, ObjectKind, PaperCubic, Prediction, Quantity, Window,
+    ClassicalParams, ExactCubic, FloatPredictor, HostOperations, Method, ObjectKind, PaperCubic,
+    Prediction, Window,
 };
 use crate::{Error, Result};
 
@@ -298,10 +302,32 @@ pub struct ImplementationReport {
     pub parts: usize,
     /// Arithmetic.
     pub precision: String,
+    /// The predictor it runs, named as `--method` names it (every chip
+    /// runs `network`).
+    pub method: String,
     /// Difference from the f64 network reference.
     pub accuracy_loss: AccuracyStats,
-    /// Error against the clean truth.
+    /// Error against the clean truth (on a measured file: against the next
+    /// measurement, positions only).
     pub error_vs_truth: AccuracyStats,
+    /// RMS one step ahead of the position error against the truth over
+    /// every scored step and every linear DOF, mm (`None` without one).
+    pub position_rms_mm: Option<f64>,
+    /// The same over the angle DOFs, degrees (`None` without angles).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub orientation_rms_deg: Option<f64>,
+    /// A measured file: the error against the next measurement.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error_vs_next: Option<ErrorVsNext>,
+    /// The error at the instant the answer is used (docs/real-data.md): the
+    /// prediction `K = ceil((vision + worst latency) / T)` periods ahead
+    /// (at least 1) against the truth then; the f64 references and the
+    /// classical predictors take no latency of their own.
+    pub error_at_use: ErrorAtUse,
+    /// Arithmetic operations per step counted on the host (the references
+    /// and classical predictors; a chip's cost is its latency).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub host_operations: Option<HostOperations>,
     /// Latency per step.
     pub latency: Latency,
     /// Budget verdict.
@@ -340,26 +366,44 @@ pub struct Report {
     pub implementations: Vec<ImplementationReport>,
     /// Chip files that failed, with the reason.
     pub failures: Vec<Failure>,
+    /// `report --input`: the measured file run instead of scenarios.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub input: Option<measured::InputSummary>,
 }
 
-/// What one implementation produced on one scenario.
-struct ScenarioRun {
-    loss: metrics::AccuracyAccumulator,
-    truth: metrics::AccuracyAccumulator,
-    costs: Vec<StepCost>,
-    counters: Counters,
-    info: ImplementationInfo,
-    period: f64,
+/// Error against the next measurement of a measured file.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ErrorVsNext {
+    /// RMS over every scored step and every position (linear) DOF of the
+    /// prediction minus the next measurement, in the file's unit (mm).
+    pub position_rms_mm: f64,
+    /// The same in % of the working range.
+    pub position_rms_pct: f64,
+    /// Steps scored (a prediction whose next sample lies past a break is not).
+    pub steps: usize,
 }
 
-/// How to build an implementation for a scenario.
+/// How to build an implementation for a track.
 #[derive(Clone, Debug)]
-enum Source {
+pub(crate) enum Source {
     NetworkReference,
     PaperCubic,
     ExactCubic,
+    /// A classical predictor other than the paper's modules, in f64 on the host.
+    Classical(Method),
     Chip(Box<LoadedChip>),
 }
+
+/// The classical predictors a report shows beside the paper's cubic and the
+/// exact cubic (which run as f64 references).
+pub const CLASSICAL_ROWS: [Method; 6] = [
+    Method::LsLine,
+    Method::LsQuadratic,
+    Method::LsCubic,
+    Method::Abg,
+    Method::KalmanCv,
+    Method::KalmanCa,
+];
 
 impl HarnessConfig {
     /// Checks the configuration.
@@ -437,10 +481,36 @@ pub fn run(config: &HarnessConfig) -> Result<Report> {
                 .map_or_else(|| Ok(s.clone()), |p| s.with_period(p))
         })
         .collect::<Result<_>>()?;
+    let noise_of = |s: &Scenario| match config.noise {
+        Some(d) => (s.noise, d),
+        None => (NoiseLevel::default(), NoiseDistribution::default()),
+    };
+    let sampled: Vec<crate::motion::Sampled> = scenarios
+        .iter()
+        .map(|s| {
+            let (level, distribution) = noise_of(s);
+            s.sample(level, distribution, config.seed)
+        })
+        .collect();
+    let tracks: Vec<track::Track> = scenarios
+        .iter()
+        .zip(&sampled)
+        .map(|(s, sampled)| track::Track {
+            name: s.name.clone(),
+            dofs: s.object.into(),
+            period: s.period,
+            measured: &sampled.measured,
+            segments: std::iter::once(0..sampled.measured.len()).collect(),
+            truth: track::Truth::Clean(sampled),
+            ranges: s.working_range.clone(),
+            rho: s.rho_table(),
+        })
+        .collect();
     let mut sources = vec![Source::NetworkReference];
     if config.include_cubic_references {
         sources.push(Source::PaperCubic);
         sources.push(Source::ExactCubic);
+        sources.extend(CLASSICAL_ROWS.map(Source::Classical));
     }
     let mut failures = Vec::new();
     for path in &config.chips {
@@ -459,28 +529,69 @@ pub fn run(config: &HarnessConfig) -> Result<Report> {
             .cloned()
             .map(|c| Source::Chip(Box::new(c))),
     );
-    // (source, instance, scenario) in a fixed order; the parallel map keeps
+    let common = Common {
+        network: &config.network,
+        vision_latency: config.vision_latency,
+        seed: config.seed,
+        chips_sampled: config.chips_sampled,
+        classical: ClassicalParams::default(),
+    };
+    let mut implementations = run_sources(&sources, &tracks, &common, &mut failures)?;
+    for r in &mut implementations {
+        // The truth here is the clean path, not a next measurement.
+        r.error_vs_next = None;
+    }
+    failures.sort_by(|a, b| a.chip_file.cmp(&b.chip_file));
+    Ok(Report {
+        object,
+        scenarios: scenarios.iter().map(|s| s.name.clone()).collect(),
+        vision_latency: config.vision_latency,
+        implementations,
+        failures,
+        input: None,
+    })
+}
+
+/// What every run of a report shares.
+pub(crate) struct Common<'a> {
+    pub network: &'a Network,
+    pub vision_latency: f64,
+    pub seed: u64,
+    pub chips_sampled: usize,
+    pub classical: ClassicalParams,
+}
+
+/// Runs every source (every instance of an analog part) over every track,
+/// in parallel but in a fixed order, and summarises each source into one
+/// row; a chip that fails goes to `failures`.
+pub(crate) fn run_sources(
+    sources: &[Source],
+    tracks: &[track::Track],
+    common: &Common,
+    failures: &mut Vec<Failure>,
+) -> Result<Vec<ImplementationReport>> {
+    // (source, instance, track) in a fixed order; the parallel map keeps
     // it, so the result does not depend on the thread count.
     let counts: Vec<usize> = sources
         .iter()
-        .map(|s| s.instances(config.chips_sampled))
+        .map(|s| s.instances(common.chips_sampled))
         .collect();
-    let n_scenarios = scenarios.len();
+    let n_tracks = tracks.len();
     let triples: Vec<(usize, usize, usize)> = (0..sources.len())
-        .flat_map(|i| (0..counts[i]).flat_map(move |k| (0..n_scenarios).map(move |j| (i, k, j))))
+        .flat_map(|i| (0..counts[i]).flat_map(move |k| (0..n_tracks).map(move |j| (i, k, j))))
         .collect();
-    let runs: Vec<Result<ScenarioRun>> = triples
+    let runs: Vec<Result<track::TrackRun>> = triples
         .par_iter()
         .map(|&(i, k, j)| {
-            let seed = instance_seed(config.seed, k);
-            run_one(&sources[i], &scenarios[j], config, seed)
+            let seed = instance_seed(common.seed, k);
+            run_one(&sources[i], &tracks[j], common, seed)
         })
         .collect();
     let mut implementations = Vec::new();
     let mut start = 0;
     for (i, source) in sources.iter().enumerate() {
-        let len = counts[i] * scenarios.len();
-        let mine: Vec<&Result<ScenarioRun>> = runs[start..start + len].iter().collect();
+        let len = counts[i] * n_tracks;
+        let mine: Vec<&Result<track::TrackRun>> = runs[start..start + len].iter().collect();
         start += len;
         if let Some(Err(e)) = mine.iter().find(|r| r.is_err()) {
             match source {
@@ -496,11 +607,12 @@ pub fn run(config: &HarnessConfig) -> Result<Report> {
             }
             continue;
         }
-        let ok: Vec<&ScenarioRun> = mine.iter().filter_map(|r| r.as_ref().ok()).collect();
-        let mut report = summarise(&ok, config.vision_latency);
+        let ok: Vec<&track::TrackRun> = mine.iter().filter_map(|r| r.as_ref().ok()).collect();
+        let method = source.method();
+        let mut report = summarise(&ok, common.vision_latency, method);
         if counts[i] > 1 {
             let per_instance: Vec<f64> = ok
-                .chunks(scenarios.len())
+                .chunks(n_tracks)
                 .map(|runs| {
                     let mut loss = metrics::AccuracyAccumulator::default();
                     for r in runs {
@@ -509,10 +621,11 @@ pub fn run(config: &HarnessConfig) -> Result<Report> {
                     loss.stats().position.rms_pct
                 })
                 .collect();
-            let first = summarise(&ok[..scenarios.len()], config.vision_latency);
+            let first = summarise(&ok[..n_tracks], common.vision_latency, method);
             report.latency = first.latency;
             report.budget = first.budget;
             report.notes = first.notes;
+            report.error_at_use = first.error_at_use;
             report.instances = Some(InstanceSpread {
                 count: counts[i],
                 position_rms_pct: SpreadStats::of(&per_instance),
@@ -520,28 +633,33 @@ pub fn run(config: &HarnessConfig) -> Result<Report> {
         }
         implementations.push(report);
     }
-    failures.sort_by(|a, b| a.chip_file.cmp(&b.chip_file));
-    Ok(Report {
-        object,
-        scenarios: scenarios.iter().map(|s| s.name.clone()).collect(),
-        vision_latency: config.vision_latency,
-        implementations,
-        failures,
-    })
+    Ok(implementations)
+}
+
+impl Source {
+    /// The predictor it runs, as `--method` names it (a chip runs the network).
+    fn method(&self) -> Method {
+        match self {
+            Source::NetworkReference | Source::Chip(_) => Method::Network,
+            Source::PaperCubic => Method::Cubic,
+            Source::ExactCubic => Method::ExactCubic,
+            Source::Classical(m) => *m,
+        }
+    }
 }
 
 fn build(
     source: &Source,
-    scenario: &Scenario,
-    config: &HarnessConfig,
+    track: &track::Track,
+    common: &Common,
     seed: u64,
-) -> Result<Box<dyn Implementation>> {
-    let rho = scenario.rho_table();
-    let period = scenario.period;
-    Ok(match source {
+) -> Result<track::Runner> {
+    let rho = track.rho.clone();
+    let period = track.period;
+    let imp: Box<dyn Implementation> = match source {
         Source::NetworkReference => Box::new(FloatReference::new(
             "float reference (network, f64)",
-            FloatPredictor::new(config.network.clone(), rho, period)?,
+            FloatPredictor::new(common.network.clone(), rho, period)?,
         )),
         Source::PaperCubic => Box::new(FloatReference::new(
             "paper's cubic (f64)",
@@ -551,10 +669,25 @@ fn build(
             "exact cubic (f64)",
             FloatPredictor::new(ExactCubic, rho, period)?,
         )),
+        Source::Classical(method) => {
+            return Ok(track::Runner::Classical {
+                method: *method,
+                params: common.classical,
+                info: ImplementationInfo {
+                    name: format!("{} (f64, host)", classical_title(*method)),
+                    chip_file: None,
+                    kind: hardware::ImplementationKind::REFERENCE,
+                    parts: 0,
+                    precision: "f64".into(),
+                    tolerance: hardware::Tolerance::EXACT,
+                    notes: vec![],
+                },
+            });
+        }
         Source::Chip(c) => {
             let deployment = Deployment {
-                network: config.network.clone(),
-                kind: scenario.object,
+                network: common.network.clone(),
+                kind: track.dofs.layout(),
                 period,
                 rho,
                 seed,
@@ -570,97 +703,86 @@ fn build(
                 }
             })?
         }
-    })
+    };
+    Ok(track::Runner::Implementation(imp))
+}
+
+/// How a report names a classical predictor.
+fn classical_title(method: Method) -> &'static str {
+    match method {
+        Method::Network => "network",
+        Method::Cubic => "paper's cubic",
+        Method::ExactCubic => "exact cubic",
+        Method::LsLine => "least-squares line",
+        Method::LsQuadratic => "least-squares quadratic",
+        Method::LsCubic => "least-squares cubic",
+        Method::Abg => "alpha-beta-gamma",
+        Method::KalmanCv => "Kalman CV",
+        Method::KalmanCa => "Kalman CA",
+    }
 }
 
 fn run_one(
     source: &Source,
-    scenario: &Scenario,
-    config: &HarnessConfig,
+    track: &track::Track,
+    common: &Common,
     instance_seed: u64,
-) -> Result<ScenarioRun> {
-    let mut imp = build(source, scenario, config, instance_seed)?;
-    let reference = FloatPredictor::new(
-        config.network.clone(),
-        scenario.rho_table(),
-        scenario.period,
-    )?;
-    let (level, distribution) = match config.noise {
-        Some(d) => (scenario.noise, d),
-        None => (NoiseLevel::default(), NoiseDistribution::default()),
-    };
-    let sampled = scenario.sample(level, distribution, config.seed);
-    let dofs = scenario.object.dofs();
-    let mut window = Window::new(scenario.object);
-    let mut out = Prediction::new(dofs.len());
-    let mut expected = Prediction::new(dofs.len());
-    let mut loss = metrics::AccuracyAccumulator::default();
-    let mut truth = metrics::AccuracyAccumulator::default();
-    let mut costs = Vec::new();
-    imp.reset_counters();
-    for k in 0..sampled.measured.len() {
-        window.push(&sampled.measured[k])?;
-        if !window.is_full() || k + 1 >= sampled.measured.len() {
-            continue;
-        }
-        let cost = imp.predict(&window, &mut out).map_err(|e| {
-            Error::Unsupported(format!("{} on {}: {e}", imp.info().name, scenario.name))
-        })?;
-        costs.push(cost);
-        reference.predict(&window, &mut expected)?;
-        for q in Quantity::ALL {
-            let got = out.get(q);
-            let want = expected.get(q);
-            let real = sampled.truth(q, k + 1);
-            for (i, &dof) in dofs.iter().enumerate() {
-                if !got[i].is_finite() {
-                    return Err(Error::Unsupported(format!(
-                        "{} gave a non-finite {} of {} on {} at sample {}",
-                        imp.info().name,
-                        q.name(),
-                        dof.name(),
-                        scenario.name,
-                        k
-                    )));
-                }
-                let range = scenario.working_range[i];
-                loss.add(q, dof, got[i] - want[i], range, scenario.period);
-                truth.add(q, dof, got[i] - real[i], range, scenario.period);
-            }
-        }
-    }
-    Ok(ScenarioRun {
-        loss,
-        truth,
-        costs,
-        counters: imp.counters().clone(),
-        info: imp.info().clone(),
-        period: scenario.period,
-    })
+) -> Result<track::TrackRun> {
+    let runner = build(source, track, common, instance_seed)?;
+    let reference = FloatPredictor::new(common.network.clone(), track.rho.clone(), track.period)?;
+    track::run_track(runner, track, &reference, common.vision_latency)
 }
 
-fn summarise(runs: &[&ScenarioRun], vision_latency: f64) -> ImplementationReport {
+fn summarise(
+    runs: &[&track::TrackRun],
+    vision_latency: f64,
+    method: Method,
+) -> ImplementationReport {
     let info = runs[0].info.clone();
     let mut loss = metrics::AccuracyAccumulator::default();
     let mut truth = metrics::AccuracyAccumulator::default();
     let mut counters = Counters::default();
+    let mut next = track::PositionSums::default();
+    let mut at_use = track::PositionSums::default();
     for r in runs {
         loss.merge(&r.loss);
         truth.merge(&r.truth);
         counters.add(&r.counters);
+        next.merge(&r.next);
+        at_use.merge(&r.at_use);
     }
     let costs: Vec<&StepCost> = runs.iter().flat_map(|r| r.costs.iter()).collect();
     let latency = latency_of(&costs);
     let period = runs.iter().map(|r| r.period).fold(f64::INFINITY, f64::min);
     let slack = period - vision_latency - latency.worst_seconds;
+    let has_linear = next.linear_n > 0;
     ImplementationReport {
         name: info.name.clone(),
         chip_file: info.chip_file.clone(),
         kind: info.kind,
         parts: info.parts,
         precision: info.precision.clone(),
+        method: method.name().to_string(),
         accuracy_loss: loss.stats(),
         error_vs_truth: truth.stats(),
+        position_rms_mm: has_linear.then(|| next.linear_rms()),
+        orientation_rms_deg: next.angle_rms(),
+        error_vs_next: Some(ErrorVsNext {
+            position_rms_mm: next.linear_rms(),
+            position_rms_pct: next.linear_rms_pct(),
+            steps: next.steps,
+        }),
+        error_at_use: ErrorAtUse {
+            delay_seconds: runs
+                .iter()
+                .map(|r| r.use_periods as f64 * r.period)
+                .fold(0.0, f64::max),
+            position_rms_mm: at_use.linear_rms(),
+            position_rms_pct: at_use.linear_rms_pct(),
+        },
+        host_operations: (!matches!(method, Method::Network)
+            || info.kind == hardware::ImplementationKind::REFERENCE)
+            .then(|| method.host_operations(runs[0].dofs)),
         budget: Budget {
             period,
             vision_latency,
@@ -674,7 +796,6 @@ fn summarise(runs: &[&ScenarioRun], vision_latency: f64) -> ImplementationReport
         instances: None,
     }
 }
-
 fn latency_of(costs: &[&StepCost]) -> Latency {
     let n = costs.len().max(1) as f64;
     let modelled = costs.iter().any(|c| !c.stages.is_empty());

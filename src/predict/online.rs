@@ -338,3 +338,106 @@ pub fn build<'a>(
         }),
     })
 }
+
+/// Arithmetic operations of one prediction step on the host, counted from
+/// the formulas the predictor evaluates (f64, one step ahead, every DOF of
+/// the object): a count of operations, not a timing.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct HostOperations {
+    /// Multiplications.
+    pub multiplies: usize,
+    /// Additions and subtractions.
+    pub additions: usize,
+    /// Divisions.
+    pub divisions: usize,
+    /// Bipolar sigmoids (the network only).
+    pub activations: usize,
+}
+
+impl HostOperations {
+    fn scaled(self, n: usize) -> Self {
+        HostOperations {
+            multiplies: self.multiplies * n,
+            additions: self.additions * n,
+            divisions: self.divisions * n,
+            activations: self.activations * n,
+        }
+    }
+
+    fn plus(self, o: Self) -> Self {
+        HostOperations {
+            multiplies: self.multiplies + o.multiplies,
+            additions: self.additions + o.additions,
+            divisions: self.divisions + o.divisions,
+            activations: self.activations + o.activations,
+        }
+    }
+
+    /// Every operation (a sigmoid counted as one).
+    pub fn total(&self) -> usize {
+        self.multiplies + self.additions + self.divisions + self.activations
+    }
+}
+
+const fn ops(multiplies: usize, additions: usize, divisions: usize) -> HostOperations {
+    HostOperations {
+        multiplies,
+        additions,
+        divisions,
+        activations: 0,
+    }
+}
+
+/// The Kalman filter with `n` states and one measurement per DOF, dense
+/// matrices as written: predict `x = F x`, `P = F P F^T + Q`; update
+/// `S = H P H^T + R`, `K = P H^T / S`, `x += K (z - H x)` and the Joseph form
+/// `P = (I - K H) P (I - K H)^T + K R K^T`; then `x_ahead = F x`.
+fn kalman_ops(n: usize) -> HostOperations {
+    let matvec = ops(n * n, n * (n - 1), 0);
+    let matmul = ops(n * n * n, n * n * (n - 1), 0);
+    let predict = matvec.plus(matmul.scaled(2)).plus(ops(0, n * n, 0)); // + Q
+    let update = ops(0, 1, n) // S = P00 + R, K = P[.,0] / S
+        .plus(ops(n, n + 1, 0)) // y = z - x0, x += K y
+        .plus(ops(n, n, 0)) // I - K H
+        .plus(matmul.scaled(2))
+        .plus(ops(n * n + n, n * n, 0)); // + K R K^T
+    predict.plus(update).plus(matvec)
+}
+
+impl Method {
+    /// Operations of one step ahead for an object of `dofs` DOFs on the
+    /// host ([`HostOperations`]). The paper's modules per DOF: the three
+    /// preconditioners (9 multiplications, 18 additions), normalising the
+    /// nine inputs (9 divisions) and the three outputs (3 multiplications),
+    /// the postconditioners (2, 6, 2), and three evaluations of the map
+    /// (paper's cubic 1, 5, 2; exact cubic 2, 2, 0; the 3-20-20-1 network
+    /// 480 multiply-adds and 41 sigmoids). A least-squares fit: a six-tap
+    /// FIR filter per output (position and velocity; acceleration too from
+    /// the quadratic on). The g-h-k tracker: residual, three gain updates,
+    /// the constant-acceleration prediction over one period and the
+    /// prediction ahead. The Kalman filters: dense-matrix counts of predict,
+    /// Joseph-form update and prediction ahead, with 2 (CV) or 3 (CA) states.
+    pub fn host_operations(self, dofs: usize) -> HostOperations {
+        let module = ops(9 + 3 + 2, 18 + 6, 9 + 2);
+        let per_dof = match self {
+            Method::Network => module.plus(HostOperations {
+                multiplies: 3 * 480,
+                additions: 3 * 480,
+                divisions: 0,
+                activations: 3 * 41,
+            }),
+            Method::Cubic => module.plus(ops(1, 5, 2).scaled(3)),
+            Method::ExactCubic => module.plus(ops(2, 2, 0).scaled(3)),
+            Method::LsLine => ops(6, 5, 0).scaled(2),
+            Method::LsQuadratic | Method::LsCubic => ops(6, 5, 0).scaled(3),
+            // residual 1 add; x, dx, ddx updated by gain x residual (3 mul,
+            // 3 add, the h and k gains divided by T and 2T^2: 2 div);
+            // prediction over T: x + dx T + ddx T^2/2 (3 mul, 2 add),
+            // dx + ddx T (1, 1); then the same ahead (4 mul, 3 add).
+            Method::Abg => ops(3 + 4 + 4, 1 + 3 + 3 + 3, 2),
+            Method::KalmanCv => kalman_ops(2),
+            Method::KalmanCa => kalman_ops(3),
+        };
+        per_dof.scaled(dofs)
+    }
+}

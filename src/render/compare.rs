@@ -36,8 +36,39 @@ pub fn markdown(comparison: &Comparison) -> String {
             r.fits.map_or("-", |f| if f { "yes" } else { "NO" })
         );
     }
+    s.push_str(&at_use_markdown(comparison));
     for f in &comparison.figures {
         let _ = writeln!(s, "\nPlot: `{}`", f.display());
+    }
+    s
+}
+
+/// Every row's predictor, error in mm, error at use and host operations.
+fn at_use_markdown(comparison: &Comparison) -> String {
+    let mut s = String::from(
+        "\nError at use: the prediction for the first sampling instant at or after vision latency + the worst step, \
+         against the clean path then (docs/real-data.md). Host operations per step are counted from the formulas, not timed.\n\n\
+         | implementation | method | error pos RMS mm | delay ms | at use mm | at use % | host ops (x, +, /, sigmoid) |\n|---|---|---:|---:|---:|---:|---|\n",
+    );
+    for r in &comparison.rows {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {:.2} | {:.4} | {:.4} | {} |",
+            r.name,
+            r.method,
+            r.position_rms_mm.map_or("-".into(), |v| format!("{v:.4}")),
+            r.error_at_use.delay_seconds * 1e3,
+            r.error_at_use.position_rms_mm,
+            r.error_at_use.position_rms_pct,
+            r.host_operations.map_or("-".into(), |o| format!(
+                "{}, {}, {}, {} ({} in all)",
+                o.multiplies,
+                o.additions,
+                o.divisions,
+                o.activations,
+                o.total()
+            )),
+        );
     }
     s
 }

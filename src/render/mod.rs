@@ -5,6 +5,7 @@
 pub mod budget;
 pub mod compare;
 pub mod compare_figure;
+pub mod latency_figure;
 mod output;
 pub mod report;
 pub mod studies;

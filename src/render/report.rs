@@ -105,6 +105,7 @@ fn markdown(report: &Report) -> String {
             total.clipped,
         );
     }
+    s.push_str(&super::latency_figure::markdown(report));
     for r in report.implementations.iter().filter(|r| r.latency.modelled) {
         let _ = writeln!(s, "\n## {}\n", r.name);
         if let Some(p) = &r.chip_file {

@@ -1,6 +1,8 @@
 //! The comparison behind `anticipator compare`: every implementation's
 //! accuracy loss against its latency per step, with the Pareto front marked
-//! and the f64 network and the paper's cubic as reference points. Its table
+//! and the f64 network, the paper's cubic, the exact cubic and the classical
+//! predictors (least squares, g-h-k, Kalman) as reference points with their
+//! own accuracy, their error at use and their operations counted on the host. Its table
 //! and figure are drawn in `render`.
 
 use std::path::PathBuf;
@@ -19,12 +21,23 @@ pub struct CompareRow {
     pub chip_file: Option<PathBuf>,
     /// Parts used.
     pub parts: usize,
+    /// The predictor it runs, named as `--method` names it.
+    pub method: String,
     /// Position RMS accuracy loss against the f64 network, % of range.
     pub accuracy_loss_pct: f64,
     /// Position RMS error against the clean truth, % of range.
     pub error_vs_truth_pct: f64,
+    /// Position RMS error against the clean truth over the linear DOFs, mm.
+    pub position_rms_mm: Option<f64>,
     /// Typical latency per step (s), if modelled.
     pub latency_seconds: Option<f64>,
+    /// The error at the instant the answer is used (vision latency plus the
+    /// worst step; the f64 rows take no latency of their own).
+    pub error_at_use: crate::harness::ErrorAtUse,
+    /// The f64 rows (references and classical predictors): their
+    /// arithmetic operations per step counted on the host, not timed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub host_operations: Option<crate::predict::HostOperations>,
     /// Whether no other implementation is both more accurate and faster.
     pub pareto: bool,
     /// Whether it meets the latency budget.
@@ -73,6 +86,10 @@ pub fn compare(report: &Report) -> Comparison {
             name: r.name.clone(),
             chip_file: r.chip_file.clone(),
             parts: r.parts,
+            method: r.method.clone(),
+            position_rms_mm: r.position_rms_mm,
+            error_at_use: r.error_at_use,
+            host_operations: r.host_operations,
             accuracy_loss_pct: r.accuracy_loss.position.rms_pct,
             error_vs_truth_pct: r.error_vs_truth.position.rms_pct,
             latency_seconds: r.latency.modelled.then_some(r.latency.seconds),

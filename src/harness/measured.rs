@@ -1,0 +1,199 @@
+//! `report --input`: the harness on a measured file instead of generated
+//! scenarios. The file is read as it comes ([`read_measurements`]: jitter,
+//! gaps, restarts); every implementation (the f64 network, the paper's and
+//! the exact cubic, the classical predictors, every chip) runs along each
+//! segment and is scored one step ahead against the next measurement of
+//! the same segment and at the instant its answer is used.
+
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use super::{CLASSICAL_ROWS, Common, Failure, Report, Source, run_sources, track};
+use crate::hardware::chip_file::{ChipFile, LoadedChip};
+use crate::motion::measurements::DomainShare;
+use crate::motion::{MeasurementFile, read_measurements};
+use crate::net::Network;
+use crate::predict::{ClassicalParams, Rho, RhoTable};
+use crate::{Error, Result};
+
+/// How the paper's modules are normalised on a measured file.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RhoSpec {
+    /// These factors for every DOF.
+    Fixed(Rho),
+    /// `--rho auto` ([`MeasurementFile::auto_rho`]), these factors where a
+    /// quantity does not move in the leading samples.
+    Auto(Rho),
+}
+
+/// A validated run over a measured file.
+#[derive(Clone, Debug)]
+pub struct MeasuredConfig {
+    /// The CSV file.
+    pub input: PathBuf,
+    /// Accepted sampling jitter, as a fraction of the period.
+    pub jitter_tolerance: f64,
+    /// Normalisation of the paper's modules.
+    pub rho: RhoSpec,
+    /// Chip files to run.
+    pub chips: Vec<PathBuf>,
+    /// Chip descriptions already in memory, run after the files.
+    pub loaded_chips: Vec<LoadedChip>,
+    /// The trained network.
+    pub network: Network,
+    /// Time the vision system takes per sample (s).
+    pub vision_latency: f64,
+    /// Seed of chip instances.
+    pub seed: u64,
+    /// Emulated instances of each analog part (at least 1).
+    pub chips_sampled: usize,
+    /// Parameters of the classical predictors.
+    pub classical: ClassicalParams,
+}
+
+/// What a report says of the measured file it ran on.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct InputSummary {
+    /// The file, as given.
+    pub file: String,
+    /// Samples read.
+    pub samples: usize,
+    /// Gaps (steps over 1.5 periods).
+    pub gaps: usize,
+    /// Restarts of every predictor: one per break (gap, irregular step,
+    /// time not increasing).
+    pub restarts: usize,
+    /// The sampling period, seconds (the median step).
+    pub period: f64,
+    /// The DOFs of the header (`x,y,z`).
+    pub dofs: String,
+    /// The working range: the largest extent of a linear DOF (mm).
+    pub working_range: f64,
+    /// `auto` or `fixed`.
+    pub rho_choice: String,
+    /// The factors used, one per DOF.
+    pub rho: RhoTable,
+    /// Per DOF, the share of the network's conditioned inputs outside its
+    /// training domain with those factors.
+    pub out_of_domain: Vec<DomainShare>,
+}
+
+/// Runs every implementation over the file of `config`.
+pub fn run(config: &MeasuredConfig) -> Result<Report> {
+    if !(config.vision_latency.is_finite() && (0.0..=3600.0).contains(&config.vision_latency)) {
+        return Err(Error::invalid(
+            "options",
+            "vision_latency",
+            format!("{} s: must be between 0 and 3600", config.vision_latency),
+        ));
+    }
+    if !(1..=super::MAX_CHIPS_SAMPLED).contains(&config.chips_sampled) {
+        return Err(Error::invalid(
+            "options",
+            "chips_sampled",
+            format!(
+                "{}: between 1 and {} instances",
+                config.chips_sampled,
+                super::MAX_CHIPS_SAMPLED
+            ),
+        ));
+    }
+    let file = read_measurements(&config.input, config.jitter_tolerance)?;
+    run_file(&file, config)
+}
+
+/// [`run`] on a file already read.
+pub fn run_file(file: &MeasurementFile, config: &MeasuredConfig) -> Result<Report> {
+    let (rho, choice) = match config.rho {
+        RhoSpec::Fixed(r) => (RhoTable::uniform(file.dofs.len(), r), "fixed"),
+        RhoSpec::Auto(r) => (file.auto_rho(r), "auto"),
+    };
+    rho.validate(&file.source)?;
+    let working = file.working_range();
+    let ranges: Vec<f64> = file
+        .dofs
+        .as_slice()
+        .iter()
+        .enumerate()
+        .map(|(i, d)| {
+            if d.is_angle() {
+                let (lo, hi) = file
+                    .samples
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+                        (lo.min(s[i]), hi.max(s[i]))
+                    });
+                hi - lo
+            } else {
+                working
+            }
+        })
+        .collect();
+    let tracks = vec![track::Track {
+        name: file.source.clone(),
+        dofs: file.dofs,
+        period: file.period,
+        measured: &file.samples,
+        segments: file.segments.clone(),
+        truth: track::Truth::Measured,
+        ranges,
+        rho: rho.clone(),
+    }];
+    let mut sources = vec![
+        Source::NetworkReference,
+        Source::PaperCubic,
+        Source::ExactCubic,
+    ];
+    sources.extend(CLASSICAL_ROWS.map(Source::Classical));
+    let mut failures = Vec::new();
+    for path in &config.chips {
+        match ChipFile::load(path) {
+            Ok(c) => sources.push(Source::Chip(Box::new(c))),
+            Err(e) => failures.push(Failure {
+                chip_file: path.clone(),
+                error: e.to_string(),
+            }),
+        }
+    }
+    sources.extend(
+        config
+            .loaded_chips
+            .iter()
+            .cloned()
+            .map(|c| Source::Chip(Box::new(c))),
+    );
+    let common = Common {
+        network: &config.network,
+        vision_latency: config.vision_latency,
+        seed: config.seed,
+        chips_sampled: config.chips_sampled,
+        classical: config.classical,
+    };
+    let implementations = run_sources(&sources, &tracks, &common, &mut failures)?;
+    failures.sort_by(|a, b| a.chip_file.cmp(&b.chip_file));
+    Ok(Report {
+        object: file.dofs.layout(),
+        scenarios: vec![file.source.clone()],
+        vision_latency: config.vision_latency,
+        implementations,
+        failures,
+        input: Some(InputSummary {
+            file: file.source.clone(),
+            samples: file.len(),
+            gaps: file.gaps(),
+            restarts: file.restarts(),
+            period: file.period,
+            dofs: file.dofs.name(),
+            working_range: working,
+            rho_choice: choice.to_string(),
+            out_of_domain: file.out_of_domain(&rho),
+            rho,
+        }),
+    })
+}
+
+/// The file name a report shows for `path`.
+pub fn display_name(path: &Path) -> String {
+    path.display().to_string()
+}

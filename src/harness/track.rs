@@ -1,0 +1,383 @@
+//! One path an implementation is run over: generated (a scenario's noisy
+//! samples with its clean path as the truth) or measured (a file's segments,
+//! the later measurement of the same segment as the truth), and the passes
+//! that run an implementation or a classical predictor along it and score
+//! it: one step ahead against the truth and the f64 network, and at the
+//! instant the answer is used (docs/real-data.md).
+
+use std::ops::Range;
+
+use crate::hardware::{Counters, Implementation, ImplementationInfo, StepCost};
+use crate::motion::Sampled;
+use crate::predict::{
+    ClassicalParams, DofSet, FloatPredictor, Method, OnlineConfig, Prediction, Quantity, RhoTable,
+    Window,
+};
+use crate::{Error, Result};
+
+use super::metrics;
+
+/// Where the truth of a track comes from.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Truth<'a> {
+    /// A generated scenario's clean path (position, velocity, acceleration).
+    Clean(&'a Sampled),
+    /// The measurements themselves: the truth of sample `k + K` is its
+    /// measurement (position only; angle differences wrapped).
+    Measured,
+}
+
+/// A path to run implementations over.
+#[derive(Clone, Debug)]
+pub(crate) struct Track<'a> {
+    /// Scenario or file name, for messages.
+    pub name: String,
+    /// The DOFs of the samples.
+    pub dofs: DofSet,
+    /// Sampling period, seconds.
+    pub period: f64,
+    /// `[sample][dof]` as measured.
+    pub measured: &'a [Vec<f64>],
+    /// Sampled regularly: no window and no filter state spans two.
+    pub segments: Vec<Range<usize>>,
+    /// Where the truth comes from.
+    pub truth: Truth<'a>,
+    /// Position working range of every DOF (mm or degrees).
+    pub ranges: Vec<f64>,
+    /// Normalisation factors of the paper's modules.
+    pub rho: RhoTable,
+}
+
+impl Track<'_> {
+    fn truth_position(&self, k: usize) -> &[f64] {
+        match self.truth {
+            Truth::Clean(s) => s.truth(Quantity::Position, k),
+            Truth::Measured => &self.measured[k],
+        }
+    }
+}
+
+/// What runs along a track: an implementation (fed windows) or a classical
+/// predictor (fed samples, built afresh for each horizon).
+pub(crate) enum Runner {
+    /// The f64 references and the chips.
+    Implementation(Box<dyn Implementation>),
+    /// A classical predictor on the host, in f64.
+    Classical {
+        /// Which.
+        method: Method,
+        /// Its parameters.
+        params: ClassicalParams,
+        /// How reports name it.
+        info: ImplementationInfo,
+    },
+}
+
+impl Runner {
+    pub(crate) fn info(&self) -> &ImplementationInfo {
+        match self {
+            Runner::Implementation(imp) => imp.info(),
+            Runner::Classical { info, .. } => info,
+        }
+    }
+}
+
+/// One prediction made at sample `k` for sample `k + horizon`.
+struct Step {
+    k: usize,
+    prediction: Prediction,
+    cost: Option<StepCost>,
+}
+
+/// Sums of squared position differences over the linear DOFs, raw and in %
+/// of each DOF's range, and over the angle DOFs (degrees).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct PositionSums {
+    /// Predictions scored.
+    pub steps: usize,
+    /// Linear differences summed.
+    pub linear_n: u64,
+    /// Sum of squared linear differences (file unit, mm).
+    pub linear_sq: f64,
+    /// Sum of squared linear differences in % of range.
+    pub linear_pct_sq: f64,
+    /// Angle differences summed.
+    pub angle_n: u64,
+    /// Sum of squared angle differences (degrees).
+    pub angle_sq: f64,
+}
+
+impl PositionSums {
+    fn add(&mut self, track: &Track, got: &[f64], want: &[f64], wrap: bool) {
+        self.steps += 1;
+        for (i, &dof) in track.dofs.as_slice().iter().enumerate() {
+            let mut d = got[i] - want[i];
+            if dof.is_angle() {
+                if wrap {
+                    d = crate::predict::window::wrap_degrees(d);
+                }
+                self.angle_n += 1;
+                self.angle_sq += d * d;
+            } else {
+                self.linear_n += 1;
+                self.linear_sq += d * d;
+                let r = track.ranges[i];
+                let pct = if r > 0.0 { 100.0 * d / r } else { 0.0 };
+                self.linear_pct_sq += pct * pct;
+            }
+        }
+    }
+
+    /// Merges another.
+    pub fn merge(&mut self, o: &PositionSums) {
+        self.steps += o.steps;
+        self.linear_n += o.linear_n;
+        self.linear_sq += o.linear_sq;
+        self.linear_pct_sq += o.linear_pct_sq;
+        self.angle_n += o.angle_n;
+        self.angle_sq += o.angle_sq;
+    }
+
+    /// RMS of the linear differences (mm).
+    pub fn linear_rms(&self) -> f64 {
+        rms(self.linear_sq, self.linear_n)
+    }
+
+    /// RMS of the linear differences, % of range.
+    pub fn linear_rms_pct(&self) -> f64 {
+        rms(self.linear_pct_sq, self.linear_n)
+    }
+
+    /// RMS of the angle differences (degrees), if there are angles.
+    pub fn angle_rms(&self) -> Option<f64> {
+        (self.angle_n > 0).then(|| rms(self.angle_sq, self.angle_n))
+    }
+}
+
+fn rms(sq: f64, n: u64) -> f64 {
+    if n == 0 { 0.0 } else { (sq / n as f64).sqrt() }
+}
+
+/// What one runner produced on one track.
+pub(crate) struct TrackRun {
+    /// Against the f64 network, one step ahead.
+    pub loss: metrics::AccuracyAccumulator,
+    /// Against the truth, one step ahead (% of range).
+    pub truth: metrics::AccuracyAccumulator,
+    /// Against the truth, one step ahead, raw.
+    pub next: PositionSums,
+    /// Against the truth at the instant of use.
+    pub at_use: PositionSums,
+    /// Periods ahead at use.
+    pub use_periods: usize,
+    /// Cost of each one-step prediction (empty for a classical predictor).
+    pub costs: Vec<StepCost>,
+    /// Counters of the one-step pass.
+    pub counters: Counters,
+    /// How reports name it.
+    pub info: ImplementationInfo,
+    /// Sampling period of the track.
+    pub period: f64,
+    /// DOFs of the track.
+    pub dofs: usize,
+}
+
+/// Runs `runner` along `track`: one step ahead (scored against the truth
+/// and against `reference`, the f64 network), then, when the answer is
+/// used more than one period after its sample (`vision_latency` plus the
+/// worst step of the one-step pass), again `K` periods ahead.
+pub(crate) fn run_track(
+    mut runner: Runner,
+    track: &Track,
+    reference: &FloatPredictor<crate::net::Network>,
+    vision_latency: f64,
+) -> Result<TrackRun> {
+    if let Runner::Implementation(imp) = &mut runner {
+        imp.reset_counters();
+    }
+    let steps = pass(&mut runner, track, 1)?;
+    let counters = match &runner {
+        Runner::Implementation(imp) => imp.counters().clone(),
+        Runner::Classical { .. } => Counters::default(),
+    };
+    let dofs = track.dofs.as_slice();
+    let mut loss = metrics::AccuracyAccumulator::default();
+    let mut truth = metrics::AccuracyAccumulator::default();
+    let mut next = PositionSums::default();
+    let mut window = Window::with_dofs(track.dofs);
+    let mut expected = Prediction::new(dofs.len());
+    let mut costs = Vec::with_capacity(steps.len());
+    let measured = matches!(track.truth, Truth::Measured);
+    // The reference's window, kept in step with the steps (in sample
+    // order; rebuilt where they are not consecutive, at a segment's start).
+    let mut at = usize::MAX;
+    for s in &steps {
+        if at == usize::MAX || at + 1 != s.k {
+            window.clear();
+            for j in s.k + 1 - crate::predict::WINDOW_LEN..=s.k {
+                window.push(&track.measured[j])?;
+            }
+        } else {
+            window.push(&track.measured[s.k])?;
+        }
+        at = s.k;
+        reference.predict(&window, &mut expected)?;
+        let p = &s.prediction;
+        for q in Quantity::ALL {
+            let got = p.get(q);
+            let want = expected.get(q);
+            for (i, &dof) in dofs.iter().enumerate() {
+                let range = track.ranges[i];
+                loss.add(q, dof, got[i] - want[i], range, track.period);
+                match track.truth {
+                    Truth::Clean(sampled) => {
+                        let real = sampled.truth(q, s.k + 1);
+                        truth.add(q, dof, got[i] - real[i], range, track.period);
+                    }
+                    Truth::Measured if q == Quantity::Position => {
+                        let mut d = got[i] - track.measured[s.k + 1][i];
+                        if dof.is_angle() {
+                            d = crate::predict::window::wrap_degrees(d);
+                        }
+                        truth.add(q, dof, d, range, track.period);
+                    }
+                    Truth::Measured => {}
+                }
+            }
+        }
+        next.add(
+            track,
+            &p.position[..dofs.len()],
+            track.truth_position(s.k + 1),
+            measured,
+        );
+        if let Some(c) = &s.cost {
+            costs.push(c.clone());
+        }
+    }
+    let worst = costs.iter().map(|c| c.seconds()).fold(0.0, f64::max);
+    let use_periods =
+        crate::motion::measurements::periods_at_use(vision_latency + worst, track.period);
+    let at_use = if use_periods == 1 {
+        next
+    } else {
+        let mut sums = PositionSums::default();
+        for s in pass(&mut runner, track, use_periods)? {
+            sums.add(
+                track,
+                &s.prediction.position[..dofs.len()],
+                track.truth_position(s.k + use_periods),
+                measured,
+            );
+        }
+        sums
+    };
+    Ok(TrackRun {
+        loss,
+        truth,
+        next,
+        at_use,
+        use_periods,
+        costs,
+        counters,
+        info: runner.info().clone(),
+        period: track.period,
+        dofs: dofs.len(),
+    })
+}
+
+/// Every prediction `horizon` periods ahead whose target lies in its
+/// segment, in sample order. An implementation iterates its one-period
+/// prediction (each predicted position fed back as if measured, as
+/// [`FloatPredictor::predict_ahead`] does); a classical predictor is built
+/// for the horizon and restarted at each segment.
+fn pass(runner: &mut Runner, track: &Track, horizon: usize) -> Result<Vec<Step>> {
+    let n = track.dofs.len();
+    let mut steps = Vec::new();
+    let non_finite = |name: &str, k: usize, p: &Prediction| -> Result<()> {
+        for q in Quantity::ALL {
+            if let Some(i) = p.get(q).iter().position(|v| !v.is_finite()) {
+                return Err(Error::Unsupported(format!(
+                    "{name} gave a non-finite {} of {} on {} at sample {k}",
+                    q.name(),
+                    track.dofs.as_slice()[i].name(),
+                    track.name
+                )));
+            }
+        }
+        Ok(())
+    };
+    match runner {
+        Runner::Implementation(imp) => {
+            let mut window = Window::with_dofs(track.dofs);
+            let mut out = Prediction::new(n);
+            for segment in &track.segments {
+                window.clear();
+                for k in segment.clone() {
+                    window.push(&track.measured[k])?;
+                    if !window.is_full() || k + horizon >= segment.end {
+                        continue;
+                    }
+                    let cost = imp.predict(&window, &mut out).map_err(|e| {
+                        Error::Unsupported(format!("{} on {}: {e}", imp.info().name, track.name))
+                    })?;
+                    if horizon > 1 {
+                        let mut w = window.clone();
+                        for _ in 1..horizon {
+                            let back: Vec<f64> = (0..n)
+                                .map(|i| out.position[i] - window.branch_offset(i))
+                                .collect();
+                            w.push_unwrapped(&back);
+                            imp.predict(&w, &mut out).map_err(|e| {
+                                Error::Unsupported(format!(
+                                    "{} on {}: {e}",
+                                    imp.info().name,
+                                    track.name
+                                ))
+                            })?;
+                        }
+                    }
+                    non_finite(&imp.info().name, k, &out)?;
+                    steps.push(Step {
+                        k,
+                        prediction: out,
+                        cost: Some(cost),
+                    });
+                }
+            }
+        }
+        Runner::Classical {
+            method,
+            params,
+            info,
+        } => {
+            let config = OnlineConfig {
+                dofs: track.dofs,
+                period: track.period,
+                horizon,
+                rho: &track.rho,
+                classical: *params,
+                network: None,
+            };
+            let mut predictor = crate::predict::online::build(*method, &config)?;
+            for segment in &track.segments {
+                predictor.restart();
+                for k in segment.clone() {
+                    let Some(p) = predictor.push(&track.measured[k])? else {
+                        continue;
+                    };
+                    if k + horizon >= segment.end {
+                        continue;
+                    }
+                    non_finite(&info.name, k, &p)?;
+                    steps.push(Step {
+                        k,
+                        prediction: p,
+                        cost: None,
+                    });
+                }
+            }
+        }
+    }
+    Ok(steps)
+}
