@@ -78,7 +78,11 @@ fn compare_writes_table_plots_and_formats() {
         "compare", "--chips", "chips", "--format", "json", "--object", "spatial",
     ]));
     let rows = j["rows"].as_array().unwrap();
-    assert_eq!(rows.len(), 3 + 7, "three references and every chip file");
+    assert_eq!(
+        rows.len(),
+        3 + 7 + 6,
+        "three references, every chip file and the six classical predictors (issue 13)"
+    );
     assert!(rows.iter().any(|r| r["pareto"] == true));
     assert!(!j["scenarios"].as_array().unwrap().is_empty());
     let csv = stdout(&ok(&[

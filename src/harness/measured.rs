@@ -145,7 +145,6 @@ pub fn run_file(file: &MeasurementFile, config: &MeasuredConfig) -> Result<Repor
         Source::PaperCubic,
         Source::ExactCubic,
     ];
-    sources.extend(CLASSICAL_ROWS.map(Source::Classical));
     let mut failures = Vec::new();
     for path in &config.chips {
         match ChipFile::load(path) {
@@ -163,6 +162,7 @@ pub fn run_file(file: &MeasurementFile, config: &MeasuredConfig) -> Result<Repor
             .cloned()
             .map(|c| Source::Chip(Box::new(c))),
     );
+    sources.extend(CLASSICAL_ROWS.map(Source::Classical));
     let common = Common {
         network: &config.network,
         vision_latency: config.vision_latency,

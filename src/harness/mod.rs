@@ -362,7 +362,8 @@ pub struct Report {
     pub scenarios: Vec<String>,
     /// Vision latency used for every budget.
     pub vision_latency: f64,
-    /// One entry per implementation, the float reference first.
+    /// One entry per implementation: the float reference first, then the
+    /// cubic references, the chips, and the classical predictors last.
     pub implementations: Vec<ImplementationReport>,
     /// Chip files that failed, with the reason.
     pub failures: Vec<Failure>,
@@ -510,7 +511,6 @@ pub fn run(config: &HarnessConfig) -> Result<Report> {
     if config.include_cubic_references {
         sources.push(Source::PaperCubic);
         sources.push(Source::ExactCubic);
-        sources.extend(CLASSICAL_ROWS.map(Source::Classical));
     }
     let mut failures = Vec::new();
     for path in &config.chips {
@@ -529,6 +529,10 @@ pub fn run(config: &HarnessConfig) -> Result<Report> {
             .cloned()
             .map(|c| Source::Chip(Box::new(c))),
     );
+    if config.include_cubic_references {
+        // After the chips, so the rows before them stay where they were.
+        sources.extend(CLASSICAL_ROWS.map(Source::Classical));
+    }
     let common = Common {
         network: &config.network,
         vision_latency: config.vision_latency,
