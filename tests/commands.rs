@@ -98,7 +98,8 @@ fn compare_writes_table_plots_and_formats() {
         csv.starts_with("name,chip_file,parts,accuracy_loss_pct"),
         "{csv}"
     );
-    assert_eq!(csv.lines().count(), 1 + 4);
+    // header, three references, the C25, six classical predictors (issue 13)
+    assert_eq!(csv.lines().count(), 1 + 4 + 6);
     // A vision system that eats the whole period: nothing fits.
     let md = stdout(&ok(&[
         "compare",
