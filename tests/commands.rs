@@ -78,7 +78,11 @@ fn compare_writes_table_plots_and_formats() {
         "compare", "--chips", "chips", "--format", "json", "--object", "spatial",
     ]));
     let rows = j["rows"].as_array().unwrap();
-    assert_eq!(rows.len(), 3 + 8, "three references and every chip file");
+    assert_eq!(
+        rows.len(),
+        3 + 8 + 6,
+        "three references, every chip file and the six classical predictors (issue 13)"
+    );
     assert!(rows.iter().any(|r| r["pareto"] == true));
     assert!(!j["scenarios"].as_array().unwrap().is_empty());
     let csv = stdout(&ok(&[
@@ -94,7 +98,8 @@ fn compare_writes_table_plots_and_formats() {
         csv.starts_with("name,chip_file,parts,accuracy_loss_pct"),
         "{csv}"
     );
-    assert_eq!(csv.lines().count(), 1 + 4);
+    // header, three references, the C25, six classical predictors (issue 13)
+    assert_eq!(csv.lines().count(), 1 + 4 + 6);
     // A vision system that eats the whole period: nothing fits.
     let md = stdout(&ok(&[
         "compare",
