@@ -384,3 +384,90 @@ fn held_out_chips_past_the_limit_names_held_out_chips() {
         "{e}"
     );
 }
+
+/// The streaming `predict` against the whole-file path it replaced:
+/// `read_measurements`, `MeasurementFile::predict`, the CSV writer, the
+/// score and the domain shares, byte for byte, for every method, on the
+/// Hawk-Eye file and on a file with a gap, jitter and a backwards step.
+#[test]
+fn streaming_predict_writes_the_bytes_and_notes_of_the_whole_file_path() {
+    use anticipator::app::predict::{PredictJob, RhoChoice, run};
+    use anticipator::motion::read_measurements;
+    use anticipator::predict::{ClassicalParams, Method, OnlineConfig, Rho, RhoTable};
+    let tmp = temp_dir();
+    let mut rows = String::from("t,x,y,theta\n");
+    for k in 0..400 {
+        let mut t = k as f64 * 0.02 + if k >= 150 { 0.1 } else { 0.0 };
+        if k % 7 == 3 {
+            t += 1e-4;
+        }
+        if k == 300 {
+            t -= 0.05;
+        }
+        let s = t * 3.0;
+        rows.push_str(&format!(
+            "{t},{},{},{}\n",
+            100.0 * s.sin(),
+            40.0 * s,
+            170.0 + 20.0 * s
+        ));
+    }
+    let odd = write(&tmp, "odd.csv", &rows);
+    let hawkeye = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/hawkeye-ball-1.csv");
+    let (_, net) = anticipator::net::default_model().unwrap();
+    for input in [hawkeye, odd] {
+        let file = read_measurements(&input, 0.01).unwrap();
+        for &method in Method::ALL.iter() {
+            for (horizon, rho) in [
+                (1, RhoChoice::Fixed(Rho::uniform(22.5))),
+                (3, RhoChoice::Auto(Rho::uniform(22.5))),
+            ] {
+                let job = PredictJob {
+                    input: input.clone(),
+                    method,
+                    network: Some(net.clone()),
+                    rho,
+                    horizon,
+                    jitter_tolerance: 0.01,
+                };
+                let mut got = Vec::new();
+                let done = run(&job, &mut got).unwrap();
+                let table = match rho {
+                    RhoChoice::Fixed(r) => RhoTable::uniform(file.dofs.len(), r),
+                    RhoChoice::Auto(r) => file.auto_rho(r),
+                };
+                assert_eq!(done.rho, table, "{method}");
+                let config = OnlineConfig {
+                    dofs: file.dofs,
+                    period: file.period,
+                    horizon,
+                    rho: &table,
+                    classical: ClassicalParams::default(),
+                    network: Some(&net),
+                };
+                let mut p = anticipator::predict::online::build(method, &config).unwrap();
+                let predicted = file.predict(p.as_mut()).unwrap();
+                let pairs: Vec<_> = predicted.iter().map(|r| (r.time, r.prediction)).collect();
+                let mut want = Vec::new();
+                anticipator::motion::write_predictions_csv_for(&mut want, file.dofs, &pairs)
+                    .unwrap();
+                assert_eq!(
+                    String::from_utf8(got).unwrap(),
+                    String::from_utf8(want).unwrap(),
+                    "{method} horizon {horizon} {}",
+                    input.display()
+                );
+                assert_eq!(done.rows, predicted.len());
+                assert_eq!(done.samples, file.len());
+                assert_eq!(done.score, file.error_vs_measured(&predicted, horizon));
+                assert_eq!(
+                    done.notes[..file.sampling_notes().len()],
+                    file.sampling_notes()[..]
+                );
+                if method == Method::Network {
+                    assert_eq!(done.domain.unwrap(), file.out_of_domain(&table));
+                }
+            }
+        }
+    }
+}

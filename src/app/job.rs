@@ -373,23 +373,10 @@ pub fn run(job: Job, progress: &dyn Progress) -> Result<Outcome> {
                 horizon,
                 jitter_tolerance,
             };
-            let done = super::predict::run(&job)?;
-            let dofs = done.file.dofs;
-            let output = match output {
-                Some(path) => {
-                    let f = std::fs::File::create(&path).map_err(|e| Error::io(&path, e))?;
-                    crate::motion::write_predictions_csv_for(
-                        std::io::BufWriter::new(f),
-                        dofs,
-                        &done.rows,
-                    )?;
-                    Output::Nothing
-                }
-                None => Output::Predictions {
-                    dofs,
-                    rows: done.rows,
-                },
-            };
+            // Streams: the predictions go to `output` or standard output
+            // as they are made (src/app/predict.rs).
+            let done = super::predict::run_to(&job, output.as_deref())?;
+            let output = Output::Nothing;
             Ok(Outcome {
                 output,
                 notes: done.notes,

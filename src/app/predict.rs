@@ -1,14 +1,22 @@
 //! `anticipator predict`: run any of the nine predictors over measurements
-//! as they come ([`read_measurements`]): the DOFs the header names, sampling
+//! as they come ([`MeasurementStream`]): the DOFs the header names, sampling
 //! jitter within a tolerance, restarts at every break, `--rho auto`, and the
-//! share of the network's inputs that left its training domain.
+//! share of the network's inputs that left its training domain. It streams:
+//! each prediction is written as soon as it is made, in constant memory
+//! whatever the row count (the period and the time precision come from the
+//! first [`crate::motion::measurements::LEAD_ROWS`] rows).
 
-use std::path::PathBuf;
+use std::io::Write;
+use std::path::{Path, PathBuf};
 
 use crate::Result;
-use crate::motion::measurements::{DomainShare, round_time, time_decimals};
-use crate::motion::{MeasurementFile, Measurements, read_measurements};
+use crate::motion::Measurements;
+use crate::motion::measurements::{
+    DomainCounter, DomainShare, MeasurementStream, ScoreCounter, prediction_header_for, round_time,
+    time_decimals,
+};
 use crate::net::Network;
+use crate::predict::DofSet;
 use crate::predict::{
     ClassicalParams, DisplacementMap, FloatPredictor, Prediction, Quantity, Rho, RhoTable,
     StreamingPredictor,
@@ -31,17 +39,18 @@ pub type Score = crate::motion::ErrorVsMeasured;
 pub enum RhoChoice {
     /// These factors for every DOF.
     Fixed(Rho),
-    /// Each DOF's factors from the leading samples ([`MeasurementFile::auto_rho`]);
-    /// the given factors where a quantity does not move there.
+    /// Each DOF's factors from the leading samples
+    /// ([`MeasurementStream::auto_rho`]); the given factors where a quantity
+    /// does not move there.
     Auto(Rho),
 }
 
 impl RhoChoice {
-    /// The factors for `file`.
-    pub fn table(&self, file: &MeasurementFile) -> RhoTable {
+    /// The factors for `stream`.
+    pub fn table<R: std::io::Read>(&self, stream: &MeasurementStream<R>) -> RhoTable {
         match *self {
-            RhoChoice::Fixed(r) => RhoTable::uniform(file.dofs.len(), r),
-            RhoChoice::Auto(r) => file.auto_rho(r),
+            RhoChoice::Fixed(r) => RhoTable::uniform(stream.dofs().len(), r),
+            RhoChoice::Auto(r) => stream.auto_rho(r),
         }
     }
 }
@@ -63,13 +72,15 @@ pub struct PredictJob {
     pub jitter_tolerance: f64,
 }
 
-/// What `predict` made of the file.
+/// What `predict` made of the file (the predictions went to the writer).
 #[derive(Clone, Debug)]
 pub struct PredictOutcome {
-    /// The file as read.
-    pub file: MeasurementFile,
-    /// `(predicted instant at the input's precision, prediction)` rows.
-    pub rows: Vec<(f64, Prediction)>,
+    /// The DOFs of the input.
+    pub dofs: DofSet,
+    /// Samples read.
+    pub samples: usize,
+    /// Prediction rows written.
+    pub rows: usize,
     /// The factors used, one per DOF.
     pub rho: RhoTable,
     /// Per DOF, the network's inputs outside its training domain (network only).
@@ -160,11 +171,45 @@ pub fn domain_notes(domain: &[DomainShare], rho: &RhoTable, auto: bool) -> Vec<S
     notes
 }
 
-/// Runs the job.
-pub fn run(job: &PredictJob) -> Result<PredictOutcome> {
+/// Runs the job, the predictions to standard output (`output` `None`) or
+/// to the file `output`, which is removed again when the run fails.
+pub fn run_to(job: &PredictJob, output: Option<&Path>) -> Result<PredictOutcome> {
+    match output {
+        Some(path) => {
+            let file = std::fs::File::create(path).map_err(|e| crate::Error::io(path, e))?;
+            let done = run(job, &mut std::io::BufWriter::with_capacity(1 << 16, file));
+            if done.is_err() {
+                let _ = std::fs::remove_file(path);
+            }
+            done
+        }
+        None => {
+            let stdout = std::io::stdout().lock();
+            run(job, &mut std::io::BufWriter::with_capacity(1 << 16, stdout))
+        }
+    }
+}
+
+/// Runs the job, writing the prediction CSV (header, then one row per
+/// prediction, as [`crate::motion::write_predictions_csv_for`] writes it)
+/// to `out` as the samples come. Nothing is written when the input fails
+/// before the first prediction; an error later stops the output there.
+pub fn run(job: &PredictJob, out: &mut dyn Write) -> Result<PredictOutcome> {
     check_horizon(job.horizon)?;
-    let file = read_measurements(&job.input, job.jitter_tolerance)?;
-    let rho = job.rho.table(&file);
+    let stream = MeasurementStream::open(&job.input, job.jitter_tolerance)?;
+    run_stream(job, stream, out)
+}
+
+/// [`run`] over an open stream (`job.input` is not read): what a caller
+/// that has the measurements in memory or from a pipe uses.
+pub fn run_stream<R: std::io::Read>(
+    job: &PredictJob,
+    mut stream: MeasurementStream<R>,
+    out: &mut dyn Write,
+) -> Result<PredictOutcome> {
+    check_horizon(job.horizon)?;
+    let dofs = stream.dofs();
+    let rho = job.rho.table(&stream);
     rho.validate("rho")?;
     let net: Option<&dyn DisplacementMap> = match job.method {
         Method::Network => Some(job.network.as_ref().ok_or_else(|| {
@@ -172,27 +217,69 @@ pub fn run(job: &PredictJob) -> Result<PredictOutcome> {
         })? as &dyn DisplacementMap),
         _ => None,
     };
+    let period = stream.period();
     let config = crate::predict::OnlineConfig {
-        dofs: file.dofs,
-        period: file.period,
+        dofs,
+        period,
         horizon: job.horizon,
         rho: &rho,
         classical: ClassicalParams::default(),
         network: net,
     };
     let mut predictor = crate::predict::online::build(job.method, &config)?;
-    let predicted = file.predict(predictor.as_mut())?;
+    let decimals = stream.time_decimals();
+    let ahead = job.horizon as f64 * period;
+    let mut domain = (job.method == Method::Network).then(|| DomainCounter::new(dofs, &rho));
+    let mut score = ScoreCounter::new(dofs, job.horizon);
+    let mut line = RowWriter::new(dofs);
+    let mut rows = 0usize;
+    let io = |e: std::io::Error| crate::Error::Unsupported(format!("writing predictions: {e}"));
+    for sample in stream.by_ref() {
+        let sample = sample?;
+        let restart = sample.restart.is_some();
+        if restart {
+            predictor.restart();
+        }
+        score.measured(sample.index, &sample.values, restart);
+        if let Some(d) = domain.as_mut() {
+            d.push(&sample.values, restart);
+        }
+        let Some(p) = predictor.push(&sample.values[..dofs.len()])? else {
+            continue;
+        };
+        for q in Quantity::ALL {
+            if let Some(i) = p.get(q).iter().position(|v| !v.is_finite()) {
+                return Err(crate::Error::invalid(
+                    stream.source(),
+                    format!("row {}", sample.index + 2),
+                    format!(
+                        "the predicted {} of {} is {}: the measurements are too large for double precision at this period",
+                        q.name(),
+                        dofs.as_slice()[i].name(),
+                        p.get(q)[i]
+                    ),
+                ));
+            }
+        }
+        score.predicted(sample.index, &p.position);
+        if rows == 0 {
+            out.write_all(line.header().as_bytes()).map_err(io)?;
+        }
+        rows += 1;
+        out.write_all(line.row(round_time(sample.time + ahead, decimals), &p))
+            .map_err(io)?;
+    }
+    out.flush().map_err(io)?;
     drop(predictor);
-    let score = file.error_vs_measured(&predicted, job.horizon);
-    let decimals = file.time_decimals();
-    let mut notes = file.sampling_notes();
+    let score = score.score(stream.working_range());
+    let mut notes = stream.sampling_notes();
     notes.push(format!(
         "{} {} period(s) ahead against the measurement then: position RMS {:.3} (the file's unit; {:.3} % of the working range {:.1}), max {:.3}{} over {} scored steps",
         job.method,
         job.horizon,
         score.position_rms,
         score.position_rms_pct,
-        file.working_range(),
+        stream.working_range(),
         score.position_max,
         score
             .angle_rms
@@ -200,11 +287,7 @@ pub fn run(job: &PredictJob) -> Result<PredictOutcome> {
             .unwrap_or_default(),
         score.steps
     ));
-    let rows = predicted
-        .into_iter()
-        .map(|r| (round_time(r.time, decimals), r.prediction))
-        .collect();
-    let domain = (job.method == Method::Network).then(|| file.out_of_domain(&rho));
+    let domain = domain.map(|d| d.shares());
     if let Some(d) = &domain {
         notes.push(format!(
             "rho {}:",
@@ -220,11 +303,53 @@ pub fn run(job: &PredictJob) -> Result<PredictOutcome> {
         notes.extend(domain_notes(d, &rho, matches!(job.rho, RhoChoice::Auto(_))));
     }
     Ok(PredictOutcome {
-        file,
+        dofs,
+        samples: stream.len(),
         rows,
         rho,
         domain,
         notes,
         score,
     })
+}
+
+/// Formats prediction rows as the CSV writer does (`t`, positions,
+/// velocities, accelerations; `f64` `Display`, `\n`-terminated) into one
+/// reused buffer: no allocation per row.
+pub struct RowWriter {
+    dofs: usize,
+    names: DofSet,
+    buffer: String,
+}
+
+impl RowWriter {
+    /// A writer for predictions of `dofs`.
+    pub fn new(dofs: DofSet) -> Self {
+        RowWriter {
+            dofs: dofs.len(),
+            names: dofs,
+            buffer: String::with_capacity(512),
+        }
+    }
+
+    /// The header line.
+    pub fn header(&self) -> String {
+        let mut h = prediction_header_for(self.names).join(",");
+        h.push('\n');
+        h
+    }
+
+    /// The line of the prediction `p` for the instant `t`.
+    pub fn row(&mut self, t: f64, p: &Prediction) -> &[u8] {
+        use std::fmt::Write as _;
+        self.buffer.clear();
+        let _ = write!(self.buffer, "{t}");
+        for q in Quantity::ALL {
+            for v in &p.get(q)[..self.dofs] {
+                let _ = write!(self.buffer, ",{v}");
+            }
+        }
+        self.buffer.push('\n');
+        self.buffer.as_bytes()
+    }
 }

@@ -266,15 +266,7 @@ impl MeasurementFile {
         source: &str,
     ) -> Result<Self> {
         let row = |k: usize| k + 2;
-        if !(tolerance.is_finite() && (0.0..0.5).contains(&tolerance)) {
-            return Err(Error::invalid(
-                source,
-                "jitter tolerance",
-                format!(
-                    "{tolerance}: must be at least 0 and below 0.5 of the period (a step over {GAP_PERIODS} periods is a gap)"
-                ),
-            ));
-        }
+        check_tolerance(source, tolerance)?;
         if times.len() < WINDOW_LEN || times.len() != samples.len() {
             return Err(Error::invalid(
                 source,
@@ -286,73 +278,25 @@ impl MeasurementFile {
             ));
         }
         for (k, (t, s)) in times.iter().zip(&samples).enumerate() {
-            if !t.is_finite() {
-                return Err(Error::invalid(
-                    source,
-                    format!("row {}, column t", row(k)),
-                    format!("{t} is not finite"),
-                ));
-            }
             if s.len() != dofs.len() {
+                if !t.is_finite() {
+                    check_finite(source, dofs, k, *t, &[])?;
+                }
                 return Err(Error::invalid(
                     source,
                     format!("row {}", row(k)),
                     format!("{} values, expected {}", s.len(), dofs.len()),
                 ));
             }
-            for (v, d) in s.iter().zip(dofs.as_slice()) {
-                if !v.is_finite() {
-                    return Err(Error::invalid(
-                        source,
-                        format!("row {}, column {}", row(k), d.name()),
-                        format!("{v} is not finite"),
-                    ));
-                }
-            }
+            check_finite(source, dofs, k, *t, s)?;
         }
-        let mut steps: Vec<f64> = times
-            .windows(2)
-            .map(|w| w[1] - w[0])
-            .filter(|&d| d > 0.0)
-            .collect();
-        if steps.is_empty() {
-            return Err(Error::invalid(
-                source,
-                "column t",
-                "time never increases: no sampling period",
-            ));
-        }
-        let first = times[1] - times[0];
-        let uniform = first > 0.0
-            && times
-                .windows(2)
-                .all(|w| ((w[1] - w[0]) - first).abs() <= PERIOD_TOLERANCE * first + 1e-12);
-        steps.sort_by(f64::total_cmp);
-        let n = steps.len();
-        let median = if n % 2 == 1 {
-            steps[n / 2]
-        } else {
-            0.5 * (steps[n / 2 - 1] + steps[n / 2])
-        };
-        // A file uniform to one part in a million keeps its first step as the
-        // period, as [`Measurements`] does, so that its predictions are the
-        // same bits whichever reader read it; the two differ by rounding only.
-        let period = if uniform { first } else { median };
+        let period = period_of(source, &times)?;
         let mut breaks = Vec::new();
         let mut segments = Vec::new();
         let mut start = 0;
         for k in 1..times.len() {
             let step = times[k] - times[k - 1];
-            let kind = if step <= 0.0 {
-                Some(BreakKind::Backwards)
-            } else if step > GAP_PERIODS * period {
-                Some(BreakKind::Gap)
-            } else if (step - period).abs() > tolerance * period {
-                Some(BreakKind::Irregular)
-            } else {
-                None
-            };
-            if let Some(kind) = kind {
+            if let Some(kind) = step_break(step, period, tolerance) {
                 breaks.push(Break {
                     index: k,
                     row: row(k),
@@ -367,24 +311,13 @@ impl MeasurementFile {
         segments.push(start..times.len());
         let longest = segments.iter().map(|s| s.len()).max().unwrap_or(0);
         if longest < WINDOW_LEN {
-            let listed: Vec<String> = breaks
-                .iter()
-                .take(3)
-                .map(|b| format!("row {}: {}", b.row, b.describe(period)))
-                .collect();
-            let more = if breaks.len() > 3 {
-                format!(" and {} more", breaks.len() - 3)
-            } else {
-                String::new()
-            };
-            return Err(Error::invalid(
+            return Err(no_run_error(
                 source,
-                format!("row {}, column t", breaks[0].row),
-                format!(
-                    "no run of {WINDOW_LEN} uniformly sampled rows to predict from (the longest has {longest}; period {period} s, jitter tolerance {} %): {}{more}",
-                    100.0 * tolerance,
-                    listed.join("; ")
-                ),
+                &breaks,
+                breaks.len(),
+                longest,
+                period,
+                tolerance,
             ));
         }
         Ok(MeasurementFile {
@@ -605,21 +538,8 @@ impl MeasurementFile {
     /// back past the start of `k`'s segment.
     fn window_at(&self, i: usize, k: usize) -> Option<[f64; 6]> {
         let segment = self.segment_of(k)?;
-        if k < segment.start + WINDOW_LEN - 1 {
-            return None;
-        }
         let angle = self.dofs.as_slice()[i].is_angle();
-        let mut p = [0.0; 6];
-        p[0] = self.samples[k][i];
-        for j in 1..6 {
-            let raw = self.samples[k - j][i];
-            p[j] = if angle {
-                p[j - 1] - crate::predict::window::wrap_degrees(p[j - 1] - raw)
-            } else {
-                raw
-            };
-        }
-        Some(p)
+        window_in(|j| self.samples[j][i], segment.start, k, angle)
     }
 
     /// `--rho auto`: the normalisation factors from the first
@@ -636,43 +556,7 @@ impl MeasurementFile {
     /// keeps `fallback`.
     pub fn auto_rho(&self, fallback: Rho) -> RhoTable {
         let lead = self.len().min(AUTO_RHO_SAMPLES);
-        let max_of = |angle: bool| {
-            let mut max = [0.0f64; 3];
-            for (i, d) in self.dofs.as_slice().iter().enumerate() {
-                if d.is_angle() != angle {
-                    continue;
-                }
-                for k in 0..lead {
-                    if let Some(p) = self.window_at(i, k) {
-                        for (m, q) in max.iter_mut().zip(Quantity::ALL) {
-                            for x in q.precondition(&p) {
-                                *m = m.max(x.abs());
-                            }
-                        }
-                    }
-                }
-            }
-            let pick = |m: f64, f: f64| {
-                if m > 0.0 && m.is_finite() {
-                    m / TRAINING_DOMAIN
-                } else {
-                    f
-                }
-            };
-            Rho {
-                position: pick(max[0], fallback.position),
-                velocity: pick(max[1], fallback.velocity),
-                acceleration: pick(max[2], fallback.acceleration),
-            }
-        };
-        let (linear, angle) = (max_of(false), max_of(true));
-        RhoTable(
-            self.dofs
-                .as_slice()
-                .iter()
-                .map(|d| if d.is_angle() { angle } else { linear })
-                .collect(),
-        )
+        rho_from_windows(self.dofs, lead, fallback, |i, k| self.window_at(i, k))
     }
 
     /// Per DOF, the share of the conditioned inputs of every window of the
@@ -720,29 +604,18 @@ impl MeasurementFile {
     /// The lines `predict` writes on standard error about the sampling:
     /// samples, period, jitter accepted, then every break (at most ten listed).
     pub fn sampling_notes(&self) -> Vec<String> {
-        let mut notes = vec![format!(
-            "{}: {} samples of {}, period {} s, largest jitter accepted {:.3} % (tolerance {} %); {} gap(s), {} restart(s)",
-            self.source,
+        sampling_notes(
+            &self.source,
             self.len(),
             self.dofs,
-            round_time(self.period, self.time_decimals()),
-            100.0 * self.max_jitter() / self.period,
-            100.0 * self.tolerance,
+            self.period,
+            self.time_decimals(),
+            self.max_jitter(),
+            self.tolerance,
             self.gaps(),
-            self.restarts()
-        )];
-        for b in self.breaks.iter().take(10) {
-            notes.push(format!(
-                "  restart at row {} (t = {} s): {}",
-                b.row,
-                b.time,
-                b.describe(self.period)
-            ));
-        }
-        if self.breaks.len() > 10 {
-            notes.push(format!("  ... and {} more", self.breaks.len() - 10));
-        }
-        notes
+            &self.breaks,
+            self.restarts(),
+        )
     }
 }
 
@@ -834,12 +707,59 @@ pub fn round_time(t: f64, decimals: usize) -> f64 {
 
 /// Reads measurements as they come (see [`MeasurementFile`]), accepting
 /// jitter up to `tolerance` of the period; errors name the file, the row and
-/// the column.
+/// the column. The rows come from the streaming reader's parser
+/// ([`RowReader`]); the period, the segments and the checks are
+/// [`MeasurementFile::new`]'s, over the whole file.
 pub fn read_measurements(path: &Path, tolerance: f64) -> Result<MeasurementFile> {
     let source = path.display().to_string();
-    let (dofs, times, samples) = read_columns(path, &source, |headers| {
+    let mut rows = RowReader::new(crate::io::LineCapped::open(path)?, &source)?;
+    let mut times = Vec::new();
+    let mut samples = Vec::new();
+    while let Some((t, v)) = rows.next_row()? {
+        times.push(t);
+        samples.push(v[..rows.dofs.len()].to_vec());
+    }
+    let dofs = rows.dofs;
+    MeasurementFile::new(dofs, times, samples, tolerance, &source)
+}
+
+/// The row parser of [`read_measurements`] and [`MeasurementStream`]: the
+/// header checked against the named DOF sets, then one row at a time into
+/// a reused record (no allocation per row).
+pub struct RowReader<R: std::io::Read> {
+    source: String,
+    /// The DOFs the header names, in column order.
+    pub dofs: DofSet,
+    reader: csv::Reader<R>,
+    record: csv::StringRecord,
+    headers: Vec<String>,
+    rows: usize,
+}
+
+impl<R: std::io::Read> RowReader<R> {
+    /// Reads and checks the header of `input`; `source` names it in errors.
+    pub fn new(input: R, source: &str) -> Result<Self> {
+        let mut reader = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .from_reader(input);
+        let headers: Vec<String> = reader
+            .headers()
+            .map_err(|e| csv_error(source, e))?
+            .iter()
+            .map(str::to_string)
+            .collect();
+        if headers.first().map(String::as_str) != Some("t") {
+            return Err(Error::invalid(
+                source,
+                "header",
+                format!(
+                    "{:?}: the first column must be t",
+                    headers.first().map(String::as_str).unwrap_or("")
+                ),
+            ));
+        }
         let names: Vec<&str> = headers[1..].iter().map(String::as_str).collect();
-        DofSet::NAMED
+        let dofs = DofSet::NAMED
             .into_iter()
             .find(|set| {
                 set.as_slice()
@@ -849,13 +769,733 @@ pub fn read_measurements(path: &Path, tolerance: f64) -> Result<MeasurementFile>
             })
             .ok_or_else(|| {
                 header_error(
-                    &source,
-                    headers,
+                    source,
+                    &headers,
                     "t,x,y,theta (planar), t,x,y,z,theta,phi,psi (spatial) or t,x,y,z (a point)",
                 )
+            })?;
+        Ok(RowReader {
+            source: source.to_string(),
+            dofs,
+            reader,
+            record: csv::StringRecord::new(),
+            headers,
+            rows: 0,
+        })
+    }
+
+    /// The next row: its time and its DOF values (the first
+    /// `dofs.len()` of the array), or `None` at the end of the input.
+    pub fn next_row(&mut self) -> Result<Option<(f64, [f64; 6])>> {
+        if !self
+            .reader
+            .read_record(&mut self.record)
+            .map_err(|e| csv_error(&self.source, e))?
+        {
+            return Ok(None);
+        }
+        self.rows += 1;
+        let row = self.rows + 1;
+        let mut t = 0.0;
+        let mut values = [0.0; 6];
+        for (c, (field, name)) in self.record.iter().zip(&self.headers).enumerate() {
+            let v: f64 = field.parse().map_err(|_| {
+                Error::invalid(
+                    &self.source,
+                    format!("row {row}, column {name}"),
+                    format!("{field:?} is not a number"),
+                )
+            })?;
+            if c == 0 {
+                t = v;
+            } else {
+                values[c - 1] = v;
+            }
+        }
+        Ok(Some((t, values)))
+    }
+}
+
+/// How many leading rows [`MeasurementStream`] reads before it yields the
+/// first sample: the period (their median step), the precision of the
+/// times ([`time_decimals`]) and `--rho auto` come from them, by the rules
+/// [`MeasurementFile`] applies to a whole file. A file of at most this many
+/// rows gets exactly the whole-file period; a longer one keeps the period
+/// of its first 4,096 rows (82 s at the Hawk-Eye file's 50 Hz), so memory
+/// stays constant whatever the row count.
+pub const LEAD_ROWS: usize = 4096;
+
+/// One sample from [`MeasurementStream`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StreamSample {
+    /// Index of the sample (0 for the first row after the header).
+    pub index: usize,
+    /// Its time, seconds, as measured.
+    pub time: f64,
+    /// Its DOF values in column order (the first `dofs.len()` are used).
+    pub values: [f64; 6],
+    /// The break before it, when a new segment starts here (never on the
+    /// first sample): every predictor restarts at such a sample.
+    pub restart: Option<Break>,
+}
+
+/// Measurements as they come, in constant memory: [`MeasurementFile`]'s
+/// rules (finite values, the period, jitter within the tolerance, a break
+/// at every gap, irregular step or backwards time) applied row by row, the
+/// period fixed from the first [`LEAD_ROWS`] rows. An iterator over the
+/// samples; the counts (gaps, restarts, jitter, working range) are complete
+/// once it has ended. It ends with an error when no segment has
+/// [`WINDOW_LEN`] rows (nothing could be predicted).
+pub struct MeasurementStream<R: std::io::Read> {
+    rows: RowReader<R>,
+    tolerance: f64,
+    lead: Vec<(f64, [f64; 6])>,
+    lead_pos: usize,
+    period: f64,
+    decimals: usize,
+    next: usize,
+    previous: f64,
+    segment: usize,
+    longest: usize,
+    listed: Vec<Break>,
+    gaps: usize,
+    restarts: usize,
+    max_jitter: f64,
+    low: [f64; 6],
+    high: [f64; 6],
+    ended: bool,
+}
+
+/// How many breaks a [`MeasurementStream`] keeps for its notes and errors.
+const LISTED_BREAKS: usize = 10;
+
+fn step_break(step: f64, period: f64, tolerance: f64) -> Option<BreakKind> {
+    if step <= 0.0 {
+        Some(BreakKind::Backwards)
+    } else if step > GAP_PERIODS * period {
+        Some(BreakKind::Gap)
+    } else if (step - period).abs() > tolerance * period {
+        Some(BreakKind::Irregular)
+    } else {
+        None
+    }
+}
+
+fn check_finite(source: &str, dofs: DofSet, k: usize, t: f64, s: &[f64]) -> Result<()> {
+    let row = k + 2;
+    if !t.is_finite() {
+        return Err(Error::invalid(
+            source,
+            format!("row {row}, column t"),
+            format!("{t} is not finite"),
+        ));
+    }
+    for (v, d) in s.iter().zip(dofs.as_slice()) {
+        if !v.is_finite() {
+            return Err(Error::invalid(
+                source,
+                format!("row {row}, column {}", d.name()),
+                format!("{v} is not finite"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn check_tolerance(source: &str, tolerance: f64) -> Result<()> {
+    if !(tolerance.is_finite() && (0.0..0.5).contains(&tolerance)) {
+        return Err(Error::invalid(
+            source,
+            "jitter tolerance",
+            format!(
+                "{tolerance}: must be at least 0 and below 0.5 of the period (a step over {GAP_PERIODS} periods is a gap)"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The period of `times`: the first step when every step is within one
+/// part in a million of it, else the median of the positive steps.
+fn period_of(source: &str, times: &[f64]) -> Result<f64> {
+    let mut steps: Vec<f64> = times
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .filter(|&d| d > 0.0)
+        .collect();
+    if steps.is_empty() {
+        return Err(Error::invalid(
+            source,
+            "column t",
+            "time never increases: no sampling period",
+        ));
+    }
+    let first = times[1] - times[0];
+    let uniform = first > 0.0
+        && times
+            .windows(2)
+            .all(|w| ((w[1] - w[0]) - first).abs() <= PERIOD_TOLERANCE * first + 1e-12);
+    steps.sort_by(f64::total_cmp);
+    let n = steps.len();
+    let median = if n % 2 == 1 {
+        steps[n / 2]
+    } else {
+        0.5 * (steps[n / 2 - 1] + steps[n / 2])
+    };
+    // A file uniform to one part in a million keeps its first step as the
+    // period, as [`Measurements`] does, so that its predictions are the
+    // same bits whichever reader read it; the two differ by rounding only.
+    Ok(if uniform { first } else { median })
+}
+
+fn no_run_error(
+    source: &str,
+    breaks: &[Break],
+    total: usize,
+    longest: usize,
+    period: f64,
+    tolerance: f64,
+) -> Error {
+    let listed: Vec<String> = breaks
+        .iter()
+        .take(3)
+        .map(|b| format!("row {}: {}", b.row, b.describe(period)))
+        .collect();
+    let more = if total > 3 {
+        format!(" and {} more", total - 3)
+    } else {
+        String::new()
+    };
+    Error::invalid(
+        source,
+        format!("row {}, column t", breaks[0].row),
+        format!(
+            "no run of {WINDOW_LEN} uniformly sampled rows to predict from (the longest has {longest}; period {period} s, jitter tolerance {} %): {}{more}",
+            100.0 * tolerance,
+            listed.join("; ")
+        ),
+    )
+}
+
+impl MeasurementStream<crate::io::LineCapped<std::fs::File>> {
+    /// Opens the measurement CSV `path` (each line capped at
+    /// [`crate::io::MAX_CSV_LINE`]).
+    pub fn open(path: &Path, tolerance: f64) -> Result<Self> {
+        let source = path.display().to_string();
+        MeasurementStream::new(crate::io::LineCapped::open(path)?, &source, tolerance)
+    }
+}
+
+impl<R: std::io::Read> MeasurementStream<R> {
+    /// Reads the header and the first [`LEAD_ROWS`] rows of `input` and
+    /// fixes the period; `source` names the input in errors.
+    pub fn new(input: R, source: &str, tolerance: f64) -> Result<Self> {
+        let mut rows = RowReader::new(input, source)?;
+        check_tolerance(source, tolerance)?;
+        let mut lead = Vec::new();
+        while lead.len() < LEAD_ROWS {
+            match rows.next_row()? {
+                Some(r) => lead.push(r),
+                None => break,
+            }
+        }
+        if lead.len() < WINDOW_LEN {
+            return Err(Error::invalid(
+                source,
+                "rows",
+                format!(
+                    "{} samples: at least {WINDOW_LEN} are needed to predict",
+                    lead.len()
+                ),
+            ));
+        }
+        let dofs = rows.dofs;
+        for (k, (t, s)) in lead.iter().enumerate() {
+            check_finite(source, dofs, k, *t, &s[..dofs.len()])?;
+        }
+        let times: Vec<f64> = lead.iter().map(|r| r.0).collect();
+        let period = period_of(source, &times)?;
+        let decimals = time_decimals(&times);
+        Ok(MeasurementStream {
+            rows,
+            tolerance,
+            lead,
+            lead_pos: 0,
+            period,
+            decimals,
+            next: 0,
+            previous: 0.0,
+            segment: 0,
+            longest: 0,
+            listed: Vec::new(),
+            gaps: 0,
+            restarts: 0,
+            max_jitter: 0.0,
+            low: [f64::INFINITY; 6],
+            high: [f64::NEG_INFINITY; 6],
+            ended: false,
+        })
+    }
+
+    /// The input's name.
+    pub fn source(&self) -> &str {
+        &self.rows.source
+    }
+
+    /// The DOFs of the input, in column order.
+    pub fn dofs(&self) -> DofSet {
+        self.rows.dofs
+    }
+
+    /// The sampling period, seconds (from the first [`LEAD_ROWS`] rows).
+    pub fn period(&self) -> f64 {
+        self.period
+    }
+
+    /// The jitter tolerance, as a fraction of the period.
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance
+    }
+
+    /// The decimals of the time column (of the first [`LEAD_ROWS`] rows).
+    pub fn time_decimals(&self) -> usize {
+        self.decimals
+    }
+
+    /// Samples yielded so far.
+    pub fn len(&self) -> usize {
+        self.next
+    }
+
+    /// Whether no sample was yielded yet.
+    pub fn is_empty(&self) -> bool {
+        self.next == 0
+    }
+
+    /// Breaks that are gaps, so far.
+    pub fn gaps(&self) -> usize {
+        self.gaps
+    }
+
+    /// Restarts (one per break), so far.
+    pub fn restarts(&self) -> usize {
+        self.restarts
+    }
+
+    /// The first breaks (at most ten), for notes.
+    pub fn listed_breaks(&self) -> &[Break] {
+        &self.listed
+    }
+
+    /// The largest departure of a step from the period inside a segment,
+    /// seconds, so far.
+    pub fn max_jitter(&self) -> f64 {
+        self.max_jitter
+    }
+
+    /// The largest extent of a linear DOF so far (see
+    /// [`MeasurementFile::working_range`]).
+    pub fn working_range(&self) -> f64 {
+        self.dofs()
+            .linear()
+            .map(|i| self.high[i] - self.low[i])
+            .fold(0.0, f64::max)
+    }
+
+    /// `--rho auto` over the first [`AUTO_RHO_SAMPLES`] samples, as
+    /// [`MeasurementFile::auto_rho`] computes it.
+    pub fn auto_rho(&self, fallback: Rho) -> RhoTable {
+        let lead = &self.lead[..self.lead.len().min(AUTO_RHO_SAMPLES)];
+        let mut starts = Vec::with_capacity(lead.len());
+        let mut start = 0;
+        for k in 0..lead.len() {
+            if k > 0 && step_break(lead[k].0 - lead[k - 1].0, self.period, self.tolerance).is_some()
+            {
+                start = k;
+            }
+            starts.push(start);
+        }
+        let dofs = self.dofs();
+        rho_from_windows(dofs, lead.len(), fallback, |i, k| {
+            window_in(
+                |j| lead[j].1[i],
+                starts[k],
+                k,
+                dofs.as_slice()[i].is_angle(),
+            )
+        })
+    }
+
+    /// The lines `predict` writes on standard error about the sampling
+    /// (those of [`MeasurementFile::sampling_notes`]); complete once the
+    /// stream has ended.
+    pub fn sampling_notes(&self) -> Vec<String> {
+        sampling_notes(
+            self.source(),
+            self.len(),
+            self.dofs(),
+            self.period,
+            self.decimals,
+            self.max_jitter,
+            self.tolerance,
+            self.gaps,
+            &self.listed,
+            self.restarts,
+        )
+    }
+
+    fn advance(&mut self) -> Result<Option<StreamSample>> {
+        let k = self.next;
+        let (time, values) = if self.lead_pos < self.lead.len() {
+            self.lead_pos += 1;
+            self.lead[self.lead_pos - 1]
+        } else {
+            match self.rows.next_row()? {
+                Some((t, v)) => {
+                    check_finite(self.source(), self.dofs(), k, t, &v[..self.dofs().len()])?;
+                    (t, v)
+                }
+                None => return Ok(None),
+            }
+        };
+        let mut restart = None;
+        if k > 0 {
+            let step = time - self.previous;
+            match step_break(step, self.period, self.tolerance) {
+                Some(kind) => {
+                    let b = Break {
+                        index: k,
+                        row: k + 2,
+                        time,
+                        step,
+                        kind,
+                    };
+                    if self.listed.len() < LISTED_BREAKS {
+                        self.listed.push(b);
+                    }
+                    self.restarts += 1;
+                    if kind == BreakKind::Gap {
+                        self.gaps += 1;
+                    }
+                    self.segment = 0;
+                    restart = Some(b);
+                }
+                None => self.max_jitter = self.max_jitter.max((step - self.period).abs()),
+            }
+        }
+        self.segment += 1;
+        self.longest = self.longest.max(self.segment);
+        let n = self.dofs().len();
+        for ((low, high), v) in self.low.iter_mut().zip(&mut self.high).zip(&values[..n]) {
+            *low = low.min(*v);
+            *high = high.max(*v);
+        }
+        self.previous = time;
+        self.next += 1;
+        Ok(Some(StreamSample {
+            index: k,
+            time,
+            values,
+            restart,
+        }))
+    }
+}
+
+impl<R: std::io::Read> Iterator for MeasurementStream<R> {
+    type Item = Result<StreamSample>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.ended {
+            return None;
+        }
+        match self.advance() {
+            Ok(Some(s)) => Some(Ok(s)),
+            Ok(None) => {
+                self.ended = true;
+                (self.longest < WINDOW_LEN).then(|| {
+                    Err(no_run_error(
+                        self.source(),
+                        &self.listed,
+                        self.restarts,
+                        self.longest,
+                        self.period,
+                        self.tolerance,
+                    ))
+                })
+            }
+            Err(e) => {
+                self.ended = true;
+                Some(Err(e))
+            }
+        }
+    }
+}
+
+/// The six latest values of one DOF at sample `k` (latest first), angles
+/// unwrapped across the window, or `None` when the window would reach back
+/// past `start`, the first sample of `k`'s segment; `value(j)` is the DOF's
+/// value at sample `j`.
+fn window_in(
+    value: impl Fn(usize) -> f64,
+    start: usize,
+    k: usize,
+    angle: bool,
+) -> Option<[f64; 6]> {
+    if k < start + WINDOW_LEN - 1 {
+        return None;
+    }
+    let mut p = [0.0; 6];
+    p[0] = value(k);
+    for j in 1..6 {
+        let raw = value(k - j);
+        p[j] = if angle {
+            p[j - 1] - crate::predict::window::wrap_degrees(p[j - 1] - raw)
+        } else {
+            raw
+        };
+    }
+    Some(p)
+}
+
+/// `--rho auto` from the windows of the first `lead` samples
+/// (`window(dof, k)`), pooled per unit (see [`MeasurementFile::auto_rho`]).
+fn rho_from_windows(
+    dofs: DofSet,
+    lead: usize,
+    fallback: Rho,
+    window: impl Fn(usize, usize) -> Option<[f64; 6]>,
+) -> RhoTable {
+    let max_of = |angle: bool| {
+        let mut max = [0.0f64; 3];
+        for (i, d) in dofs.as_slice().iter().enumerate() {
+            if d.is_angle() != angle {
+                continue;
+            }
+            for k in 0..lead {
+                if let Some(p) = window(i, k) {
+                    for (m, q) in max.iter_mut().zip(Quantity::ALL) {
+                        for x in q.precondition(&p) {
+                            *m = m.max(x.abs());
+                        }
+                    }
+                }
+            }
+        }
+        let pick = |m: f64, f: f64| {
+            if m > 0.0 && m.is_finite() {
+                m / TRAINING_DOMAIN
+            } else {
+                f
+            }
+        };
+        Rho {
+            position: pick(max[0], fallback.position),
+            velocity: pick(max[1], fallback.velocity),
+            acceleration: pick(max[2], fallback.acceleration),
+        }
+    };
+    let (linear, angle) = (max_of(false), max_of(true));
+    RhoTable(
+        dofs.as_slice()
+            .iter()
+            .map(|d| if d.is_angle() { angle } else { linear })
+            .collect(),
+    )
+}
+
+#[allow(clippy::too_many_arguments)]
+fn sampling_notes(
+    source: &str,
+    len: usize,
+    dofs: DofSet,
+    period: f64,
+    decimals: usize,
+    max_jitter: f64,
+    tolerance: f64,
+    gaps: usize,
+    breaks: &[Break],
+    restarts: usize,
+) -> Vec<String> {
+    let mut notes = vec![format!(
+        "{}: {} samples of {}, period {} s, largest jitter accepted {:.3} % (tolerance {} %); {} gap(s), {} restart(s)",
+        source,
+        len,
+        dofs,
+        round_time(period, decimals),
+        100.0 * max_jitter / period,
+        100.0 * tolerance,
+        gaps,
+        restarts
+    )];
+    for b in breaks.iter().take(LISTED_BREAKS) {
+        notes.push(format!(
+            "  restart at row {} (t = {} s): {}",
+            b.row,
+            b.time,
+            b.describe(period)
+        ));
+    }
+    if restarts > LISTED_BREAKS {
+        notes.push(format!("  ... and {} more", restarts - LISTED_BREAKS));
+    }
+    notes
+}
+
+/// Counts, as the samples come, the conditioned inputs of every window
+/// that fall outside the training domain ([`MeasurementFile::out_of_domain`]
+/// computed in one pass).
+#[derive(Clone, Debug)]
+pub struct DomainCounter {
+    dofs: DofSet,
+    rho: RhoTable,
+    recent: [[f64; 6]; WINDOW_LEN],
+    seen: usize,
+    inputs: [usize; 6],
+    outside: [usize; 6],
+}
+
+impl DomainCounter {
+    /// A counter for `dofs` with the factors `rho`.
+    pub fn new(dofs: DofSet, rho: &RhoTable) -> Self {
+        DomainCounter {
+            dofs,
+            rho: rho.clone(),
+            recent: [[0.0; 6]; WINDOW_LEN],
+            seen: 0,
+            inputs: [0; 6],
+            outside: [0; 6],
+        }
+    }
+
+    /// Takes the next sample; `restart`: a new segment starts with it.
+    pub fn push(&mut self, values: &[f64; 6], restart: bool) {
+        if restart {
+            self.seen = 0;
+        }
+        self.recent[self.seen % WINDOW_LEN] = *values;
+        self.seen += 1;
+        if self.seen < WINDOW_LEN {
+            return;
+        }
+        let k = self.seen - 1;
+        for (i, d) in self.dofs.as_slice().iter().enumerate() {
+            let recent = &self.recent;
+            let Some(p) = window_in(|j| recent[j % WINDOW_LEN][i], 0, k, d.is_angle()) else {
+                continue;
+            };
+            let r = self.rho.0.get(i).copied().unwrap_or(self.rho.0[0]);
+            for q in Quantity::ALL {
+                for x in q.precondition(&p) {
+                    self.inputs[i] += 1;
+                    if (x / r.get(q)).abs() > TRAINING_DOMAIN {
+                        self.outside[i] += 1;
+                    }
+                }
+            }
+        }
+    }
+
+    /// The shares so far, one per DOF.
+    pub fn shares(&self) -> Vec<DomainShare> {
+        self.dofs
+            .as_slice()
+            .iter()
+            .enumerate()
+            .map(|(i, d)| DomainShare {
+                dof: d.name().to_string(),
+                inputs: self.inputs[i],
+                outside: self.outside[i],
+                fraction: if self.inputs[i] > 0 {
+                    self.outside[i] as f64 / self.inputs[i] as f64
+                } else {
+                    0.0
+                },
             })
-    })?;
-    MeasurementFile::new(dofs, times, samples, tolerance, &source)
+            .collect()
+    }
+}
+
+/// [`MeasurementFile::error_vs_measured`] in one pass: predictions go in
+/// as they are made, measurements as they come; a prediction is scored
+/// against the measurement `horizon` samples later in its segment.
+#[derive(Clone, Debug)]
+pub struct ScoreCounter {
+    dofs: DofSet,
+    horizon: usize,
+    pending: std::collections::VecDeque<(usize, [f64; 6])>,
+    steps: usize,
+    sq: f64,
+    max: f64,
+    asq: f64,
+    an: usize,
+}
+
+impl ScoreCounter {
+    /// A counter for predictions `horizon` periods ahead.
+    pub fn new(dofs: DofSet, horizon: usize) -> Self {
+        ScoreCounter {
+            dofs,
+            horizon,
+            pending: std::collections::VecDeque::with_capacity(horizon.min(1 << 16) + 1),
+            steps: 0,
+            sq: 0.0,
+            max: 0.0,
+            asq: 0.0,
+            an: 0,
+        }
+    }
+
+    /// Takes the measurement of sample `index` (call before [`Self::predicted`]
+    /// for the same sample); `restart`: a new segment starts with it.
+    pub fn measured(&mut self, index: usize, values: &[f64; 6], restart: bool) {
+        if restart {
+            self.pending.clear();
+        }
+        while let Some(&(k, p)) = self.pending.front() {
+            if k + self.horizon != index {
+                break;
+            }
+            self.pending.pop_front();
+            self.steps += 1;
+            for i in self.dofs.linear() {
+                let d = p[i] - values[i];
+                self.sq += d * d;
+                self.max = self.max.max(d.abs());
+            }
+            for i in self.dofs.angles() {
+                let d = crate::predict::window::wrap_degrees(p[i] - values[i]);
+                self.asq += d * d;
+                self.an += 1;
+            }
+        }
+    }
+
+    /// Takes the predicted position made at sample `index`.
+    pub fn predicted(&mut self, index: usize, position: &[f64; 6]) {
+        self.pending.push_back((index, *position));
+    }
+
+    /// The error so far; `range` is the working range.
+    pub fn score(&self, range: f64) -> ErrorVsMeasured {
+        let count = self.steps * self.dofs.linear().count();
+        let position_rms = if count > 0 {
+            (self.sq / count as f64).sqrt()
+        } else {
+            0.0
+        };
+        ErrorVsMeasured {
+            horizon: self.horizon,
+            steps: self.steps,
+            position_rms,
+            position_max: self.max,
+            position_rms_pct: if range > 0.0 {
+                100.0 * position_rms / range
+            } else {
+                0.0
+            },
+            angle_rms: (self.an > 0).then(|| (self.asq / self.an as f64).sqrt()),
+        }
+    }
 }
 
 fn header_error(source: &str, headers: &[String], expected: &str) -> Error {
