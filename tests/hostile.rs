@@ -471,3 +471,56 @@ fn streaming_predict_writes_the_bytes_and_notes_of_the_whole_file_path() {
         }
     }
 }
+
+/// A slow slide at constant velocity: the true acceleration is 0, the
+/// network predicts its zero-input bias x rho / T^2 (issue 14's 46.9
+/// mm/s^2), and `predict` warns with that offset; a fast sinusoid, whose
+/// accelerations dwarf the bias, draws no such warning.
+#[test]
+fn predict_warns_when_the_zero_input_bias_is_the_prediction() {
+    use anticipator::app::predict::{Method, PredictJob, RhoChoice, run};
+    use anticipator::predict::Rho;
+    let tmp = temp_dir();
+    let (_, net) = anticipator::net::default_model().unwrap();
+    let csv = |f: &dyn Fn(f64) -> f64| {
+        let mut s = String::from("t,x,y,z\n");
+        for k in 0..200 {
+            let t = k as f64 * 0.02;
+            s.push_str(&format!("{t},{},0,0\n", f(t)));
+        }
+        s
+    };
+    let slide = write(&tmp, "slide.csv", &csv(&|t| 100.0 + 5.0 * t));
+    let fast = write(&tmp, "fast.csv", &csv(&|t| 100.0 * (6.0 * t).sin()));
+    let job = |input: std::path::PathBuf| PredictJob {
+        input,
+        method: Method::Network,
+        network: Some(net.clone()),
+        rho: RhoChoice::Fixed(Rho::uniform(22.5)),
+        horizon: 1,
+        jitter_tolerance: 0.01,
+    };
+    let mut out = Vec::new();
+    let done = run(&job(slide), &mut out).unwrap();
+    let text = String::from_utf8(out).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "a_x").unwrap();
+    let last: Vec<&str> = text.lines().last().unwrap().split(',').collect();
+    let a_x: f64 = last[col].parse().unwrap();
+    assert!(a_x.abs() > 1.0, "the slide's a_x {a_x} shows the bias");
+    let warning = done
+        .notes
+        .iter()
+        .find(|n| n.starts_with("warning: x: the network's zero-input bias"))
+        .unwrap_or_else(|| panic!("no bias warning: {:?}", done.notes));
+    assert!(
+        warning.contains(&format!("{a_x:.4}/s^2 to every acceleration prediction")),
+        "{warning} vs a_x {a_x}"
+    );
+    let done = run(&job(fast), &mut Vec::new()).unwrap();
+    assert!(
+        !done.notes.iter().any(|n| n.starts_with("warning: x:")),
+        "{:?}",
+        done.notes
+    );
+}

@@ -30,6 +30,64 @@ pub const MAX_HORIZON: usize = 10_000;
 /// A share of out-of-domain inputs above this draws a warning (1 %).
 pub const DOMAIN_WARNING: f64 = 0.01;
 
+/// The network's output at zero input, times rho, above this fraction of
+/// the root mean square of the motion per period a module's prediction
+/// rests on draws a warning (10 %): there the bias, not the motion, is the
+/// prediction.
+pub const BIAS_WARNING: f64 = 0.1;
+
+/// The warnings about the network's zero-input bias, one line per DOF: each
+/// module whose offset `rho x f(0, 0, 0)` is past [`BIAS_WARNING`] of the
+/// motion per period its prediction rests on (`motion_rms(dof, quantity)`:
+/// the step for position and velocity, the second difference for the
+/// acceleration), with the offset it adds to every prediction in the file's
+/// units (a slide at constant velocity predicts an acceleration of
+/// `rho f(0) / T^2` where the truth is 0).
+pub fn bias_notes(
+    net: &dyn DisplacementMap,
+    dofs: DofSet,
+    rho: &RhoTable,
+    period: f64,
+    motion_rms: impl Fn(usize, Quantity) -> f64,
+) -> Vec<String> {
+    let bias = net.displacement([0.0; 3]);
+    let mut notes = Vec::new();
+    for (i, d) in dofs.as_slice().iter().enumerate() {
+        let r = rho.0.get(i).copied().unwrap_or(rho.0[0]);
+        let mut parts = Vec::new();
+        for (k, q) in Quantity::ALL.into_iter().enumerate() {
+            let offset = r.get(q) * bias;
+            let rms = motion_rms(i, q);
+            if offset == 0.0 || offset.abs() <= BIAS_WARNING * rms {
+                continue;
+            }
+            parts.push(format!(
+                "{:.4}{} to every {} prediction ({})",
+                offset / period.powi(k as i32),
+                ["", "/s", "/s^2"][k],
+                q.name(),
+                if rms > 0.0 {
+                    format!(
+                        "{:.0} % of the motion it rests on",
+                        100.0 * offset.abs() / rms
+                    )
+                } else {
+                    "the file shows no such motion".to_string()
+                }
+            ));
+        }
+        if !parts.is_empty() {
+            notes.push(format!(
+                "warning: {}: the network's zero-input bias (f(0) = {bias:.3e}, times rho) adds {}; where {} moves slowly the bias is the prediction: try --method cubic or smaller --rho-* factors",
+                d.name(),
+                parts.join(", "),
+                d.name()
+            ));
+        }
+    }
+    notes
+}
+
 /// The one-step (or `--horizon K`) error of the predictions against the
 /// measurements they predicted is in [`PredictOutcome::notes`].
 pub type Score = crate::motion::ErrorVsMeasured;
@@ -287,6 +345,10 @@ pub fn run_stream<R: std::io::Read>(
             .unwrap_or_default(),
         score.steps
     ));
+    let bias = match (&domain, net) {
+        (Some(d), Some(net)) => bias_notes(net, dofs, &rho, period, |i, q| d.input_rms(i, q)),
+        _ => vec![],
+    };
     let domain = domain.map(|d| d.shares());
     if let Some(d) = &domain {
         notes.push(format!(
@@ -302,6 +364,7 @@ pub fn run_stream<R: std::io::Read>(
         ));
         notes.extend(domain_notes(d, &rho, matches!(job.rho, RhoChoice::Auto(_))));
     }
+    notes.extend(bias);
     Ok(PredictOutcome {
         dofs,
         samples: stream.len(),

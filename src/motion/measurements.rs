@@ -121,8 +121,17 @@ impl Measurements {
 /// Reads a planar or spatial measurement CSV sampled uniformly (to one part
 /// in a million); errors name the file, the row and the column.
 pub fn read_csv(path: &Path) -> Result<Measurements> {
-    let source = path.display().to_string();
-    let (kind, times, samples) = read_columns(path, &source, |headers| {
+    parse_csv(
+        crate::io::LineCapped::open(path)?,
+        &path.display().to_string(),
+    )
+}
+
+/// [`read_csv`] of any reader (bytes in memory, a pipe); `source` names it
+/// in errors.
+pub fn parse_csv(input: impl std::io::Read, source: &str) -> Result<Measurements> {
+    let source = source.to_string();
+    let (kind, times, samples) = read_columns(input, &source, |headers| {
         let names: Vec<&str> = headers[1..].iter().map(String::as_str).collect();
         ObjectKind::from_columns(&names).ok_or_else(|| {
             header_error(
@@ -712,7 +721,19 @@ pub fn round_time(t: f64, decimals: usize) -> f64 {
 /// [`MeasurementFile::new`]'s, over the whole file.
 pub fn read_measurements(path: &Path, tolerance: f64) -> Result<MeasurementFile> {
     let source = path.display().to_string();
-    let mut rows = RowReader::new(crate::io::LineCapped::open(path)?, &source)?;
+    parse_measurements(crate::io::LineCapped::open(path)?, &source, tolerance)
+}
+
+/// [`read_measurements`] of any reader (bytes in memory, a pipe); `source`
+/// names it in errors. Lines are not capped here: wrap the input in
+/// [`crate::io::LineCapped`] when it is not trusted to be bounded.
+pub fn parse_measurements(
+    input: impl std::io::Read,
+    source: &str,
+    tolerance: f64,
+) -> Result<MeasurementFile> {
+    let source = source.to_string();
+    let mut rows = RowReader::new(input, &source)?;
     let mut times = Vec::new();
     let mut samples = Vec::new();
     while let Some((t, v)) = rows.next_row()? {
@@ -1352,6 +1373,7 @@ pub struct DomainCounter {
     seen: usize,
     inputs: [usize; 6],
     outside: [usize; 6],
+    squares: [[f64; 3]; 6],
 }
 
 impl DomainCounter {
@@ -1364,6 +1386,7 @@ impl DomainCounter {
             seen: 0,
             inputs: [0; 6],
             outside: [0; 6],
+            squares: [[0.0; 3]; 6],
         }
     }
 
@@ -1384,6 +1407,14 @@ impl DomainCounter {
                 continue;
             };
             let r = self.rho.0.get(i).copied().unwrap_or(self.rho.0[0]);
+            // The motion each prediction adds the bias to: a step for the
+            // position and the velocity, a second difference for the
+            // acceleration.
+            let step = p[0] - p[1];
+            let second = p[0] - 2.0 * p[1] + p[2];
+            for (m, base) in [step, step, second].into_iter().enumerate() {
+                self.squares[i][m] += base * base;
+            }
             for q in Quantity::ALL {
                 for x in q.precondition(&p) {
                     self.inputs[i] += 1;
@@ -1393,6 +1424,19 @@ impl DomainCounter {
                 }
             }
         }
+    }
+
+    /// The root mean square, over the windows so far (0 before the first),
+    /// of DOF `i`'s motion per period that module `q`'s prediction rests on:
+    /// the latest step `p0 - p1` for the position and the velocity, the
+    /// latest second difference `p0 - 2 p1 + p2` for the acceleration.
+    pub fn input_rms(&self, i: usize, q: Quantity) -> f64 {
+        let windows = self.inputs[i] / 9;
+        if windows == 0 {
+            return 0.0;
+        }
+        let m = Quantity::ALL.iter().position(|&x| x == q).unwrap_or(0);
+        (self.squares[i][m] / windows as f64).sqrt()
     }
 
     /// The shares so far, one per DOF.
@@ -1520,13 +1564,13 @@ fn header_error(source: &str, headers: &[String], expected: &str) -> Error {
 /// What `header` made of the header, the times and the DOF values of a CSV
 /// whose first column is `t`; the header is checked before any row is read.
 fn read_columns<T>(
-    path: &Path,
+    input: impl std::io::Read,
     source: &str,
     header: impl FnOnce(&[String]) -> Result<T>,
 ) -> Result<(T, Vec<f64>, Vec<Vec<f64>>)> {
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
-        .from_reader(crate::io::LineCapped::open(path)?);
+        .from_reader(input);
     let headers: Vec<String> = reader
         .headers()
         .map_err(|e| csv_error(source, e))?

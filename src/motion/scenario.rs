@@ -399,7 +399,14 @@ impl Scenario {
     /// Reads and validates a scenario RON file.
     pub fn load(path: &Path) -> Result<Scenario> {
         let text = crate::io::read_capped(path, crate::io::MAX_TEXT_FILE, "scenario file")?;
-        let s: Scenario = ron::from_str(&text).map_err(|e| Error::Parse {
+        Scenario::parse(&text, path)
+    }
+
+    /// Parses and validates the RON text of a scenario file without reading
+    /// anything (what [`Scenario::load`] does after reading `path`, and the
+    /// fuzz target's entry point); `path` names it in errors.
+    pub fn parse(text: &str, path: &Path) -> Result<Scenario> {
+        let s: Scenario = ron::from_str(text).map_err(|e| Error::Parse {
             path: path.to_path_buf(),
             location: format!("{}:{}", e.span.start.line, e.span.start.col),
             message: e.code.to_string(),

@@ -1,12 +1,24 @@
 //! Vectors manifest with `verify`: any bytes written as `manifest.json` into
 //! a copy of a shipped vectors directory (the CNU's, or the C25's when the
 //! bytes name the "dsp" kind) must verify or fail with an error, never
-//! panic, and never read outside the directory.
+//! panic, and never read outside the directory. The copies live on tmpfs
+//! (`/dev/shm`) when the machine has it.
 #![no_main]
 use anticipator::hardware::golden::verify;
 use libfuzzer_sys::fuzz_target;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
+
+/// A tmpfs folder when there is one (no disk write per input), else the
+/// temporary directory.
+fn tmp() -> PathBuf {
+    let shm = Path::new("/dev/shm");
+    if shm.is_dir() {
+        shm.to_path_buf()
+    } else {
+        std::env::temp_dir()
+    }
+}
 
 fn copy_of(seed: &str) -> PathBuf {
     let from = Path::new(env!("CARGO_MANIFEST_DIR"))
