@@ -14,7 +14,7 @@ use anticipator::{Error, app, render};
 mod cli;
 
 /// The library's name of a command option -> the flag that sets it.
-const FLAGS: [(&str, &str); 24] = [
+const FLAGS: [(&str, &str); 25] = [
     ("learning_rate", "--learning-rate"),
     ("target_error", "--target-error"),
     ("init_scale", "--init-scale"),
@@ -37,6 +37,7 @@ const FLAGS: [(&str, &str); 24] = [
     ("budget_pct", "--budget"),
     ("sweep parameter", "--param"),
     ("noise", "--noise"),
+    ("noise_level", "--noise-level"),
     ("format", "--format"),
     ("chips_sampled", "--chips-sampled"),
 ];

@@ -19,3 +19,4 @@ mod fuzz_regressions;
 mod hostile;
 mod network;
 mod predictor;
+mod report_out;

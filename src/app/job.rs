@@ -13,10 +13,12 @@ use super::vectors::VectorsJob;
 use crate::experiments::table1::Table1Config;
 use crate::hardware::chip_file::ChipFile;
 use crate::harness::{self, Failure, HarnessConfig, Report};
-use crate::motion::{NoiseDistribution, Scenario};
+use crate::motion::{NoiseDistribution, NoiseLevel, Scenario};
 use crate::net::ModelFile;
 use crate::plot::FigureFormat;
 use crate::predict::{ObjectKind, Rho};
+use crate::render::metadata::{Metadata, RunFacts};
+use crate::render::report::ReportDocument;
 use crate::studies::RetrainSettings;
 use crate::studies::sweep::SweepRange;
 use crate::{Error, Result};
@@ -36,6 +38,11 @@ pub struct RunSpec {
     pub model: Option<PathBuf>,
     /// Emulated instances of each analog part (1: the single draw of `seed`).
     pub chips_sampled: usize,
+    /// Largest noise in % of the working range on every DOF, replacing
+    /// each scenario's Table I level (uniform noise unless `noise` says).
+    pub noise_level: Option<f64>,
+    /// The command line, for the report's metadata.
+    pub command: String,
 }
 
 impl RunSpec {
@@ -47,20 +54,100 @@ impl RunSpec {
         vision_latency: f64,
         include_cubic_references: bool,
     ) -> Result<HarnessConfig> {
+        let mut scenarios = scenarios_for(&self.scenarios, self.object)?;
+        if let Some(pct) = self.noise_level {
+            if !(pct.is_finite() && (0.0..=100.0).contains(&pct)) {
+                return Err(Error::invalid(
+                    "options",
+                    "noise_level",
+                    format!("{pct} %: must be between 0 and 100 (% of the working range)"),
+                ));
+            }
+            for s in &mut scenarios {
+                s.noise = NoiseLevel {
+                    position_pct: pct,
+                    orientation_pct: pct,
+                };
+            }
+        }
+        let noise = self
+            .noise
+            .or(self.noise_level.map(|_| NoiseDistribution::Uniform));
         let config = HarnessConfig {
             chips,
             loaded_chips: vec![],
-            scenarios: scenarios_for(&self.scenarios, self.object)?,
+            scenarios,
             network: crate::net::load_model(self.model.as_deref())?.1,
             period,
             vision_latency,
             seed: self.seed,
-            noise: self.noise,
+            noise,
             include_cubic_references,
             chips_sampled: self.chips_sampled,
         };
         Ok(config)
     }
+
+    /// The metadata of a run of `config` (chip files hashed as given).
+    pub fn metadata(&self, config: &HarnessConfig) -> Result<Metadata> {
+        let scenarios = scenarios_as_run(config)?;
+        Metadata::new(&RunFacts {
+            command: self.command.clone(),
+            seed: self.seed,
+            object: self.object,
+            scenarios: &scenarios,
+            noise: config.noise,
+            vision_latency: config.vision_latency,
+            model: self.model.as_deref(),
+            chips: &config.chips,
+        })
+    }
+}
+
+/// `e` with a hint when `period` looks like milliseconds (1 s or more):
+/// `seconds: did you mean 0.04?`.
+pub fn with_period_hint(e: Error, period: Option<f64>) -> Error {
+    match (e, period) {
+        (
+            Error::Invalid {
+                source_name,
+                field,
+                message,
+            },
+            Some(p),
+        ) if p >= 1.0 && p.is_finite() => Error::Invalid {
+            source_name,
+            field,
+            message: format!(
+                "{message} (the period is in seconds: did you mean {}?)",
+                p / 1e3
+            ),
+        },
+        (e, _) => e,
+    }
+}
+
+/// The scenarios of `config` with its period applied.
+fn scenarios_as_run(config: &HarnessConfig) -> Result<Vec<Scenario>> {
+    config
+        .scenarios
+        .iter()
+        .map(|s| {
+            config
+                .period
+                .map_or_else(|| Ok(s.clone()), |p| s.with_period(p))
+        })
+        .collect()
+}
+
+/// Prediction steps one instance runs over `config`'s scenarios: every
+/// sample from the window's last to the one before the end (the harness
+/// compares each prediction with the next sample).
+pub fn steps_of(config: &HarnessConfig) -> Result<u64> {
+    Ok(scenarios_as_run(config)?
+        .iter()
+        .map(|s| s.samples.saturating_sub(crate::predict::WINDOW_LEN) as u64)
+        .sum())
 }
 
 /// The scenarios `names` (built-in names or files), or the default set of
@@ -167,6 +254,9 @@ pub enum Job {
         vision_latency: f64,
         /// Include the cubic reference rows.
         cubic: bool,
+        /// Write the one-page report (`report.md`, `.html`, `.json`,
+        /// `.csv` and the compare plot) here.
+        out: Option<PathBuf>,
     },
     /// The latency budget of one period.
     Budget {
@@ -180,6 +270,8 @@ pub enum Job {
         vision_latency: f64,
         /// A missed budget fails the command.
         strict: bool,
+        /// Write the saved page (`budget.md`, `.html`, `.json`, `.csv`) here.
+        out: Option<PathBuf>,
     },
     /// Vary one chip-file parameter.
     Sweep {
@@ -195,7 +287,8 @@ pub enum Job {
         period: Option<f64>,
         /// The vision system's time per sample (s).
         vision_latency: f64,
-        /// Write `sweep.png` and `sweep.svg` here.
+        /// Write the plot (`sweep-PARAM.png`, `.svg`) and the saved page
+        /// (`sweep-PARAM.md`, `.html`, `.json`, `.csv`) here.
         out: Option<PathBuf>,
     },
     /// Accuracy loss against latency, with the Pareto front.
@@ -204,9 +297,12 @@ pub enum Job {
         run: RunSpec,
         /// Chip files or directories (empty: `chips/`).
         chips: Vec<PathBuf>,
+        /// Sampling period (default: each scenario's own).
+        period: Option<f64>,
         /// The vision system's time per sample (s).
         vision_latency: f64,
-        /// Write `compare.png` and `compare.svg` here.
+        /// Write the plots (`compare.png`, `.svg`) and the saved page
+        /// (`compare.md`, `.html`, `.json`, `.csv`) here.
         out: Option<PathBuf>,
     },
     /// Table I of the paper.
@@ -403,16 +499,27 @@ pub fn run(job: Job, progress: &dyn Progress) -> Result<Outcome> {
             period,
             vision_latency,
             cubic,
+            out,
         } => {
             let chips = harness::chip_paths_or_default(&chips)?;
-            let config = run.config(chips, period, vision_latency, cubic)?;
-            let report = harness_run(&config, progress)?;
+            let hint = |e| with_period_hint(e, period);
+            let config = run
+                .config(chips, period, vision_latency, cubic)
+                .map_err(hint)?;
+            let report = harness_run(&config, progress).map_err(hint)?;
             let diagnostics = failures(&report);
+            let mut doc = ReportDocument::new(run.metadata(&config)?, report, steps_of(&config)?);
+            let mut notes = vec![];
+            if let Some(dir) = &out {
+                for f in doc.write(dir)? {
+                    notes.push(format!("wrote {}", f.display()));
+                }
+            }
             Ok(Outcome {
                 failed: !diagnostics.is_empty(),
                 diagnostics,
-                notes: vec![],
-                output: Output::Report(Box::new(report)),
+                notes,
+                output: Output::Report(Box::new(doc)),
             })
         }
         Job::Budget {
@@ -421,13 +528,17 @@ pub fn run(job: Job, progress: &dyn Progress) -> Result<Outcome> {
             period,
             vision_latency,
             strict,
+            out,
         } => {
             let chips = match chip {
                 Some(c) => vec![c],
                 None => harness::expand_chip_paths(&[harness::default_chip_dir()])?,
             };
-            let config = run.config(chips, Some(period), vision_latency, false)?;
-            let report = harness_run(&config, progress)?;
+            let hint = |e| with_period_hint(e, Some(period));
+            let config = run
+                .config(chips, Some(period), vision_latency, false)
+                .map_err(hint)?;
+            let report = harness_run(&config, progress).map_err(hint)?;
             let budgets = harness::budget::budgets(&report);
             let mut diagnostics = failures(&report);
             let mut failed = !report.failures.is_empty();
@@ -445,9 +556,16 @@ pub fn run(job: Job, progress: &dyn Progress) -> Result<Outcome> {
                     failed = true;
                 }
             }
+            let mut notes = vec![];
+            if let Some(dir) = &out {
+                let metadata = run.metadata(&config)?;
+                for f in crate::render::pages::write_budget(dir, &metadata, &budgets)? {
+                    notes.push(format!("wrote {}", f.display()));
+                }
+            }
             Ok(Outcome {
                 output: Output::Budgets(budgets),
-                notes: vec![],
+                notes,
                 diagnostics,
                 failed,
             })
@@ -474,13 +592,25 @@ pub fn run(job: Job, progress: &dyn Progress) -> Result<Outcome> {
             let mut notes = vec![];
             if let Some(dir) = &out {
                 std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+                let stem = crate::render::pages::sweep_stem(&result);
+                let mut svg = None;
                 for f in [FigureFormat::Png, FigureFormat::Svg] {
                     let p = crate::render::sweep_figure::write_sweep_plot(
                         &result,
-                        &dir.join("sweep"),
+                        &dir.join(&stem),
                         f,
                     )?;
                     notes.push(format!("wrote {}", p.display()));
+                    if f == FigureFormat::Svg {
+                        svg = Some(p);
+                    }
+                }
+                let mut facts = config.clone();
+                facts.chips = vec![chip.clone()];
+                let metadata = run.metadata(&facts)?;
+                for f in crate::render::pages::write_sweep(dir, &metadata, &result, svg.as_deref())?
+                {
+                    notes.push(format!("wrote {}", f.display()));
                 }
             }
             let failed =
@@ -503,21 +633,33 @@ pub fn run(job: Job, progress: &dyn Progress) -> Result<Outcome> {
         Job::Compare {
             run,
             chips,
+            period,
             vision_latency,
             out,
         } => {
             let chips = harness::chip_paths_or_default(&chips)?;
-            let config = run.config(chips, None, vision_latency, true)?;
-            let report = harness_run(&config, progress)?;
+            let hint = |e| with_period_hint(e, period);
+            let config = run
+                .config(chips, period, vision_latency, true)
+                .map_err(hint)?;
+            let report = harness_run(&config, progress).map_err(hint)?;
             let mut comparison = crate::studies::compare::compare(&report);
+            let mut notes = vec![];
             if let Some(dir) = &out {
-                comparison.write_plots(dir)?;
+                let mut files = comparison.write_plots(dir)?;
+                let metadata = run.metadata(&config)?;
+                files.extend(crate::render::pages::write_compare(
+                    dir,
+                    &metadata,
+                    &comparison,
+                )?);
+                notes.extend(files.iter().map(|f| format!("wrote {}", f.display())));
             }
             let diagnostics = failures(&report);
             Ok(Outcome {
                 failed: !diagnostics.is_empty(),
                 diagnostics,
-                notes: vec![],
+                notes,
                 output: Output::Comparison(Box::new(comparison)),
             })
         }
@@ -531,7 +673,7 @@ pub fn run(job: Job, progress: &dyn Progress) -> Result<Outcome> {
             progress.begin("regenerating docs", None);
             let done = crate::experiments::docs::regenerate(&dir);
             progress.end();
-            Ok(Outcome::ok(Output::Docs(format!("{:?}", done?))))
+            Ok(Outcome::ok(Output::Docs(done?.summary(&dir))))
         }
         Job::Figures { out, format } => Ok(Outcome::ok(Output::Figures(
             crate::experiments::write_figures(&out, format)?,

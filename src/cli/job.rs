@@ -118,6 +118,7 @@ impl Command {
                     period: a.period,
                     vision_latency: a.vision_latency,
                     cubic: !a.no_cubic,
+                    out: a.out,
                 };
                 (job, a.format.format())
             }
@@ -128,6 +129,7 @@ impl Command {
                     period: a.period,
                     vision_latency: a.vision_latency,
                     strict: a.strict,
+                    out: a.out,
                 };
                 (job, a.format.format())
             }
@@ -147,6 +149,7 @@ impl Command {
                 let job = Job::Compare {
                     run: a.run.spec(),
                     chips: a.chips,
+                    period: a.period,
                     vision_latency: a.vision_latency,
                     out: a.out,
                 };

@@ -11,6 +11,14 @@ use anticipator::predict::ObjectKind;
 
 mod job;
 
+/// The built-in scenarios, for `--help` (a test checks the list against
+/// `motion::scenario::BUILTIN`).
+macro_rules! scenarios_help {
+    () => {
+        "Built-in scenarios: packaging, modulated-circle, modulated-circle-3d, sinusoid, circle, straight-line, parabola (or a scenario RON file)."
+    };
+}
+
 /// The job the command line asks for and the format to print its outcome in.
 pub fn parse() -> (anticipator::app::Job, anticipator::render::Format) {
     let cli = Cli::parse();
@@ -38,26 +46,39 @@ struct Cli {
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Train the 3-20-20-1 network on the paper's 333 patterns.
+    #[command(
+        after_help = "Example:\n  anticipator train --seed 1 --out model.json --curve curve.csv"
+    )]
     Train(TrainArgs),
     /// Predict position, velocity and acceleration from a measurement CSV.
+    #[command(
+        after_help = "Example:\n  anticipator predict --input tests/data/hawkeye-ball-1.csv --rho auto"
+    )]
     Predict(PredictArgs),
     /// Run every implementation (the f64 reference and each chip file) over
     /// the scenarios: accuracy loss, latency, budget, counters.
+    #[command(after_help = concat!("Example:\n  anticipator report --scenario packaging --noise uniform --out out/report\n\n", scenarios_help!(), ""))]
     Report(ReportArgs),
     /// The latency budget of one sampling period, stage by stage.
+    #[command(after_help = concat!("Example:\n  anticipator budget --chip chips/ns-cnu3232s.ron --period 0.04 --vision-latency 0.02 --strict\n\n", scenarios_help!(), ""))]
     Budget(BudgetArgs),
     /// Vary one chip-file parameter and report accuracy loss and latency.
+    #[command(after_help = concat!("Example:\n  anticipator sweep --chip chips/ti-tms320c25.ron --param weight_frac_bits=8..14:2 --budget 0.05 --out out/sweep\n\n", scenarios_help!(), ""))]
     Sweep(SweepArgs),
     /// Accuracy loss against latency for every implementation, with the Pareto front.
+    #[command(after_help = concat!("Example:\n  anticipator compare --scenario packaging --period 0.04 --out out/compare\n\n", scenarios_help!(), ""))]
     Compare(CompareArgs),
     /// The paper's experiments.
     #[command(subcommand)]
     Experiment(ExperimentCommand),
     /// Figures 5-10 of the paper, redrawn from our runs.
+    #[command(after_help = "Example:\n  anticipator figures --out out/figures --format svg")]
     Figures(FiguresArgs),
     /// Golden vectors of a bit-exact part (fixed-point DSP, digital neural unit) for firmware tests.
+    #[command(after_help = concat!("Example:\n  anticipator vectors --chip chips/ti-tms320c25.ron --out out/vectors\n\n", scenarios_help!(), ""))]
     Vectors(VectorsArgs),
     /// Recompute a vectors directory and fail at the first mismatch.
+    #[command(after_help = "Example:\n  anticipator verify out/vectors")]
     Verify(VerifyArgs),
     /// Studies of an analog array: chip-to-chip spread, drift, retraining, error budget.
     #[command(subcommand)]
@@ -173,8 +194,13 @@ enum AnalogCommand {
 #[derive(Subcommand, Debug)]
 enum ExperimentCommand {
     /// Table I: mean error and variance of CP, NN and the exact cubic under noise.
+    #[command(
+        after_help = "Example:\n  anticipator experiment table1 --noise gaussian --runs 200 --format csv"
+    )]
     Table1(Table1Args),
-    /// Regenerate docs/reproduction.md's tables, data and figures.
+    /// Regenerate reproduction.md's tables, data and figures (a folder
+    /// without one gets a fresh document).
+    #[command(after_help = "Example:\n  anticipator experiment docs --dir out/docs")]
     Docs(DocsArgs),
 }
 
@@ -190,13 +216,7 @@ struct Table1Args {
     #[arg(long, default_value_t = 200)]
     runs: usize,
     /// Output format: md, json or csv.
-    #[arg(
-        long,
-        value_enum,
-        ignore_case = true,
-        hide_possible_values = true,
-        default_value = "md"
-    )]
+    #[arg(long, value_enum, ignore_case = true, default_value = "md")]
     format: Table1FormatArg,
 }
 
@@ -213,13 +233,7 @@ struct FiguresArgs {
     #[arg(long)]
     out: PathBuf,
     /// png or svg.
-    #[arg(
-        long,
-        value_enum,
-        ignore_case = true,
-        hide_possible_values = true,
-        default_value = "png"
-    )]
+    #[arg(long, value_enum, ignore_case = true, default_value = "png")]
     format: FigureFormatArg,
 }
 
@@ -227,7 +241,9 @@ struct FiguresArgs {
 /// model, noise and the seed.
 #[derive(clap::Args, Debug)]
 struct RunArgs {
-    /// Built-in scenario names or scenario RON files (default: the object's default set).
+    /// Built-in scenario names or scenario RON files (default: the object's
+    /// default set). Built-in: packaging, modulated-circle,
+    /// modulated-circle-3d, sinusoid, circle, straight-line, parabola.
     #[arg(long, num_args = 1..)]
     scenario: Vec<String>,
     /// Object kind (default planar; with --scenario, the scenarios' own, checked against this).
@@ -236,6 +252,10 @@ struct RunArgs {
     /// Add measurement noise, each scenario at its own Table I level.
     #[arg(long)]
     noise: Option<NoiseArg>,
+    /// Noise level: largest noise in % of the working range on every DOF,
+    /// instead of each scenario's Table I level (uniform unless --noise says).
+    #[arg(long, value_name = "PCT")]
+    noise_level: Option<f64>,
     /// Seed of chip instances (analog mismatch) and of noise.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -245,6 +265,20 @@ struct RunArgs {
     /// Emulated instances of each analog part; its row shows mean and p95 (1: one draw).
     #[arg(long, default_value_t = 20)]
     chips_sampled: usize,
+}
+
+/// The command line as typed (arguments with spaces quoted).
+fn command_line() -> String {
+    std::env::args()
+        .map(|a| {
+            if a.is_empty() || a.contains(char::is_whitespace) {
+                format!("{a:?}")
+            } else {
+                a
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 impl RunArgs {
@@ -259,6 +293,8 @@ impl RunArgs {
             seed: self.seed,
             model: self.model,
             chips_sampled: self.chips_sampled,
+            noise_level: self.noise_level,
+            command: command_line(),
         }
     }
 }
@@ -270,12 +306,16 @@ struct CompareArgs {
     /// Chip files or directories of them (default: every file in chips/).
     #[arg(long, num_args = 1..)]
     chips: Vec<PathBuf>,
-    /// Write compare.png and compare.svg here.
-    #[arg(long)]
+    /// Write compare.png, compare.svg and the saved page (compare.md,
+    /// compare.html, compare.json, compare.csv) here.
+    #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Output format of the table.
     #[arg(long, value_enum, default_value = "md")]
     format: FormatArg,
+    /// Sampling period in seconds (default: each scenario's own, 0.04 s for the built-ins).
+    #[arg(long)]
+    period: Option<f64>,
     /// Time the vision system takes per sample, in seconds.
     #[arg(long, default_value_t = 0.02)]
     vision_latency: f64,
@@ -300,14 +340,18 @@ struct BudgetArgs {
     /// Exit non-zero when a budget is not met (for CI).
     #[arg(long)]
     strict: bool,
+    /// Write the saved page (budget.md, budget.html, budget.json, budget.csv) here.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
 }
 
 #[derive(clap::Args, Debug)]
 struct SweepArgs {
     #[command(flatten)]
     run: RunArgs,
-    /// Write sweep.png and sweep.svg here.
-    #[arg(long)]
+    /// Write the plot and the saved page here, named after the parameter
+    /// (sweep-PARAM.png, .svg, .md, .html, .json, .csv).
+    #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// The chip file to vary.
     #[arg(long)]
@@ -368,6 +412,10 @@ struct ReportArgs {
     /// Leave out the paper's cubic and exact cubic reference rows.
     #[arg(long)]
     no_cubic: bool,
+    /// Write the one-page report here: report.md, report.html (self-contained),
+    /// report.json, report.csv and the compare plot.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]

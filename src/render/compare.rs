@@ -10,32 +10,14 @@ use crate::plot::FigureFormat;
 use crate::studies::compare::Comparison;
 use crate::{Error, Result};
 
-/// The comparison as a Markdown table, with the plots written.
+/// The comparison as a Markdown table (one number format per column, a
+/// reference's latency `none`), with the plots written.
 pub fn markdown(comparison: &Comparison) -> String {
     let mut s = format!(
-        "# Comparison\n\nScenarios: {}. Accuracy loss: position RMS difference from the f64 network predictor; error: from the clean path; both in % of the working range.\n\n| implementation | parts | accuracy loss % | error vs truth % | latency us | Pareto | fits budget |\n|---|---:|---:|---:|---:|---|---|\n",
-        comparison.scenarios.join(", ")
+        "# Comparison\n\nScenarios: {}. Accuracy loss: position RMS difference from the f64 network predictor; error: from the clean path; both in % of the working range.\n\n{}",
+        comparison.scenarios.join(", "),
+        super::pages::compare_table(comparison).markdown()
     );
-    for r in &comparison.rows {
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {:.4} | {} | {} | {} |",
-            r.name,
-            r.parts,
-            match &r.instances {
-                Some(i) => format!(
-                    "mean {:.3e}, p95 {:.3e} ({} instances)",
-                    i.position_rms_pct.mean, i.position_rms_pct.p95, i.count
-                ),
-                None => format!("{:.3e}", r.accuracy_loss_pct),
-            },
-            r.error_vs_truth_pct,
-            r.latency_seconds
-                .map_or("- (reference)".into(), |l| format!("{:.2}", l * 1e6)),
-            if r.pareto { "yes" } else { "" },
-            r.fits.map_or("-", |f| if f { "yes" } else { "NO" })
-        );
-    }
     for f in &comparison.figures {
         let _ = writeln!(s, "\nPlot: `{}`", f.display());
     }

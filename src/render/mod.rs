@@ -5,10 +5,13 @@
 pub mod budget;
 pub mod compare;
 pub mod compare_figure;
+pub mod metadata;
 mod output;
+pub mod pages;
 pub mod report;
 pub mod studies;
 pub mod sweep_figure;
+pub mod table;
 
 pub use output::Output;
 
@@ -81,7 +84,7 @@ pub fn render(output: &Output, format: Format) -> Result<String> {
         (Output::Report(r), f) => report::render(r, f),
         (Output::Budgets(b), Format::Markdown) => Ok(budget::to_markdown(b)),
         (Output::Budgets(b), Format::Json) => pretty(b),
-        (Output::Sweep(s), Format::Markdown) => Ok(s.to_markdown()),
+        (Output::Sweep(s), Format::Markdown) => Ok(pages::sweep_markdown(s)),
         (Output::Sweep(s), Format::Json) => pretty(s),
         (Output::Sweep(s), Format::Csv) => {
             let mut w = csv::Writer::from_writer(vec![]);
@@ -102,7 +105,7 @@ pub fn render(output: &Output, format: Format) -> Result<String> {
             Format::Json => Table1Format::Json,
             Format::Csv => Table1Format::Csv,
         }),
-        (Output::Docs(done), _) => Ok(format!("{done}\n")),
+        (Output::Docs(done), _) => Ok(done.clone()),
         (Output::Figures(files), _) => {
             Ok(files.iter().map(|f| format!("{}\n", f.display())).collect())
         }

@@ -5,7 +5,6 @@ use std::path::PathBuf;
 
 use crate::experiments::table1::Table1;
 use crate::hardware::vectors::{VectorsSummary, VerifySummary};
-use crate::harness::Report;
 use crate::harness::budget::LatencyBudget;
 use crate::net::paper_training::TrainSummary;
 use crate::predict::{DofSet, Prediction};
@@ -33,8 +32,8 @@ pub enum Output {
         /// `(time, prediction)` rows.
         rows: Vec<(f64, Prediction)>,
     },
-    /// `report`.
-    Report(Box<Report>),
+    /// `report`: the harness report with its metadata and decisions.
+    Report(Box<super::report::ReportDocument>),
     /// `budget`.
     Budgets(Vec<LatencyBudget>),
     /// `sweep`.
@@ -43,7 +42,7 @@ pub enum Output {
     Comparison(Box<Comparison>),
     /// `experiment table1`.
     Table1(Box<Table1>),
-    /// `experiment docs`: what was regenerated, as a debug listing.
+    /// `experiment docs`: a summary of what was regenerated.
     Docs(String),
     /// `figures`: the files written.
     Figures(Vec<PathBuf>),

@@ -1,197 +1,854 @@
-//! The harness report (`anticipator report`) as Markdown for people, JSON
-//! and CSV for programs.
+//! The harness report (`anticipator report`) as one page for a design
+//! review: the metadata header ([`super::metadata`]), the summary table,
+//! the decision columns, per-implementation stage tables and counters, the
+//! arithmetic of each row, the compare plot and a generated verdict. As
+//! Markdown, JSON (the metadata block, then the harness report's fields),
+//! CSV and, with `--out`, a self-contained HTML file.
 
-use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
 
 use super::Format;
+use super::metadata::Metadata;
+use super::table::{Align, Block, Page, Table, column};
+use crate::hardware::chip_file::{ChipFile, SourceKind};
 use crate::harness::{ImplementationReport, Report};
+use crate::studies::compare::{Comparison, compare};
 use crate::{Error, Result};
 
-/// Renders the report.
-pub fn render(report: &Report, format: Format) -> Result<String> {
-    match format {
-        Format::Markdown => Ok(markdown(report)),
-        Format::Json => {
-            serde_json::to_string_pretty(report).map_err(|e| Error::Unsupported(e.to_string()))
+/// Which of a row's numbers rest on our assumptions or derivations rather
+/// than on a data sheet or the paper (the chip file's `sources`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct Provenance {
+    /// Source entries of the chip file (0 for a reference row).
+    pub numbers: usize,
+    /// Field paths whose source is `Assumed`.
+    pub assumed: Vec<String>,
+    /// Field paths whose source is `Derived`.
+    pub derived: Vec<String>,
+    /// Field paths whose source is `Secondary`.
+    pub secondary: Vec<String>,
+}
+
+impl Provenance {
+    /// The mark in a table: `A2 D1 of 14` (assumed, derived, of all
+    /// numbers), `sourced` when none is assumed or derived, `-` for a
+    /// reference row.
+    pub fn mark(&self) -> String {
+        if self.numbers == 0 {
+            "-".into()
+        } else if self.assumed.is_empty() && self.derived.is_empty() {
+            format!("sourced ({})", self.numbers)
+        } else {
+            format!(
+                "A{} D{} of {}",
+                self.assumed.len(),
+                self.derived.len(),
+                self.numbers
+            )
         }
-        Format::Csv => csv(report),
     }
 }
 
-fn us(seconds: f64) -> String {
-    format!("{:.2}", seconds * 1e6)
+/// Memory of a part: what its chip file says is available and what the
+/// model reports it uses (words; `None` where not known).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Memory {
+    /// Program memory used.
+    pub program_used: Option<u64>,
+    /// Program memory available.
+    pub program_available: Option<u64>,
+    /// Data memory used.
+    pub data_used: Option<u64>,
+    /// Data memory available.
+    pub data_available: Option<u64>,
 }
 
-fn pct(v: f64) -> String {
-    if v == 0.0 {
-        "0".into()
-    } else if v.abs() >= 0.01 {
-        format!("{v:.4}")
-    } else {
-        format!("{v:.2e}")
+/// The columns a decision needs, one per implementation.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Decision {
+    /// Implementation.
+    pub name: String,
+    /// Parts of the chip file (`parts`).
+    pub parts: usize,
+    /// The host processor's name, when the part needs one.
+    pub host: Option<String>,
+    /// Parts including the host.
+    pub parts_including_host: usize,
+    /// Position RMS error against the clean truth, % of range.
+    pub error_vs_truth_pct: f64,
+    /// The same in mm, when the harness gives it.
+    pub position_rms_mm: Option<f64>,
+    /// Orientation RMS error against the truth in degrees, when given.
+    pub orientation_rms_deg: Option<f64>,
+    /// Typical latency (s); `None`: no latency model (a reference).
+    pub latency_seconds: Option<f64>,
+    /// Whether the worst case meets the budget; `None` without a latency model.
+    pub fits: Option<bool>,
+    /// On the Pareto front of accuracy loss against latency.
+    pub pareto: bool,
+    /// Memory.
+    pub memory: Memory,
+    /// Provenance of the row's numbers.
+    pub provenance: Provenance,
+}
+
+/// The report with everything a saved page carries.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReportDocument {
+    /// The metadata header.
+    pub metadata: Metadata,
+    /// The harness report.
+    pub report: Report,
+    /// Decision columns, one per implementation.
+    pub decisions: Vec<Decision>,
+    /// Prediction steps each implementation ran (per instance), the
+    /// denominator of the counters.
+    pub steps: u64,
+    /// The generated verdict, one sentence per line.
+    pub verdict: Vec<String>,
+    /// Plots: `(title, SVG text, file name)`, filled by [`Self::write`].
+    pub plots: Vec<(String, String, String)>,
+}
+
+/// A number anywhere in `v` under `key` (the first in document order).
+fn find_number(v: &serde_json::Value, key: &str) -> Option<f64> {
+    match v {
+        serde_json::Value::Object(m) => m
+            .get(key)
+            .and_then(serde_json::Value::as_f64)
+            .or_else(|| m.values().find_map(|x| find_number(x, key))),
+        serde_json::Value::Array(a) => a.iter().find_map(|x| find_number(x, key)),
+        _ => None,
     }
 }
 
-fn latency_cell(r: &ImplementationReport) -> String {
-    if r.latency.modelled {
-        us(r.latency.seconds)
-    } else {
-        "-".into()
-    }
+/// `N label ... of M` in a model's note (`208 data words of 544`): the
+/// words used and, when the note gives it, available.
+pub fn words_in_note(note: &str, label: &str) -> Option<(u64, Option<u64>)> {
+    let at = note.find(label)?;
+    let used = note[..at]
+        .trim_end()
+        .rsplit(|c: char| !c.is_ascii_digit())
+        .next()?
+        .parse()
+        .ok()?;
+    let after = &note[at + label.len()..];
+    let after = after.split(';').next().unwrap_or("");
+    let available = after.find(" of ").and_then(|i| {
+        after[i + 4..]
+            .split(|c: char| !c.is_ascii_digit())
+            .next()
+            .and_then(|n| n.parse().ok())
+    });
+    Some((used, available))
 }
 
-fn markdown(report: &Report) -> String {
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "# anticipator report\n\nObject: {}. Scenarios: {}. Vision latency: {} ms.\n\
-         Accuracy loss is the difference from the f64 network predictor, error the difference from the clean path; \
-         both in % of the working range (velocity and acceleration as the displacement they make over one period).\n",
-        report.object.name(),
-        report.scenarios.join(", "),
-        report.vision_latency * 1e3
-    );
-    let _ = writeln!(
-        s,
-        "| implementation | parts | arithmetic | loss pos RMS % | loss pos max % | loss vel RMS % | loss acc RMS % | error pos RMS % | latency us | worst us | steps/s | slack ms | fits | overflows | clipped |"
-    );
-    let _ = writeln!(
-        s,
-        "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|"
-    );
-    for r in &report.implementations {
-        let total = r.counters.total();
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-            r.name,
-            r.parts,
-            r.precision,
-            match &r.instances {
-                Some(i) => format!(
-                    "mean {}, p95 {} ({} instances)",
-                    pct(i.position_rms_pct.mean),
-                    pct(i.position_rms_pct.p95),
-                    i.count
-                ),
-                None => pct(r.accuracy_loss.position.rms_pct),
-            },
-            pct(r.accuracy_loss.position.max_pct),
-            pct(r.accuracy_loss.velocity.rms_pct),
-            pct(r.accuracy_loss.acceleration.rms_pct),
-            pct(r.error_vs_truth.position.rms_pct),
-            latency_cell(r),
-            if r.latency.modelled {
-                us(r.latency.worst_seconds)
-            } else {
-                "-".into()
-            },
-            r.latency
-                .steps_per_second
-                .map_or("-".into(), |v| format!("{v:.0}")),
-            if r.latency.modelled {
-                format!("{:.3}", r.budget.slack * 1e3)
-            } else {
-                "-".into()
-            },
-            if !r.latency.modelled {
-                "-"
-            } else if r.budget.fits {
-                "yes"
-            } else {
-                "NO"
-            },
-            total.overflows(),
-            total.clipped,
-        );
-    }
-    for r in report.implementations.iter().filter(|r| r.latency.modelled) {
-        let _ = writeln!(s, "\n## {}\n", r.name);
-        if let Some(p) = &r.chip_file {
-            let _ = writeln!(
-                s,
-                "Chip file: `{}`. Period {} ms.\n",
-                p.display(),
-                r.budget.period * 1e3
-            );
+fn provenance(chip: &ChipFile) -> Provenance {
+    let mut p = Provenance {
+        numbers: chip.sources.len(),
+        ..Default::default()
+    };
+    for (path, s) in &chip.sources {
+        match s.kind {
+            SourceKind::Assumed => p.assumed.push(path.clone()),
+            SourceKind::Derived => p.derived.push(path.clone()),
+            SourceKind::Secondary => p.secondary.push(path.clone()),
+            SourceKind::DataSheet | SourceKind::Paper => {}
         }
-        let _ = writeln!(s, "| stage | unit | cycles | us |\n|---|---|---:|---:|");
-        for st in &r.latency.stages {
-            let _ = writeln!(
-                s,
-                "| {} | {} | {:.0} | {} |",
-                st.name,
-                st.unit,
-                st.cycles,
-                us(st.seconds)
-            );
-        }
-        let _ = writeln!(
-            s,
-            "| **total** | | {:.0} | {} |",
-            r.latency.cycles,
-            us(r.latency.seconds)
-        );
-        let dirty: Vec<_> = r
-            .counters
-            .stages
+    }
+    p
+}
+
+fn decision(r: &ImplementationReport, pareto: bool) -> Decision {
+    let chip = r.chip_file.as_deref().and_then(|p| ChipFile::load(p).ok());
+    let value = serde_json::to_value(r).unwrap_or_default();
+    let part = chip
+        .as_ref()
+        .and_then(|c| serde_json::to_value(&c.chip.part).ok())
+        .unwrap_or_default();
+    let words = |k: &str| find_number(&part, k).map(|v| v as u64);
+    let host = chip
+        .as_ref()
+        .and_then(|c| c.chip.host.as_ref().map(|h| h.name.clone()));
+    Decision {
+        name: r.name.clone(),
+        parts: r.parts,
+        parts_including_host: r.parts + usize::from(host.is_some()),
+        host,
+        error_vs_truth_pct: r.error_vs_truth.position.rms_pct,
+        position_rms_mm: find_number(&value, "position_rms_mm"),
+        orientation_rms_deg: find_number(&value, "orientation_rms_deg"),
+        latency_seconds: r.latency.modelled.then_some(r.latency.seconds),
+        fits: r.latency.modelled.then_some(r.budget.fits),
+        pareto,
+        memory: {
+            let note = |label: &str| r.notes.iter().find_map(|n| words_in_note(n, label));
+            let program = note(" program words");
+            let data = note(" data words");
+            Memory {
+                program_used: program.map(|p| p.0),
+                program_available: program.and_then(|p| p.1).or(words("program_words")),
+                data_used: data.map(|p| p.0),
+                data_available: data.and_then(|p| p.1).or(words("data_words")),
+            }
+        },
+        provenance: chip.map(|c| provenance(&c.chip)).unwrap_or_default(),
+    }
+}
+
+impl ReportDocument {
+    /// The document of `report` run under `metadata`; `steps` is the
+    /// number of prediction steps per instance (the counters' denominator).
+    pub fn new(metadata: Metadata, report: Report, steps: u64) -> ReportDocument {
+        let comparison = compare(&report);
+        let decisions: Vec<Decision> = report
+            .implementations
             .iter()
-            .filter(|(_, c)| !c.is_clean())
+            .zip(&comparison.rows)
+            .map(|(r, c)| decision(r, c.pareto))
             .collect();
-        if !dirty.is_empty() {
-            let _ = writeln!(
-                s,
-                "\nCounters: {}",
-                dirty
+        let verdict = verdict(&report, &decisions);
+        ReportDocument {
+            metadata,
+            report,
+            decisions,
+            steps,
+            verdict,
+            plots: vec![],
+        }
+    }
+
+    /// The comparison behind the compare plot.
+    pub fn comparison(&self) -> Comparison {
+        compare(&self.report)
+    }
+
+    /// The page: header, summary, decisions, verdict, plots, stages,
+    /// counters, arithmetic.
+    pub fn page(&self) -> Page {
+        let mut blocks = vec![
+            Block::Heading(2, "Verdict".into()),
+            Block::List(self.verdict.clone()),
+            Block::Heading(2, "Summary".into()),
+            Block::Paragraph(
+                "Accuracy loss is the difference from the f64 network predictor, error the difference \
+                 from the clean path; both in % of the working range (velocity and acceleration as the \
+                 displacement they make over one period). Analog rows pool every emulated instance and \
+                 give the spread of the instances' position RMS loss (mean, p95). A reference has no \
+                 latency model: its latency is none."
+                    .into(),
+            ),
+            Block::Table(summary_table(&self.report)),
+            Block::Heading(2, "Decision".into()),
+            Block::Paragraph(
+                "Parts include the host processor where the part needs one. Memory in words, used of \
+                 available (- where the model does not report it). Provenance: A assumed, D derived, of \
+                 all the numbers of the chip file the row's latency and accuracy rest on; the paths are \
+                 listed under Provenance."
+                    .into(),
+            ),
+            Block::Table(decision_table(&self.decisions)),
+        ];
+        for (title, svg, file) in &self.plots {
+            blocks.push(Block::Svg {
+                title: title.clone(),
+                svg: svg.clone(),
+                file: file.clone(),
+            });
+        }
+        for r in self
+            .report
+            .implementations
+            .iter()
+            .filter(|r| r.latency.modelled)
+        {
+            blocks.push(Block::Heading(2, r.name.clone()));
+            let mut p = String::new();
+            if let Some(f) = &r.chip_file {
+                p.push_str(&format!("Chip file: {}. ", f.display()));
+            }
+            p.push_str(&format!(
+                "Period {} ms, vision latency {} ms. Cycles are counted at each unit's own clock; \
+                 only the seconds add up.",
+                r.budget.period * 1e3,
+                r.budget.vision_latency * 1e3
+            ));
+            blocks.push(Block::Paragraph(p));
+            blocks.push(Block::Table(stage_table(r)));
+            let counters = counter_lines(r, self.steps);
+            if !counters.is_empty() {
+                blocks.push(Block::Paragraph("Counters:".into()));
+                blocks.push(Block::List(counters));
+            }
+            if !r.notes.is_empty() {
+                blocks.push(Block::List(r.notes.clone()));
+            }
+        }
+        blocks.push(Block::Heading(2, "Arithmetic".into()));
+        blocks.push(Block::List(
+            self.report
+                .implementations
+                .iter()
+                .map(|r| format!("{}: {}", r.name, r.precision))
+                .collect(),
+        ));
+        let with_sources: Vec<String> = self
+            .decisions
+            .iter()
+            .filter(|d| d.provenance.numbers > 0)
+            .map(|d| {
+                let list = |v: &[String]| {
+                    if v.is_empty() {
+                        "none".to_string()
+                    } else {
+                        v.join(", ")
+                    }
+                };
+                format!(
+                    "{}: {} numbers; assumed: {}; derived: {}; secondary: {}",
+                    d.name,
+                    d.provenance.numbers,
+                    list(&d.provenance.assumed),
+                    list(&d.provenance.derived),
+                    list(&d.provenance.secondary)
+                )
+            })
+            .collect();
+        if !with_sources.is_empty() {
+            blocks.push(Block::Heading(2, "Provenance".into()));
+            blocks.push(Block::List(with_sources));
+        }
+        if !self.report.failures.is_empty() {
+            blocks.push(Block::Heading(2, "Failures".into()));
+            blocks.push(Block::List(
+                self.report
+                    .failures
                     .iter()
-                    .map(|(k, c)| format!(
-                        "{k}: {} saturated, {} wrapped, {} clipped",
-                        c.saturations, c.wraps, c.clipped
-                    ))
-                    .collect::<Vec<_>>()
-                    .join("; ")
-            );
+                    .map(|f| format!("{}: {}", f.chip_file.display(), f.error))
+                    .collect(),
+            ));
         }
-        for n in &r.notes {
-            let _ = writeln!(s, "\n- {n}");
+        Page {
+            title: "anticipator report".into(),
+            header: self.metadata.header(),
+            blocks,
         }
     }
-    if !report.failures.is_empty() {
-        let _ = writeln!(s, "\n## Failures\n");
-        for f in &report.failures {
-            let _ = writeln!(s, "- `{}`: {}", f.chip_file.display(), f.error);
+
+    /// The JSON: `metadata`, the harness report's fields (a reference
+    /// row's latency `seconds` and budget `fits` are `null`: it has no
+    /// latency model), `decisions`, `steps` and `verdict`.
+    pub fn json(&self) -> Result<String> {
+        let err = |e: serde_json::Error| Error::Unsupported(e.to_string());
+        let mut report = serde_json::to_value(&self.report).map_err(err)?;
+        if let Some(rows) = report["implementations"].as_array_mut() {
+            for row in rows {
+                if row["latency"]["modelled"] == false {
+                    row["latency"]["seconds"] = serde_json::Value::Null;
+                    row["latency"]["worst_seconds"] = serde_json::Value::Null;
+                    row["latency"]["cycles"] = serde_json::Value::Null;
+                    row["budget"]["fits"] = serde_json::Value::Null;
+                    row["budget"]["slack"] = serde_json::Value::Null;
+                    row["budget"]["predictor_latency"] = serde_json::Value::Null;
+                }
+            }
         }
+        let mut doc = serde_json::Map::new();
+        doc.insert(
+            "metadata".into(),
+            serde_json::to_value(&self.metadata).map_err(err)?,
+        );
+        if let serde_json::Value::Object(m) = report {
+            doc.extend(m);
+        }
+        doc.insert(
+            "decisions".into(),
+            serde_json::to_value(&self.decisions).map_err(err)?,
+        );
+        doc.insert("steps".into(), self.steps.into());
+        doc.insert(
+            "verdict".into(),
+            serde_json::to_value(&self.verdict).map_err(err)?,
+        );
+        serde_json::to_string_pretty(&serde_json::Value::Object(doc))
+            .map(|s| s + "\n")
+            .map_err(err)
     }
-    s
+
+    /// Writes `report.md`, `report.html`, `report.json`, `report.csv` and
+    /// the compare plot (`compare.svg`, `compare.png`) into `dir`; returns
+    /// the files.
+    pub fn write(&mut self, dir: &Path) -> Result<Vec<PathBuf>> {
+        let mut comparison = self.comparison();
+        let mut files = comparison.write_plots(dir)?;
+        if let Some(svg) = files
+            .iter()
+            .find(|f| f.extension().is_some_and(|e| e == "svg"))
+        {
+            let text = std::fs::read_to_string(svg).map_err(|e| Error::io(svg, e))?;
+            self.plots = vec![(
+                "Accuracy loss against latency per step; the Pareto front marked".into(),
+                text,
+                "compare.svg".into(),
+            )];
+        }
+        files.extend(write_page(
+            dir,
+            "report",
+            &self.page(),
+            &self.json()?,
+            &csv(self)?,
+        )?);
+        Ok(files)
+    }
 }
 
-fn csv(report: &Report) -> Result<String> {
+/// Writes `NAME.md`, `NAME.html`, `NAME.json` and `NAME.csv` into `dir`.
+pub fn write_page(
+    dir: &Path,
+    name: &str,
+    page: &Page,
+    json: &str,
+    csv: &str,
+) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let mut out = vec![];
+    for (ext, text) in [
+        ("md", page.markdown()),
+        ("html", page.html()),
+        ("json", json.to_string()),
+        ("csv", csv.to_string()),
+    ] {
+        let p = dir.join(format!("{name}.{ext}"));
+        std::fs::write(&p, text).map_err(|e| Error::io(&p, e))?;
+        out.push(p);
+    }
+    Ok(out)
+}
+
+/// Renders the report.
+pub fn render(doc: &ReportDocument, format: Format) -> Result<String> {
+    match format {
+        Format::Markdown => Ok(doc.page().markdown()),
+        Format::Json => doc.json(),
+        Format::Csv => csv(doc),
+    }
+}
+
+fn opt(v: bool, x: f64) -> Option<f64> {
+    v.then_some(x)
+}
+
+/// The summary table: one row per implementation, one number format per column.
+pub fn summary_table(report: &Report) -> Table {
+    let rows = &report.implementations;
+    let col = |f: &dyn Fn(&ImplementationReport) -> Option<f64>| {
+        column(&rows.iter().map(f).collect::<Vec<_>>())
+    };
+    // One format for the pooled losses and the analog spreads of the column.
+    let n = rows.len();
+    let mut all: Vec<Option<f64>> = rows
+        .iter()
+        .map(|r| Some(r.accuracy_loss.position.rms_pct))
+        .collect();
+    all.extend(
+        rows.iter()
+            .map(|r| r.instances.as_ref().map(|i| i.position_rms_pct.mean)),
+    );
+    all.extend(
+        rows.iter()
+            .map(|r| r.instances.as_ref().map(|i| i.position_rms_pct.p95)),
+    );
+    let all = column(&all);
+    let (loss, rest) = all.split_at(n);
+    let (mean, p95) = rest.split_at(n);
+    let loss_cell: Vec<String> = rows
+        .iter()
+        .enumerate()
+        .map(|(i, r)| match &r.instances {
+            Some(n) => format!("mean {}, p95 {} ({} instances)", mean[i], p95[i], n.count),
+            None => loss[i].clone(),
+        })
+        .collect();
+    let m = |r: &ImplementationReport| r.latency.modelled;
+    Table::from_columns(vec![
+        (
+            "implementation".into(),
+            Align::Left,
+            rows.iter().map(|r| r.name.clone()).collect(),
+        ),
+        (
+            "parts".into(),
+            Align::Right,
+            rows.iter().map(|r| r.parts.to_string()).collect(),
+        ),
+        ("loss pos RMS %".into(), Align::Right, loss_cell),
+        (
+            "loss pos max %".into(),
+            Align::Right,
+            col(&|r| Some(r.accuracy_loss.position.max_pct)),
+        ),
+        (
+            "loss vel RMS %".into(),
+            Align::Right,
+            col(&|r| Some(r.accuracy_loss.velocity.rms_pct)),
+        ),
+        (
+            "loss acc RMS %".into(),
+            Align::Right,
+            col(&|r| Some(r.accuracy_loss.acceleration.rms_pct)),
+        ),
+        (
+            "error pos RMS %".into(),
+            Align::Right,
+            col(&|r| Some(r.error_vs_truth.position.rms_pct)),
+        ),
+        (
+            "latency us".into(),
+            Align::Right,
+            none_for_references(rows, col(&|r| opt(m(r), r.latency.seconds * 1e6))),
+        ),
+        (
+            "worst us".into(),
+            Align::Right,
+            none_for_references(rows, col(&|r| opt(m(r), r.latency.worst_seconds * 1e6))),
+        ),
+        (
+            "steps/s".into(),
+            Align::Right,
+            none_for_references(rows, col(&|r| r.latency.steps_per_second)),
+        ),
+        (
+            "slack ms".into(),
+            Align::Right,
+            none_for_references(rows, col(&|r| opt(m(r), r.budget.slack * 1e3))),
+        ),
+        (
+            "fits".into(),
+            Align::Left,
+            rows.iter()
+                .map(|r| match (m(r), r.budget.fits) {
+                    (false, _) => "-".into(),
+                    (true, true) => "yes".into(),
+                    (true, false) => "NO".into(),
+                })
+                .collect(),
+        ),
+    ])
+}
+
+fn none_for_references(rows: &[ImplementationReport], cells: Vec<String>) -> Vec<String> {
+    rows.iter()
+        .zip(cells)
+        .map(|(r, c)| if r.latency.modelled { c } else { "none".into() })
+        .collect()
+}
+
+/// The decision table.
+pub fn decision_table(ds: &[Decision]) -> Table {
+    let col = |f: &dyn Fn(&Decision) -> Option<f64>| column(&ds.iter().map(f).collect::<Vec<_>>());
+    let used_of = |u: Option<u64>, a: Option<u64>| match (u, a) {
+        (None, None) => "-".to_string(),
+        (u, a) => format!(
+            "{} of {}",
+            u.map_or("-".into(), |v| v.to_string()),
+            a.map_or("-".into(), |v| v.to_string())
+        ),
+    };
+    Table::from_columns(vec![
+        (
+            "implementation".into(),
+            Align::Left,
+            ds.iter().map(|d| d.name.clone()).collect(),
+        ),
+        (
+            "parts incl. host".into(),
+            Align::Right,
+            ds.iter()
+                .map(|d| match &d.host {
+                    Some(_) => format!("{} ({} + host)", d.parts_including_host, d.parts),
+                    None => d.parts_including_host.to_string(),
+                })
+                .collect(),
+        ),
+        (
+            "error pos RMS %".into(),
+            Align::Right,
+            col(&|d| Some(d.error_vs_truth_pct)),
+        ),
+        (
+            "error pos RMS mm".into(),
+            Align::Right,
+            col(&|d| d.position_rms_mm),
+        ),
+        (
+            "error orient RMS deg".into(),
+            Align::Right,
+            col(&|d| d.orientation_rms_deg),
+        ),
+        (
+            "program memory".into(),
+            Align::Right,
+            ds.iter()
+                .map(|d| used_of(d.memory.program_used, d.memory.program_available))
+                .collect(),
+        ),
+        (
+            "data memory".into(),
+            Align::Right,
+            ds.iter()
+                .map(|d| used_of(d.memory.data_used, d.memory.data_available))
+                .collect(),
+        ),
+        (
+            "provenance".into(),
+            Align::Left,
+            ds.iter().map(|d| d.provenance.mark()).collect(),
+        ),
+        (
+            "Pareto".into(),
+            Align::Left,
+            ds.iter()
+                .map(|d| if d.pareto { "yes" } else { "" }.to_string())
+                .collect(),
+        ),
+    ])
+}
+
+/// One implementation's stages: each unit's cycles at its own clock, the
+/// clock they imply, and the seconds; the total in seconds only.
+pub fn stage_table(r: &ImplementationReport) -> Table {
+    let st = &r.latency.stages;
+    let clock = column(
+        &st.iter()
+            .map(|s| (s.seconds > 0.0).then(|| s.cycles / s.seconds / 1e6))
+            .collect::<Vec<_>>(),
+    );
+    let cycles = integers(&st.iter().map(|s| s.cycles).collect::<Vec<_>>());
+    let mut secs: Vec<Option<f64>> = st.iter().map(|s| Some(s.seconds * 1e6)).collect();
+    secs.push(Some(r.latency.seconds * 1e6));
+    let secs = column(&secs);
+    let mut t = Table::new(&[
+        ("stage", Align::Left),
+        ("unit", Align::Left),
+        ("unit clock MHz", Align::Right),
+        ("cycles at unit clock", Align::Right),
+        ("us", Align::Right),
+    ]);
+    for (i, s) in st.iter().enumerate() {
+        t.rows.push(vec![
+            s.name.clone(),
+            s.unit.clone(),
+            clock[i].clone(),
+            cycles[i].clone(),
+            secs[i].clone(),
+        ]);
+    }
+    t.rows.push(vec![
+        "total".into(),
+        String::new(),
+        String::new(),
+        String::new(),
+        secs[st.len()].clone(),
+    ]);
+    t
+}
+
+/// Counts (cycles, mean over steps) rounded to whole numbers, one notation:
+/// plain integers below 1e7, else scientific with 3 significant figures.
+pub fn integers(values: &[f64]) -> Vec<String> {
+    if values.iter().any(|v| v.abs() >= 1e7) {
+        values.iter().map(|v| format!("{v:.2e}")).collect()
+    } else {
+        values.iter().map(|v| format!("{:.0}", v.round())).collect()
+    }
+}
+
+/// The counters of each stage that saw an out-of-range event, each with
+/// its denominator: `layer 1: 5585 saturated, 0 wrapped, 0 clipped in
+/// 4480 steps (1.25 per step)`.
+pub fn counter_lines(r: &ImplementationReport, steps_per_instance: u64) -> Vec<String> {
+    let instances = r.instances.as_ref().map_or(1, |i| i.count) as u64;
+    let steps = steps_per_instance * instances;
+    r.counters
+        .stages
+        .iter()
+        .filter(|(_, c)| !c.is_clean())
+        .map(|(k, c)| {
+            let events = c.saturations + c.wraps + c.clipped;
+            format!(
+                "{k}: {} saturated, {} wrapped, {} clipped in {steps} prediction steps{} ({} events per step)",
+                c.saturations,
+                c.wraps,
+                c.clipped,
+                if instances > 1 {
+                    format!(" of {instances} instances")
+                } else {
+                    String::new()
+                },
+                column(&[Some(events as f64 / steps.max(1) as f64)])[0]
+            )
+        })
+        .collect()
+}
+
+/// The verdict: which parts fit, which are on the Pareto front, whether
+/// accuracy separates them, what the result hinges on.
+pub fn verdict(report: &Report, ds: &[Decision]) -> Vec<String> {
+    let mut v = vec![];
+    let rows: Vec<(&ImplementationReport, &Decision)> = report
+        .implementations
+        .iter()
+        .zip(ds)
+        .filter(|(r, _)| r.latency.modelled)
+        .collect();
+    if rows.is_empty() {
+        v.push("No chip file with a latency model was run: only the references.".into());
+        return v;
+    }
+    let fits: Vec<&str> = rows
+        .iter()
+        .filter(|(r, _)| r.budget.fits)
+        .map(|(r, _)| r.name.as_str())
+        .collect();
+    let misses: Vec<&str> = rows
+        .iter()
+        .filter(|(r, _)| !r.budget.fits)
+        .map(|(r, _)| r.name.as_str())
+        .collect();
+    v.push(if fits.is_empty() {
+        "No part meets the latency budget.".into()
+    } else {
+        format!(
+            "Meet the latency budget: {}.{}",
+            fits.join(", "),
+            if misses.is_empty() {
+                String::new()
+            } else {
+                format!(" Miss it: {}.", misses.join(", "))
+            }
+        )
+    });
+    let front: Vec<&str> = rows
+        .iter()
+        .filter(|(_, d)| d.pareto)
+        .map(|(r, _)| r.name.as_str())
+        .collect();
+    if !front.is_empty() {
+        v.push(format!(
+            "On the Pareto front of accuracy loss against latency: {}.",
+            front.join(", ")
+        ));
+    }
+    if let Some(reference) = report.implementations.first() {
+        let own = reference.error_vs_truth.position.rms_pct;
+        let within = rows
+            .iter()
+            .all(|(r, _)| r.accuracy_loss.position.rms_pct < own);
+        let (lo, hi) = rows.iter().fold((f64::INFINITY, 0.0f64), |(l, h), (r, _)| {
+            let e = r.error_vs_truth.position.rms_pct;
+            (l.min(e), h.max(e))
+        });
+        if within {
+            v.push(format!(
+                "Accuracy does not separate the parts: every part's loss against the f64 predictor \
+                 is smaller than the predictor's own error against the truth ({} % of range); their \
+                 errors against the truth lie between {} and {} %. Choose on latency, parts and cost.",
+                column(&[Some(own)])[0],
+                column(&[Some(lo)])[0],
+                column(&[Some(hi)])[0]
+            ));
+        } else {
+            let worse: Vec<&str> = rows
+                .iter()
+                .filter(|(r, _)| r.accuracy_loss.position.rms_pct >= own)
+                .map(|(r, _)| r.name.as_str())
+                .collect();
+            v.push(format!(
+                "Accuracy separates the parts: the loss of {} reaches the predictor's own error \
+                 against the truth ({} % of range).",
+                worse.join(", "),
+                column(&[Some(own)])[0]
+            ));
+        }
+    }
+    if let Some((r, _)) = rows
+        .iter()
+        .filter(|(r, _)| r.budget.fits)
+        .min_by(|a, b| a.0.budget.slack.total_cmp(&b.0.budget.slack))
+    {
+        v.push(format!(
+            "Tightest fit: {} with {} ms of slack in a {} ms period after {} ms of vision.",
+            r.name,
+            column(&[Some(r.budget.slack * 1e3)])[0],
+            r.budget.period * 1e3,
+            r.budget.vision_latency * 1e3
+        ));
+    }
+    let hinge: Vec<String> = rows
+        .iter()
+        .filter(|(_, d)| (d.pareto || d.fits == Some(true)) && !d.provenance.assumed.is_empty())
+        .map(|(r, d)| {
+            let a = &d.provenance.assumed;
+            let shown: Vec<&str> = a.iter().take(4).map(String::as_str).collect();
+            let more = if a.len() > 4 {
+                format!(" and {} more, listed under Provenance", a.len() - 4)
+            } else {
+                String::new()
+            };
+            format!("{} ({}{more})", r.name, shown.join(", "))
+        })
+        .collect();
+    if !hinge.is_empty() {
+        v.push(format!(
+            "The result hinges on assumed numbers of: {}.",
+            hinge.join("; ")
+        ));
+    }
+    v
+}
+
+/// The report as CSV: one line per implementation; a reference's latency
+/// fields are empty (no latency model), its `fits` too.
+pub fn csv(doc: &ReportDocument) -> Result<String> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let err = |e: csv::Error| Error::Unsupported(e.to_string());
     w.write_record([
         "name",
         "chip_file",
         "parts",
+        "parts_including_host",
         "precision",
         "loss_position_rms_pct",
         "loss_position_max_pct",
         "loss_velocity_rms_pct",
         "loss_acceleration_rms_pct",
+        "loss_position_rms_pct_mean",
+        "loss_position_rms_pct_p95",
         "error_position_rms_pct",
+        "error_position_rms_mm",
+        "error_orientation_rms_deg",
         "latency_seconds",
         "worst_latency_seconds",
-        "latency_cycles",
         "steps_per_second",
         "period",
         "vision_latency",
         "slack",
         "fits",
+        "pareto",
+        "provenance",
         "overflows",
         "clipped",
+        "steps",
     ])
     .map_err(err)?;
-    for r in &report.implementations {
+    let o = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+    for (r, d) in doc.report.implementations.iter().zip(&doc.decisions) {
         let t = r.counters.total();
+        let m = r.latency.modelled;
+        let instances = r.instances.as_ref().map_or(1, |i| i.count) as u64;
         w.write_record([
             r.name.clone(),
             r.chip_file
@@ -199,25 +856,33 @@ fn csv(report: &Report) -> Result<String> {
                 .map(|p| p.display().to_string())
                 .unwrap_or_default(),
             r.parts.to_string(),
+            d.parts_including_host.to_string(),
             r.precision.clone(),
             r.accuracy_loss.position.rms_pct.to_string(),
             r.accuracy_loss.position.max_pct.to_string(),
             r.accuracy_loss.velocity.rms_pct.to_string(),
             r.accuracy_loss.acceleration.rms_pct.to_string(),
+            o(r.instances.as_ref().map(|i| i.position_rms_pct.mean)),
+            o(r.instances.as_ref().map(|i| i.position_rms_pct.p95)),
             r.error_vs_truth.position.rms_pct.to_string(),
-            r.latency.seconds.to_string(),
-            r.latency.worst_seconds.to_string(),
-            r.latency.cycles.to_string(),
-            r.latency
-                .steps_per_second
-                .map(|v| v.to_string())
-                .unwrap_or_default(),
+            o(d.position_rms_mm),
+            o(d.orientation_rms_deg),
+            o(opt(m, r.latency.seconds)),
+            o(opt(m, r.latency.worst_seconds)),
+            o(r.latency.steps_per_second),
             r.budget.period.to_string(),
             r.budget.vision_latency.to_string(),
-            r.budget.slack.to_string(),
-            r.budget.fits.to_string(),
+            o(opt(m, r.budget.slack)),
+            if m {
+                r.budget.fits.to_string()
+            } else {
+                String::new()
+            },
+            d.pareto.to_string(),
+            d.provenance.mark(),
             t.overflows().to_string(),
             t.clipped.to_string(),
+            (doc.steps * instances).to_string(),
         ])
         .map_err(err)?;
     }

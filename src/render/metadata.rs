@@ -1,0 +1,279 @@
+//! The metadata header of every saved report: what was run, from which
+//! files (with their SHA-256), by which build, when. Two saved runs can be
+//! told apart and a file checked against the one a report used.
+
+use std::path::Path;
+
+use serde::Serialize;
+use sha2::{Digest, Sha256};
+
+use crate::motion::{NoiseDistribution, Scenario};
+use crate::predict::ObjectKind;
+use crate::{Error, Result};
+
+/// The git revision the binary was built from (recorded by the build
+/// script), or `unknown` when it was built outside a repository.
+pub const REVISION: &str = match option_env!("ANTICIPATOR_REVISION") {
+    Some(r) => r,
+    None => "unknown",
+};
+
+/// A file and its SHA-256 (lower-case hex).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct FileHash {
+    /// The file as given (the built-in model: `built-in default_model.json`).
+    pub file: String,
+    /// SHA-256 of its bytes.
+    pub sha256: String,
+}
+
+/// The noise of the run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct NoiseMeta {
+    /// `none`, `uniform` or `gaussian`.
+    #[serde(rename = "type")]
+    pub kind: String,
+    /// Largest noise on positions, % of each scenario's working range
+    /// (`0` without noise), in scenario order.
+    pub position_pct: Vec<f64>,
+    /// Largest noise on orientations, % of range, in scenario order.
+    pub orientation_pct: Vec<f64>,
+}
+
+/// The metadata block of a saved report (`"metadata"` in its JSON).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Metadata {
+    /// The tool's version (`Cargo.toml`).
+    pub version: String,
+    /// Git revision of the build, or `unknown`.
+    pub revision: String,
+    /// The command line.
+    pub command: String,
+    /// When the report was made: UTC, ISO 8601.
+    pub date: String,
+    /// Seed of the noise and of the chip instances.
+    pub seed: u64,
+    /// Object kind.
+    pub object: String,
+    /// Every scenario with its parameters, as a scenario file spells them.
+    pub scenarios: Vec<serde_json::Value>,
+    /// Noise type and level.
+    pub noise: NoiseMeta,
+    /// Sampling period (s) when every scenario has the same, else `null`
+    /// (each scenario's own is in `scenarios`).
+    pub period: Option<f64>,
+    /// The vision system's time per sample (s).
+    pub vision_latency: f64,
+    /// The trained model.
+    pub model: FileHash,
+    /// Every chip file run, in order.
+    pub chips: Vec<FileHash>,
+}
+
+/// What a command knows of its run, for [`Metadata::new`].
+#[derive(Clone, Debug, Default)]
+pub struct RunFacts<'a> {
+    /// The command line.
+    pub command: String,
+    /// Seed.
+    pub seed: u64,
+    /// Object kind.
+    pub object: Option<ObjectKind>,
+    /// The scenarios as run (after a period override).
+    pub scenarios: &'a [Scenario],
+    /// The noise distribution, if any.
+    pub noise: Option<NoiseDistribution>,
+    /// Vision latency (s).
+    pub vision_latency: f64,
+    /// Model file; `None`: the built-in model.
+    pub model: Option<&'a Path>,
+    /// Chip files.
+    pub chips: &'a [std::path::PathBuf],
+}
+
+/// SHA-256 of `bytes`, lower-case hex.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// The file at `path` and the SHA-256 of its bytes.
+pub fn hash_file(path: &Path) -> Result<FileHash> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    Ok(FileHash {
+        file: path.display().to_string(),
+        sha256: sha256_hex(&bytes),
+    })
+}
+
+/// `secs` seconds after 1970-01-01 UTC as `YYYY-MM-DDTHH:MM:SSZ` (the
+/// civil-from-days algorithm of H. Hinnant's date library).
+pub fn iso8601(secs: u64) -> String {
+    let days = (secs / 86_400) as i64;
+    let rem = secs % 86_400;
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
+        rem / 3600,
+        rem / 60 % 60,
+        rem % 60
+    )
+}
+
+/// Now, or `SOURCE_DATE_EPOCH` when set (reproducible reports).
+pub fn now() -> String {
+    let secs = std::env::var("SOURCE_DATE_EPOCH")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| {
+            std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |d| d.as_secs())
+        });
+    iso8601(secs)
+}
+
+impl Metadata {
+    /// The metadata of a run: hashes the model and every chip file.
+    pub fn new(facts: &RunFacts) -> Result<Metadata> {
+        let model = match facts.model {
+            Some(p) => hash_file(p)?,
+            None => FileHash {
+                file: "built-in default_model.json".into(),
+                sha256: sha256_hex(crate::net::DEFAULT_MODEL_JSON.as_bytes()),
+            },
+        };
+        // A chip file that cannot be read is a failure of the report
+        // itself (listed there); its hash says so instead of failing twice.
+        let chips = facts
+            .chips
+            .iter()
+            .map(|p| {
+                hash_file(p).unwrap_or_else(|_| FileHash {
+                    file: p.display().to_string(),
+                    sha256: "unreadable".into(),
+                })
+            })
+            .collect();
+        let scenarios = facts
+            .scenarios
+            .iter()
+            .map(|s| serde_json::to_value(s).map_err(|e| Error::Unsupported(e.to_string())))
+            .collect::<Result<Vec<_>>>()?;
+        let level = |f: fn(&Scenario) -> f64| {
+            facts
+                .scenarios
+                .iter()
+                .map(|s| if facts.noise.is_some() { f(s) } else { 0.0 })
+                .collect()
+        };
+        let period = facts.scenarios.first().map(|s| s.period).filter(|p| {
+            facts
+                .scenarios
+                .iter()
+                .all(|s| (s.period - p).abs() <= 1e-12 * p)
+        });
+        Ok(Metadata {
+            version: env!("CARGO_PKG_VERSION").into(),
+            revision: REVISION.into(),
+            command: facts.command.clone(),
+            date: now(),
+            seed: facts.seed,
+            object: facts
+                .object
+                .or(facts.scenarios.first().map(|s| s.object))
+                .map_or("-".into(), |o| o.name().into()),
+            scenarios,
+            noise: NoiseMeta {
+                kind: facts.noise.map_or("none".into(), |n| n.name().into()),
+                position_pct: level(|s| s.noise.position_pct),
+                orientation_pct: level(|s| s.noise.orientation_pct),
+            },
+            period,
+            vision_latency: facts.vision_latency,
+            model,
+            chips,
+        })
+    }
+
+    /// The header lines of a page: `(key, value)`.
+    pub fn header(&self) -> Vec<(String, String)> {
+        let names: Vec<String> = self
+            .scenarios
+            .iter()
+            .map(|s| {
+                let name = s["name"].as_str().unwrap_or("?");
+                format!(
+                    "{name} ({} samples at {} s, {})",
+                    s["samples"],
+                    s["period"],
+                    s["description"].as_str().unwrap_or("")
+                )
+            })
+            .collect();
+        let noise = if self.noise.kind == "none" {
+            "none (clean measurements)".to_string()
+        } else {
+            let levels: Vec<String> = self
+                .noise
+                .position_pct
+                .iter()
+                .zip(&self.noise.orientation_pct)
+                .zip(&self.scenarios)
+                .map(|((p, o), s)| {
+                    format!(
+                        "{}: {p} % position, {o} % orientation",
+                        s["name"].as_str().unwrap_or("?")
+                    )
+                })
+                .collect();
+            format!(
+                "{}, largest value in % of the working range ({})",
+                self.noise.kind,
+                levels.join("; ")
+            )
+        };
+        let mut h = vec![
+            (
+                "tool".to_string(),
+                format!("anticipator {} (revision {})", self.version, self.revision),
+            ),
+            ("command".into(), self.command.clone()),
+            ("date".into(), self.date.clone()),
+            ("seed".into(), self.seed.to_string()),
+            ("object".into(), self.object.clone()),
+            ("scenarios".into(), names.join("; ")),
+            ("noise".into(), noise),
+            (
+                "period".into(),
+                self.period
+                    .map_or("each scenario's own".into(), |p| format!("{p} s")),
+            ),
+            (
+                "vision latency".into(),
+                format!("{} s", self.vision_latency),
+            ),
+            (
+                "model".into(),
+                format!("{} (SHA-256 {})", self.model.file, self.model.sha256),
+            ),
+        ];
+        for c in &self.chips {
+            h.push((
+                "chip file".into(),
+                format!("{} (SHA-256 {})", c.file, c.sha256),
+            ));
+        }
+        h
+    }
+}

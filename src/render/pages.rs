@@ -1,0 +1,528 @@
+//! The saved pages of `compare --out`, `sweep --out` and `budget --out`:
+//! each the metadata header ([`super::metadata`]) and the command's tables
+//! and plots, as `NAME.md`, a self-contained `NAME.html`, `NAME.json`
+//! (`"metadata"` then the command's own JSON fields) and `NAME.csv`.
+
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use super::metadata::Metadata;
+use super::report::write_page;
+use super::table::{Align, Block, Page, Table, column};
+use crate::harness::budget::LatencyBudget;
+use crate::studies::compare::Comparison;
+use crate::studies::sweep::Sweep;
+use crate::{Error, Result};
+
+/// `{"metadata": ..., ...value's fields}` as pretty JSON.
+pub fn with_metadata<T: Serialize>(metadata: &Metadata, value: &T) -> Result<String> {
+    let err = |e: serde_json::Error| Error::Unsupported(e.to_string());
+    let mut doc = serde_json::Map::new();
+    doc.insert(
+        "metadata".into(),
+        serde_json::to_value(metadata).map_err(err)?,
+    );
+    match serde_json::to_value(value).map_err(err)? {
+        serde_json::Value::Object(m) => doc.extend(m),
+        other => {
+            doc.insert("result".into(), other);
+        }
+    }
+    serde_json::to_string_pretty(&serde_json::Value::Object(doc))
+        .map(|s| s + "\n")
+        .map_err(err)
+}
+
+fn svg_block(path: &Path, title: &str) -> Result<Block> {
+    let svg = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    Ok(Block::Svg {
+        title: title.into(),
+        svg,
+        file: path
+            .file_name()
+            .map(|f| f.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+    })
+}
+
+/// The comparison's table: one number format per column; a reference's
+/// latency is `none` and it has no verdict.
+pub fn compare_table(c: &Comparison) -> Table {
+    let rows = &c.rows;
+    let n = rows.len();
+    let mut loss: Vec<Option<f64>> = rows.iter().map(|r| Some(r.accuracy_loss_pct)).collect();
+    loss.extend(
+        rows.iter()
+            .map(|r| r.instances.as_ref().map(|i| i.position_rms_pct.mean)),
+    );
+    loss.extend(
+        rows.iter()
+            .map(|r| r.instances.as_ref().map(|i| i.position_rms_pct.p95)),
+    );
+    let loss = column(&loss);
+    let truth = column(
+        &rows
+            .iter()
+            .map(|r| Some(r.error_vs_truth_pct))
+            .collect::<Vec<_>>(),
+    );
+    let latency = column(
+        &rows
+            .iter()
+            .map(|r| r.latency_seconds.map(|l| l * 1e6))
+            .collect::<Vec<_>>(),
+    );
+    Table::from_columns(vec![
+        (
+            "implementation".into(),
+            Align::Left,
+            rows.iter().map(|r| r.name.clone()).collect(),
+        ),
+        (
+            "parts".into(),
+            Align::Right,
+            rows.iter().map(|r| r.parts.to_string()).collect(),
+        ),
+        (
+            "accuracy loss %".into(),
+            Align::Right,
+            rows.iter()
+                .enumerate()
+                .map(|(i, r)| match &r.instances {
+                    Some(s) => format!(
+                        "mean {}, p95 {} ({} instances)",
+                        loss[n + i],
+                        loss[2 * n + i],
+                        s.count
+                    ),
+                    None => loss[i].clone(),
+                })
+                .collect(),
+        ),
+        ("error vs truth %".into(), Align::Right, truth),
+        (
+            "latency us".into(),
+            Align::Right,
+            rows.iter()
+                .zip(latency)
+                .map(|(r, l)| {
+                    if r.latency_seconds.is_some() {
+                        l
+                    } else {
+                        "none".into()
+                    }
+                })
+                .collect(),
+        ),
+        (
+            "Pareto".into(),
+            Align::Left,
+            rows.iter()
+                .map(|r| if r.pareto { "yes" } else { "" }.to_string())
+                .collect(),
+        ),
+        (
+            "fits budget".into(),
+            Align::Left,
+            rows.iter()
+                .map(|r| {
+                    r.fits
+                        .map_or("-", |f| if f { "yes" } else { "NO" })
+                        .to_string()
+                })
+                .collect(),
+        ),
+    ])
+}
+
+/// Writes the comparison's page (`compare.md`, `.html`, `.json`, `.csv`)
+/// into `dir`, its plots already written there.
+pub fn write_compare(dir: &Path, metadata: &Metadata, c: &Comparison) -> Result<Vec<PathBuf>> {
+    let mut blocks = vec![
+        Block::Paragraph(
+            "Accuracy loss: position RMS difference from the f64 network predictor; error: from the \
+             clean path; both in % of the working range. A reference has no latency model."
+                .into(),
+        ),
+        Block::Table(compare_table(c)),
+    ];
+    if let Some(svg) = c
+        .figures
+        .iter()
+        .find(|f| f.extension().is_some_and(|e| e == "svg"))
+    {
+        blocks.push(svg_block(
+            svg,
+            "Accuracy loss against latency per step; the Pareto front marked",
+        )?);
+    }
+    let page = Page {
+        title: "anticipator compare".into(),
+        header: metadata.header(),
+        blocks,
+    };
+    write_page(
+        dir,
+        "compare",
+        &page,
+        &with_metadata(metadata, c)?,
+        &super::compare::csv(c)?,
+    )
+}
+
+/// The sweep as a table: one number format per column, the parameter named
+/// in the first column, a value that could not be built or run marked
+/// `failed` (with the reason), not `NaN`.
+pub fn sweep_table(s: &Sweep) -> Table {
+    let p = &s.points;
+    let ok = |f: &dyn Fn(&crate::studies::sweep::SweepPoint) -> f64| {
+        column(
+            &p.iter()
+                .map(|x| Some(if x.error.is_some() { f64::NAN } else { f(x) }))
+                .collect::<Vec<_>>(),
+        )
+    };
+    let value = if p
+        .iter()
+        .all(|x| x.value.fract() == 0.0 && x.value.abs() < 1e7)
+    {
+        p.iter().map(|x| format!("{}", x.value)).collect()
+    } else {
+        column(&p.iter().map(|x| Some(x.value)).collect::<Vec<_>>())
+    };
+    Table::from_columns(vec![
+        (s.parameter.clone(), Align::Right, value),
+        (
+            "loss pos RMS %".into(),
+            Align::Right,
+            ok(&|x| x.position_rms_pct),
+        ),
+        (
+            "loss pos max %".into(),
+            Align::Right,
+            ok(&|x| x.position_max_pct),
+        ),
+        (
+            "loss vel RMS %".into(),
+            Align::Right,
+            ok(&|x| x.velocity_rms_pct),
+        ),
+        (
+            "latency us".into(),
+            Align::Right,
+            ok(&|x| x.latency_seconds * 1e6),
+        ),
+        (
+            "parts".into(),
+            Align::Right,
+            p.iter()
+                .map(|x| {
+                    if x.error.is_some() {
+                        "failed".into()
+                    } else {
+                        x.parts.to_string()
+                    }
+                })
+                .collect(),
+        ),
+        (
+            "overflows".into(),
+            Align::Right,
+            p.iter().map(|x| x.overflows.to_string()).collect(),
+        ),
+        (
+            "clipped".into(),
+            Align::Right,
+            p.iter().map(|x| x.clipped.to_string()).collect(),
+        ),
+        (
+            "fits".into(),
+            Align::Left,
+            p.iter()
+                .map(|x| match (&x.error, x.fits) {
+                    (Some(_), _) => "failed".into(),
+                    (None, true) => "yes".into(),
+                    (None, false) => "no".into(),
+                })
+                .collect(),
+        ),
+        (
+            "note".into(),
+            Align::Left,
+            p.iter()
+                .map(|x| x.error.clone().unwrap_or_default())
+                .collect(),
+        ),
+    ])
+}
+
+/// The budget sentence of a sweep, if it has a budget.
+fn sweep_budget_line(s: &Sweep) -> Option<String> {
+    let b = s.budget_pct?;
+    Some(format!(
+        "Budget: position RMS loss at most {b} % of the working range, within the latency budget. \
+         Cheapest setting ({} value) from which every more expensive value also meets it: {}.",
+        if s.larger_is_cheaper {
+            "largest"
+        } else {
+            "smallest"
+        },
+        s.cheapest_within_budget
+            .map_or("none of the values meets it".to_string(), |v| format!(
+                "`{} = {v}`",
+                s.parameter
+            ))
+    ))
+}
+
+/// The sweep as Markdown (what `sweep` prints).
+pub fn sweep_markdown(s: &Sweep) -> String {
+    let mut out = format!(
+        "# Sweep of {} over `{}`\n\n{}",
+        s.chip,
+        s.parameter,
+        sweep_table(s).markdown()
+    );
+    if let Some(b) = sweep_budget_line(s) {
+        out.push_str(&format!("\n{b}\n"));
+    }
+    out
+}
+
+/// The sweep as CSV with the parameter's name as the first column's
+/// heading; a failed value's numbers are empty and `error` says why.
+pub fn sweep_csv(s: &Sweep) -> Result<String> {
+    let mut w = csv::Writer::from_writer(vec![]);
+    let err = |e: csv::Error| Error::Unsupported(format!("sweep CSV: {e}"));
+    w.write_record([
+        s.parameter.as_str(),
+        "position_rms_pct",
+        "position_max_pct",
+        "velocity_rms_pct",
+        "acceleration_rms_pct",
+        "latency_seconds",
+        "parts",
+        "overflows",
+        "clipped",
+        "fits",
+        "error",
+    ])
+    .map_err(err)?;
+    for p in &s.points {
+        let f = |v: f64| {
+            if p.error.is_some() {
+                String::new()
+            } else {
+                v.to_string()
+            }
+        };
+        w.write_record([
+            p.value.to_string(),
+            f(p.position_rms_pct),
+            f(p.position_max_pct),
+            f(p.velocity_rms_pct),
+            f(p.acceleration_rms_pct),
+            f(p.latency_seconds),
+            p.parts.to_string(),
+            p.overflows.to_string(),
+            p.clipped.to_string(),
+            if p.error.is_some() {
+                String::new()
+            } else {
+                p.fits.to_string()
+            },
+            p.error.clone().unwrap_or_default(),
+        ])
+        .map_err(err)?;
+    }
+    let bytes = w
+        .into_inner()
+        .map_err(|e| Error::Unsupported(e.to_string()))?;
+    String::from_utf8(bytes).map_err(|e| Error::Unsupported(e.to_string()))
+}
+
+/// Writes the sweep's page (`sweep-PARAM.md`, `.html`, `.json`, `.csv`)
+/// into `dir`; `svg` is its plot, already written.
+pub fn write_sweep(
+    dir: &Path,
+    metadata: &Metadata,
+    s: &Sweep,
+    svg: Option<&Path>,
+) -> Result<Vec<PathBuf>> {
+    let mut blocks = vec![
+        Block::Heading(2, format!("{} over {}", s.chip, s.parameter)),
+        Block::Table(sweep_table(s)),
+    ];
+    if let Some(b) = sweep_budget_line(s) {
+        blocks.push(Block::Paragraph(b));
+    }
+    if let Some(p) = svg {
+        blocks.push(svg_block(
+            p,
+            "Accuracy loss and latency against the parameter",
+        )?);
+    }
+    let page = Page {
+        title: format!("anticipator sweep of {}", s.parameter),
+        header: metadata.header(),
+        blocks,
+    };
+    write_page(
+        dir,
+        &sweep_stem(s),
+        &page,
+        &with_metadata(metadata, s)?,
+        &sweep_csv(s)?,
+    )
+}
+
+/// `sweep-` and the swept field's leaf name (`sweep-weight_frac_bits`):
+/// the stem of every file `sweep --out` writes.
+pub fn sweep_stem(s: &Sweep) -> String {
+    let leaf = s.parameter.rsplit('.').next().unwrap_or(&s.parameter);
+    let clean: String = leaf
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    format!("sweep-{clean}")
+}
+
+/// The budget tables: per implementation, stage by stage, one format per column.
+pub fn budget_tables(budgets: &[LatencyBudget]) -> Vec<Block> {
+    let mut blocks = vec![];
+    for b in budgets {
+        blocks.push(Block::Heading(
+            2,
+            format!("Latency budget: {}", b.implementation),
+        ));
+        let mut p = String::new();
+        if let Some(f) = &b.chip_file {
+            p.push_str(&format!("Chip file {}; ", f.display()));
+        }
+        p.push_str(&format!(
+            "deadline (sampling period) {} ms.",
+            b.deadline * 1e3
+        ));
+        blocks.push(Block::Paragraph(p));
+        let mut typical: Vec<Option<f64>> = b
+            .lines
+            .iter()
+            .map(|l| Some(l.typical_seconds * 1e3))
+            .collect();
+        typical.extend([Some(b.total_typical * 1e3), Some(b.slack_typical * 1e3)]);
+        let mut worst: Vec<Option<f64>> = b
+            .lines
+            .iter()
+            .map(|l| Some(l.worst_seconds * 1e3))
+            .collect();
+        worst.extend([Some(b.total_worst * 1e3), Some(b.slack_worst * 1e3)]);
+        let mut share: Vec<Option<f64>> = b
+            .lines
+            .iter()
+            .map(|l| Some(100.0 * l.worst_seconds / b.deadline))
+            .collect();
+        share.extend([Some(100.0 * b.total_worst / b.deadline), None]);
+        let (typical, worst, share) = (column(&typical), column(&worst), column(&share));
+        let mut names: Vec<(String, String)> = b
+            .lines
+            .iter()
+            .map(|l| (l.stage.clone(), l.unit.clone()))
+            .collect();
+        names.push(("total".into(), String::new()));
+        names.push(("slack".into(), String::new()));
+        let mut t = Table::new(&[
+            ("stage", Align::Left),
+            ("unit", Align::Left),
+            ("typical ms", Align::Right),
+            ("worst case ms", Align::Right),
+            ("share of period %", Align::Right),
+        ]);
+        for (i, (stage, unit)) in names.into_iter().enumerate() {
+            t.rows.push(vec![
+                stage,
+                unit,
+                typical[i].clone(),
+                worst[i].clone(),
+                share[i].clone(),
+            ]);
+        }
+        blocks.push(Block::Table(t));
+        blocks.push(Block::Paragraph(format!(
+            "Verdict: {}.",
+            if b.fits {
+                "the worst case meets the deadline".to_string()
+            } else {
+                format!(
+                    "the worst case misses the deadline by {} ms",
+                    column(&[Some(-b.slack_worst * 1e3)])[0]
+                )
+            }
+        )));
+    }
+    blocks
+}
+
+/// The budget lines as CSV: one line per stage of each implementation.
+pub fn budget_csv(budgets: &[LatencyBudget]) -> Result<String> {
+    let mut w = csv::Writer::from_writer(vec![]);
+    let err = |e: csv::Error| Error::Unsupported(format!("budget CSV: {e}"));
+    w.write_record([
+        "implementation",
+        "stage",
+        "unit",
+        "typical_seconds",
+        "worst_seconds",
+        "deadline",
+        "fits",
+    ])
+    .map_err(err)?;
+    for b in budgets {
+        for l in &b.lines {
+            w.write_record([
+                b.implementation.clone(),
+                l.stage.clone(),
+                l.unit.clone(),
+                l.typical_seconds.to_string(),
+                l.worst_seconds.to_string(),
+                b.deadline.to_string(),
+                b.fits.to_string(),
+            ])
+            .map_err(err)?;
+        }
+    }
+    let bytes = w
+        .into_inner()
+        .map_err(|e| Error::Unsupported(e.to_string()))?;
+    String::from_utf8(bytes).map_err(|e| Error::Unsupported(e.to_string()))
+}
+
+/// Writes the budget's page (`budget.md`, `.html`, `.json`, `.csv`) into `dir`.
+pub fn write_budget(
+    dir: &Path,
+    metadata: &Metadata,
+    budgets: &[LatencyBudget],
+) -> Result<Vec<PathBuf>> {
+    #[derive(Serialize)]
+    struct Budgets<'a> {
+        budgets: &'a [LatencyBudget],
+    }
+    let page = Page {
+        title: "anticipator budget".into(),
+        header: metadata.header(),
+        blocks: budget_tables(budgets),
+    };
+    write_page(
+        dir,
+        "budget",
+        &page,
+        &with_metadata(metadata, &Budgets { budgets })?,
+        &budget_csv(budgets)?,
+    )
+}

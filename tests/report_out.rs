@@ -1,0 +1,548 @@
+//! `report --out` and the saved pages of `compare`, `sweep` and `budget`:
+//! the HTML is well-formed and self-contained, the metadata's hashes are
+//! the files', every numeric column has one number format, the counters
+//! carry their denominators, and the README's synopses match the flags.
+
+use std::collections::BTreeSet;
+use std::path::Path;
+
+use sha2::{Digest, Sha256};
+
+use crate::common::{run_cli, stderr, stdout, temp_dir};
+use anticipator::render::table::column;
+
+const C25: &str = "chips/ti-tms320c25.ron";
+const CNU: &str = "chips/ns-cnu3232s.ron";
+const ETANN: &str = "chips/intel-80170nx.ron";
+
+fn ok(args: &[&str]) -> std::process::Output {
+    let o = run_cli(args);
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    o
+}
+
+/// SHA-256 in hex, computed here from the bytes.
+fn sha256(bytes: &[u8]) -> String {
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// Parses `html` as XML (the page is written well-formed): the document,
+/// or the parser's error.
+fn parse(html: &str) -> Result<roxmltree::Document<'_>, roxmltree::Error> {
+    let body = html.strip_prefix("<!DOCTYPE html>").unwrap_or(html);
+    roxmltree::Document::parse(body)
+}
+
+/// Every URL-like reference of a page: `http(s)://` anywhere, or an
+/// `href`/`src` attribute that is not a fragment.
+fn external_references(doc: &roxmltree::Document, text: &str) -> Vec<String> {
+    let mut out: Vec<String> = ["http://", "https://", "url("]
+        .iter()
+        .filter(|u| text.contains(*u))
+        .map(|u| u.to_string())
+        .collect();
+    for n in doc.descendants().filter(|n| n.is_element()) {
+        for a in n.attributes() {
+            if matches!(a.name(), "href" | "src") && !a.value().starts_with('#') {
+                out.push(format!("{}={}", a.name(), a.value()));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn report_out_writes_a_self_contained_page_with_every_table_and_plot() {
+    let dir = temp_dir();
+    let out = dir.path().join("report");
+    let o = ok(&[
+        "report",
+        "--scenario",
+        "circle",
+        "--chips",
+        C25,
+        CNU,
+        "--no-cubic",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    for f in ["report.md", "report.html", "report.json", "report.csv"] {
+        assert!(out.join(f).is_file(), "{f}");
+        assert!(stderr(&o).contains(f), "{}", stderr(&o));
+    }
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    let doc = parse(&html).expect("report.html is well formed");
+    let tables = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("table"))
+        .count();
+    // Summary, decision and one stage table per modelled part.
+    assert_eq!(tables, 2 + 2, "{html}");
+    let svgs = doc.descendants().filter(|n| n.has_tag_name("svg")).count();
+    assert_eq!(svgs, 1, "the compare plot, inline");
+    for h in ["Verdict", "Summary", "Decision", "Arithmetic", "Provenance"] {
+        assert!(
+            doc.descendants()
+                .any(|n| n.has_tag_name("h2") && n.text() == Some(h)),
+            "heading {h}"
+        );
+    }
+    assert!(html.contains("<style>"), "inline CSS");
+    assert_eq!(external_references(&doc, &html), Vec::<String>::new());
+    // The Markdown shows the same page, the plot linked beside it.
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        md.contains("](compare.svg)") && md.contains("## Verdict"),
+        "{md}"
+    );
+    // Broken cases: an unclosed table does not parse, a CDN stylesheet is seen.
+    assert!(parse(&html.replacen("</table>", "", 1)).is_err());
+    let linked = html.replacen(
+        "<style>",
+        "<link rel=\"stylesheet\" href=\"https://cdn.example/x.css\"/><style>",
+        1,
+    );
+    let d = parse(&linked).unwrap();
+    assert!(!external_references(&d, &linked).is_empty());
+}
+
+#[test]
+fn the_metadata_names_every_input_with_its_hash() {
+    let dir = temp_dir();
+    let out = dir.path().join("r");
+    ok(&[
+        "report",
+        "--scenario",
+        "packaging",
+        "--chips",
+        C25,
+        "--noise",
+        "gaussian",
+        "--seed",
+        "7",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let m = &j["metadata"];
+    let keys: BTreeSet<&str> = m.as_object().unwrap().keys().map(String::as_str).collect();
+    let want: BTreeSet<&str> = [
+        "version",
+        "revision",
+        "command",
+        "date",
+        "seed",
+        "object",
+        "scenarios",
+        "noise",
+        "period",
+        "vision_latency",
+        "model",
+        "chips",
+    ]
+    .into();
+    assert_eq!(keys, want);
+    assert_eq!(m["version"], env!("CARGO_PKG_VERSION"));
+    assert_eq!(m["seed"], 7);
+    assert_eq!(m["noise"]["type"], "gaussian");
+    assert_eq!(m["period"], 0.04);
+    assert_eq!(m["vision_latency"], 0.02);
+    assert_eq!(m["scenarios"][0]["name"], "packaging");
+    assert!(m["command"].as_str().unwrap().contains("--noise gaussian"));
+    // The reference SHA-256 of "abc" (FIPS 180-2): the test's hash is right.
+    assert_eq!(
+        sha256(b"abc"),
+        "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+    );
+    let chips = m["chips"].as_array().unwrap();
+    assert_eq!(chips.len(), 1);
+    assert_eq!(chips[0]["file"], C25);
+    let bytes = std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join(C25)).unwrap();
+    assert_eq!(chips[0]["sha256"], sha256(&bytes).as_str());
+    // Broken case: a file one byte longer has another hash.
+    let mut edited = bytes.clone();
+    edited.push(b'\n');
+    assert_ne!(chips[0]["sha256"], sha256(&edited).as_str());
+    let model =
+        std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("src/net/default_model.json"))
+            .unwrap();
+    assert_eq!(m["model"]["sha256"], sha256(&model).as_str());
+    // The same block on standard output, and the harness's fields beside it.
+    let j = serde_json::from_str::<serde_json::Value>(&stdout(&ok(&[
+        "report",
+        "--scenario",
+        "circle",
+        "--chips",
+        C25,
+        "--format",
+        "json",
+    ])))
+    .unwrap();
+    assert_eq!(j["metadata"]["chips"][0]["file"], C25);
+    assert!(j["implementations"].as_array().unwrap().len() >= 2);
+    // A reference has no latency model: none, and no verdict.
+    assert!(j["implementations"][0]["latency"]["seconds"].is_null());
+    assert!(j["implementations"][0]["budget"]["fits"].is_null());
+}
+
+/// The notation of one cell: `sci`, `fixed:DECIMALS`, or `None` for a cell
+/// that is not a number (`-`, `none`, `0`, `failed`, text).
+fn notation(cell: &str) -> Option<String> {
+    let c = cell.trim();
+    if c == "0" || c.parse::<f64>().is_err() {
+        return None;
+    }
+    if c.contains('e') {
+        return Some("sci".into());
+    }
+    Some(format!("fixed:{}", c.split('.').nth(1).map_or(0, str::len)))
+}
+
+/// The columns of the first Markdown table after `heading` whose numbers
+/// mix notations: `(column, notations)`.
+fn mixed_columns(md: &str, heading: &str) -> Vec<(String, BTreeSet<String>)> {
+    let start = md.find(heading).expect("heading");
+    let lines: Vec<&str> = md[start..]
+        .lines()
+        .skip_while(|l| !l.starts_with('|'))
+        .take_while(|l| l.starts_with('|'))
+        .collect();
+    let cells = |l: &str| -> Vec<String> {
+        l.trim_matches('|')
+            .split(" | ")
+            .map(|c| c.trim().to_string())
+            .collect()
+    };
+    let header = cells(lines[0]);
+    let mut out = vec![];
+    for (i, h) in header.iter().enumerate() {
+        let kinds: BTreeSet<String> = lines[2..]
+            .iter()
+            .filter_map(|l| cells(l).get(i).and_then(|c| notation(c)))
+            .collect();
+        if kinds.len() > 1 {
+            out.push((h.clone(), kinds));
+        }
+    }
+    out
+}
+
+#[test]
+fn every_numeric_column_has_one_number_format() {
+    // Values that once printed as 0.0308 and 9.51e-3 in one column.
+    let cells = column(&[Some(0.0308), Some(9.51e-3), Some(0.0), None]);
+    assert_eq!(cells, ["3.08e-2", "9.51e-3", "0", "-"]);
+    assert_eq!(column(&[Some(1.5), Some(12.25)]), ["1.50", "12.25"]);
+    assert_eq!(column(&[Some(f64::NAN)]), ["failed"]);
+    let md = stdout(&ok(&[
+        "report",
+        "--scenario",
+        "circle",
+        "--chips",
+        C25,
+        CNU,
+        ETANN,
+        "--chips-sampled",
+        "2",
+    ]));
+    for heading in ["## Summary", "## Decision", "## TI TMS320C25"] {
+        assert_eq!(mixed_columns(&md, heading), vec![], "{heading}: {md}");
+    }
+    let cmp = stdout(&ok(&[
+        "compare",
+        "--scenario",
+        "circle",
+        "--chips",
+        C25,
+        CNU,
+    ]));
+    assert_eq!(mixed_columns(&cmp, "# Comparison"), vec![], "{cmp}");
+    // Broken case: the checker sees a mixed column.
+    let bad = "## T\n\n| a | b |\n|---|---:|\n| x | 0.0308 |\n| y | 9.51e-3 |\n";
+    assert_eq!(mixed_columns(bad, "## T").len(), 1);
+    // The reference rows have no latency: none, not 0.
+    let reference = md
+        .lines()
+        .find(|l| l.starts_with("| float reference"))
+        .unwrap();
+    assert!(reference.contains("| none |"), "{reference}");
+    // The stage table totals seconds only: no cycles summed over clocks.
+    let cnu = &md[md.find("## Neural Semiconductor CNU3232S").unwrap()..];
+    let total = cnu.lines().find(|l| l.starts_with("| total |")).unwrap();
+    let cells: Vec<&str> = total.trim_matches('|').split('|').map(str::trim).collect();
+    assert_eq!(cells[1..4], ["", "", ""], "{total}");
+    assert!(cells[4].parse::<f64>().is_ok(), "{total}");
+}
+
+#[test]
+fn counters_carry_their_denominators() {
+    let j: serde_json::Value = serde_json::from_str(&stdout(&ok(&[
+        "report",
+        "--scenario",
+        "circle",
+        "--chips",
+        ETANN,
+        "--chips-sampled",
+        "3",
+        "--format",
+        "json",
+    ])))
+    .unwrap();
+    // Steps: every sample from the sixth (the first full window) to the
+    // one before the last, whose successor is compared.
+    let samples = j["metadata"]["scenarios"][0]["samples"].as_u64().unwrap();
+    assert_eq!(j["steps"].as_u64(), Some(samples - 6));
+    let md = stdout(&ok(&[
+        "report",
+        "--scenario",
+        "circle",
+        "--chips",
+        ETANN,
+        "--chips-sampled",
+        "3",
+    ]));
+    let want = format!("in {} prediction steps of 3 instances", 3 * (samples - 6));
+    let lines: Vec<&str> = md.lines().filter(|l| l.contains("saturated")).collect();
+    assert!(!lines.is_empty(), "{md}");
+    for l in lines {
+        assert!(l.contains(&want), "{l}");
+    }
+}
+
+#[test]
+fn compare_sweep_and_budget_save_their_pages_too() {
+    let dir = temp_dir();
+    let d = |n: &str| dir.path().join(n);
+    let c = d("c");
+    ok(&[
+        "compare",
+        "--scenario",
+        "circle",
+        "--chips",
+        C25,
+        "--period",
+        "0.02",
+        "--out",
+        c.to_str().unwrap(),
+    ]);
+    let s = d("s");
+    ok(&[
+        "sweep",
+        "--chip",
+        C25,
+        "--param",
+        "dsp.formats.weight_frac_bits=8..12:2",
+        "--scenario",
+        "circle",
+        "--out",
+        s.to_str().unwrap(),
+    ]);
+    let b = d("b");
+    ok(&[
+        "budget",
+        "--chip",
+        C25,
+        "--scenario",
+        "circle",
+        "--period",
+        "0.04",
+        "--vision-latency",
+        "0.02",
+        "--out",
+        b.to_str().unwrap(),
+    ]);
+    for (dir, stem) in [
+        (&c, "compare"),
+        (&s, "sweep-weight_frac_bits"),
+        (&b, "budget"),
+    ] {
+        for ext in ["md", "html", "json", "csv"] {
+            assert!(dir.join(format!("{stem}.{ext}")).is_file(), "{stem}.{ext}");
+        }
+        let html = std::fs::read_to_string(dir.join(format!("{stem}.html"))).unwrap();
+        let doc = parse(&html).unwrap_or_else(|e| panic!("{stem}.html: {e}"));
+        assert_eq!(external_references(&doc, &html), Vec::<String>::new());
+        let j: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.join(format!("{stem}.json"))).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(j["metadata"]["chips"][0]["file"], C25, "{stem}");
+    }
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(c.join("compare.json")).unwrap()).unwrap();
+    assert_eq!(j["metadata"]["period"], 0.02, "compare --period");
+    let csv = std::fs::read_to_string(s.join("sweep-weight_frac_bits.csv")).unwrap();
+    assert!(csv.starts_with("dsp.formats.weight_frac_bits,"), "{csv}");
+    assert!(s.join("sweep-weight_frac_bits.svg").is_file());
+}
+
+#[test]
+fn a_period_in_milliseconds_gets_a_hint_and_noise_level_is_a_flag() {
+    let o = run_cli(&["report", "--period", "40", "--no-cubic"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("did you mean 0.04?"), "{}", stderr(&o));
+    let j: serde_json::Value = serde_json::from_str(&stdout(&ok(&[
+        "report",
+        "--scenario",
+        "circle",
+        "--chips",
+        C25,
+        "--noise-level",
+        "1.5",
+        "--format",
+        "json",
+    ])))
+    .unwrap();
+    assert_eq!(j["metadata"]["noise"]["type"], "uniform");
+    assert_eq!(j["metadata"]["noise"]["position_pct"][0], 1.5);
+    let o = run_cli(&["report", "--noise-level", "150"]);
+    assert!(
+        !o.status.success() && stderr(&o).contains("--noise-level"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// The flags of `help` (a command's `--help`), less `--help`, `--version`
+/// and the global `--max-work`.
+fn help_flags(help: &str) -> BTreeSet<String> {
+    help.lines()
+        .filter_map(|l| {
+            let t = l.trim_start();
+            let t = t.strip_prefix("-h, ").unwrap_or(t);
+            let t = if t.len() > 4 && t.as_bytes()[0] == b'-' && t.as_bytes()[2] == b',' {
+                &t[4..]
+            } else {
+                t
+            };
+            t.strip_prefix("--").map(|r| {
+                r.split([' ', '=', '<', '.'])
+                    .next()
+                    .unwrap_or("")
+                    .to_string()
+            })
+        })
+        .filter(|f| !f.is_empty() && !matches!(f.as_str(), "help" | "version" | "max-work"))
+        .map(|f| format!("--{f}"))
+        .collect()
+}
+
+/// What is wrong with `synopsis` against `help`: flags it names that the
+/// command does not have, and, unless it ends in `...`, flags it leaves out.
+fn synopsis_problems(synopsis: &str, help: &str) -> Vec<String> {
+    let have = help_flags(help);
+    let named: BTreeSet<String> = synopsis
+        .split(|c: char| !(c.is_ascii_alphanumeric() || c == '-'))
+        .filter(|w| w.starts_with("--"))
+        .map(str::to_string)
+        .collect();
+    let mut out: Vec<String> = named
+        .difference(&have)
+        .map(|f| format!("{f} is not a flag"))
+        .collect();
+    if !synopsis.trim_end().ends_with("...") {
+        out.extend(have.difference(&named).map(|f| format!("{f} is missing")));
+    }
+    out
+}
+
+/// The README's command table: `(command words, synopsis)`.
+fn readme_synopses() -> Vec<(Vec<String>, String)> {
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    readme
+        .lines()
+        .filter_map(|l| l.strip_prefix("| `"))
+        .filter_map(|l| l.split_once("` |"))
+        .map(|(syn, _)| syn.replace("\\|", "|"))
+        .filter(|syn| !syn.ends_with(".ron"))
+        .map(|syn| {
+            let words: Vec<String> = syn
+                .split_whitespace()
+                .take_while(|w| {
+                    w.chars()
+                        .all(|c| c.is_ascii_lowercase() || c == '-' || c == '1')
+                })
+                .take_while(|w| !w.starts_with('-'))
+                .map(str::to_string)
+                .collect();
+            (words, syn)
+        })
+        .collect()
+}
+
+#[test]
+fn readme_synopses_match_the_flags() {
+    let rows = readme_synopses();
+    let top = stdout(&ok(&["--help"]));
+    // Every command of the binary has a row.
+    for cmd in [
+        "train", "predict", "report", "budget", "sweep", "compare", "figures", "vectors", "verify",
+    ] {
+        assert!(top.contains(cmd));
+        assert!(
+            rows.iter().any(|(w, _)| w[0] == cmd),
+            "no README row for {cmd}"
+        );
+    }
+    for sub in ["table1", "docs"] {
+        assert!(
+            rows.iter()
+                .any(|(w, _)| w.len() > 1 && w[0] == "experiment" && w[1] == sub),
+            "no README row for experiment {sub}"
+        );
+    }
+    let mut problems = vec![];
+    for (words, synopsis) in &rows {
+        if words.first().is_some_and(|w| w == "analog") {
+            // One row for five studies; each must have a --help.
+            continue;
+        }
+        let mut args: Vec<&str> = words.iter().map(String::as_str).collect();
+        args.push("--help");
+        let help = stdout(&ok(&args));
+        for p in synopsis_problems(synopsis, &help) {
+            problems.push(format!("{}: {p}", words.join(" ")));
+        }
+    }
+    assert!(problems.is_empty(), "{problems:#?}");
+    // Broken case: a synopsis without --noise and with a flag that is gone.
+    let help = stdout(&ok(&["budget", "--help"]));
+    let stale = synopsis_problems(
+        "budget [--chip FILE] --period S --vision-latency S [--gone]",
+        &help,
+    );
+    assert!(stale.iter().any(|p| p == "--noise is missing"), "{stale:?}");
+    assert!(
+        stale.iter().any(|p| p == "--gone is not a flag"),
+        "{stale:?}"
+    );
+}
+
+#[test]
+fn help_has_an_example_the_scenarios_and_every_choice() {
+    for cmd in ["report", "compare", "sweep", "budget"] {
+        let h = stdout(&ok(&[cmd, "--help"]));
+        assert!(h.contains(&format!("anticipator {cmd} ")), "{cmd}: {h}");
+        for s in anticipator::motion::scenario::BUILTIN {
+            assert!(h.contains(s), "{cmd} --help lists {s}");
+        }
+    }
+    let h = stdout(&ok(&["experiment", "table1", "--help"]));
+    assert!(h.contains("[possible values: md, json, csv]"), "{h}");
+    assert!(h.contains("[possible values: uniform, gaussian]"), "{h}");
+}
+
+#[test]
+fn experiment_docs_fills_a_fresh_folder_and_prints_a_summary() {
+    // The blocks a fresh document starts with are the ones regenerate fills.
+    let skeleton = anticipator::experiments::docs::skeleton();
+    for b in anticipator::experiments::docs::BLOCKS {
+        let filled = anticipator::experiments::docs::splice(&skeleton, b, "x\n", "fresh").unwrap();
+        assert!(filled.contains(&format!("<!-- generated:{b} -->\n\nx\n\n<!-- end:{b} -->")));
+    }
+}
