@@ -21,3 +21,4 @@ mod hostile;
 mod network;
 mod predictor;
 mod real_data;
+mod report_out;

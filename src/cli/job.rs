@@ -127,6 +127,7 @@ impl Command {
                         },
                         jitter_tolerance: a.jitter_tolerance,
                     }),
+                    out: a.out,
                 };
                 (job, a.format.format())
             }
@@ -137,6 +138,7 @@ impl Command {
                     period: a.period,
                     vision_latency: a.vision_latency,
                     strict: a.strict,
+                    out: a.out,
                 };
                 (job, a.format.format())
             }
@@ -156,6 +158,7 @@ impl Command {
                 let job = Job::Compare {
                     run: a.run.spec(),
                     chips: a.chips,
+                    period: a.period,
                     vision_latency: a.vision_latency,
                     out: a.out,
                 };

@@ -10,65 +10,21 @@ use crate::plot::FigureFormat;
 use crate::studies::compare::Comparison;
 use crate::{Error, Result};
 
-/// The comparison as a Markdown table, with the plots written.
+/// The comparison as a Markdown table (one number format per column, a
+/// reference's latency `none`), with the plots written.
 pub fn markdown(comparison: &Comparison) -> String {
     let mut s = format!(
-        "# Comparison\n\nScenarios: {}. Accuracy loss: position RMS difference from the f64 network predictor; error: from the clean path; both in % of the working range.\n\n| implementation | parts | accuracy loss % | error vs truth % | latency us | Pareto | fits budget |\n|---|---:|---:|---:|---:|---|---|\n",
-        comparison.scenarios.join(", ")
+        "# Comparison\n\nScenarios: {}. Accuracy loss: position RMS difference from the f64 network predictor; error: from the clean path; both in % of the working range.\n\n{}",
+        comparison.scenarios.join(", "),
+        super::pages::compare_table(comparison).markdown()
     );
-    for r in &comparison.rows {
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {:.4} | {} | {} | {} |",
-            r.name,
-            r.parts,
-            match &r.instances {
-                Some(i) => format!(
-                    "mean {:.3e}, p95 {:.3e} ({} instances)",
-                    i.position_rms_pct.mean, i.position_rms_pct.p95, i.count
-                ),
-                None => format!("{:.3e}", r.accuracy_loss_pct),
-            },
-            r.error_vs_truth_pct,
-            r.latency_seconds
-                .map_or("- (reference)".into(), |l| format!("{:.2}", l * 1e6)),
-            if r.pareto { "yes" } else { "" },
-            r.fits.map_or("-", |f| if f { "yes" } else { "NO" })
-        );
-    }
-    s.push_str(&at_use_markdown(comparison));
+    let at_use = super::table::Page {
+        blocks: super::latency_figure::compare_blocks(comparison),
+        ..Default::default()
+    };
+    s.push_str(at_use.markdown().trim_start_matches("# \n"));
     for f in &comparison.figures {
         let _ = writeln!(s, "\nPlot: `{}`", f.display());
-    }
-    s
-}
-
-/// Every row's predictor, error in mm, error at use and host operations.
-fn at_use_markdown(comparison: &Comparison) -> String {
-    let mut s = String::from(
-        "\nError at use: the prediction for the first sampling instant at or after vision latency + the worst step, \
-         against the clean path then (docs/real-data.md). Host operations per step are counted from the formulas, not timed.\n\n\
-         | implementation | method | error pos RMS mm | delay ms | at use mm | at use % | host ops (x, +, /, sigmoid) |\n|---|---|---:|---:|---:|---:|---|\n",
-    );
-    for r in &comparison.rows {
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {:.2} | {:.4} | {:.4} | {} |",
-            r.name,
-            r.method,
-            r.position_rms_mm.map_or("-".into(), |v| format!("{v:.4}")),
-            r.error_at_use.delay_seconds * 1e3,
-            r.error_at_use.position_rms_mm,
-            r.error_at_use.position_rms_pct,
-            r.host_operations.map_or("-".into(), |o| format!(
-                "{}, {}, {}, {} ({} in all)",
-                o.multiplies,
-                o.additions,
-                o.divisions,
-                o.activations,
-                o.total()
-            )),
-        );
     }
     s
 }

@@ -9,11 +9,12 @@
 //! sampling instants predicts as far ahead and shares the step; a part
 //! slow enough to cross one pays a whole period more of prediction.
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use crate::Result;
 use crate::harness::{ImplementationReport, Report};
+use crate::studies::compare::{CompareRow, Comparison};
+use super::table::{Align, Block, Page, Table, column};
 use crate::plot::{Figure, FigureFormat, LineStyle, Panel, Series, colors};
 
 const PALETTE: [(u8, u8, u8); 10] = [
@@ -130,15 +131,15 @@ pub fn write(report: &Report, dir: &Path) -> Result<Vec<PathBuf>> {
     Ok(out)
 }
 
-/// The Markdown section of a report on the error in mm, against the next
+/// The sections of a report on the error in mm, against the next
 /// measurement (a measured file) and at use, with the host's operation
-/// counts of the f64 rows.
-pub fn markdown(report: &Report) -> String {
-    let mut s = String::new();
+/// counts of the f64 rows, as page blocks (one number format per column).
+pub fn blocks(report: &Report) -> Vec<Block> {
+    let mut out = Vec::new();
     if let Some(i) = &report.input {
-        let _ = writeln!(
-            s,
-            "\n## Measured input\n\n`{}`: {} samples of {}, period {:.6} s, {} gap(s), {} restart(s); working range {:.1}. \
+        out.push(Block::Heading(2, "Measured input".into()));
+        out.push(Block::Paragraph(format!(
+            "`{}`: {} samples of {}, period {:.6} s, {} gap(s), {} restart(s); working range {:.1}. \
              Rho {} (position {:.3}, velocity {:.3}, acceleration {:.3} for the first DOF). \
              Conditioned inputs outside the network's training domain: {}.",
             i.file,
@@ -157,54 +158,140 @@ pub fn markdown(report: &Report) -> String {
                 .map(|d| format!("{} {:.2} %", d.dof, 100.0 * d.fraction))
                 .collect::<Vec<_>>()
                 .join(", ")
-        );
+        )));
     }
-    let _ = writeln!(
-        s,
-        "\n## Error in mm and at use\n\n{} The error at use is the prediction for the first sampling instant at or after \
+    out.push(Block::Heading(2, "Error in mm and at use".into()));
+    out.push(Block::Paragraph(format!(
+        "{} The error at use is the prediction for the first sampling instant at or after \
          vision latency + the part's worst step, against the truth then (docs/real-data.md). Host operations: multiplications, \
-         additions, divisions, sigmoids per step, counted from the formulas (not timed).\n",
+         additions, divisions, sigmoids per step, counted from the formulas (not timed).",
         if report.input.is_some() {
             "Error against the next measurement, RMS over every scored step and every position DOF."
         } else {
             "Error against the clean path one step ahead, RMS over every step, linear DOFs in mm, angles in degrees."
         }
-    );
-    let _ = writeln!(
-        s,
-        "| implementation | method | error pos RMS mm | error pos RMS % | orient RMS deg | steps | delay ms | at use mm | at use % | host ops |\n|---|---|---:|---:|---:|---:|---:|---:|---:|---|"
-    );
-    for r in &report.implementations {
-        let (mm, pct, steps) = match &r.error_vs_next {
-            Some(e) => (
-                format!("{:.2}", e.position_rms_mm),
-                format!("{:.4}", e.position_rms_pct),
-                e.steps.to_string(),
+    )));
+    let rows = &report.implementations;
+    let text = |f: &dyn Fn(&ImplementationReport) -> String| rows.iter().map(f).collect::<Vec<_>>();
+    let numbers = |f: &dyn Fn(&ImplementationReport) -> Option<f64>| {
+        column(&rows.iter().map(f).collect::<Vec<_>>())
+    };
+    out.push(Block::Table(Table::from_columns(vec![
+        ("implementation".into(), Align::Left, text(&|r| r.name.clone())),
+        ("method".into(), Align::Left, text(&|r| r.method.to_string())),
+        (
+            "error pos RMS mm".into(),
+            Align::Right,
+            numbers(&|r| match &r.error_vs_next {
+                Some(e) => Some(e.position_rms_mm),
+                None => r.position_rms_mm,
+            }),
+        ),
+        (
+            "error pos RMS %".into(),
+            Align::Right,
+            numbers(&|r| match &r.error_vs_next {
+                Some(e) => Some(e.position_rms_pct),
+                None => Some(r.error_vs_truth.position.rms_pct),
+            }),
+        ),
+        (
+            "orient RMS deg".into(),
+            Align::Right,
+            numbers(&|r| r.orientation_rms_deg),
+        ),
+        (
+            "steps".into(),
+            Align::Right,
+            text(&|r| r.error_vs_next.as_ref().map_or("-".into(), |e| e.steps.to_string())),
+        ),
+        (
+            "delay ms".into(),
+            Align::Right,
+            numbers(&|r| Some(r.error_at_use.delay_seconds * 1e3)),
+        ),
+        (
+            "at use mm".into(),
+            Align::Right,
+            numbers(&|r| Some(r.error_at_use.position_rms_mm)),
+        ),
+        (
+            "at use %".into(),
+            Align::Right,
+            numbers(&|r| Some(r.error_at_use.position_rms_pct)),
+        ),
+        (
+            "host ops".into(),
+            Align::Left,
+            text(&|r| {
+                r.host_operations.map_or("-".into(), |o| {
+                    format!(
+                        "{} x, {} +, {} /, {} sigmoid",
+                        o.multiplies, o.additions, o.divisions, o.activations
+                    )
+                })
+            }),
+        ),
+    ])));
+    out
+}
+
+/// The same sections in Markdown.
+pub fn markdown(report: &Report) -> String {
+    let page = Page {
+        blocks: blocks(report),
+        ..Default::default()
+    };
+    // An untitled page: drop its empty title line.
+    page.markdown().trim_start_matches("# \n").to_string()
+}
+
+/// The comparison's error at use, per row: the predictor, the error in mm,
+/// the delay, the error at use and the host's operation counts.
+pub fn compare_blocks(c: &Comparison) -> Vec<Block> {
+    let rows = &c.rows;
+    let text = |f: &dyn Fn(&CompareRow) -> String| rows.iter().map(f).collect::<Vec<_>>();
+    let numbers =
+        |f: &dyn Fn(&CompareRow) -> Option<f64>| column(&rows.iter().map(f).collect::<Vec<_>>());
+    vec![
+        Block::Heading(2, "Error at use".into()),
+        Block::Paragraph(
+            "The prediction for the first sampling instant at or after vision latency + the worst step, \
+             against the clean path then (docs/real-data.md). Host operations per step are counted from \
+             the formulas, not timed."
+                .into(),
+        ),
+        Block::Table(Table::from_columns(vec![
+            ("implementation".into(), Align::Left, text(&|r| r.name.clone())),
+            ("method".into(), Align::Left, text(&|r| r.method.to_string())),
+            ("error pos RMS mm".into(), Align::Right, numbers(&|r| r.position_rms_mm)),
+            (
+                "delay ms".into(),
+                Align::Right,
+                numbers(&|r| Some(r.error_at_use.delay_seconds * 1e3)),
             ),
-            None => (
-                r.position_rms_mm.map_or("-".into(), |v| format!("{v:.4}")),
-                format!("{:.4}", r.error_vs_truth.position.rms_pct),
-                "-".into(),
+            (
+                "at use mm".into(),
+                Align::Right,
+                numbers(&|r| Some(r.error_at_use.position_rms_mm)),
             ),
-        };
-        let _ = writeln!(
-            s,
-            "| {} | {} | {} | {} | {} | {} | {:.2} | {:.2} | {:.4} | {} |",
-            r.name,
-            r.method,
-            mm,
-            pct,
-            r.orientation_rms_deg
-                .map_or("-".into(), |v| format!("{v:.4}")),
-            steps,
-            r.error_at_use.delay_seconds * 1e3,
-            r.error_at_use.position_rms_mm,
-            r.error_at_use.position_rms_pct,
-            r.host_operations.map_or("-".into(), |o| format!(
-                "{} x, {} +, {} /, {} sigmoid",
-                o.multiplies, o.additions, o.divisions, o.activations
-            )),
-        );
-    }
-    s
+            (
+                "at use %".into(),
+                Align::Right,
+                numbers(&|r| Some(r.error_at_use.position_rms_pct)),
+            ),
+            (
+                "host ops".into(),
+                Align::Left,
+                text(&|r| {
+                    r.host_operations.map_or("-".into(), |o| {
+                        format!(
+                            "{} x, {} +, {} /, {} sigmoid",
+                            o.multiplies, o.additions, o.divisions, o.activations
+                        )
+                    })
+                }),
+            ),
+        ])),
+    ]
 }
