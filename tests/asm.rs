@@ -755,3 +755,236 @@ fn the_image_holds_the_reset_vector_tables_code_and_data() {
     assert!(read_image("p 12 0000").is_err());
     assert!(read_image("x 0012 0000").is_err());
 }
+
+// ---- The loader protocol: program.img run from the manifest's io block ----
+
+/// A vectors CSV as `(columns, rows)`.
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<i64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let cols = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    (cols, rows)
+}
+
+/// The words of each step: `(step, words)` per row.
+type StepWords = Vec<(i64, Vec<u16>)>;
+
+/// The words of `entry` (an io input or output) for each step: its file's
+/// columns, in order, one word per column, a row per step.
+fn io_words(dir: &Path, entry: &serde_json::Value) -> StepWords {
+    let (cols, rows) = read_csv(&dir.join(entry["file"].as_str().unwrap()));
+    let pick: Vec<usize> = entry["columns"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| cols.iter().position(|k| k == c.as_str().unwrap()).unwrap())
+        .collect();
+    assert_eq!(pick.len() as u64, entry["words"].as_u64().unwrap());
+    let step = cols.iter().position(|k| k == "step").unwrap();
+    rows.iter()
+        .map(|r| (r[step], pick.iter().map(|&c| r[c] as u16).collect()))
+        .collect()
+}
+
+/// Runs the image of `dir` by its manifest's io block on the core (loaded
+/// from the text of `program.img` only) and returns, per step, the 32-bit
+/// value of every output entry, with the cycles of the step.
+fn run_image(dir: &Path, image_text: &str) -> Vec<(i64, Vec<i32>, u64)> {
+    use anticipator::hardware::dsp::image::Image;
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
+    let io = &manifest["io"];
+    assert_eq!(io["stop"], "idle");
+    assert_eq!(io["reset"], 0);
+    assert!(
+        io["word_order"]
+            .as_str()
+            .unwrap()
+            .starts_with("high word first"),
+        "{io}"
+    );
+    let chip =
+        ChipFile::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("chips/ti-tms320c25.ron"))
+            .unwrap();
+    let Part::Dsp(DspSpec::Fixed(spec)) = &chip.chip.part else {
+        panic!("not a fixed-point DSP")
+    };
+    let image = Image::parse(image_text, "program.img").unwrap();
+    let entry = io["entry"].as_u64().unwrap() as u16;
+    let mut core = image
+        .load(
+            entry,
+            anticipator::hardware::dsp::core::CycleTable::from_spec(&spec.cycles),
+        )
+        .unwrap();
+    core.reset().unwrap();
+    let inputs: Vec<(u16, StepWords)> = io["inputs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| (e["address"].as_u64().unwrap() as u16, io_words(dir, e)))
+        .collect();
+    let outputs: Vec<(u16, usize)> = io["outputs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| {
+            assert_eq!(e["words"], 2, "{e}");
+            (
+                e["address"].as_u64().unwrap() as u16,
+                e["words"].as_u64().unwrap() as usize,
+            )
+        })
+        .collect();
+    let steps = inputs[0].1.len();
+    (0..steps)
+        .map(|k| {
+            let step = inputs[0].1[k].0;
+            let writes: Vec<(u16, Vec<u16>)> = inputs
+                .iter()
+                .map(|(a, rows)| {
+                    assert_eq!(rows[k].0, step);
+                    (*a, rows[k].1.clone())
+                })
+                .collect();
+            let cycles = core.step(&writes).unwrap();
+            let values = outputs
+                .iter()
+                .map(|&(a, n)| {
+                    let w = core.read(a, n);
+                    // High word first, as the manifest says.
+                    ((w[0] as u32) << 16 | w[1] as u32) as i32
+                })
+                .collect();
+            (step, values, cycles)
+        })
+        .collect()
+}
+
+#[test]
+fn the_image_run_by_its_io_block_reproduces_outputs_csv_and_an_edit_is_named() {
+    let (_, network) = default_model().unwrap();
+    let chip = anticipator::hardware::chip_file::ChipFile::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("chips/ti-tms320c25.ron"),
+    )
+    .unwrap();
+    let (samples, period, rho) = anticipator::hardware::dsp::default_path(40);
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("c25");
+    anticipator::hardware::golden::write(&chip, &network, &samples, period, &rho, &out).unwrap();
+    let text = std::fs::read_to_string(out.join("program.img")).unwrap();
+    let run = run_image(&out, &text);
+
+    // outputs.csv: step, module, value; the io outputs are the modules in order.
+    let (cols, rows) = read_csv(&out.join("outputs.csv"));
+    assert_eq!(cols, ["step", "module", "value"]);
+    let modules = run[0].1.len();
+    assert_eq!(modules, 9);
+    assert_eq!(rows.len(), run.len() * modules);
+    for (k, (step, values, _)) in run.iter().enumerate() {
+        for (m, &v) in values.iter().enumerate() {
+            let row = &rows[k * modules + m];
+            assert_eq!((row[0], row[1]), (*step, m as i64));
+            assert_eq!(v as i64, row[2], "step {step} module {m}");
+        }
+    }
+    // The steps' cycles are the emulated program's (cycles.csv total).
+    let (cols, cyc) = read_csv(&out.join("cycles.csv"));
+    let total = cols.iter().position(|c| c == "total").unwrap();
+    for ((_, _, c), row) in run.iter().zip(&cyc) {
+        assert_eq!(*c as i64, row[total]);
+    }
+
+    // The broken case: one code word edited (ADD's shift field of the first
+    // instruction that has one) changes the outputs the image gives...
+    let image = anticipator::hardware::dsp::image::Image::parse(&text, "img").unwrap();
+    let entry = {
+        let m: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap())
+                .unwrap();
+        m["io"]["entry"].as_u64().unwrap() as usize
+    };
+    let at = (entry..0x1_0000)
+        .find(|&a| image.program[a] >> 12 == 0x1)
+        .unwrap();
+    let word = image.program[at];
+    let edited = text.replace(
+        &format!("p {at:04X} {word:04X}"),
+        &format!("p {at:04X} {:04X}", word ^ 0x0100),
+    );
+    assert_ne!(edited, text);
+    let bad = run_image(&out, &edited);
+    assert!(bad.iter().zip(&run).any(|(a, b)| a.1 != b.1));
+    // ... and verify names its address.
+    anticipator::hardware::golden::verify(&out).unwrap();
+    std::fs::write(out.join("program.img"), &edited).unwrap();
+    let e = anticipator::hardware::golden::verify(&out)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("program.img") && e.contains(&format!("p {at:04X}")),
+        "{e}"
+    );
+    // A data word too.
+    let (da, dw) = text
+        .lines()
+        .find_map(|l| {
+            let f: Vec<&str> = l.split_whitespace().collect();
+            (f.first() == Some(&"d")).then(|| (f[1].to_string(), f[2].to_string()))
+        })
+        .unwrap();
+    let edited = text.replace(&format!("d {da} {dw}"), &format!("d {da} 7EED"));
+    std::fs::write(out.join("program.img"), &edited).unwrap();
+    let e = anticipator::hardware::golden::verify(&out)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains(&format!("d {da}")), "{e}");
+    // A line that is not an image line is named.
+    std::fs::write(out.join("program.img"), text.clone() + "p 12 0000\n").unwrap();
+    let e = anticipator::hardware::golden::verify(&out)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("program.img") && e.contains("line"), "{e}");
+    std::fs::write(out.join("program.img"), &text).unwrap();
+    anticipator::hardware::golden::verify(&out).unwrap();
+}
+
+#[test]
+fn the_loader_refuses_words_outside_the_modelled_subset_naming_the_address() {
+    use anticipator::hardware::dsp::image::Image;
+    // Reset vector B 0020h; at 0020h CNFP (CE05h), not modelled.
+    let img = Image::parse("p 0000 FF80\np 0001 0020\np 0020 CE05\n", "t.img").unwrap();
+    let e = img
+        .load(
+            0x20,
+            anticipator::hardware::dsp::core::CycleTable { by_class: [1; 8] },
+        )
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("p 0020") && e.contains("CNFP"), "{e}");
+    // A minimal program loads and runs: LACK 5, SACL 0060h (DP 0), IDLE.
+    let img = Image::parse(
+        "p 0000 FF80\np 0001 0020\np 0020 CE1F\np 0021 CA05\np 0022 6060\np 0023 CE1F\n",
+        "t.img",
+    )
+    .unwrap();
+    let mut l = img
+        .load(
+            0x21,
+            anticipator::hardware::dsp::core::CycleTable { by_class: [1; 8] },
+        )
+        .unwrap();
+    l.reset().unwrap();
+    assert_eq!(l.read(0x60, 1), [0]);
+    l.step(&[]).unwrap();
+    assert_eq!(l.read(0x60, 1), [5]);
+    assert!(Image::parse("p 0000 FF80\np 0000 0020\n", "t.img").is_err());
+}

@@ -122,6 +122,41 @@ pub trait VectorModel {
     fn listings(&self) -> Result<Vec<(String, String)>> {
         Ok(Vec::new())
     }
+    /// Files written beside the tables and verified (`program.img`):
+    /// `(file name, contents)`.
+    fn images(&self) -> Result<Vec<(String, String)>> {
+        Ok(Vec::new())
+    }
+    /// Compares a verified file as read (`file`) with its recomputed text
+    /// (`expected`); `path` names it in errors. By default the first line
+    /// that differs is named.
+    fn compare_image(&self, path: &str, file: &str, expected: &str) -> Result<()> {
+        first_line_difference(path, file, expected)
+    }
+    /// The manifest's `io` block, if the model has one.
+    fn io(&self) -> Result<Option<serde_json::Value>> {
+        Ok(None)
+    }
+}
+
+/// `Ok` when `file` and `expected` are the same text, else an error on
+/// `path` naming the first line that differs and both lines.
+pub fn first_line_difference(path: &str, file: &str, expected: &str) -> Result<()> {
+    if file == expected {
+        return Ok(());
+    }
+    let line = file
+        .lines()
+        .zip(expected.lines())
+        .position(|(a, b)| a != b)
+        .unwrap_or(file.lines().count().min(expected.lines().count()));
+    let got = file.lines().nth(line).unwrap_or("<end of file>");
+    let want = expected.lines().nth(line).unwrap_or("<end of file>");
+    Err(Error::invalid(
+        path,
+        format!("line {}", line + 1),
+        format!("the file has {got:?}, recomputed {want:?}"),
+    ))
 }
 
 /// The manifest of a vectors directory.
@@ -142,6 +177,10 @@ pub struct Manifest {
     pub tables: Vec<TableEntry>,
     /// The model's configuration.
     pub config: serde_json::Value,
+    /// How a host runs the model's loadable image, if it writes one (the
+    /// DSP's `io` block: docs/dsp.md, "The loader protocol").
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub io: Option<serde_json::Value>,
 }
 
 /// One table as the manifest lists it.
@@ -239,13 +278,14 @@ pub fn write(
             })
             .collect(),
         config,
+        io: model.io()?,
     };
     let path = dir.join(MANIFEST);
     let text = serde_json::to_string_pretty(&manifest)
         .map_err(|e| Error::Unsupported(format!("{}: {e}", path.display())))?;
     std::fs::write(&path, text + "\n").map_err(|e| Error::io(&path, e))?;
     files.push(path);
-    for (name, text) in model.listings()? {
+    for (name, text) in model.listings()?.into_iter().chain(model.images()?) {
         let path = dir.join(name);
         std::fs::write(&path, text).map_err(|e| Error::io(&path, e))?;
         files.push(path);
@@ -502,6 +542,26 @@ pub fn verify_with(
             format!("line {}", line + 1),
             format!("the file has {got:?}, recomputed {want:?}"),
         ));
+    }
+    let io = model.io()?;
+    if manifest.io != io {
+        return Err(Error::invalid(
+            dir.join(MANIFEST).display().to_string(),
+            "io",
+            format!(
+                "{}, the model computes {}",
+                manifest
+                    .io
+                    .as_ref()
+                    .map_or("none".into(), |v| v.to_string()),
+                io.as_ref().map_or("none".into(), |v| v.to_string())
+            ),
+        ));
+    }
+    for (name, expected) in model.images()? {
+        let path = dir.join(&name);
+        let text = crate::io::read_capped(&path, crate::io::MAX_TABLE_FILE, "vectors image")?;
+        model.compare_image(&path.display().to_string(), &text, &expected)?;
     }
     Ok(VerifySummary {
         name: manifest.name,

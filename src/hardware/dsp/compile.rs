@@ -57,13 +57,15 @@ impl Program {
     /// word per line, `p ADDR WORD` (program) or `d ADDR WORD` (data), four
     /// hex digits each, `#` comments; a word not listed is 0. Program
     /// address 0 holds the reset vector, `B` to the code (`code_origin`,
-    /// the step's entry); the tables follow the vectors; the code is
+    /// the initialisation, which ends in `IDLE`; the step's entry is
+    /// `layout.entry`); the tables follow the vectors; the code is
     /// encoded by `asm.rs`, each direct operand on the page its `LDPK` set.
     pub fn image(&self) -> Result<String> {
         use super::asm::{self, BranchOp, Context, Ind, Instr};
         let origin = self.layout.code_origin;
+        let entry = self.layout.entry;
         let mut s = format!(
-            "# anticipator DSP image: entry (step) at p {origin:04X}; reset vector B {origin:04X}\n\
+            "# anticipator DSP image: reset vector B {origin:04X} (initialisation, then IDLE); step entry at p {entry:04X}\n\
              # p ADDR WORD: program memory, d ADDR WORD: data memory (hex); words not listed are 0\n"
         );
         let reset = asm::encode(&Instr::Branch(BranchOp::B, origin, Ind::Plain, None))?;
@@ -116,15 +118,21 @@ pub struct Layout {
     /// Program address of the sigmoid table (the weights follow it): just
     /// past the reset and interrupt vectors.
     pub table_origin: u16,
-    /// Program address of the first instruction (after the tables).
+    /// Program address of the first instruction (after the tables): the
+    /// initialisation the reset vector branches to.
     pub code_origin: u16,
+    /// Program address of one prediction step (the manifest's `io.entry`).
+    pub entry: u16,
 }
 
 /// A compiled program and its layout.
 #[derive(Clone, Debug)]
 pub struct Program {
-    /// Instructions (branch targets are indices).
+    /// Instructions (branch targets are indices): the initialisation from
+    /// index 0 (ends with `IDLE`), the step from `entry`.
     pub ops: Vec<Op>,
+    /// Index in `ops` of the step's first instruction.
+    pub entry: u16,
     /// Initial data memory contents `(address, value)` (constants, biases).
     pub data_init: Vec<(u16, i16)>,
     /// Program-memory data `(address, value)` (weights, table).
@@ -371,11 +379,15 @@ pub fn compile(
     let t_end = d.constant(plan.table[plan.table_entries()]);
 
     let mut c = Code { ops: Vec::new() };
+    // The initialisation the reset vector reaches: the modes every step
+    // relies on (OVM, ARP 1), then IDLE; the step's entry follows.
     c.push(match plan.overflow {
         Overflow::Saturate => Op::Sovm,
         Overflow::Wrap => Op::Rovm,
     });
     c.push(Op::Larp(1));
+    c.push(Op::Idle);
+    let entry = c.here();
     // Call targets are patched once the subroutines are placed.
     let mut net_calls = Vec::new();
     let mut input_calls: Vec<(u16, u32)> = Vec::new();
@@ -657,8 +669,10 @@ pub fn compile(
         c.ops[at as usize] = Op::Call(net);
     }
 
-    let ops = paged(c.ops)?;
+    let (ops, entry) = paged(c.ops, entry)?;
     let code_words: u32 = ops.iter().map(Op::words).sum();
+    let entry_address = ((table_origin + table_words) as u16)
+        + ops[..entry as usize].iter().map(Op::words).sum::<u32>() as u16;
     let data_used = d.used + d.missing;
     let capacity: u32 = d.regions.iter().map(|r| r.1 - r.0).sum();
     if d.missing > 0 || data_used > data_words {
@@ -692,6 +706,7 @@ pub fn compile(
     }
     Ok(Program {
         ops,
+        entry,
         data_init: d.init,
         program_init,
         layout: Layout {
@@ -702,7 +717,8 @@ pub fn compile(
             code_words,
             table_words,
             table_origin: table_base,
-            code_origin: (table_origin + table_words) as u16,
+            code_origin: ((table_origin + table_words) as u16),
+            entry: entry_address,
         },
         modules: modules.to_vec(),
     })
@@ -761,9 +777,9 @@ fn meet(a: Dp, b: Dp) -> Dp {
 /// Inserts `LDPK` where a direct operand's page is not the one DP is known
 /// to hold: a forward data-flow pass over the control flow (branches meet,
 /// a subroutine's entry meets its callers, DP is unknown after a `CALL`
-/// returns and at the start). A repeated instruction's page is loaded
+/// returns, at the start and at the step's `entry`). A repeated instruction's page is loaded
 /// before its `RPTK`. Branch targets are renumbered.
-fn paged(ops: Vec<Op>) -> Result<Vec<Op>> {
+fn paged(ops: Vec<Op>, entry: u16) -> Result<(Vec<Op>, u16)> {
     let n = ops.len();
     let need = |i: usize| -> Option<u16> {
         match ops[i] {
@@ -790,7 +806,8 @@ fn paged(ops: Vec<Op>) -> Result<Vec<Op>> {
     }
     let mut state = vec![Dp::Unvisited; n + 1];
     state[0] = Dp::Unknown;
-    let mut work: Vec<usize> = vec![0];
+    state[entry as usize] = Dp::Unknown;
+    let mut work: Vec<usize> = vec![0, entry as usize];
     let push = |state: &mut Vec<Dp>, work: &mut Vec<usize>, t: usize, v: Dp| {
         if t <= n {
             let m = meet(state[t], v);
@@ -847,5 +864,5 @@ fn paged(ops: Vec<Op>) -> Result<Vec<Op>> {
             other => other,
         };
     }
-    Ok(out)
+    Ok((out, re(entry)))
 }

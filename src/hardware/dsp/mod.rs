@@ -16,6 +16,7 @@ pub mod compile;
 pub mod core;
 pub mod direct;
 pub mod float;
+pub mod image;
 pub mod model;
 pub mod plan;
 pub mod vectors;

@@ -75,11 +75,10 @@ impl Emulator {
             for &(a, v) in &program.program_init {
                 bus.program[a as usize] = v;
             }
-            units.push(Unit {
-                program,
-                core: Core::new(),
-                bus,
-            });
+            // Reset: the program initialises itself and executes IDLE.
+            let mut core = Core::new();
+            core.run(&program.ops, &mut bus, 0, 1_000_000)?;
+            units.push(Unit { program, core, bus });
         }
         Ok(Emulator { plan, units, dofs })
     }
@@ -119,8 +118,12 @@ impl Emulator {
                 }
             }
             unit.core.clear_tallies();
-            unit.core
-                .run(&unit.program.ops, &mut unit.bus, 0, 50_000_000)?;
+            unit.core.run(
+                &unit.program.ops,
+                &mut unit.bus,
+                unit.program.entry,
+                50_000_000,
+            )?;
             let out = unit.program.layout.outputs as usize;
             for &m in &unit.program.modules {
                 let hi = unit.bus.data[out + 2 * m] as i32;

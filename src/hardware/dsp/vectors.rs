@@ -16,6 +16,8 @@ use crate::net::PAPER_RHO;
 use crate::predict::{Rho, RhoTable, Window};
 use crate::{Error, Result};
 
+use super::image::Image;
+
 /// The golden-vector model of a fixed-point deployment: the part, its chip
 /// file's header and the path.
 #[derive(Clone, Debug)]
@@ -52,7 +54,36 @@ pub fn default_path(steps: usize) -> (Vec<Vec<f64>>, f64, RhoTable) {
     )
 }
 
+/// How the io block says a 32-bit quantity is laid out in words.
+const WORD_ORDER: &str = "high word first: a 32-bit value takes two consecutive words, bits 31-16 at the lower address, bits 15-0 at the next; each CSV value is the 16-bit word as a signed int16";
+
+fn image_name(k: usize, units: usize) -> String {
+    if units == 1 {
+        "program.img".to_string()
+    } else {
+        format!("program_{k}.img")
+    }
+}
+
+/// The `image_inputs` columns of DOF `i`: `d<i>_s<k>_hi`, `d<i>_s<k>_lo`.
+fn sample_columns(i: usize) -> Vec<String> {
+    (0..6)
+        .flat_map(|k| [format!("d{i}_s{k}_hi"), format!("d{i}_s{k}_lo")])
+        .collect()
+}
+
 impl DspVectors {
+    /// The compiled programs, after reset.
+    fn emulator(&self) -> Result<Emulator> {
+        let dofs = self.path.object_kind()?.dofs().len();
+        Emulator::new(
+            self.plan()?,
+            &self.spec,
+            dofs,
+            self.chip.parts.max() as usize,
+        )
+    }
+
     /// The plan of the path's network on the part.
     fn plan(&self) -> Result<FixedPlan> {
         FixedPlan::new(
@@ -71,27 +102,105 @@ impl VectorModel for DspVectors {
         self.chip.name.clone()
     }
 
-    /// `program_<n>.asm`: the program of DSP `n`, for reading; and its
-    /// loadable image `program.img` (`program_<n>.img` with several DSPs).
+    /// `program_<n>.asm`: the program of DSP `n`, for reading.
     fn listings(&self) -> Result<Vec<(String, String)>> {
-        let dofs = self.path.object_kind()?.dofs().len();
-        let emu = Emulator::new(
-            self.plan()?,
-            &self.spec,
-            dofs,
-            self.chip.parts.max() as usize,
-        )?;
-        let mut files = Vec::new();
-        for (n, unit) in emu.units.iter().enumerate() {
-            files.push((format!("program_{n}.asm"), unit.program.listing()));
-            let image = if emu.units.len() == 1 {
-                "program.img".to_string()
-            } else {
-                format!("program_{n}.img")
-            };
-            files.push((image, unit.program.image()?));
+        let emu = self.emulator()?;
+        Ok(emu
+            .units
+            .iter()
+            .enumerate()
+            .map(|(n, unit)| (format!("program_{n}.asm"), unit.program.listing()))
+            .collect())
+    }
+
+    /// The loadable image `program.img` (`program_<n>.img` with several
+    /// DSPs), verified word by word.
+    fn images(&self) -> Result<Vec<(String, String)>> {
+        let emu = self.emulator()?;
+        let n = emu.units.len();
+        emu.units
+            .iter()
+            .enumerate()
+            .map(|(k, unit)| Ok((image_name(k, n), unit.program.image()?)))
+            .collect()
+    }
+
+    /// An edited image fails naming the first address whose word differs.
+    fn compare_image(&self, path: &str, file: &str, expected: &str) -> Result<()> {
+        let got = Image::parse(file, path)?;
+        let want = Image::parse(expected, "recomputed image")?;
+        match got.first_difference(&want) {
+            None => Ok(()),
+            Some((data, a, g, w)) => Err(Error::invalid(
+                path,
+                format!("{} {a:04X}", if data { "d" } else { "p" }),
+                format!(
+                    "{} address 0x{a:04X}: the file has {g:04X}, recomputed {w:04X}",
+                    if data { "data" } else { "program" }
+                ),
+            )),
         }
-        Ok(files)
+    }
+
+    /// The loader protocol of each image (docs/dsp.md): an object with one
+    /// DSP, a list with several.
+    fn io(&self) -> Result<Option<serde_json::Value>> {
+        let emu = self.emulator()?;
+        let plan = &emu.plan;
+        let dofs = self.path.object_kind()?.dofs().len();
+        let n = emu.units.len();
+        let quantities = ["position", "velocity", "acceleration"];
+        let mut blocks = Vec::new();
+        for (k, unit) in emu.units.iter().enumerate() {
+            let l = &unit.program.layout;
+            let inputs: Vec<serde_json::Value> = (0..dofs)
+                .map(|i| {
+                    serde_json::json!({
+                        "name": format!("samples of DOF {i}: s0..s5 (latest first), 32 bits each"),
+                        "address": l.samples as u32 + 12 * i as u32,
+                        "words": 12,
+                        "file": "image_inputs.csv",
+                        "columns": sample_columns(i),
+                    })
+                })
+                .collect();
+            let outputs: Vec<serde_json::Value> = unit
+                .program
+                .modules
+                .iter()
+                .map(|&m| {
+                    let module = &plan.modules[m];
+                    let q = crate::predict::Quantity::ALL
+                        .iter()
+                        .position(|&q| q == module.quantity)
+                        .unwrap_or(0);
+                    serde_json::json!({
+                        "name": format!(
+                            "module {m}: DOF {} {}, 32 bits (outputs.csv value)",
+                            module.dof, quantities[q]
+                        ),
+                        "address": l.outputs as u32 + 2 * m as u32,
+                        "words": 2,
+                        "file": "image_outputs.csv",
+                        "columns": [format!("m{m}_hi"), format!("m{m}_lo")],
+                    })
+                })
+                .collect();
+            blocks.push(serde_json::json!({
+                "image": image_name(k, n),
+                "reset": 0,
+                "entry": l.entry,
+                "word_order": WORD_ORDER,
+                "stop": "idle",
+                "inputs": inputs,
+                "outputs": outputs,
+            }));
+        }
+        Ok(Some(if blocks.len() == 1 {
+            blocks.remove(0)
+        } else {
+            serde_json::Value::Array(blocks)
+        }))
     }
 
     fn tables(&self) -> Result<Vec<Table>> {
@@ -230,6 +339,21 @@ impl VectorModel for DspVectors {
             &["step", "stage", "saturations", "wraps", "clipped"],
         );
 
+        // The words a host writes into and reads from the image, a step a row.
+        let mut in_cols = vec!["step".to_string()];
+        for i in 0..dofs {
+            in_cols.extend(sample_columns(i));
+        }
+        let in_cols: Vec<&str> = in_cols.iter().map(String::as_str).collect();
+        let mut img_in_t = Table::new("image_inputs", CType::Int16, &in_cols);
+        let mut out_cols = vec!["step".to_string()];
+        for m in 0..plan.modules.len() {
+            out_cols.push(format!("m{m}_hi"));
+            out_cols.push(format!("m{m}_lo"));
+        }
+        let out_cols: Vec<&str> = out_cols.iter().map(String::as_str).collect();
+        let mut img_out_t = Table::new("image_outputs", CType::Int16, &out_cols);
+
         let mut window = Window::new(kind);
         let mut trace = ModuleTrace::default();
         for (step, row) in self.path.samples.iter().enumerate() {
@@ -240,6 +364,16 @@ impl VectorModel for DspVectors {
             let mut host = CounterSet::default();
             let s = window_samples(&window, dofs, plan.sample_frac, &mut host);
             let step_i = step as i64;
+            let hi = |v: i32| (v >> 16) as i16 as i64;
+            let lo = |v: i32| v as i16 as i64;
+            let mut r = vec![step_i];
+            for si in s.iter().take(dofs) {
+                for &v in si {
+                    r.push(hi(v));
+                    r.push(lo(v));
+                }
+            }
+            img_in_t.push(r);
             for (i, si) in s.iter().enumerate() {
                 let mut r = vec![step_i, i as i64];
                 r.extend(si.iter().map(|&v| v as i64));
@@ -248,6 +382,12 @@ impl VectorModel for DspVectors {
             let mut counters = vec![CounterSet::default(); stages.len()];
             counters[0].add(&host);
             let emulated = emu.run(&s)?;
+            let mut r = vec![step_i];
+            for &v in &emulated.outputs {
+                r.push(hi(v));
+                r.push(lo(v));
+            }
+            img_out_t.push(r);
             for (k, m) in plan.modules.iter().enumerate() {
                 let o = direct::run_module(&plan, m, &s[m.dof], &mut counters, &mut trace);
                 if o != emulated.outputs[k] {
@@ -297,6 +437,8 @@ impl VectorModel for DspVectors {
         tables.push(out_t);
         tables.push(cyc_t);
         tables.push(cnt_t);
+        tables.push(img_in_t);
+        tables.push(img_out_t);
         Ok(tables)
     }
 }
