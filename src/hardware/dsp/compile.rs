@@ -345,8 +345,7 @@ pub fn compile(
     let diffs = d.alloc(10);
     let d16 = d.alloc(3);
     let abs_hi = d.alloc(2);
-    let [sign, y0, y1, frac, diff, tmp, yabs, yres, nh, nl, idx] =
-        std::array::from_fn(|_| d.alloc(1));
+    let [sign, y0, y1, frac, diff, tmp, yabs, nh, nl, idx] = std::array::from_fn(|_| d.alloc(1));
     let [q2, q1, q0, rem, nsign] = std::array::from_fn(|_| d.alloc(1));
     let quotient = d.alloc(2);
     // The saturating input store doubles ACC through these two words.
@@ -563,7 +562,9 @@ pub fn compile(
             }
             c.sfr(sh - 15);
             c.push(Op::Sach(Addr::Direct(idx), 1, false));
-            c.push(Op::Sacl(Addr::Direct(frac), 0, false));
+            // The fraction's 15 bits stored shifted left by one (bit 15 of
+            // the low word, the index's LSB, falls out): 2 frac, unsigned.
+            c.push(Op::Sacl(Addr::Direct(frac), 1, false));
             c.push(Op::Lac(Addr::Direct(idx), 0));
             c.push(Op::Add(Addr::Direct(t_base), 0));
             c.push(Op::Tblr(Addr::Direct(y0)));
@@ -584,18 +585,33 @@ pub fn compile(
             c.load_double(abs_hi);
             c.narrow(frac, sh - 15, false);
         }
-        c.push(Op::Lac(Addr::Direct(frac), 0));
-        c.push(Op::Andk(0x7FFF));
-        c.push(Op::Sacl(Addr::Direct(frac), 0, false));
+        // `doubled`: frac holds 2 frac (sh >= 15); the product 2 frac diff
+        // (MPYU: the table rises, so diff >= 0) rounded at bit 16 is the
+        // same term as frac diff rounded at bit 15.
+        let doubled = sh >= 15;
+        if !doubled {
+            c.push(Op::Lac(Addr::Direct(frac), 0));
+            c.push(Op::Andk(0x7FFF));
+            c.push(Op::Sacl(Addr::Direct(frac), 0, false));
+        }
         c.push(Op::Lac(Addr::Direct(y1), 0));
         c.push(Op::Sub(Addr::Direct(y0), 0));
         c.push(Op::Sacl(Addr::Direct(diff), 0, true));
-        c.push(Op::Spm(0));
+        if l.product_shift != 0 {
+            c.push(Op::Spm(0));
+        }
         c.push(Op::Lt(Addr::Direct(frac)));
-        c.push(Op::Mpy(Addr::Direct(diff)));
-        c.push(Op::Pac);
-        c.add_half(&mut d, 15, rounding);
-        c.narrow(tmp, 15, true);
+        if doubled {
+            c.push(Op::Mpyu(Addr::Direct(diff)));
+            c.push(Op::Pac);
+            c.add_half(&mut d, 16, rounding);
+            c.narrow(tmp, 16, true);
+        } else {
+            c.push(Op::Mpy(Addr::Direct(diff)));
+            c.push(Op::Pac);
+            c.add_half(&mut d, 15, rounding);
+            c.narrow(tmp, 15, true);
+        }
         c.push(Op::Lac(Addr::Direct(tmp), 0));
         c.push(Op::Add(Addr::Direct(y0), 0));
         let b_fix = c.here();
@@ -605,6 +621,7 @@ pub fn compile(
             c.push(Op::CountClip);
         }
         c.push(Op::Lac(Addr::Direct(t_end), 0));
+        // The sign fix; the result returns in ACC (the caller stores it).
         let fix = c.here();
         c.push(Op::Sacl(Addr::Direct(yabs), 0, false));
         c.push(Op::Lac(Addr::Direct(sign), 0));
@@ -612,12 +629,9 @@ pub fn compile(
         c.push(Op::Bgez(0));
         c.push(Op::Lac(Addr::Direct(yabs), 0));
         c.push(Op::Neg);
-        let bdone = c.here();
-        c.push(Op::B(0));
+        c.push(Op::Ret);
         let pos = c.here();
         c.push(Op::Lac(Addr::Direct(yabs), 0));
-        let done = c.here();
-        c.push(Op::Sacl(Addr::Direct(yres), 0, false));
         c.push(Op::Ret);
         c.ops[blz as usize] = Op::Blz(clamp);
         if let Some(at) = bgez {
@@ -625,15 +639,20 @@ pub fn compile(
         }
         c.ops[b_fix as usize] = Op::B(fix);
         c.ops[bpos as usize] = Op::Bgez(pos);
-        c.ops[bdone as usize] = Op::B(done);
     }
 
     // The network subroutine.
     let net = c.here();
     for (k, l) in plan.layers.iter().enumerate() {
         c.push(Op::Mark((k + 1) as u8));
+        // The sigmoid leaves PM alone when the layer's mode is 0: one SPM.
+        if l.product_shift == 0 {
+            c.push(Op::Spm(0));
+        }
         for i in 0..l.outputs {
-            c.push(Op::Spm(pm_code(l.product_shift)));
+            if l.product_shift != 0 {
+                c.push(Op::Spm(pm_code(l.product_shift)));
+            }
             c.push(Op::Lac(
                 Addr::Direct(biases[k] + i as u16),
                 l.bias_shift as u8,
@@ -656,7 +675,6 @@ pub fn compile(
             ));
             c.push(Op::Apac);
             c.push(Op::Call(sig_entry[k]));
-            c.push(Op::Lac(Addr::Direct(yres), 0));
             c.push(Op::Sacl(
                 Addr::Direct(layer_buffers[k + 1] + i as u16),
                 0,
