@@ -9,8 +9,11 @@ use anticipator::experiments::{
     Method, Table1Config, Table1Format, cp_noise_variance, figures, table1, trace,
 };
 use anticipator::motion::{NoiseDistribution, NoiseLevel, NoiseSource, Sampled, Scenario};
-use anticipator::plot::FigureFormat;
+use anticipator::plot::{FigureFormat, LineStyle, PanelKind};
 use anticipator::predict::{Quantity, Rho, RhoTable};
+use anticipator::render::{compare_figure, sweep_figure};
+use anticipator::studies::compare::{CompareRow, Comparison};
+use anticipator::studies::sweep::{Sweep, SweepPoint};
 
 fn builtin(name: &str) -> Scenario {
     Scenario::builtin(name).expect("built-in scenario")
@@ -428,6 +431,249 @@ fn figures_are_written_with_the_expected_size() {
     for name in figures::FIGURE_NAMES {
         assert!(dir.path().join(format!("{name}.png")).exists());
     }
+}
+
+/// The text of every `<text>` element of an SVG (entities decoded).
+fn svg_texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let body = t.split_once('>')?.1;
+            Some(body.split_once("</text>")?.0.trim().to_string())
+        })
+        .map(|t| {
+            t.replace("&apos;", "'")
+                .replace("&quot;", "\"")
+                .replace("&lt;", "<")
+                .replace("&gt;", ">")
+                .replace("&amp;", "&")
+        })
+        .collect()
+}
+
+#[test]
+fn fig9_shows_what_the_spatial_motion_adds() {
+    let dir = tempfile::tempdir().unwrap();
+    let svg = anticipator::experiments::write_figures(dir.path(), FigureFormat::Svg).unwrap();
+    let texts = svg_texts(&std::fs::read_to_string(&svg[4]).unwrap());
+    for title in [
+        "position along Z",
+        "orientation around Y (phi)",
+        "orientation around X (psi)",
+    ] {
+        assert!(texts.iter().any(|t| t == title), "{title}: {texts:?}");
+    }
+    assert!(!texts.iter().any(|t| t.contains("along X")), "{texts:?}");
+    // Fig. 8 names its three axes; Fig. 7 repeats no tick label in a panel.
+    let fig8 = svg_texts(&std::fs::read_to_string(&svg[3]).unwrap());
+    for axis in ["x (mm)", "y (mm)", "z (mm)"] {
+        assert!(fig8.iter().any(|t| t == axis), "{axis}: {fig8:?}");
+    }
+    let fig7 = svg_texts(&std::fs::read_to_string(&svg[2]).unwrap());
+    let thirty: Vec<&String> = fig7.iter().filter(|t| t.starts_with("30.0")).collect();
+    let unique: std::collections::HashSet<&&String> = thirty.iter().collect();
+    assert!(thirty.len() >= 3, "{fig7:?}");
+    assert_eq!(
+        unique.len(),
+        thirty.len(),
+        "repeated tick labels: {thirty:?}"
+    );
+}
+
+fn compare_row(
+    name: &str,
+    parts: usize,
+    loss: f64,
+    truth: f64,
+    latency: Option<f64>,
+    pareto: bool,
+) -> CompareRow {
+    CompareRow {
+        name: name.into(),
+        chip_file: None,
+        parts,
+        accuracy_loss_pct: loss,
+        error_vs_truth_pct: truth,
+        latency_seconds: latency,
+        pareto,
+        fits: latency.map(|l| l < 0.02),
+        instances: None,
+    }
+}
+
+#[test]
+fn the_compare_svg_has_one_legend_entry_per_series_and_a_label_per_point() {
+    // Numbers of the guide's packaging comparison, rounded.
+    let comparison = Comparison {
+        rows: vec![
+            compare_row(
+                "float reference (network, f64)",
+                1,
+                0.0,
+                4.6e-3,
+                None,
+                false,
+            ),
+            compare_row("paper's cubic (f64)", 1, 4.4e-3, 1.9e-3, None, false),
+            compare_row("exact cubic (f64)", 1, 4.5e-3, 1.5e-14, None, false),
+            compare_row("TI TMS320C25", 1, 6.2e-5, 4.6e-3, Some(3.3e-3), false),
+            compare_row("TI TMS320C40", 1, 1e-6, 4.6e-3, Some(6.1e-4), true),
+            compare_row(
+                "Neural Semiconductor CNU3232S",
+                21,
+                2.4e-2,
+                2.0e-2,
+                Some(1.3e-4),
+                true,
+            ),
+            compare_row("Intel 80170NX ETANN", 3, 0.11, 0.11, Some(1.5e-4), false),
+        ],
+        scenarios: vec!["packaging".into()],
+        latency_budget_seconds: Some(0.02),
+        figures: vec![],
+    };
+    let svg = compare_figure::svg(&comparison).unwrap();
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    let texts = svg_texts(&svg);
+    let count = |s: &str| texts.iter().filter(|t| *t == s).count();
+    // The legend, once for the figure: the front, each reference, the budget.
+    let figure = compare_figure::figure(&comparison);
+    let mut legend = 0;
+    for panel in &figure.panels {
+        if let PanelKind::Chart2d { series, .. } = &panel.kind {
+            for s in series.iter().filter(|s| !s.label.is_empty()) {
+                legend += 1;
+                assert!(count(&s.label) <= 2, "{}", s.label);
+            }
+        }
+    }
+    assert!(legend > 0);
+    for name in [
+        "paper's cubic (f64): no latency model",
+        "exact cubic (f64) = 1.5e-14, at the left edge",
+    ] {
+        assert_eq!(count(name), 1, "{name}: {texts:?}");
+    }
+    assert_eq!(
+        count("latency budget (period - vision) 20 ms"),
+        1,
+        "{texts:?}"
+    );
+    assert_eq!(
+        count("Pareto front (staircase, left panel)"),
+        1,
+        "{texts:?}"
+    );
+    // Each chip's point is labelled in both panels.
+    for r in comparison
+        .rows
+        .iter()
+        .filter(|r| r.latency_seconds.is_some())
+    {
+        let label = compare_figure::point_label(r);
+        assert!(label.starts_with(&r.name));
+        assert_eq!(count(&label), 2, "{label}: {texts:?}");
+    }
+    // One notation per axis: the loss axis is all scientific.
+    assert!(count("1e-6") >= 1, "{texts:?}");
+    assert_eq!(count("0.0001") + count("1.00e-6"), 0, "{texts:?}");
+    // The latency axis stops near the data (budget 2e4 us), not at 5e5.
+    assert!(
+        !texts.iter().any(|t| t == "100000" || t == "1e5"),
+        "{texts:?}"
+    );
+    // The PNG API still writes a file.
+    let dir = tempfile::tempdir().unwrap();
+    let png =
+        compare_figure::write(&comparison, &dir.path().join("compare"), FigureFormat::Png).unwrap();
+    assert!(std::fs::metadata(png).unwrap().len() > 5000);
+}
+
+fn sweep_point(value: f64, loss: f64, error: Option<&str>) -> SweepPoint {
+    SweepPoint {
+        value,
+        position_rms_pct: if error.is_some() { f64::NAN } else { loss },
+        position_max_pct: if error.is_some() {
+            f64::NAN
+        } else {
+            2.0 * loss
+        },
+        velocity_rms_pct: if error.is_some() {
+            f64::NAN
+        } else {
+            loss / 2.0
+        },
+        acceleration_rms_pct: 0.0,
+        latency_seconds: if error.is_some() { f64::NAN } else { 3.3e-3 },
+        parts: 1,
+        overflows: 0,
+        clipped: 0,
+        fits: error.is_none(),
+        error: error.map(String::from),
+    }
+}
+
+#[test]
+fn the_sweep_figure_names_its_parameter_and_marks_failed_points() {
+    let sweep = Sweep {
+        chip: "TI TMS320C25".into(),
+        parameter: "dsp.formats.weight_frac_bits".into(),
+        points: vec![
+            sweep_point(2.0, 0.08, None),
+            sweep_point(4.0, 0.04, None),
+            sweep_point(6.0, 0.0, Some("overflow")),
+            sweep_point(8.0, 0.002, None),
+        ],
+        budget_pct: Some(0.01),
+        latency_budget_seconds: Some(0.02),
+        larger_is_cheaper: false,
+        cheapest_within_budget: Some(8.0),
+    };
+    assert_eq!(sweep_figure::file_stem(&sweep), "sweep-weight_frac_bits");
+    let mut odd = sweep.clone();
+    odd.parameter = "analog.noise/level".into();
+    assert_eq!(sweep_figure::file_stem(&odd), "sweep-noise_level");
+    let dir = tempfile::tempdir().unwrap();
+    let p = sweep_figure::write_sweep_plot(
+        &sweep,
+        &dir.path().join(sweep_figure::file_stem(&sweep)),
+        FigureFormat::Svg,
+    )
+    .unwrap();
+    assert!(p.ends_with("sweep-weight_frac_bits.svg"));
+    let text = std::fs::read_to_string(&p).unwrap();
+    assert!(!text.contains("NaN"), "a NaN reached the drawing");
+    let texts = svg_texts(&text);
+    // Failed values marked in both panels' legends; the budget line in the
+    // latency panel.
+    assert_eq!(
+        texts
+            .iter()
+            .filter(|t| *t == sweep_figure::FAILED_LABEL)
+            .count(),
+        2
+    );
+    assert!(
+        texts
+            .iter()
+            .any(|t| t.starts_with("latency budget (period - vision) 20 ms")),
+        "{texts:?}"
+    );
+    let figure = sweep_figure::figure(&sweep);
+    let PanelKind::Chart2d { series, .. } = &figure.panels[1].kind else {
+        panic!("a 2-D latency panel")
+    };
+    let budget = series
+        .iter()
+        .find(|s| s.label.starts_with("latency budget"))
+        .unwrap();
+    assert!(budget.paths[0].iter().all(|p| (p.1 - 2e4).abs() < 1e-9));
+    let latency = series
+        .iter()
+        .find(|s| s.label == "latency per step")
+        .unwrap();
+    assert_eq!(latency.style, LineStyle::SolidPoints, "points are marked");
+    assert_eq!(latency.paths[0].len(), 3, "the failed value is not a point");
 }
 
 // ---------------------------------------------------------------- bad scenario files

@@ -195,7 +195,7 @@ pub enum Job {
         period: Option<f64>,
         /// The vision system's time per sample (s).
         vision_latency: f64,
-        /// Write `sweep.png` and `sweep.svg` here.
+        /// Write `sweep-PARAM.png` and `sweep-PARAM.svg` here.
         out: Option<PathBuf>,
     },
     /// Accuracy loss against latency, with the Pareto front.
@@ -477,7 +477,7 @@ pub fn run(job: Job, progress: &dyn Progress) -> Result<Outcome> {
                 for f in [FigureFormat::Png, FigureFormat::Svg] {
                     let p = crate::render::sweep_figure::write_sweep_plot(
                         &result,
-                        &dir.join("sweep"),
+                        &dir.join(crate::render::sweep_figure::file_stem(&result)),
                         f,
                     )?;
                     notes.push(format!("wrote {}", p.display()));

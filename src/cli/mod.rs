@@ -306,7 +306,7 @@ struct BudgetArgs {
 struct SweepArgs {
     #[command(flatten)]
     run: RunArgs,
-    /// Write sweep.png and sweep.svg here.
+    /// Write sweep-PARAM.png and sweep-PARAM.svg here (PARAM: the parameter's last segment).
     #[arg(long)]
     out: Option<PathBuf>,
     /// The chip file to vary.

@@ -12,7 +12,7 @@ use super::run::{Method, Trace, trace};
 use super::table1::{Table1Config, evaluate_row};
 use crate::motion::{NoiseDistribution, NoiseLevel, Scenario};
 use crate::net::{EpochStats, Network};
-use crate::plot::{Figure, FigureFormat, LineStyle, Panel, PanelKind, Series, Series3, colors};
+use crate::plot::{Figure, FigureFormat, LineStyle, Panel, Series, Series3, colors};
 use crate::predict::{Quantity, Rho, RhoTable};
 use crate::{Error, Result};
 
@@ -22,7 +22,7 @@ pub const FIGURE_NAMES: [&str; 6] = [
     "fig6_planar_modulated_circle",
     "fig7_planar_x_theta",
     "fig8_spatial_modulated_circle",
-    "fig9_spatial_x_theta",
+    "fig9_spatial_z_phi_psi",
     "fig10_noisy_packaging_errors",
 ];
 
@@ -107,13 +107,16 @@ fn quantity_panel(tr: &Trace, dof: usize, name: &str, angle: bool, q: Quantity) 
     )
 }
 
-fn x_theta_figure(title: &str, tr: &Trace, theta_index: usize) -> Figure {
+/// One column per DOF `(index, name, is an angle)`, one row per
+/// quantity (position, velocity, acceleration).
+fn dof_figure(title: &str, tr: &Trace, dofs: &[(usize, &str, bool)]) -> Figure {
     let mut panels = Vec::new();
     for q in Quantity::ALL {
-        panels.push(quantity_panel(tr, 0, "along X", false, q));
-        panels.push(quantity_panel(tr, theta_index, "around Z (theta)", true, q));
+        for &(dof, name, angle) in dofs {
+            panels.push(quantity_panel(tr, dof, name, angle, q));
+        }
     }
-    Figure::new(title, panels, 2, (1200, 1200))
+    Figure::new(title, panels, dofs.len(), (1200, 1200))
 }
 
 /// Corners of the object's outline centred at `(x, y)`, rotated by `theta`
@@ -280,15 +283,11 @@ fn figure8(net: &Network) -> Result<(Figure, Trace)> {
             color,
         });
     }
-    let panel = Panel {
-        title: "z = -r sin th, rotations 30, 20, 10 deg/s".into(),
-        x_label: "x (mm)".into(),
-        y_label: "y (mm)".into(),
-        kind: PanelKind::Chart3d {
-            series,
-            z_label: "z (mm)".into(),
-        },
-    };
+    let panel = Panel::chart3d(
+        "z = -r sin th, rotations 30, 20, 10 deg/s",
+        ["x (mm)", "y (mm)", "z (mm)"],
+        series,
+    );
     Ok((
         Figure::new(
             "Fig. 8: spatial generic trajectory, one period ahead",
@@ -376,16 +375,22 @@ pub fn write_figures_with(out: &Path, format: FigureFormat, net: &Network) -> Re
     let figures = [
         figure5(net)?,
         f6,
-        x_theta_figure(
+        dof_figure(
             "Fig. 7: planar generic trajectory, along X and around Z (T = 0.04 s, no noise)",
             &planar,
-            2,
+            &[(0, "along X", false), (2, "around Z (theta)", true)],
         ),
         f8,
-        x_theta_figure(
-            "Fig. 9: spatial generic trajectory, along X and around Z (T = 0.04 s, no noise)",
+        // What the spatial motion adds to the planar one: z and the
+        // rotations about Y and X (x and theta behave as in Fig. 7).
+        dof_figure(
+            "Fig. 9: spatial generic trajectory, along Z, around Y (phi) and around X (psi) (T = 0.04 s, no noise)",
             &spatial,
-            3,
+            &[
+                (2, "along Z", false),
+                (4, "around Y (phi)", true),
+                (5, "around X (psi)", true),
+            ],
         ),
         figure10(net)?,
     ];

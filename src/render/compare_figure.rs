@@ -1,18 +1,26 @@
 //! The figure of `anticipator compare`: accuracy loss and error against the
 //! clean path, each against latency per step, on log-log axes, with the
-//! Pareto front ringed and the f64 references as vertical lines.
+//! Pareto front ringed and the f64 references as vertical lines. Written as
+//! PNG or SVG ([`write`]), or returned as SVG text ([`svg`]) for a
+//! self-contained HTML report.
 
-use crate::plot::{Figure, LineStyle, Panel, Series, colors};
+use std::path::{Path, PathBuf};
+
+use crate::Result;
+use crate::plot::{Figure, FigureFormat, Legend, LineStyle, Panel, PointLabel, Series, colors};
 use crate::studies::compare::{CompareRow, Comparison};
 
 /// The two-panel figure of a comparison.
 ///
-/// Left: accuracy loss against latency per step, one marker per chip
-/// (the legend gives the parts used), the Pareto front ringed and joined
-/// by a dashed staircase, the f64 references as vertical lines (they have
-/// no latency model) and the latency budget as a dotted horizontal line.
+/// Left: accuracy loss against latency per step, one disc per chip
+/// labelled with the chip's name, the Pareto front ringed and joined by a
+/// dashed staircase, the f64 references as vertical lines (they have no
+/// latency model) and the latency budget as a dotted horizontal line.
 /// Right: the error against the clean path on the same latency axis, to
 /// show that the chips' loss is small beside the predictor's own error.
+/// One legend, at the right of the right panel, off the data; the latency
+/// axis spans the chips' latencies (and the budget when it lies within a
+/// decade of them; farther up, the legend gives it instead).
 pub fn figure(comparison: &Comparison) -> Figure {
     let chips: Vec<&CompareRow> = comparison
         .rows
@@ -40,13 +48,14 @@ pub fn figure(comparison: &Comparison) -> Figure {
             .collect(),
         budget_us,
         true,
-    );
+    )
+    .with_legend(Legend::Hidden);
     let right = scatter_panel(
         "Error against the clean path (the predictor's own error)",
         "position RMS error vs the true path (% of working range, log)",
         chips
             .iter()
-            .map(|r| (r.error_vs_truth_pct, us(r), false))
+            .map(|r| (r.error_vs_truth_pct, us(r), r.pareto))
             .collect(),
         &chips,
         references
@@ -55,7 +64,8 @@ pub fn figure(comparison: &Comparison) -> Figure {
             .collect(),
         budget_us,
         false,
-    );
+    )
+    .with_legend(Legend::Outside);
     Figure::new(
         format!(
             "anticipator compare: {} scenario{}",
@@ -72,6 +82,18 @@ pub fn figure(comparison: &Comparison) -> Figure {
     )
 }
 
+/// Writes the figure of `comparison` to `path` (extension replaced by the
+/// format's); returns the path written.
+pub fn write(comparison: &Comparison, path: &Path, format: FigureFormat) -> Result<PathBuf> {
+    figure(comparison).save(path, format)
+}
+
+/// The figure of `comparison` as SVG text (one `<svg>` element, text as
+/// `<text>`), to inline in HTML.
+pub fn svg(comparison: &Comparison) -> Result<String> {
+    figure(comparison).to_svg()
+}
+
 const PALETTE: [(u8, u8, u8); 10] = [
     (200, 30, 30),
     (0, 90, 200),
@@ -85,38 +107,31 @@ const PALETTE: [(u8, u8, u8); 10] = [
     (60, 60, 200),
 ];
 
-/// Approximate plotting area of one panel of the compare figure (pixels),
-/// to size markers drawn in data coordinates.
-const PLOT_AREA: (f64, f64) = (780.0, 560.0);
+/// Legend text of the Pareto front's staircase.
+const FRONT_LABEL: &str = "Pareto front (staircase, left panel)";
 
-/// A polygon of `n` points around `(x, y)` on log-log axes, `radius_px`
-/// pixels across, given the decades each axis spans.
-fn ring(x: f64, y: f64, radius_px: f64, decades: (f64, f64), n: usize) -> Vec<(f64, f64)> {
-    (0..=n)
-        .map(|k| {
-            let a = std::f64::consts::TAU * k as f64 / n as f64;
-            (
-                x * 10f64.powf(radius_px * decades.0 / PLOT_AREA.0 * a.cos()),
-                y * 10f64.powf(radius_px * decades.1 / PLOT_AREA.1 * a.sin()),
-            )
-        })
-        .collect()
+/// The text beside a chip's point: its name and how many parts it uses.
+pub fn point_label(row: &CompareRow) -> String {
+    format!(
+        "{}, {} part{}",
+        row.name,
+        row.parts,
+        if row.parts == 1 { "" } else { "s" }
+    )
 }
 
-fn log_span(values: impl Iterator<Item = f64>) -> (f64, f64, f64) {
+/// The positive finite range of `values` (`None` when there is none).
+fn positive_span(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     let (lo, hi) = values
         .filter(|v| v.is_finite() && *v > 0.0)
         .fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
-    if !lo.is_finite() {
-        return (1e-3, 1.0, 3.0);
-    }
-    // The plot module widens a log range by 1.5 each way.
-    (lo, hi, (hi * 1.5 / (lo / 1.5)).log10())
+    lo.is_finite().then_some((lo, hi))
 }
 
-/// One log-log panel: chips as filled markers (`(x, latency us, on front)`),
-/// the front ringed and joined when `front` is set, references as vertical
-/// lines, the latency budget as a horizontal line.
+/// One log-log panel: chips as labelled discs (`(x, latency us, on
+/// front)`), the front ringed (and joined when `front` is set), references
+/// as vertical lines across the latency range, the latency budget as a
+/// horizontal line.
 fn scatter_panel(
     title: &str,
     x_label: &str,
@@ -148,58 +163,48 @@ fn scatter_panel(
         1e-6
     };
     let at_floor = |v: f64| if v > floor { v } else { floor };
-    let (y_lo, y_hi, _) = log_span(points.iter().map(|p| p.1).chain(budget_us));
-    // Headroom above the data for the legend (upper right): the reference
-    // lines reach up to it.
-    let entries = (chips.len() + references.len() + 3) as f64;
-    let legend_share = (entries * 14.5 + 10.0) / PLOT_AREA.1;
-    let data_decades = (y_hi / y_lo).log10().max(0.5) + 2.0 * 1.5f64.log10();
-    let top = y_lo / 1.5 * 10f64.powf(data_decades / (1.0 - legend_share).max(0.3)) / 1.5;
-    let bottom = y_lo;
-    let (_, _, x_decades) = log_span(
-        points
-            .iter()
-            .map(|p| at_floor(p.0))
-            .chain(references.iter().map(|r| at_floor(r.1))),
-    );
-    let y_decades = (top * 1.5 / (bottom / 1.5)).log10();
-    let decades = (x_decades, y_decades);
+    // The latency axis: the chips' latencies, and the budget when it is
+    // within a decade of them.
+    let (lat_lo, lat_hi) = positive_span(points.iter().map(|p| p.1)).unwrap_or((1.0, 1e3));
+    let budget_shown = budget_us.filter(|b| *b > 0.0 && *b <= 10.0 * lat_hi && *b >= lat_lo / 10.0);
+    let (lat_lo, lat_hi) =
+        budget_shown.map_or((lat_lo, lat_hi), |b| (lat_lo.min(b), lat_hi.max(b)));
+    // The plot module widens a log range by 1.5 each way: the reference
+    // lines run from edge to edge.
+    let (bottom, top) = (lat_lo / 1.4, lat_hi * 1.4);
     let mut series = Vec::new();
+    let mut labels = Vec::new();
     for (k, (row, &(x, y, _))) in chips.iter().zip(&points).enumerate() {
-        let x = at_floor(x);
-        let mut paths = vec![vec![(x, y)]];
-        // A filled disc about 8 px across, from rings of small dots.
-        paths.push(ring(x, y, 2.5, decades, 8));
-        paths.push(ring(x, y, 4.0, decades, 12));
+        let color = PALETTE[k % PALETTE.len()];
+        let at = (at_floor(x), y);
+        // The point's label names the chip and its parts, so the chips
+        // need no legend entries.
         series.push(Series {
-            label: format!(
-                "{} ({} part{})",
-                row.name,
-                row.parts,
-                if row.parts == 1 { "" } else { "s" }
-            ),
-            paths,
-            style: LineStyle::Points,
-            color: PALETTE[k % PALETTE.len()],
+            label: String::new(),
+            paths: vec![vec![at]],
+            style: LineStyle::Discs,
+            color,
+        });
+        labels.push(PointLabel {
+            at,
+            text: point_label(row),
+            color,
         });
     }
-    if front {
-        let mut members: Vec<(f64, f64)> = points
-            .iter()
-            .filter(|p| p.2)
-            .map(|p| (at_floor(p.0), p.1))
-            .collect();
-        members.sort_by(|a, b| a.0.total_cmp(&b.0));
-        if !members.is_empty() {
-            series.push(Series {
-                label: "on the Pareto front (ringed)".into(),
-                paths: members
-                    .iter()
-                    .map(|&(x, y)| ring(x, y, 9.0, decades, 24))
-                    .collect(),
-                style: LineStyle::Solid,
-                color: colors::REAL,
-            });
+    let mut members: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|p| p.2)
+        .map(|p| (at_floor(p.0), p.1))
+        .collect();
+    members.sort_by(|a, b| a.0.total_cmp(&b.0));
+    if !members.is_empty() {
+        series.push(Series::line(
+            "on the Pareto front (loss, latency)",
+            members.clone(),
+            LineStyle::Rings,
+            colors::REAL,
+        ));
+        if front {
             // The front as a staircase: from each member, the latency holds
             // until the next (less accurate, faster) member.
             let mut stairs = vec![members[0]];
@@ -208,11 +213,20 @@ fn scatter_panel(
                 stairs.push(w[1]);
             }
             series.push(Series::line(
-                "Pareto front",
+                FRONT_LABEL,
                 stairs,
                 LineStyle::Dashed,
                 colors::REAL,
             ));
+        } else {
+            // The legend is drawn beside this panel: name the left panel's
+            // staircase too.
+            series.push(Series {
+                label: FRONT_LABEL.into(),
+                paths: vec![],
+                style: LineStyle::Dashed,
+                color: colors::REAL,
+            });
         }
     }
     for (name, x) in references {
@@ -224,11 +238,11 @@ fn scatter_panel(
             (LineStyle::Dotted, colors::EXACT)
         };
         let label = if x > floor {
-            format!("{name}: reference, no latency model")
+            format!("{name}: no latency model")
         } else if x > 0.0 {
-            format!("{name}: reference, {x:.1e} (drawn at the left edge)")
+            format!("{name} = {x:.1e}, at the left edge")
         } else {
-            format!("{name}: reference, zero (drawn at the left edge)")
+            format!("{name} = 0, at the left edge")
         };
         series.push(Series::line(
             label,
@@ -238,23 +252,32 @@ fn scatter_panel(
         ));
     }
     if let Some(b) = budget_us {
-        let (x0, x1, _) = log_span(
-            points
-                .iter()
-                .map(|p| at_floor(p.0))
-                .chain(std::iter::once(floor)),
-        );
-        series.push(Series::line(
-            format!(
-                "latency budget: period - vision = {} ms",
-                crate::plot::tick_label(b / 1e3)
-            ),
-            vec![(x0, b), (x1, b)],
-            LineStyle::Dotted,
-            (120, 120, 120),
-        ));
+        let ms = crate::plot::tick_label(b / 1e3);
+        if budget_shown.is_some() {
+            let (x0, x1) = positive_span(
+                points
+                    .iter()
+                    .map(|p| at_floor(p.0))
+                    .chain(std::iter::once(floor)),
+            )
+            .unwrap_or((floor, 1.0));
+            series.push(Series::line(
+                format!("latency budget (period - vision) {ms} ms"),
+                vec![(x0, b), (x1, b)],
+                LineStyle::Dotted,
+                (120, 120, 120),
+            ));
+        } else {
+            series.push(Series {
+                label: format!("latency budget {ms} ms: off the latency axis"),
+                paths: vec![],
+                style: LineStyle::Dotted,
+                color: (120, 120, 120),
+            });
+        }
     }
     Panel::chart(title, x_label, "latency per step (µs, log)", series)
         .with_log_x()
         .with_log_y()
+        .with_point_labels(labels)
 }
