@@ -381,18 +381,7 @@ pub fn write_sweep(
 /// `sweep-` and the swept field's leaf name (`sweep-weight_frac_bits`):
 /// the stem of every file `sweep --out` writes.
 pub fn sweep_stem(s: &Sweep) -> String {
-    let leaf = s.parameter.rsplit('.').next().unwrap_or(&s.parameter);
-    let clean: String = leaf
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '_' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    format!("sweep-{clean}")
+    super::sweep_figure::file_stem(s)
 }
 
 /// The budget tables: per implementation, stage by stage, one format per column.
