@@ -19,6 +19,19 @@ fn ok(args: &[&str]) -> Output {
     o
 }
 
+/// Runs `args` that write files: succeeds, and standard error holds only
+/// one `wrote FILE` line per file written.
+fn ok_writing(args: &[&str]) -> Output {
+    let o = run_cli(args);
+    assert!(o.status.success(), "{args:?} failed: {}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.lines().all(|l| l.starts_with("wrote ")),
+        "{args:?}: only the files written on stderr: {e}"
+    );
+    o
+}
+
 /// Runs `args`, expects a non-zero exit, an `error:` naming every one of
 /// `expect`, and no panic.
 fn refused(args: &[&str], expect: &[&str]) -> String {
@@ -48,7 +61,7 @@ const CNU: &str = "chips/ns-cnu3232s.ron";
 fn compare_writes_table_plots_and_formats() {
     let dir = temp_dir();
     let out = dir.path().join("plots");
-    let o = ok(&[
+    let o = ok_writing(&[
         "compare",
         "--chips",
         C25,

@@ -498,6 +498,14 @@ fn compare_row(
         pareto,
         fits: latency.map(|l| l < 0.02),
         instances: None,
+        method: "network".into(),
+        position_rms_mm: None,
+        error_at_use: anticipator::harness::ErrorAtUse {
+            delay_seconds: 0.04,
+            position_rms_mm: 0.0,
+            position_rms_pct: 0.0,
+        },
+        host_operations: None,
     }
 }
 

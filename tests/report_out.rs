@@ -79,11 +79,18 @@ fn report_out_writes_a_self_contained_page_with_every_table_and_plot() {
         .descendants()
         .filter(|n| n.has_tag_name("table"))
         .count();
-    // Summary, decision and one stage table per modelled part.
-    assert_eq!(tables, 2 + 2, "{html}");
+    // Summary, decision, error at use and one stage table per modelled part.
+    assert_eq!(tables, 3 + 2, "{html}");
     let svgs = doc.descendants().filter(|n| n.has_tag_name("svg")).count();
-    assert_eq!(svgs, 1, "the compare plot, inline");
-    for h in ["Verdict", "Summary", "Decision", "Arithmetic", "Provenance"] {
+    assert_eq!(svgs, 2, "the compare plot and the latency plot, inline");
+    for h in [
+        "Verdict",
+        "Summary",
+        "Decision",
+        "Error in mm and at use",
+        "Arithmetic",
+        "Provenance",
+    ] {
         assert!(
             doc.descendants()
                 .any(|n| n.has_tag_name("h2") && n.text() == Some(h)),

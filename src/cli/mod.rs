@@ -547,7 +547,7 @@ struct PredictArgs {
     /// irregularity, a gap or time going backwards restarts the window.
     #[arg(long, default_value_t = 0.01)]
     jitter_tolerance: f64,
-    /// `auto`: each DOF's rho from the first 50 samples (their largest
+    /// `auto`: each DOF's rho from the first 100 samples (their largest
     /// module input maps to 0.8, the training domain); or one rho for every
     /// module (the --rho-* flags override it).
     #[arg(long, value_parser = parse_rho)]

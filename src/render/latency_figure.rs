@@ -11,11 +11,11 @@
 
 use std::path::{Path, PathBuf};
 
+use super::table::{Align, Block, Page, Table, column};
 use crate::Result;
 use crate::harness::{ImplementationReport, Report};
-use crate::studies::compare::{CompareRow, Comparison};
-use super::table::{Align, Block, Page, Table, column};
 use crate::plot::{Figure, FigureFormat, LineStyle, Panel, Series, colors};
+use crate::studies::compare::{CompareRow, Comparison};
 
 const PALETTE: [(u8, u8, u8); 10] = [
     (200, 30, 30),
@@ -177,8 +177,16 @@ pub fn blocks(report: &Report) -> Vec<Block> {
         column(&rows.iter().map(f).collect::<Vec<_>>())
     };
     out.push(Block::Table(Table::from_columns(vec![
-        ("implementation".into(), Align::Left, text(&|r| r.name.clone())),
-        ("method".into(), Align::Left, text(&|r| r.method.to_string())),
+        (
+            "implementation".into(),
+            Align::Left,
+            text(&|r| r.name.clone()),
+        ),
+        (
+            "method".into(),
+            Align::Left,
+            text(&|r| r.method.to_string()),
+        ),
         (
             "error pos RMS mm".into(),
             Align::Right,
@@ -203,7 +211,11 @@ pub fn blocks(report: &Report) -> Vec<Block> {
         (
             "steps".into(),
             Align::Right,
-            text(&|r| r.error_vs_next.as_ref().map_or("-".into(), |e| e.steps.to_string())),
+            text(&|r| {
+                r.error_vs_next
+                    .as_ref()
+                    .map_or("-".into(), |e| e.steps.to_string())
+            }),
         ),
         (
             "delay ms".into(),

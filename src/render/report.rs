@@ -402,7 +402,8 @@ impl ReportDocument {
         {
             let text = std::fs::read_to_string(svg).map_err(|e| Error::io(svg, e))?;
             self.plots.push((
-                "Error at the instant the answer is used against the delay before it is used".into(),
+                "Error at the instant the answer is used against the delay before it is used"
+                    .into(),
                 text,
                 "latency.svg".into(),
             ));
