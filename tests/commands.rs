@@ -755,3 +755,40 @@ fn chips_sampled_gives_analog_rows_their_spread() {
         &["--chips-sampled"],
     );
 }
+
+/// A sweep's points run on every core (issue 17); the output must be the
+/// same bits whatever the thread count, and a sweep with a failing value
+/// keeps its points in range order.
+#[test]
+fn sweep_output_is_the_same_on_one_and_two_threads() {
+    let args = [
+        "sweep",
+        "--chip",
+        C25,
+        "--param",
+        "formats.weight_frac_bits=3..15",
+        "--format",
+        "json",
+    ];
+    let run = |threads: &str| {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_anticipator"))
+            .args(args)
+            .env("RAYON_NUM_THREADS", threads)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .expect("the binary runs");
+        assert!(o.status.success(), "{}", stderr(&o));
+        stdout(&o)
+    };
+    let (one, two) = (run("1"), run("2"));
+    assert_eq!(one, two, "same bits on 1 and 2 threads");
+    let j: serde_json::Value = serde_json::from_str(&two).unwrap();
+    let values: Vec<f64> = j["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["value"].as_f64().unwrap())
+        .collect();
+    let expected: Vec<f64> = (3..=15).map(f64::from).collect();
+    assert_eq!(values, expected, "points in range order");
+}

@@ -2,6 +2,7 @@
 //! spells it, bare when unique, or as a dotted path) to each value of a range
 //! and rebuild the part.
 
+use rayon::prelude::*;
 use serde_json::Value;
 
 use crate::hardware::chip_file::ChipFile;
@@ -608,9 +609,11 @@ pub fn run_sweep(
         .iter()
         .map(|&v| with_value(&base.chip, &path, v, range.integers, layers))
         .collect::<Result<_>>()?;
-    let mut points = Vec::with_capacity(range.values.len());
-    let mut latency_budget_seconds = None;
-    for (k, (&value, chip)) in range.values.iter().zip(variants).enumerate() {
+    // The points are independent runs: they go to the cores a chunk at a
+    // time (one point per thread), each chunk collected in order, so the
+    // result is the same bits on any thread count and the progress bar still
+    // moves.
+    let run_point = |value: f64, chip: ChipFile| -> Result<(SweepPoint, Option<f64>)> {
         let cfg = crate::harness::HarnessConfig {
             chips: vec![],
             loaded_chips: vec![crate::hardware::chip_file::LoadedChip {
@@ -621,29 +624,49 @@ pub fn run_sweep(
             ..config.clone()
         };
         let report = crate::harness::run(&cfg)?;
-        let point = match (report.implementations.get(1), report.failures.first()) {
-            (Some(r), _) => {
-                let t = r.counters.total();
-                latency_budget_seconds.get_or_insert(r.budget.period - r.budget.vision_latency);
-                SweepPoint {
-                    value,
-                    position_rms_pct: r.accuracy_loss.position.rms_pct,
-                    position_max_pct: r.accuracy_loss.position.max_pct,
-                    velocity_rms_pct: r.accuracy_loss.velocity.rms_pct,
-                    acceleration_rms_pct: r.accuracy_loss.acceleration.rms_pct,
-                    latency_seconds: r.latency.seconds,
-                    parts: r.parts,
-                    overflows: t.overflows(),
-                    clipped: t.clipped,
-                    fits: r.budget.fits,
-                    error: None,
+        Ok(
+            match (report.implementations.get(1), report.failures.first()) {
+                (Some(r), _) => {
+                    let t = r.counters.total();
+                    (
+                        SweepPoint {
+                            value,
+                            position_rms_pct: r.accuracy_loss.position.rms_pct,
+                            position_max_pct: r.accuracy_loss.position.max_pct,
+                            velocity_rms_pct: r.accuracy_loss.velocity.rms_pct,
+                            acceleration_rms_pct: r.accuracy_loss.acceleration.rms_pct,
+                            latency_seconds: r.latency.seconds,
+                            parts: r.parts,
+                            overflows: t.overflows(),
+                            clipped: t.clipped,
+                            fits: r.budget.fits,
+                            error: None,
+                        },
+                        Some(r.budget.period - r.budget.vision_latency),
+                    )
                 }
+                (None, Some(f)) => (failed(value, f.error.clone()), None),
+                (None, None) => (failed(value, "no result".into()), None),
+            },
+        )
+    };
+    let jobs: Vec<(f64, ChipFile)> = range.values.iter().copied().zip(variants).collect();
+    let chunk = rayon::current_num_threads().max(1);
+    let mut points = Vec::with_capacity(jobs.len());
+    let mut latency_budget_seconds = None;
+    for group in jobs.chunks(chunk) {
+        let done: Vec<Result<(SweepPoint, Option<f64>)>> = group
+            .par_iter()
+            .map(|(value, chip)| run_point(*value, chip.clone()))
+            .collect();
+        for result in done {
+            let (point, latency_budget) = result?;
+            if latency_budget_seconds.is_none() {
+                latency_budget_seconds = latency_budget;
             }
-            (None, Some(f)) => failed(value, f.error.clone()),
-            (None, None) => failed(value, "no result".into()),
-        };
-        points.push(point);
-        progress(k + 1);
+            points.push(point);
+            progress(points.len());
+        }
     }
     if points.iter().all(|p| p.error.is_some()) {
         return Err(Error::Unsupported(format!(
