@@ -15,7 +15,7 @@ use anticipator::hardware::analog::circuit::{
 };
 use anticipator::hardware::analog::mapping::plan;
 use anticipator::hardware::analog::{AnalogArraySpec, DriftLaw, TransferCurve};
-use anticipator::hardware::chip_file::{ChipFile, LoadedChip};
+use anticipator::hardware::chip_file::ChipFile;
 use anticipator::hardware::{Part, build};
 use anticipator::net::{Layer, Network, SplitMix64, TrainingSet, default_model};
 use anticipator::predict::{ObjectKind, Rho, RhoTable};
@@ -716,35 +716,6 @@ mod bad_input {
     }
 }
 
-/// Position RMS loss (pooled, % of range) of `chip` on the default planar
-/// scenarios, mean over the report's seeds `1..=seeds`.
-fn mean_report_loss(chip: &ChipFile, seeds: u64) -> f64 {
-    use anticipator::harness::{HarnessConfig, run};
-    use anticipator::motion::Scenario;
-    let mut sum = 0.0;
-    for seed in 1..=seeds {
-        let config = HarnessConfig {
-            chips: vec![],
-            loaded_chips: vec![LoadedChip {
-                path: PathBuf::from("variant.ron"),
-                chip: chip.clone(),
-            }],
-            scenarios: Scenario::default_set(ObjectKind::Planar),
-            network: network(),
-            period: None,
-            vision_latency: 0.02,
-            seed,
-            noise: None,
-            include_cubic_references: false,
-            chips_sampled: 1,
-        };
-        let r = run(&config).unwrap();
-        assert!(r.failures.is_empty(), "{:?}", r.failures);
-        sum += r.implementations[1].accuracy_loss.position.rms_pct;
-    }
-    sum / seeds as f64
-}
-
 #[test]
 #[ignore = "prints the calibration of the shipped file (run with --ignored --nocapture)"]
 fn calibrate() {
@@ -763,76 +734,57 @@ fn calibrate() {
     println!("(host time {:?})", t.elapsed());
 }
 
-/// The chip file's transfer curve with its deviation from the logistic
-/// scaled by `k`.
-fn scale_curve(s: &mut AnalogArraySpec, k: f64) {
-    if let TransferCurve::Table { x_max, u } = s.transfer_curve.as_mut() {
-        let n = u.len();
-        for (i, y) in u.iter_mut().enumerate() {
-            let x = -*x_max + 2.0 * *x_max * i as f64 / (n - 1) as f64;
-            let l = 1.0 / (1.0 + (-x).exp());
-            *y = l + k * (*y - l);
-        }
-    }
-}
-
+/// `analog enob --sensitivity` (issue 12: every number of docs/etann.md
+/// from the CLI): the physics each row must show, not the model's own
+/// figures. More read noise, programming error or gain mismatch costs
+/// network bits (doubling a noise sigma removes about half a bit from an
+/// ENOB that noise dominates, never adds one); converter noise far below
+/// the calibrated read noise moves nothing measurable. A table whose halves
+/// and doubles were swapped fails the same comparator.
 #[test]
-#[ignore = "prints the sensitivity table of docs/etann.md (run with --ignored --nocapture)"]
-fn print_sensitivity() {
+fn sensitivity_rows_move_the_figures_the_way_the_physics_says() {
     let chip = etann();
-    let base = spec(&chip).clone();
-    let t = std::time::Instant::now();
-    let headline = |s: &AnalogArraySpec| {
-        let c = with_spec(&chip, s.clone());
-        let e = enob::enob(&c, &network(), 9, 20, 1).unwrap();
-        (e.neuron_enob, e.network_enob, mean_report_loss(&c, 20))
+    let t = enob::sensitivity(&chip, &network(), 9, 3, 1, 1).unwrap();
+    assert_eq!(t.rows.len(), 12, "every number of the table");
+    let row = |name: &str| {
+        t.rows
+            .iter()
+            .find(|r| r.number == name)
+            .unwrap_or_else(|| panic!("{name} in the table"))
+            .clone()
     };
-    let (n0, w0, l0) = headline(&base);
-    println!(
-        "| number | x 1/2: neuron ENOB / network ENOB / loss % | x 2: neuron ENOB / network ENOB / loss % |"
-    );
-    println!("|---|---|---|");
-    println!("| (shipped file) | {n0:.2} / {w0:.2} / {l0:.4} | |");
-    type Set = fn(&mut AnalogArraySpec, f64);
-    let rows: Vec<(&str, Set)> = vec![
-        ("programming_error_sigma_fs", |s, k| {
-            s.programming_error_sigma_fs *= k
-        }),
-        ("programming_error_column_sigma_fs", |s, k| {
-            s.programming_error_column_sigma_fs *= k
-        }),
-        ("read_noise_sigma_swing", |s, k| {
-            s.read_noise_sigma_swing *= k
-        }),
-        ("neuron_gain_sigma", |s, k| s.neuron_gain_sigma *= k),
-        ("input_offset_sigma", |s, k| s.input_offset_sigma *= k),
-        ("multiplier_nonlinearity", |s, k| {
-            s.multiplier_nonlinearity *= k
-        }),
-        ("weight step (weight_bits -+ 1)", |s, k| {
-            if k > 1.0 {
-                s.weight_bits -= 1
-            } else {
-                s.weight_bits += 1
-            }
-        }),
-        ("sigmoid_gain", |s, k| s.sigmoid_gain *= k),
-        ("input_range", |s, k| s.input_range *= k),
-        ("dac.noise_sigma_lsb", |s, k| s.dac.noise_sigma_lsb *= k),
-        ("adc.noise_sigma_lsb", |s, k| s.adc.noise_sigma_lsb *= k),
-        ("transfer curve's deviation from the logistic", scale_curve),
-    ];
-    for (name, f) in &rows {
-        let mut cells = Vec::new();
-        for k in [0.5, 2.0] {
-            let mut s = base.clone();
-            f(&mut s, k);
-            let (n, w, l) = headline(&s);
-            cells.push(format!("{n:.2} / {w:.2} / {l:.4}"));
-        }
-        println!("| {name} | {} | {} |", cells[0], cells[1]);
+    let costs_bits = |r: &enob::SensitivityRow| r.double.network_enob < r.half.network_enob;
+    for name in [
+        "read_noise_sigma_swing",
+        "programming_error_sigma_fs",
+        "neuron_gain_sigma",
+    ] {
+        let r = row(name);
+        assert!(costs_bits(&r), "{name}: {r:?}");
+        let mut swapped = r.clone();
+        std::mem::swap(&mut swapped.half, &mut swapped.double);
+        assert!(
+            !costs_bits(&swapped),
+            "the comparator catches a swapped row"
+        );
     }
-    println!("(host time {:?})", t.elapsed());
+    // Read noise dominates the calibrated neuron: doubling it costs between
+    // a quarter of a bit and a bit (a pure-noise ENOB would lose exactly 1).
+    let r = row("read_noise_sigma_swing");
+    let lost = t.shipped.neuron_enob - r.double.neuron_enob;
+    assert!(
+        (0.25..=1.0).contains(&lost),
+        "read noise x2 costs {lost} bits"
+    );
+    for name in ["dac.noise_sigma_lsb", "adc.noise_sigma_lsb"] {
+        let r = row(name);
+        for h in [r.half, r.double] {
+            assert!(
+                (h.neuron_enob - t.shipped.neuron_enob).abs() < 0.05,
+                "{name}: converter noise is far below the read noise: {r:?}"
+            );
+        }
+    }
 }
 
 #[test]

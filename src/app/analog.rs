@@ -167,13 +167,41 @@ pub fn error_budget(setup: &AnalogSetup) -> Result<studies::ErrorBudget> {
 
 /// The effective number of bits of one neuron and of the network deployed
 /// on the scenario's object, over `chips_sampled` instances.
-pub fn enob(setup: &AnalogSetup, chips_sampled: usize) -> Result<crate::studies::enob::EnobReport> {
+///
+/// `effects` adds the ENOB with each effect alone; `sensitivity` the table
+/// of each number halved and doubled (its loss averaged over seeds 1-20,
+/// as docs/etann.md gives it).
+pub fn enob(
+    setup: &AnalogSetup,
+    chips_sampled: usize,
+    effects: bool,
+    sensitivity: bool,
+) -> Result<crate::studies::enob::EnobReport> {
     let p = setup.prepare()?;
-    crate::studies::enob::enob(
-        &p.chip,
-        &setup.network,
-        setup.scenario.object.modules(),
-        chips_sampled,
-        setup.seed,
-    )
+    let modules = setup.scenario.object.modules();
+    let e = crate::studies::enob::enob;
+    let mut report = e(&p.chip, &setup.network, modules, chips_sampled, setup.seed)?;
+    if effects {
+        report.effects = Some(crate::studies::enob::enob_budget(
+            &p.chip,
+            &setup.network,
+            modules,
+            chips_sampled,
+            setup.seed,
+        )?);
+    }
+    if sensitivity {
+        report.sensitivity = Some(crate::studies::enob::sensitivity(
+            &p.chip,
+            &setup.network,
+            modules,
+            chips_sampled,
+            setup.seed,
+            SENSITIVITY_LOSS_SEEDS,
+        )?);
+    }
+    Ok(report)
 }
+
+/// Seeds the sensitivity table's report loss is averaged over.
+pub const SENSITIVITY_LOSS_SEEDS: u64 = 20;

@@ -237,6 +237,10 @@ pub enum AnalogStudy {
     Enob {
         /// Instances.
         chips_sampled: usize,
+        /// Also the ENOB with each effect alone.
+        effects: bool,
+        /// Also each number halved and doubled.
+        sensitivity: bool,
     },
 }
 
@@ -839,8 +843,15 @@ fn analog(
         AnalogStudy::ErrorBudget => Outcome::ok(Output::ErrorBudget(Box::new(
             super::analog::error_budget(&setup)?,
         ))),
-        AnalogStudy::Enob { chips_sampled } => Outcome::ok(Output::Enob(Box::new(
-            super::analog::enob(&setup, chips_sampled)?,
-        ))),
+        AnalogStudy::Enob {
+            chips_sampled,
+            effects,
+            sensitivity,
+        } => Outcome::ok(Output::Enob(Box::new(super::analog::enob(
+            &setup,
+            chips_sampled,
+            effects,
+            sensitivity,
+        )?))),
     })
 }

@@ -244,7 +244,13 @@ impl Command {
             Command::Analog(AnalogCommand::Enob {
                 common,
                 chips_sampled,
-            }) => common.job(AnalogStudy::Enob { chips_sampled }),
+                effects,
+                sensitivity,
+            }) => common.job(AnalogStudy::Enob {
+                chips_sampled,
+                effects,
+                sensitivity,
+            }),
         }
     }
 }

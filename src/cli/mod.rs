@@ -191,6 +191,13 @@ enum AnalogCommand {
         /// Emulated chip instances.
         #[arg(long, default_value_t = 20)]
         chips_sampled: usize,
+        /// Also the ENOB with each non-ideal effect alone (the others ideal).
+        #[arg(long)]
+        effects: bool,
+        /// Also each number of the analog section halved and doubled: the
+        /// ENOB and the report loss (docs/etann.md's sensitivity table).
+        #[arg(long)]
+        sensitivity: bool,
     },
 }
 

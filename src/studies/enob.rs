@@ -190,6 +190,12 @@ pub struct EnobReport {
     pub definition: String,
     /// Every instance.
     pub instances: Vec<InstanceEnob>,
+    /// With `--effects`: the ENOB with each effect alone, then all.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub effects: Option<Vec<BudgetLine>>,
+    /// With `--sensitivity`: each number halved and doubled.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensitivity: Option<Sensitivity>,
 }
 
 /// The ENOB of one neuron and of `network` (deployed as `modules`
@@ -242,6 +248,8 @@ pub fn enob(
         network_samples: modules * TrainingSet::paper().len(),
         definition: "ENOB = log2(FSR / (sqrt(12) RMS error)) against the f64 computation, FSR = 2 (the bipolar output range); neuron: a layer-1 neuron (3 DAC inputs and its bias rows, read through the ADC), weights uniform over the programmable range, inputs uniform over the DAC range; network: every module on the paper's 333 training inputs".into(),
         instances,
+        effects: None,
+        sensitivity: None,
     })
 }
 
@@ -376,6 +384,17 @@ impl EnobReport {
             self.network_enob_range.1,
             self.network_samples
         );
+        if let Some(lines) = &self.effects {
+            s.push('\n');
+            s += &budget_markdown(&self.chip, lines);
+        }
+        if let Some(t) = &self.sensitivity {
+            s += &format!(
+                "\n## {}: each number halved and doubled\n\nENOB over {} instances; loss: the report's position RMS loss on the planar default scenarios, mean over seeds 1-{} (one instance each), % of range.\n\n",
+                self.chip, self.chips_sampled, t.loss_seeds
+            );
+            s += &t.to_markdown();
+        }
         s
     }
 }
@@ -392,4 +411,188 @@ pub fn budget_markdown(chip: &str, lines: &[BudgetLine]) -> String {
         );
     }
     s
+}
+
+/// One row of the sensitivity table: a chip-file number halved and doubled,
+/// and what the headline figures become.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SensitivityRow {
+    /// The number (a field path of the analog section, or a description).
+    pub number: String,
+    /// Neuron ENOB, network ENOB and mean report loss (% of range) with
+    /// the number halved.
+    pub half: Headline,
+    /// The same with the number doubled.
+    pub double: Headline,
+}
+
+/// The figures a user decides on.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Headline {
+    /// Mean neuron ENOB over the instances.
+    pub neuron_enob: f64,
+    /// Mean network ENOB over the instances.
+    pub network_enob: f64,
+    /// Mean over seeds of the report's position RMS loss on the planar
+    /// default scenarios, % of the working range.
+    pub loss_pct: f64,
+}
+
+/// The sensitivity table: the shipped figures, then every number of the
+/// analog section that the model's accuracy rests on halved and doubled.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Sensitivity {
+    /// The chip file as it is.
+    pub shipped: Headline,
+    /// One row per number.
+    pub rows: Vec<SensitivityRow>,
+    /// Seeds the report loss is averaged over (one chip instance each).
+    pub loss_seeds: u64,
+}
+
+/// The chip file's transfer curve with its deviation from the logistic
+/// scaled by `k`.
+fn scale_curve(s: &mut AnalogArraySpec, k: f64) {
+    if let crate::hardware::analog::TransferCurve::Table { x_max, u } = s.transfer_curve.as_mut() {
+        let n = u.len();
+        for (i, y) in u.iter_mut().enumerate() {
+            let x = -*x_max + 2.0 * *x_max * i as f64 / (n - 1) as f64;
+            let l = 1.0 / (1.0 + (-x).exp());
+            *y = l + k * (*y - l);
+        }
+    }
+}
+
+/// Mean over seeds `1..=seeds` of the report's position RMS loss of `chip`
+/// (one instance per seed) on the planar default scenarios.
+fn mean_report_loss(chip: &ChipFile, network: &Network, seeds: u64) -> Result<f64> {
+    use crate::harness::{HarnessConfig, run};
+    let mut sum = 0.0;
+    for seed in 1..=seeds {
+        let config = HarnessConfig {
+            chips: vec![],
+            loaded_chips: vec![crate::hardware::chip_file::LoadedChip {
+                path: std::path::PathBuf::from(format!("{} (variant)", chip.name)),
+                chip: chip.clone(),
+            }],
+            scenarios: crate::motion::Scenario::default_set(crate::predict::ObjectKind::Planar),
+            network: network.clone(),
+            period: None,
+            vision_latency: 0.02,
+            seed,
+            noise: None,
+            include_cubic_references: false,
+            chips_sampled: 1,
+        };
+        let r = run(&config)?;
+        if let Some(f) = r.failures.first() {
+            return Err(Error::Unsupported(format!(
+                "sensitivity: {} could not run: {}",
+                f.chip_file.display(),
+                f.error
+            )));
+        }
+        sum += r.implementations[1].accuracy_loss.position.rms_pct;
+    }
+    Ok(sum / seeds as f64)
+}
+
+/// Halves and doubles each number of the analog section that the figures
+/// rest on (the weight step by one bit more or less) and measures the
+/// neuron and network ENOB over `chips_sampled` instances and the mean
+/// report loss over `loss_seeds` seeds: what happens to the headline
+/// figures if a number is off by a factor of two.
+pub fn sensitivity(
+    chip: &ChipFile,
+    network: &Network,
+    modules: usize,
+    chips_sampled: usize,
+    seed: u64,
+    loss_seeds: u64,
+) -> Result<Sensitivity> {
+    let base = analog_spec(chip)?.clone();
+    let headline = |s: &AnalogArraySpec| -> Result<Headline> {
+        let mut c = chip.clone();
+        c.part = Part::AnalogArray(s.clone());
+        let e = enob(&c, network, modules, chips_sampled, seed)?;
+        Ok(Headline {
+            neuron_enob: e.neuron_enob,
+            network_enob: e.network_enob,
+            loss_pct: mean_report_loss(&c, network, loss_seeds)?,
+        })
+    };
+    type Set = fn(&mut AnalogArraySpec, f64);
+    let numbers: Vec<(&str, Set)> = vec![
+        ("programming_error_sigma_fs", |s, k| {
+            s.programming_error_sigma_fs *= k
+        }),
+        ("programming_error_column_sigma_fs", |s, k| {
+            s.programming_error_column_sigma_fs *= k
+        }),
+        ("read_noise_sigma_swing", |s, k| {
+            s.read_noise_sigma_swing *= k
+        }),
+        ("neuron_gain_sigma", |s, k| s.neuron_gain_sigma *= k),
+        ("input_offset_sigma", |s, k| s.input_offset_sigma *= k),
+        ("multiplier_nonlinearity", |s, k| {
+            s.multiplier_nonlinearity *= k
+        }),
+        ("weight step (weight_bits -+ 1)", |s, k| {
+            if k > 1.0 {
+                s.weight_bits -= 1
+            } else {
+                s.weight_bits += 1
+            }
+        }),
+        ("sigmoid_gain", |s, k| s.sigmoid_gain *= k),
+        ("input_range", |s, k| s.input_range *= k),
+        ("dac.noise_sigma_lsb", |s, k| s.dac.noise_sigma_lsb *= k),
+        ("adc.noise_sigma_lsb", |s, k| s.adc.noise_sigma_lsb *= k),
+        ("transfer curve's deviation from the logistic", scale_curve),
+    ];
+    let shipped = headline(&base)?;
+    let mut rows = Vec::with_capacity(numbers.len());
+    for (name, set) in numbers {
+        let at = |k: f64| {
+            let mut s = base.clone();
+            set(&mut s, k);
+            headline(&s)
+        };
+        let (half, double) = (at(0.5)?, at(2.0)?);
+        rows.push(SensitivityRow {
+            number: name.to_string(),
+            half,
+            double,
+        });
+    }
+    Ok(Sensitivity {
+        shipped,
+        rows,
+        loss_seeds,
+    })
+}
+
+impl Sensitivity {
+    /// The table as Markdown (the layout of docs/etann.md's sensitivity table).
+    pub fn to_markdown(&self) -> String {
+        let cell = |h: &Headline| {
+            format!(
+                "{:.2} / {:.2} / {:.4}",
+                h.neuron_enob, h.network_enob, h.loss_pct
+            )
+        };
+        let mut s = String::from(
+            "| number | x 1/2: neuron ENOB / network ENOB / loss % | x 2: neuron ENOB / network ENOB / loss % |\n|---|---|---|\n",
+        );
+        s += &format!("| (shipped file) | {} | |\n", cell(&self.shipped));
+        for r in &self.rows {
+            s += &format!(
+                "| {} | {} | {} |\n",
+                r.number,
+                cell(&r.half),
+                cell(&r.double)
+            );
+        }
+        s
+    }
 }
