@@ -46,96 +46,6 @@ fn svg_block(path: &Path, title: &str) -> Result<Block> {
     })
 }
 
-/// The comparison's table: one number format per column; a reference's
-/// latency is `none` and it has no verdict.
-pub fn compare_table(c: &Comparison) -> Table {
-    let rows = &c.rows;
-    let n = rows.len();
-    let mut loss: Vec<Option<f64>> = rows.iter().map(|r| Some(r.accuracy_loss_pct)).collect();
-    loss.extend(
-        rows.iter()
-            .map(|r| r.instances.as_ref().map(|i| i.position_rms_pct.mean)),
-    );
-    loss.extend(
-        rows.iter()
-            .map(|r| r.instances.as_ref().map(|i| i.position_rms_pct.p95)),
-    );
-    let loss = column(&loss);
-    let truth = column(
-        &rows
-            .iter()
-            .map(|r| Some(r.error_vs_truth_pct))
-            .collect::<Vec<_>>(),
-    );
-    let latency = column(
-        &rows
-            .iter()
-            .map(|r| r.latency_seconds.map(|l| l * 1e6))
-            .collect::<Vec<_>>(),
-    );
-    Table::from_columns(vec![
-        (
-            "implementation".into(),
-            Align::Left,
-            rows.iter().map(|r| r.name.clone()).collect(),
-        ),
-        (
-            "parts".into(),
-            Align::Right,
-            rows.iter().map(|r| r.parts.to_string()).collect(),
-        ),
-        (
-            "accuracy loss %".into(),
-            Align::Right,
-            rows.iter()
-                .enumerate()
-                .map(|(i, r)| match &r.instances {
-                    Some(s) => format!(
-                        "mean {}, p95 {} ({} instances)",
-                        loss[n + i],
-                        loss[2 * n + i],
-                        s.count
-                    ),
-                    None => loss[i].clone(),
-                })
-                .collect(),
-        ),
-        ("error vs truth %".into(), Align::Right, truth),
-        (
-            "latency us".into(),
-            Align::Right,
-            rows.iter()
-                .zip(latency)
-                .map(|(r, l)| {
-                    if r.latency_seconds.is_some() {
-                        l
-                    } else {
-                        "none".into()
-                    }
-                })
-                .collect(),
-        ),
-        (
-            "Pareto".into(),
-            Align::Left,
-            rows.iter()
-                .map(|r| if r.pareto { "yes" } else { "" }.to_string())
-                .collect(),
-        ),
-        (
-            "fits budget".into(),
-            Align::Left,
-            rows.iter()
-                .map(|r| {
-                    r.fits
-                        .map_or("-", |f| if f { "yes" } else { "NO" })
-                        .to_string()
-                })
-                .collect(),
-        ),
-    ])
-}
-
 /// Writes the comparison's page (`compare.md`, `.html`, `.json`, `.csv`)
 /// into `dir`, its plots already written there.
 pub fn write_compare(dir: &Path, metadata: &Metadata, c: &Comparison) -> Result<Vec<PathBuf>> {
@@ -145,7 +55,7 @@ pub fn write_compare(dir: &Path, metadata: &Metadata, c: &Comparison) -> Result<
              clean path; both in % of the working range. A reference has no latency model."
                 .into(),
         ),
-        Block::Table(compare_table(c)),
+        Block::Table(super::compare::compare_table(c)),
     ];
     blocks.extend(super::latency_figure::compare_blocks(c));
     if let Some(svg) = c
