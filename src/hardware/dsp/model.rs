@@ -373,10 +373,14 @@ impl FloatDspModel {
             chip_file: path.map(Path::to_path_buf),
             kind: DspSpec::IMPLEMENTATION,
             parts: groups.len(),
-            precision: "IEEE-754 binary32 (TI's own 32-bit float format modelled as binary32)"
+            precision: "32-bit float modelled as IEEE-754 binary32 (the C3x/C4x's own TI format \
+                        and the DSP96002's IEEE single both round to 24-bit significands)"
                 .into(),
             tolerance: FLOAT_TOLERANCE,
-            notes: vec![format!("{} DSP(s), cost per operation", groups.len())],
+            notes: vec![format!(
+                "{} DSP(s), cycles counted from the chip file's per-unit instruction sequence",
+                groups.len()
+            )],
         };
         Ok(FloatDspModel {
             info,
