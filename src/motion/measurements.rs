@@ -760,25 +760,7 @@ pub struct RowReader<R: std::io::Read> {
 impl<R: std::io::Read> RowReader<R> {
     /// Reads and checks the header of `input`; `source` names it in errors.
     pub fn new(input: R, source: &str) -> Result<Self> {
-        let mut reader = csv::ReaderBuilder::new()
-            .trim(csv::Trim::All)
-            .from_reader(input);
-        let headers: Vec<String> = reader
-            .headers()
-            .map_err(|e| csv_error(source, e))?
-            .iter()
-            .map(str::to_string)
-            .collect();
-        if headers.first().map(String::as_str) != Some("t") {
-            return Err(Error::invalid(
-                source,
-                "header",
-                format!(
-                    "{:?}: the first column must be t",
-                    headers.first().map(String::as_str).unwrap_or("")
-                ),
-            ));
-        }
+        let (reader, headers) = csv_with_t_header(input, source)?;
         let names: Vec<&str> = headers[1..].iter().map(String::as_str).collect();
         let dofs = DofSet::NAMED
             .into_iter()
@@ -1568,25 +1550,7 @@ fn read_columns<T>(
     source: &str,
     header: impl FnOnce(&[String]) -> Result<T>,
 ) -> Result<(T, Vec<f64>, Vec<Vec<f64>>)> {
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_reader(input);
-    let headers: Vec<String> = reader
-        .headers()
-        .map_err(|e| csv_error(source, e))?
-        .iter()
-        .map(str::to_string)
-        .collect();
-    if headers.first().map(String::as_str) != Some("t") {
-        return Err(Error::invalid(
-            source,
-            "header",
-            format!(
-                "{:?}: the first column must be t",
-                headers.first().map(String::as_str).unwrap_or("")
-            ),
-        ));
-    }
+    let (mut reader, headers) = csv_with_t_header(input, source)?;
     let checked = header(&headers)?;
     let mut times = Vec::new();
     let mut samples = Vec::new();
@@ -1608,6 +1572,34 @@ fn read_columns<T>(
         samples.push(values[1..].to_vec());
     }
     Ok((checked, times, samples))
+}
+
+/// A CSV reader over `input` (fields trimmed) and its header, which must
+/// start with `t`: what every measurement and path reader opens with.
+fn csv_with_t_header<R: std::io::Read>(
+    input: R,
+    source: &str,
+) -> Result<(csv::Reader<R>, Vec<String>)> {
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(input);
+    let headers: Vec<String> = reader
+        .headers()
+        .map_err(|e| csv_error(source, e))?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    if headers.first().map(String::as_str) != Some("t") {
+        return Err(Error::invalid(
+            source,
+            "header",
+            format!(
+                "{:?}: the first column must be t",
+                headers.first().map(String::as_str).unwrap_or("")
+            ),
+        ));
+    }
+    Ok((reader, headers))
 }
 
 fn csv_error(source: &str, e: csv::Error) -> Error {

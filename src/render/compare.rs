@@ -19,11 +19,9 @@ pub fn markdown(comparison: &Comparison) -> String {
         comparison.scenarios.join(", "),
         compare_table(comparison).markdown()
     );
-    let at_use = super::table::Page {
-        blocks: super::latency_figure::compare_blocks(comparison),
-        ..Default::default()
-    };
-    s.push_str(at_use.markdown().trim_start_matches("# \n"));
+    s.push_str(&super::table::blocks_markdown(
+        &super::latency_figure::compare_blocks(comparison),
+    ));
     for f in &comparison.figures {
         let _ = writeln!(s, "\nPlot: `{}`", f.display());
     }

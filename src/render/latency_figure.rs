@@ -11,10 +11,11 @@
 
 use std::path::{Path, PathBuf};
 
-use super::table::{Align, Block, Page, Table, column};
+use super::table::{Align, Block, Table, blocks_markdown, column};
 use crate::Result;
-use crate::harness::{ImplementationReport, Report};
+use crate::harness::{ErrorAtUse, ImplementationReport, Report};
 use crate::plot::{Figure, FigureFormat, LineStyle, Panel, Series, colors};
+use crate::predict::HostOperations;
 use crate::studies::compare::{CompareRow, Comparison};
 
 const PALETTE: [(u8, u8, u8); 10] = [
@@ -176,86 +177,62 @@ pub fn blocks(report: &Report) -> Vec<Block> {
     let numbers = |f: &dyn Fn(&ImplementationReport) -> Option<f64>| {
         column(&rows.iter().map(f).collect::<Vec<_>>())
     };
-    out.push(Block::Table(Table::from_columns(vec![
-        (
-            "implementation".into(),
-            Align::Left,
-            text(&|r| r.name.clone()),
-        ),
-        (
-            "method".into(),
-            Align::Left,
-            text(&|r| r.method.to_string()),
-        ),
-        (
-            "error pos RMS mm".into(),
-            Align::Right,
-            numbers(&|r| match &r.error_vs_next {
-                Some(e) => Some(e.position_rms_mm),
-                None => r.position_rms_mm,
-            }),
-        ),
-        (
-            "error pos RMS %".into(),
-            Align::Right,
-            numbers(&|r| match &r.error_vs_next {
-                Some(e) => Some(e.position_rms_pct),
-                None => Some(r.error_vs_truth.position.rms_pct),
-            }),
-        ),
-        (
-            "orient RMS deg".into(),
-            Align::Right,
-            numbers(&|r| r.orientation_rms_deg),
-        ),
-        (
-            "steps".into(),
-            Align::Right,
-            text(&|r| {
-                r.error_vs_next
-                    .as_ref()
-                    .map_or("-".into(), |e| e.steps.to_string())
-            }),
-        ),
-        (
-            "delay ms".into(),
-            Align::Right,
-            numbers(&|r| Some(r.error_at_use.delay_seconds * 1e3)),
-        ),
-        (
-            "at use mm".into(),
-            Align::Right,
-            numbers(&|r| Some(r.error_at_use.position_rms_mm)),
-        ),
-        (
-            "at use %".into(),
-            Align::Right,
-            numbers(&|r| Some(r.error_at_use.position_rms_pct)),
-        ),
-        (
-            "host ops".into(),
-            Align::Left,
-            text(&|r| {
-                r.host_operations.map_or("-".into(), |o| {
-                    format!(
-                        "{} x, {} +, {} /, {} sigmoid",
-                        o.multiplies, o.additions, o.divisions, o.activations
-                    )
-                })
-            }),
-        ),
-    ])));
+    out.push(Block::Table(Table::from_columns(
+        vec![
+            (
+                "implementation".into(),
+                Align::Left,
+                text(&|r| r.name.clone()),
+            ),
+            (
+                "method".into(),
+                Align::Left,
+                text(&|r| r.method.to_string()),
+            ),
+            (
+                "error pos RMS mm".into(),
+                Align::Right,
+                numbers(&|r| match &r.error_vs_next {
+                    Some(e) => Some(e.position_rms_mm),
+                    None => r.position_rms_mm,
+                }),
+            ),
+            (
+                "error pos RMS %".into(),
+                Align::Right,
+                numbers(&|r| match &r.error_vs_next {
+                    Some(e) => Some(e.position_rms_pct),
+                    None => Some(r.error_vs_truth.position.rms_pct),
+                }),
+            ),
+            (
+                "orient RMS deg".into(),
+                Align::Right,
+                numbers(&|r| r.orientation_rms_deg),
+            ),
+            (
+                "steps".into(),
+                Align::Right,
+                text(&|r| {
+                    r.error_vs_next
+                        .as_ref()
+                        .map_or("-".into(), |e| e.steps.to_string())
+                }),
+            ),
+        ]
+        .into_iter()
+        .chain(at_use_columns(
+            &rows.iter().map(|r| r.error_at_use).collect::<Vec<_>>(),
+            &rows.iter().map(|r| r.host_operations).collect::<Vec<_>>(),
+        ))
+        .collect(),
+    )));
     out
 }
 
 /// The same sections in Markdown.
 pub fn markdown(report: &Report) -> String {
-    let page = Page {
-        blocks: blocks(report),
-        ..Default::default()
-    };
-    // An untitled page: drop its empty title line.
-    page.markdown().trim_start_matches("# \n").to_string()
+    blocks_markdown(&blocks(report))
 }
 
 /// The comparison's error at use, per row: the predictor, the error in mm,
@@ -277,33 +254,54 @@ pub fn compare_blocks(c: &Comparison) -> Vec<Block> {
             ("implementation".into(), Align::Left, text(&|r| r.name.clone())),
             ("method".into(), Align::Left, text(&|r| r.method.to_string())),
             ("error pos RMS mm".into(), Align::Right, numbers(&|r| r.position_rms_mm)),
-            (
-                "delay ms".into(),
-                Align::Right,
-                numbers(&|r| Some(r.error_at_use.delay_seconds * 1e3)),
-            ),
-            (
-                "at use mm".into(),
-                Align::Right,
-                numbers(&|r| Some(r.error_at_use.position_rms_mm)),
-            ),
-            (
-                "at use %".into(),
-                Align::Right,
-                numbers(&|r| Some(r.error_at_use.position_rms_pct)),
-            ),
-            (
-                "host ops".into(),
-                Align::Left,
-                text(&|r| {
-                    r.host_operations.map_or("-".into(), |o| {
+        ]
+        .into_iter()
+        .chain(at_use_columns(
+            &rows.iter().map(|r| r.error_at_use).collect::<Vec<_>>(),
+            &rows.iter().map(|r| r.host_operations).collect::<Vec<_>>(),
+        ))
+        .collect())),
+    ]
+}
+
+/// The columns both tables share: the delay before the answer is used, the
+/// error then (mm and %), and the host's operations per step.
+fn at_use_columns(
+    at_use: &[ErrorAtUse],
+    ops: &[Option<HostOperations>],
+) -> Vec<(String, Align, Vec<String>)> {
+    let numbers = |f: &dyn Fn(&ErrorAtUse) -> f64| {
+        column(&at_use.iter().map(|e| Some(f(e))).collect::<Vec<_>>())
+    };
+    vec![
+        (
+            "delay ms".into(),
+            Align::Right,
+            numbers(&|e| e.delay_seconds * 1e3),
+        ),
+        (
+            "at use mm".into(),
+            Align::Right,
+            numbers(&|e| e.position_rms_mm),
+        ),
+        (
+            "at use %".into(),
+            Align::Right,
+            numbers(&|e| e.position_rms_pct),
+        ),
+        (
+            "host ops".into(),
+            Align::Left,
+            ops.iter()
+                .map(|o| {
+                    o.map_or("-".into(), |o| {
                         format!(
                             "{} x, {} +, {} /, {} sigmoid",
                             o.multiplies, o.additions, o.divisions, o.activations
                         )
                     })
-                }),
-            ),
-        ])),
+                })
+                .collect(),
+        ),
     ]
 }

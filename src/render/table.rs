@@ -212,27 +212,7 @@ impl Page {
         for (k, v) in &self.header {
             let _ = writeln!(s, "- **{k}**: {v}");
         }
-        for b in &self.blocks {
-            s.push('\n');
-            match b {
-                Block::Heading(level, t) => {
-                    let _ = writeln!(s, "{} {t}", "#".repeat(usize::from(*level).max(2)));
-                }
-                Block::Paragraph(t) => {
-                    let _ = writeln!(s, "{t}");
-                }
-                Block::List(items) => {
-                    for i in items {
-                        let _ = writeln!(s, "- {i}");
-                    }
-                }
-                Block::Table(t) => s.push_str(&t.markdown()),
-                Block::Svg { title, file, .. } => {
-                    let _ = writeln!(s, "![{title}]({file})");
-                }
-            }
-        }
-        s
+        s + &blocks_markdown(&self.blocks)
     }
 
     /// The page as one HTML file: inline CSS, inline SVG, no external
@@ -278,4 +258,30 @@ impl Page {
         s.push_str("</body>\n</html>\n");
         s
     }
+}
+
+/// Blocks in Markdown, for a section inside another page (no title).
+pub fn blocks_markdown(blocks: &[Block]) -> String {
+    let mut s = String::new();
+    for b in blocks {
+        s.push('\n');
+        match b {
+            Block::Heading(level, t) => {
+                let _ = writeln!(s, "{} {t}", "#".repeat(usize::from(*level).max(2)));
+            }
+            Block::Paragraph(t) => {
+                let _ = writeln!(s, "{t}");
+            }
+            Block::List(items) => {
+                for i in items {
+                    let _ = writeln!(s, "- {i}");
+                }
+            }
+            Block::Table(t) => s.push_str(&t.markdown()),
+            Block::Svg { title, file, .. } => {
+                let _ = writeln!(s, "![{title}]({file})");
+            }
+        }
+    }
+    s
 }
