@@ -155,7 +155,11 @@ fn throughput(c: &mut Criterion) {
 criterion_group!(benches, throughput);
 
 fn main() {
-    memory();
+    // `PREDICT_BENCH_NO_MEMORY=1` skips the heap measurement (for profiling
+    // the timed part alone).
+    if std::env::var_os("PREDICT_BENCH_NO_MEMORY").is_none() {
+        memory();
+    }
     benches();
     Criterion::default().configure_from_args().final_summary();
 }

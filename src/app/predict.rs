@@ -378,11 +378,13 @@ pub fn run_stream<R: std::io::Read>(
 
 /// Formats prediction rows as the CSV writer does (`t`, positions,
 /// velocities, accelerations; `f64` `Display`, `\n`-terminated) into one
-/// reused buffer: no allocation per row.
+/// reused buffer: no allocation per row. The numbers are written by
+/// [`crate::motion::number::write_f64`], `Display`'s text byte for byte at
+/// several times its speed.
 pub struct RowWriter {
     dofs: usize,
     names: DofSet,
-    buffer: String,
+    buffer: Vec<u8>,
 }
 
 impl RowWriter {
@@ -391,7 +393,7 @@ impl RowWriter {
         RowWriter {
             dofs: dofs.len(),
             names: dofs,
-            buffer: String::with_capacity(512),
+            buffer: Vec::with_capacity(512),
         }
     }
 
@@ -404,15 +406,16 @@ impl RowWriter {
 
     /// The line of the prediction `p` for the instant `t`.
     pub fn row(&mut self, t: f64, p: &Prediction) -> &[u8] {
-        use std::fmt::Write as _;
+        use crate::motion::number::write_f64;
         self.buffer.clear();
-        let _ = write!(self.buffer, "{t}");
+        write_f64(&mut self.buffer, t);
         for q in Quantity::ALL {
-            for v in &p.get(q)[..self.dofs] {
-                let _ = write!(self.buffer, ",{v}");
+            for &v in &p.get(q)[..self.dofs] {
+                self.buffer.push(b',');
+                write_f64(&mut self.buffer, v);
             }
         }
-        self.buffer.push('\n');
-        self.buffer.as_bytes()
+        self.buffer.push(b'\n');
+        &self.buffer
     }
 }

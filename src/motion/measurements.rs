@@ -752,7 +752,7 @@ pub struct RowReader<R: std::io::Read> {
     /// The DOFs the header names, in column order.
     pub dofs: DofSet,
     reader: csv::Reader<R>,
-    record: csv::StringRecord,
+    record: csv::ByteRecord,
     headers: Vec<String>,
     rows: usize,
 }
@@ -760,7 +760,9 @@ pub struct RowReader<R: std::io::Read> {
 impl<R: std::io::Read> RowReader<R> {
     /// Reads and checks the header of `input`; `source` names it in errors.
     pub fn new(input: R, source: &str) -> Result<Self> {
-        let (reader, headers) = csv_with_t_header(input, source)?;
+        // Fields are trimmed here, in place, not by the reader (whose trim
+        // copies every record into a new one).
+        let (reader, headers) = csv_with_t_header(input, source, csv::Trim::Headers)?;
         let names: Vec<&str> = headers[1..].iter().map(String::as_str).collect();
         let dofs = DofSet::NAMED
             .into_iter()
@@ -781,7 +783,7 @@ impl<R: std::io::Read> RowReader<R> {
             source: source.to_string(),
             dofs,
             reader,
-            record: csv::StringRecord::new(),
+            record: csv::ByteRecord::new(),
             headers,
             rows: 0,
         })
@@ -792,16 +794,64 @@ impl<R: std::io::Read> RowReader<R> {
     pub fn next_row(&mut self) -> Result<Option<(f64, [f64; 6])>> {
         if !self
             .reader
-            .read_record(&mut self.record)
+            .read_byte_record(&mut self.record)
             .map_err(|e| csv_error(&self.source, e))?
         {
             return Ok(None);
         }
         self.rows += 1;
         let row = self.rows + 1;
+        if !self.record.as_slice().is_ascii() {
+            return self.text_row(row).map(Some);
+        }
         let mut t = 0.0;
         let mut values = [0.0; 6];
         for (c, (field, name)) in self.record.iter().zip(&self.headers).enumerate() {
+            let field = field.trim_ascii();
+            let v = super::number::parse_f64(field).ok_or_else(|| {
+                Error::invalid(
+                    &self.source,
+                    format!("row {row}, column {name}"),
+                    format!("{:?} is not a number", String::from_utf8_lossy(field)),
+                )
+            })?;
+            if c == 0 {
+                t = v;
+            } else {
+                values[c - 1] = v;
+            }
+        }
+        Ok(Some((t, values)))
+    }
+
+    /// A record that is not ASCII, read as the reader's text records read
+    /// it: ASCII-trimmed, checked for UTF-8 (the same error, word for
+    /// word), trimmed of Unicode white space, each field by `str::parse`.
+    #[cold]
+    fn text_row(&self, row: usize) -> Result<(f64, [f64; 6])> {
+        let mut bytes = self.record.clone();
+        bytes.trim();
+        let record = csv::StringRecord::from_byte_record(bytes).map_err(|e| {
+            let (record, line, byte) = self
+                .record
+                .position()
+                .map_or((0, 0, 0), |p| (p.record(), p.line(), p.byte()));
+            let e = e.utf8_error();
+            Error::invalid(
+                &self.source,
+                format!("row {line}"),
+                format!(
+                    "CSV parse error: record {record} (line {line}, field: {}, byte: {byte}): invalid utf-8: invalid UTF-8 in field {} near byte index {}",
+                    e.field(),
+                    e.field(),
+                    e.valid_up_to()
+                ),
+            )
+        })?;
+        let mut t = 0.0;
+        let mut values = [0.0; 6];
+        for (c, (field, name)) in record.iter().zip(&self.headers).enumerate() {
+            let field = field.trim();
             let v: f64 = field.parse().map_err(|_| {
                 Error::invalid(
                     &self.source,
@@ -815,7 +865,7 @@ impl<R: std::io::Read> RowReader<R> {
                 values[c - 1] = v;
             }
         }
-        Ok(Some((t, values)))
+        Ok((t, values))
     }
 }
 
@@ -1550,7 +1600,7 @@ fn read_columns<T>(
     source: &str,
     header: impl FnOnce(&[String]) -> Result<T>,
 ) -> Result<(T, Vec<f64>, Vec<Vec<f64>>)> {
-    let (mut reader, headers) = csv_with_t_header(input, source)?;
+    let (mut reader, headers) = csv_with_t_header(input, source, csv::Trim::All)?;
     let checked = header(&headers)?;
     let mut times = Vec::new();
     let mut samples = Vec::new();
@@ -1574,15 +1624,15 @@ fn read_columns<T>(
     Ok((checked, times, samples))
 }
 
-/// A CSV reader over `input` (fields trimmed) and its header, which must
-/// start with `t`: what every measurement and path reader opens with.
+/// A CSV reader over `input` (trimming as `trim` says; the header is
+/// always trimmed) and its header, which must start with `t`: what every
+/// measurement and path reader opens with.
 fn csv_with_t_header<R: std::io::Read>(
     input: R,
     source: &str,
+    trim: csv::Trim,
 ) -> Result<(csv::Reader<R>, Vec<String>)> {
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_reader(input);
+    let mut reader = csv::ReaderBuilder::new().trim(trim).from_reader(input);
     let headers: Vec<String> = reader
         .headers()
         .map_err(|e| csv_error(source, e))?

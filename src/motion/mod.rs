@@ -4,6 +4,7 @@
 
 pub mod measurements;
 pub mod noise;
+pub mod number;
 pub mod scenario;
 
 pub use measurements::{

@@ -669,6 +669,20 @@ impl DisplacementMap for Network {
     fn displacement(&self, inputs: [f64; 3]) -> f64 {
         self.forward(inputs)
     }
+
+    /// Eight passes at a time side by side ([`Network::forward_lanes`]),
+    /// the rest one by one: the same bits as [`Network::forward`] each.
+    fn displacements(&self, inputs: &[[f64; 3]], out: &mut [f64]) {
+        let n = inputs.len().min(out.len());
+        let (blocks, rest) = inputs[..n].as_chunks::<8>();
+        let (out_blocks, out_rest) = out[..n].as_chunks_mut::<8>();
+        for (o, x) in out_blocks.iter_mut().zip(blocks) {
+            *o = self.forward_lanes(x);
+        }
+        for (o, x) in out_rest.iter_mut().zip(rest) {
+            *o = self.forward(*x);
+        }
+    }
 }
 
 /// Fixed-size kernels for the paper's 3-20-20-1 shape: with every bound a

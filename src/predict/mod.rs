@@ -35,16 +35,33 @@ pub use window::{Dof, DofSet, ObjectKind, WINDOW_LEN, Window};
 pub trait DisplacementMap {
     /// The predicted next difference, in the same normalised units as the inputs.
     fn displacement(&self, inputs: [f64; 3]) -> f64;
+
+    /// [`DisplacementMap::displacement`] of every input (`out[k]` for
+    /// `inputs[k]`, as many as the shorter of the two holds), to the bit:
+    /// a map may evaluate them side by side (the network does, in the
+    /// lanes of a vector; one sample's modules are independent).
+    #[inline]
+    fn displacements(&self, inputs: &[[f64; 3]], out: &mut [f64]) {
+        for (o, x) in out.iter_mut().zip(inputs) {
+            *o = self.displacement(*x);
+        }
+    }
 }
 
 impl<M: DisplacementMap + ?Sized> DisplacementMap for &M {
     fn displacement(&self, inputs: [f64; 3]) -> f64 {
         (**self).displacement(inputs)
     }
+    fn displacements(&self, inputs: &[[f64; 3]], out: &mut [f64]) {
+        (**self).displacements(inputs, out)
+    }
 }
 
 impl<M: DisplacementMap + ?Sized> DisplacementMap for Box<M> {
     fn displacement(&self, inputs: [f64; 3]) -> f64 {
         (**self).displacement(inputs)
+    }
+    fn displacements(&self, inputs: &[[f64; 3]], out: &mut [f64]) {
+        (**self).displacements(inputs, out)
     }
 }

@@ -106,11 +106,29 @@ impl<M: DisplacementMap> FloatPredictor<M> {
             ));
         }
         out.dofs = dofs;
+        // Every module of the instant, as `Quantity::run` computes it, with
+        // the map evaluated for all of them at once (side by side where
+        // the map can): precondition and normalise, map, de-normalise and
+        // postcondition.
+        let mut inputs = [[0.0; 3]; 18];
+        let mut next = [0.0; 18];
         for i in 0..dofs {
             let p = window.history(i);
             let rho = &self.rho.0[i];
-            for q in Quantity::ALL {
-                out.get_mut(q)[i] = q.run(p, rho.get(q), self.period, &self.map);
+            for (k, q) in Quantity::ALL.into_iter().enumerate() {
+                let r = rho.get(q);
+                let [a, b, c] = q.precondition(p);
+                inputs[3 * i + k] = [a / r, b / r, c / r];
+            }
+        }
+        self.map
+            .displacements(&inputs[..3 * dofs], &mut next[..3 * dofs]);
+        for i in 0..dofs {
+            let p = window.history(i);
+            let rho = &self.rho.0[i];
+            for (k, q) in Quantity::ALL.into_iter().enumerate() {
+                let r = rho.get(q);
+                out.get_mut(q)[i] = q.postcondition(p, next[3 * i + k] * r, self.period);
             }
         }
         Ok(())
