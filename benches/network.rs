@@ -56,6 +56,31 @@ fn forward_lanes(c: &mut Criterion) {
             black_box(net.forward_lanes(black_box(&blocks[k])))
         })
     });
+    // The nine modules of one planar sample (streaming predict): eight in
+    // lanes and one alone, as `DisplacementMap::displacements` does, against
+    // nine in lanes.
+    let nines: Vec<[[f64; 3]; 9]> = set
+        .patterns
+        .as_chunks::<9>()
+        .0
+        .iter()
+        .map(|q| q.each_ref().map(|p| p.inputs))
+        .collect();
+    c.bench_function("planar_sample_9_passes_8_lanes_plus_1", |b| {
+        b.iter(|| {
+            k = (k + 1) % nines.len();
+            let x = black_box(&nines[k]);
+            let (eight, one) = x.split_at(8);
+            let lanes = net.forward_lanes::<8>(eight.try_into().unwrap());
+            black_box((lanes, net.forward(one[0])))
+        })
+    });
+    c.bench_function("planar_sample_9_passes_9_lanes", |b| {
+        b.iter(|| {
+            k = (k + 1) % nines.len();
+            black_box(net.forward_lanes(black_box(&nines[k])))
+        })
+    });
 }
 
 fn epoch(c: &mut Criterion) {

@@ -394,3 +394,84 @@ mod measurements_as_they_come {
         assert_eq!(DofSet::SPATIAL.len(), 6);
     }
 }
+
+/// The modules of one instant, each run on its own as the paper writes it
+/// (`Quantity::run`: precondition, normalise, map, de-normalise,
+/// postcondition), for comparison with the predictor, which evaluates the
+/// map once for every module of the instant (the network side by side in
+/// vector lanes).
+fn one_module_at_a_time(
+    window: &anticipator::predict::Window,
+    rho: &RhoTable,
+    period: f64,
+    map: &impl DisplacementMap,
+) -> Vec<u64> {
+    let mut bits = Vec::new();
+    for q in Quantity::ALL {
+        for i in 0..window.dofs().len() {
+            let mut v = q.run(window.history(i), rho.0[i].get(q), period, map);
+            if q == Quantity::Position {
+                v += window.branch_offset(i);
+            }
+            bits.push(v.to_bits());
+        }
+    }
+    bits
+}
+
+#[test]
+fn the_batched_modules_give_the_bits_of_one_module_at_a_time() {
+    let (_, net) = anticipator::net::default_model().unwrap();
+    let period = 0.02;
+    for kind in [ObjectKind::Planar, ObjectKind::Spatial] {
+        let n = kind.dofs().len();
+        let rho = RhoTable(
+            (0..n)
+                .map(|i| Rho {
+                    position: 20.0 + i as f64,
+                    velocity: 4.0 + 0.5 * i as f64,
+                    acceleration: 1.5,
+                })
+                .collect(),
+        );
+        let predictor = FloatPredictor::new(&net, rho.clone(), period).unwrap();
+        let mut window = anticipator::predict::Window::new(kind);
+        let (mut checked, mut broken_differs) = (0, 0);
+        for k in 0..200 {
+            let s = k as f64 * period;
+            let sample: Vec<f64> = (0..n)
+                .map(|i| {
+                    150.0 * (0.7 * s + i as f64).sin() + if i == n - 1 { 170.0 * s } else { 0.0 }
+                })
+                .collect();
+            window.push(&sample).unwrap();
+            if !window.is_full() {
+                continue;
+            }
+            let mut out = anticipator::predict::Prediction::new(n);
+            predictor.predict(&window, &mut out).unwrap();
+            let got: Vec<u64> = Quantity::ALL
+                .into_iter()
+                .flat_map(|q| out.get(q).iter().map(|v| v.to_bits()).collect::<Vec<_>>())
+                .collect();
+            assert_eq!(
+                got,
+                one_module_at_a_time(&window, &rho, period, &net),
+                "{kind:?} {k}"
+            );
+            checked += 1;
+            // Broken case: the same modules with the velocity factor for
+            // every quantity are other bits, so the comparison is sharp.
+            let mut wrong = rho.clone();
+            for r in &mut wrong.0 {
+                r.acceleration = r.velocity;
+                r.position = r.velocity;
+            }
+            if got != one_module_at_a_time(&window, &wrong, period, &net) {
+                broken_differs += 1;
+            }
+        }
+        assert_eq!(checked, 195);
+        assert_eq!(broken_differs, checked);
+    }
+}
