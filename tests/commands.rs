@@ -93,8 +93,8 @@ fn compare_writes_table_plots_and_formats() {
     let rows = j["rows"].as_array().unwrap();
     assert_eq!(
         rows.len(),
-        3 + 8 + 6,
-        "three references, every chip file and the six classical predictors (issue 13)"
+        3 + 8 + 6 + 2 * 3,
+        "three references, every chip file, the six classical predictors and the three least-squares FIR programs of each fixed-point DSP, C25 and C50 (issue 13)"
     );
     assert!(rows.iter().any(|r| r["pareto"] == true));
     assert!(!j["scenarios"].as_array().unwrap().is_empty());
@@ -111,8 +111,9 @@ fn compare_writes_table_plots_and_formats() {
         csv.starts_with("name,chip_file,parts,accuracy_loss_pct"),
         "{csv}"
     );
-    // header, three references, the C25, six classical predictors (issue 13)
-    assert_eq!(csv.lines().count(), 1 + 4 + 6);
+    // header, three references, the C25, six classical predictors and the
+    // C25's three least-squares FIR programs (issue 13)
+    assert_eq!(csv.lines().count(), 1 + 4 + 6 + 3);
     // A vision system that eats the whole period: nothing fits.
     let md = stdout(&ok(&[
         "compare",

@@ -335,7 +335,9 @@ fn compare_marks_the_front_and_draws_titled_plots() {
         .iter()
         .filter(|r| r.latency_seconds.is_some())
         .collect();
-    assert_eq!(chips.len(), 8);
+    // Eight chip files, and the three least-squares FIR programs of each
+    // fixed-point DSP (C25, C50).
+    assert_eq!(chips.len(), 8 + 2 * 3);
     for r in &chips {
         let dominated = chips.iter().any(|o| {
             dominates(

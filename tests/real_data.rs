@@ -94,7 +94,21 @@ fn report_input_on_the_hawkeye_file_emits_the_keys_for_every_row() {
     ] {
         assert!(methods.contains(&m), "{m} in {methods:?}");
     }
-    let chips = rows.iter().filter(|r| !r["chip_file"].is_null()).count();
+    // Every chip runs the network; the fixed-point DSPs also run the three
+    // least-squares FIR programs (their rows are counted below).
+    let chips = rows
+        .iter()
+        .filter(|r| !r["chip_file"].is_null() && r["method"] == "network")
+        .count();
+    let fir = rows
+        .iter()
+        .filter(|r| !r["chip_file"].is_null() && r["method"] != "network")
+        .count();
+    assert_eq!(
+        fir,
+        2 * 3,
+        "ls-line, ls-quadratic, ls-cubic on the C25 and the C50"
+    );
     let shipped = std::fs::read_dir("chips")
         .unwrap()
         .filter(|e| {
@@ -372,8 +386,8 @@ fn the_error_at_use_grows_with_the_vision_latency_on_a_generated_curve() {
             .collect();
         assert_eq!(
             rows.len(),
-            5,
-            "network, C25, cubic, ls-quadratic, kalman-cv"
+            6,
+            "network, C25, cubic, ls-quadratic, kalman-cv, C25 ls-quadratic"
         );
         if i > 0 {
             for ((name, now), (_, before)) in rows.iter().zip(&last) {

@@ -14,6 +14,7 @@ mod conformance;
 mod decisions;
 mod digital;
 mod dsp;
+mod dsp_fir;
 mod experiments;
 mod float_dsp;
 mod fuzz_regressions;

@@ -1,7 +1,8 @@
 //! `report --input`: the harness on a measured file instead of generated
 //! scenarios. The file is read as it comes ([`read_measurements`]: jitter,
 //! gaps, restarts); every implementation (the f64 network, the paper's and
-//! the exact cubic, the classical predictors, every chip) runs along each
+//! the exact cubic, the classical predictors, every chip, and the
+//! least-squares FIR programs of the fixed-point DSPs) runs along each
 //! segment and is scored one step ahead against the next measurement of
 //! the same segment and at the instant its answer is used.
 
@@ -162,7 +163,9 @@ pub fn run_file(file: &MeasurementFile, config: &MeasuredConfig) -> Result<Repor
             .cloned()
             .map(|c| Source::Chip(Box::new(c))),
     );
+    let fir = super::fir_sources(&sources);
     sources.extend(CLASSICAL_ROWS.map(Source::Classical));
+    sources.extend(fir);
     let common = Common {
         network: &config.network,
         vision_latency: config.vision_latency,

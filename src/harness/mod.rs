@@ -303,7 +303,7 @@ pub struct ImplementationReport {
     /// Arithmetic.
     pub precision: String,
     /// The predictor it runs, named as `--method` names it (every chip
-    /// runs `network`).
+    /// runs `network`; a fixed-point DSP's FIR rows their `ls-*` fit).
     pub method: String,
     /// Difference from the f64 network reference.
     pub accuracy_loss: AccuracyStats,
@@ -363,7 +363,8 @@ pub struct Report {
     /// Vision latency used for every budget.
     pub vision_latency: f64,
     /// One entry per implementation: the float reference first, then the
-    /// cubic references, the chips, and the classical predictors last.
+    /// cubic references, the chips, the classical predictors, and last the
+    /// least-squares FIR programs of each fixed-point DSP.
     pub implementations: Vec<ImplementationReport>,
     /// Chip files that failed, with the reason.
     pub failures: Vec<Failure>,
@@ -393,6 +394,34 @@ pub(crate) enum Source {
     /// A classical predictor other than the paper's modules, in f64 on the host.
     Classical(Method),
     Chip(Box<LoadedChip>),
+    /// A least-squares window predictor compiled for a fixed-point DSP
+    /// ([`crate::hardware::dsp::fir`]).
+    ChipFir(Box<LoadedChip>, Method),
+}
+
+/// The least-squares window predictors that also run as FIR programs on
+/// every fixed-point DSP of a report.
+pub const FIR_ROWS: [Method; 3] = [Method::LsLine, Method::LsQuadratic, Method::LsCubic];
+
+/// The FIR rows of `chips`: every least-squares method on every fixed-point
+/// DSP among them, chip by chip.
+pub(crate) fn fir_sources(chips: &[Source]) -> Vec<Source> {
+    chips
+        .iter()
+        .filter_map(|s| match s {
+            Source::Chip(c) if fixed_dsp(c).is_some() => Some(c),
+            _ => None,
+        })
+        .flat_map(|c| FIR_ROWS.map(|m| Source::ChipFir(c.clone(), m)))
+        .collect()
+}
+
+/// The fixed-point section of a chip file, if it is a fixed-point DSP.
+fn fixed_dsp(c: &LoadedChip) -> Option<&hardware::dsp::FixedSpec> {
+    match &c.chip.part {
+        Part::Dsp(hardware::dsp::DspSpec::Fixed(spec)) => Some(spec),
+        _ => None,
+    }
 }
 
 /// The classical predictors a report shows beside the paper's cubic and the
@@ -530,8 +559,11 @@ pub fn run(config: &HarnessConfig) -> Result<Report> {
             .map(|c| Source::Chip(Box::new(c))),
     );
     if config.include_cubic_references {
-        // After the chips, so the rows before them stay where they were.
+        // After the chips, so the rows before them stay where they were;
+        // the least-squares FIR programs of the fixed-point DSPs last.
+        let fir = fir_sources(&sources);
         sources.extend(CLASSICAL_ROWS.map(Source::Classical));
+        sources.extend(fir);
     }
     let common = Common {
         network: &config.network,
@@ -599,7 +631,7 @@ pub(crate) fn run_sources(
         start += len;
         if let Some(Err(e)) = mine.iter().find(|r| r.is_err()) {
             match source {
-                Source::Chip(c) => failures.push(Failure {
+                Source::Chip(c) | Source::ChipFir(c, _) => failures.push(Failure {
                     chip_file: c.path.clone(),
                     error: e.to_string(),
                 }),
@@ -647,7 +679,7 @@ impl Source {
             Source::NetworkReference | Source::Chip(_) => Method::Network,
             Source::PaperCubic => Method::Cubic,
             Source::ExactCubic => Method::ExactCubic,
-            Source::Classical(m) => *m,
+            Source::Classical(m) | Source::ChipFir(_, m) => *m,
         }
     }
 }
@@ -687,6 +719,24 @@ fn build(
                     notes: vec![],
                 },
             });
+        }
+        Source::ChipFir(c, method) => {
+            let spec = fixed_dsp(c).ok_or_else(|| {
+                Error::Unsupported(format!(
+                    "{}: not a fixed-point DSP: the least-squares FIR runs on fixed-point parts only",
+                    c.path.display()
+                ))
+            })?;
+            let fir = hardware::dsp::fir::FirDsp::new(
+                spec,
+                &c.chip,
+                Some(&c.path),
+                *method,
+                1,
+                period,
+                &rho,
+            )?;
+            return Ok(track::Runner::Fir(Box::new(fir)));
         }
         Source::Chip(c) => {
             let deployment = Deployment {
@@ -784,8 +834,9 @@ fn summarise(
             position_rms_mm: at_use.linear_rms(),
             position_rms_pct: at_use.linear_rms_pct(),
         },
-        host_operations: (!matches!(method, Method::Network)
-            || info.kind == hardware::ImplementationKind::REFERENCE)
+        // The f64 rows count their operations on the host; a chip's cost
+        // (a network or a FIR program) is its latency.
+        host_operations: (info.kind == hardware::ImplementationKind::REFERENCE)
             .then(|| method.host_operations(runs[0].dofs)),
         budget: Budget {
             period,

@@ -62,6 +62,10 @@ impl Track<'_> {
 pub(crate) enum Runner {
     /// The f64 references and the chips.
     Implementation(Box<dyn Implementation>),
+    /// A least-squares FIR program on a fixed-point DSP: it predicts `K`
+    /// periods ahead with the weights of that horizon (rebuilt for it), as
+    /// its f64 counterpart does, rather than iterating one period.
+    Fir(Box<crate::hardware::dsp::fir::FirDsp>),
     /// A classical predictor on the host, in f64.
     Classical {
         /// Which.
@@ -77,6 +81,7 @@ impl Runner {
     pub(crate) fn info(&self) -> &ImplementationInfo {
         match self {
             Runner::Implementation(imp) => imp.info(),
+            Runner::Fir(fir) => fir.info(),
             Runner::Classical { info, .. } => info,
         }
     }
@@ -192,12 +197,15 @@ pub(crate) fn run_track(
     reference: &FloatPredictor<crate::net::Network>,
     vision_latency: f64,
 ) -> Result<TrackRun> {
-    if let Runner::Implementation(imp) = &mut runner {
-        imp.reset_counters();
+    match &mut runner {
+        Runner::Implementation(imp) => imp.reset_counters(),
+        Runner::Fir(fir) => fir.reset_counters(),
+        Runner::Classical { .. } => {}
     }
     let steps = pass(&mut runner, track, 1)?;
     let counters = match &runner {
         Runner::Implementation(imp) => imp.counters().clone(),
+        Runner::Fir(fir) => fir.counters().clone(),
         Runner::Classical { .. } => Counters::default(),
     };
     let dofs = track.dofs.as_slice();
@@ -289,10 +297,10 @@ pub(crate) fn run_track(
 /// Every prediction `horizon` periods ahead whose target lies in its
 /// segment, in sample order. An implementation iterates its one-period
 /// prediction (each predicted position fed back as if measured, as
-/// [`FloatPredictor::predict_ahead`] does); a classical predictor is built
-/// for the horizon and restarted at each segment.
+/// [`FloatPredictor::predict_ahead`] does); a classical predictor, on the
+/// host or as a DSP's FIR program, is built for the horizon (and restarted
+/// at each segment).
 fn pass(runner: &mut Runner, track: &Track, horizon: usize) -> Result<Vec<Step>> {
-    let n = track.dofs.len();
     let mut steps = Vec::new();
     let non_finite = |name: &str, k: usize, p: &Prediction| -> Result<()> {
         for q in Quantity::ALL {
@@ -309,41 +317,14 @@ fn pass(runner: &mut Runner, track: &Track, horizon: usize) -> Result<Vec<Step>>
     };
     match runner {
         Runner::Implementation(imp) => {
-            let mut window = Window::with_dofs(track.dofs);
-            let mut out = Prediction::new(n);
-            for segment in &track.segments {
-                window.clear();
-                for k in segment.clone() {
-                    window.push(&track.measured[k])?;
-                    if !window.is_full() || k + horizon >= segment.end {
-                        continue;
-                    }
-                    let cost = imp.predict(&window, &mut out).map_err(|e| {
-                        Error::Unsupported(format!("{} on {}: {e}", imp.info().name, track.name))
-                    })?;
-                    if horizon > 1 {
-                        let mut w = window.clone();
-                        for _ in 1..horizon {
-                            let back: Vec<f64> = (0..n)
-                                .map(|i| out.position[i] - window.branch_offset(i))
-                                .collect();
-                            w.push_unwrapped(&back);
-                            imp.predict(&w, &mut out).map_err(|e| {
-                                Error::Unsupported(format!(
-                                    "{} on {}: {e}",
-                                    imp.info().name,
-                                    track.name
-                                ))
-                            })?;
-                        }
-                    }
-                    non_finite(&imp.info().name, k, &out)?;
-                    steps.push(Step {
-                        k,
-                        prediction: out,
-                        cost: Some(cost),
-                    });
-                }
+            window_pass(imp.as_mut(), track, horizon, true, &mut steps, &non_finite)?;
+        }
+        Runner::Fir(fir) => {
+            if fir.horizon() == horizon {
+                window_pass(fir.as_mut(), track, horizon, false, &mut steps, &non_finite)?;
+            } else {
+                let mut ahead = fir.with_horizon(horizon)?;
+                window_pass(&mut ahead, track, horizon, false, &mut steps, &non_finite)?;
             }
         }
         Runner::Classical {
@@ -380,4 +361,51 @@ fn pass(runner: &mut Runner, track: &Track, horizon: usize) -> Result<Vec<Step>>
         }
     }
     Ok(steps)
+}
+
+/// The windows of `track` through `imp`, `horizon` periods ahead: by its
+/// one-period prediction fed back `horizon` times when `iterate`, else by
+/// one call (an implementation built for that horizon).
+fn window_pass(
+    imp: &mut dyn Implementation,
+    track: &Track,
+    horizon: usize,
+    iterate: bool,
+    steps: &mut Vec<Step>,
+    non_finite: &dyn Fn(&str, usize, &Prediction) -> Result<()>,
+) -> Result<()> {
+    let n = track.dofs.len();
+    let mut window = Window::with_dofs(track.dofs);
+    let mut out = Prediction::new(n);
+    for segment in &track.segments {
+        window.clear();
+        for k in segment.clone() {
+            window.push(&track.measured[k])?;
+            if !window.is_full() || k + horizon >= segment.end {
+                continue;
+            }
+            let cost = imp.predict(&window, &mut out).map_err(|e| {
+                Error::Unsupported(format!("{} on {}: {e}", imp.info().name, track.name))
+            })?;
+            if iterate && horizon > 1 {
+                let mut w = window.clone();
+                for _ in 1..horizon {
+                    let back: Vec<f64> = (0..n)
+                        .map(|i| out.position[i] - window.branch_offset(i))
+                        .collect();
+                    w.push_unwrapped(&back);
+                    imp.predict(&w, &mut out).map_err(|e| {
+                        Error::Unsupported(format!("{} on {}: {e}", imp.info().name, track.name))
+                    })?;
+                }
+            }
+            non_finite(&imp.info().name, k, &out)?;
+            steps.push(Step {
+                k,
+                prediction: out,
+                cost: Some(cost),
+            });
+        }
+    }
+    Ok(())
 }

@@ -2,8 +2,11 @@
 //! accuracy loss against its latency per step, with the Pareto front marked
 //! and the f64 network, the paper's cubic, the exact cubic and the classical
 //! predictors (least squares, g-h-k, Kalman) as reference points with their
-//! own accuracy, their error at use and their operations counted on the host. Its table
-//! and figure are drawn in `render`.
+//! own accuracy, their error at use and their operations counted on the host;
+//! the least-squares fits also run as FIR programs on every fixed-point DSP
+//! (`TI TMS320C25 ls-cubic`: `hardware::dsp::fir`), rows with the DSP's
+//! latency that take part in the Pareto front like every modelled row. Its
+//! table and figure are drawn in `render`.
 
 use std::path::PathBuf;
 

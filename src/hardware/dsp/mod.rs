@@ -15,6 +15,7 @@ pub mod asm;
 pub mod compile;
 pub mod core;
 pub mod direct;
+pub mod fir;
 pub mod float;
 pub mod image;
 pub mod model;
