@@ -824,7 +824,8 @@ fn spatial_objects_run_eighteen_modules_in_the_c25_memory() {
         for i in 0..6 {
             assert!((a.position[i] - b.position[i]).abs() < 0.01, "dof {i}");
         }
-        assert!(cost.cycles() > 50_000);
+        // 18 modules: well above the planar step (17,340 cycles for 9).
+        assert!(cost.cycles() > 30_000, "{}", cost.cycles());
     }
     assert!(imp.counters().total().is_clean());
 }

@@ -166,23 +166,32 @@ pub fn shift_right(
 }
 
 /// The network-input store of the preconditioning: `acc >> e` to a word,
-/// saturated when the chip file says `Saturate`. On the chip the value is
-/// moved into the accumulator's high word by `16 - e` doublings, each an
-/// ALU add of the accumulator to itself (`SACH t`, `SACL t+1`, `ADDH t`,
-/// `ADDS t+1`) so that the OVM saturation clamps it, then stored with
-/// `SACH`; every doubling that overflows counts a saturation. With `Wrap`
-/// it is today's checked [`narrow`] (the low word, a wrap counted). For
-/// `e >= 16` the value always fits and it is a plain narrow.
+/// saturated when the chip file says `Saturate`. On the chip the program
+/// compares `acc` with `2^(15 + e)` (`SUB`/`ADD` of the limit, the sign
+/// and the difference tested by `BLZ`/`BGEZ`, no ALU overflow possible) and
+/// stores 0x7FFF or 0x8000 when it does not fit, counting one saturation;
+/// else it stores the shifted value. The value is the one `16 - e`
+/// saturating doublings of the accumulator followed by `SACH` give (the
+/// earlier program's form); only the count differs (one per clamped store,
+/// not one per overflowing doubling). With `Wrap` it is the checked
+/// [`narrow`] (the low word, a wrap counted). For `e >= 16` the value always
+/// fits and it is a plain narrow.
 #[inline(always)]
 pub fn narrow_input(acc: i32, e: i32, mode: Overflow, c: &mut CounterSet) -> i16 {
     if mode == Overflow::Wrap || e >= 16 {
         return narrow(acc, e, true, c);
     }
-    let mut a = acc;
-    for _ in 0..(16 - e) {
-        a = add_double(a, a, mode, c);
+    let lim = 1i64 << (15 + e);
+    let v = acc as i64;
+    if v >= lim {
+        c.saturations += 1;
+        i16::MAX
+    } else if v < -lim {
+        c.saturations += 1;
+        i16::MIN
+    } else {
+        narrow(acc, e, true, c)
     }
-    (a >> 16) as i16
 }
 
 /// A rounded network-input store: add half, then [`narrow_input`].

@@ -966,6 +966,7 @@ pub fn from_core(op: &Op) -> Option<Source> {
         Op::Rovm => I::Plain(PlainOp::Rovm),
         Op::Lark(r, k) => I::Lark(r, k),
         Op::Lrlk(r, k) => I::Lrlk(r, k),
+        Op::Lar(r, a) => I::Ar(ArOp::Lar, r, m(a)),
         Op::Larp(k) => I::Larp(k),
         Op::Ldpk(k) => I::Ldpk(k),
         Op::Rptk(k) => I::Imm(ImmOp::Rptk, k),
@@ -981,7 +982,7 @@ pub fn from_core(op: &Op) -> Option<Source> {
         Op::Call(t) => br(BranchOp::Call, t),
         Op::Ret => I::Plain(PlainOp::Ret),
         Op::Idle => I::Plain(PlainOp::Idle),
-        Op::Mark(_) | Op::CountClip | Op::CountWrap => return None,
+        Op::Mark(_) | Op::CountClip | Op::CountWrap | Op::CountSat => return None,
     })
 }
 

@@ -113,11 +113,14 @@ pub struct Layout {
     pub data_words: u32,
     /// Program words: code.
     pub code_words: u32,
-    /// Program words: weights and sigmoid table.
+    /// Program words: the weights (read by `MAC`).
     pub table_words: u32,
-    /// Program address of the sigmoid table (the weights follow it): just
-    /// past the reset and interrupt vectors.
+    /// Program address of the weights: just past the reset and interrupt
+    /// vectors.
     pub table_origin: u16,
+    /// Data address of the sigmoid table (`entries + 1` words, read through
+    /// AR1 by the inlined sigmoid).
+    pub sigmoid_table: u16,
     /// Program address of the first instruction (after the tables): the
     /// initialisation the reset vector branches to.
     pub code_origin: u16,
@@ -143,13 +146,13 @@ pub struct Program {
     pub modules: Vec<usize>,
 }
 
-/// The data allocator: fills the map's RAM regions in order (contiguous
-/// blocks merged, an allocation never straddles two regions); what does
-/// not fit is counted in `missing` and refused at the end.
+/// The data allocator: first fit over the map's RAM regions (contiguous
+/// blocks merged, an allocation never straddles two regions), with an
+/// aligned form that puts the network's per-unit words on one data page;
+/// what does not fit is counted in `missing` and refused at the end.
 struct Data {
+    free: Vec<(u32, u32)>,
     regions: Vec<(u32, u32)>,
-    region: usize,
-    next: u32,
     used: u32,
     missing: u32,
     init: Vec<(u16, i16)>,
@@ -170,11 +173,9 @@ impl Data {
             }
             None => regions.push((0, data_words.min(0x1_0000))),
         }
-        let next = regions.first().map_or(0, |r| r.0);
         Data {
+            free: regions.clone(),
             regions,
-            region: 0,
-            next,
             used: 0,
             missing: 0,
             init: Vec::new(),
@@ -182,20 +183,30 @@ impl Data {
         }
     }
     fn alloc(&mut self, words: u32) -> u16 {
-        while let Some(&(_, end)) = self.regions.get(self.region) {
-            if self.next + words <= end {
-                let a = self.next;
-                self.next += words;
+        self.alloc_aligned(words, 1).unwrap_or_else(|| {
+            self.missing += words;
+            0
+        })
+    }
+    /// The first free run of `words` starting on a multiple of `align`.
+    fn alloc_aligned(&mut self, words: u32, align: u32) -> Option<u16> {
+        for i in 0..self.free.len() {
+            let (s, e) = self.free[i];
+            let a = s.div_ceil(align) * align;
+            if a + words <= e {
+                self.free.remove(i);
+                let mut k = i;
+                for r in [(s, a), (a + words, e)] {
+                    if r.1 > r.0 {
+                        self.free.insert(k, r);
+                        k += 1;
+                    }
+                }
                 self.used += words;
-                return a as u16;
-            }
-            self.region += 1;
-            if let Some(&(start, _)) = self.regions.get(self.region) {
-                self.next = start;
+                return Some(a as u16);
             }
         }
-        self.missing += words;
-        0
+        None
     }
     fn constant(&mut self, v: i16) -> u16 {
         if let Some(&a) = self.constants.get(&v) {
@@ -206,16 +217,19 @@ impl Data {
         self.constants.insert(v, a);
         a
     }
-    fn word(&mut self, v: i16) -> u16 {
-        let a = self.alloc(1);
-        self.init.push((a, v));
-        a
-    }
 }
 
 struct Code {
     ops: Vec<Op>,
+    /// Label addresses (instruction indices; `u16::MAX` until bound).
+    labels: Vec<u16>,
+    /// Branches to patch: (instruction index, label).
+    fixups: Vec<(usize, usize)>,
 }
+
+/// A branch target not yet placed.
+#[derive(Clone, Copy)]
+struct Label(usize);
 
 impl Code {
     fn here(&self) -> u16 {
@@ -223,6 +237,33 @@ impl Code {
     }
     fn push(&mut self, op: Op) {
         self.ops.push(op);
+    }
+    fn label(&mut self) -> Label {
+        self.labels.push(u16::MAX);
+        Label(self.labels.len() - 1)
+    }
+    fn bind(&mut self, l: Label) {
+        self.labels[l.0] = self.here();
+    }
+    /// A branch (`make` builds it from its target) to `l`, patched by [`Self::resolve`].
+    fn branch(&mut self, make: fn(u16) -> Op, l: Label) {
+        self.fixups.push((self.ops.len(), l.0));
+        self.ops.push(make(0));
+    }
+    fn resolve(&mut self) {
+        for &(at, l) in &self.fixups {
+            let t = self.labels[l];
+            self.ops[at] = match self.ops[at] {
+                Op::B(_) => Op::B(t),
+                Op::Bgez(_) => Op::Bgez(t),
+                Op::Blz(_) => Op::Blz(t),
+                Op::Bz(_) => Op::Bz(t),
+                Op::Bnz(_) => Op::Bnz(t),
+                Op::Banz(_) => Op::Banz(t),
+                Op::Call(_) => Op::Call(t),
+                other => other,
+            };
+        }
     }
     /// Adds half an LSB of a right shift by `e` (when rounding).
     fn add_half(&mut self, d: &mut Data, e: i32, rounding: Rounding) {
@@ -253,25 +294,98 @@ impl Code {
         }
     }
     /// The network-input store: the low word of `ACC >> e` as [`Self::narrow`]
-    /// with `Wrap`; with `Saturate` (and `e < 16`) a `CALL` into the
-    /// doubling chain (see [`compile`]) doubles ACC `16 - e` times, an ALU
-    /// add of ACC to itself saturating under OVM, so that the value sits in
-    /// the high word, then `SACH` stores it: an out-of-range input is
-    /// clamped to 0x7FFF / 0x8000 instead of losing its sign. The call is
-    /// recorded in `calls` (instruction, doublings) to be patched.
-    fn narrow_input(&mut self, dst: u16, e: i32, overflow: Overflow, calls: &mut Vec<(u16, u32)>) {
+    /// with `Wrap`; with `Saturate` (and `e < 16`) a `CALL` of the shared
+    /// saturating store for `e` (see [`Code::saturating_stores`]), which
+    /// returns the word in ACC, then `SACL`.
+    fn narrow_input(
+        &mut self,
+        dst: u16,
+        e: i32,
+        overflow: Overflow,
+        subs: &mut BTreeMap<i32, Label>,
+    ) {
         if overflow == Overflow::Wrap || e >= 16 {
             self.narrow(dst, e, true);
             return;
         }
-        calls.push((self.here(), (16 - e) as u32));
-        self.push(Op::Call(0));
-        self.push(Op::Sach(Addr::Direct(dst), 0, false));
+        let l = match subs.get(&e) {
+            Some(&l) => l,
+            None => {
+                let l = self.label();
+                subs.insert(e, l);
+                l
+            }
+        };
+        self.branch(Op::Call, l);
+        self.push(Op::Sacl(Addr::Direct(dst), 0, false));
+    }
+    /// The saturating stores' subroutines, one per shift `e`: ACC is
+    /// compared with `2^(15 + e)` (the sign by `BLZ`, then `SUB`/`ADD` of the
+    /// limit and `BGEZ`/`BLZ`: no ALU overflow on either side); in range it
+    /// returns `ACC >> e` (the word to store) in ACC, else 0x7FFF / 0x8000,
+    /// counting one saturation.
+    fn saturating_stores(&mut self, d: &mut Data, subs: &BTreeMap<i32, Label>, tmp: u16) {
+        for (&e, &entry) in subs {
+            let (sub, add) = if 15 + e <= 15 {
+                let one = d.constant(1);
+                let s = (15 + e) as u8;
+                (Op::Sub(Addr::Direct(one), s), Op::Add(Addr::Direct(one), s))
+            } else {
+                let h = d.constant(1 << (e - 1));
+                (Op::Subh(Addr::Direct(h)), Op::Addh(Addr::Direct(h)))
+            };
+            let [neg, psat, nsat] = [self.label(), self.label(), self.label()];
+            self.bind(entry);
+            self.branch(Op::Blz, neg);
+            self.push(sub);
+            self.branch(Op::Bgez, psat);
+            self.push(add);
+            self.word_of(e, tmp);
+            self.push(Op::Ret);
+            self.bind(neg);
+            self.push(add);
+            self.branch(Op::Blz, nsat);
+            self.push(sub);
+            self.word_of(e, tmp);
+            self.push(Op::Ret);
+            for (l, v) in [(psat, i16::MAX), (nsat, i16::MIN)] {
+                let c = d.constant(v);
+                self.bind(l);
+                self.push(Op::CountSat);
+                self.push(Op::Lac(Addr::Direct(c), 0));
+                self.push(Op::Ret);
+            }
+        }
+    }
+    /// ACC = the word `ACC >> e` (it fits), through `tmp` where a store's
+    /// shift does it faster than SFR.
+    fn word_of(&mut self, e: i32, tmp: u16) {
+        match e {
+            e if e < 0 => {
+                self.push(Op::Sacl(Addr::Direct(tmp), (-e) as u8, false));
+                self.push(Op::Lac(Addr::Direct(tmp), 0));
+            }
+            0..=2 => self.sfr(e),
+            _ => {
+                self.narrow(tmp, e, false);
+                self.push(Op::Lac(Addr::Direct(tmp), 0));
+            }
+        }
+    }
+    fn sfl(&mut self, n: i32) {
+        match n {
+            0 => {}
+            1 | 2 => (0..n).for_each(|_| self.push(Op::Sfl)),
+            n => {
+                self.push(Op::Rptk((n - 1) as u8));
+                self.push(Op::Sfl);
+            }
+        }
     }
     fn sfr(&mut self, n: i32) {
         match n {
             0 => {}
-            1 => self.push(Op::Sfr),
+            1 | 2 => (0..n).for_each(|_| self.push(Op::Sfr)),
             n => {
                 self.push(Op::Rptk((n - 1) as u8));
                 self.push(Op::Sfr);
@@ -308,12 +422,50 @@ fn pm_code(shift: i32) -> u8 {
 /// Compiles the modules `modules` (indices into `plan.modules`) for a part
 /// with the memory `memory`: data in the map's RAM blocks (never on a
 /// register or reserved address), the tables in program memory past the
-/// vectors, the code after them.
+/// vectors, the code after them. The sigmoid table goes to data RAM (read
+/// through AR1) when everything fits there, else to program memory (read
+/// by `TBLR`).
 pub fn compile(
     plan: &FixedPlan,
     modules: &[usize],
     dofs: usize,
     memory: &Memory,
+) -> Result<Program> {
+    // Fastest first: the table in data RAM and each sign on its own path;
+    // then one shared path (smaller code), then the table in program memory.
+    let mut first = None;
+    for (table_in_data, compact) in [(true, false), (true, true), (false, false), (false, true)] {
+        let mut short = false;
+        match compile_with(
+            plan,
+            modules,
+            dofs,
+            memory,
+            table_in_data,
+            compact,
+            &mut short,
+        ) {
+            Ok(p) => return Ok(p),
+            Err(e) => {
+                let retry = short;
+                first.get_or_insert(e);
+                if !retry {
+                    break;
+                }
+            }
+        }
+    }
+    Err(first.expect("one attempt ran"))
+}
+
+fn compile_with(
+    plan: &FixedPlan,
+    modules: &[usize],
+    dofs: usize,
+    memory: &Memory,
+    table_in_data: bool,
+    compact: bool,
+    short: &mut bool,
 ) -> Result<Program> {
     let data_words = memory.data_words;
     let program_words = memory.program_words;
@@ -325,40 +477,143 @@ pub fn compile(
             super::core::MAX_STAGES - 2
         )));
     }
+    for (k, l) in plan.layers.iter().enumerate() {
+        if l.inputs > 256 {
+            return Err(Error::Unsupported(format!(
+                "layer {}: {} inputs, RPTK repeats at most 256",
+                k + 1,
+                l.inputs
+            )));
+        }
+    }
+    let n = plan.table_entries();
+    if n > 32767 {
+        return Err(Error::Unsupported(format!(
+            "a sigmoid table of {n} entries: the inlined lookup compares the index in the accumulator's high word, at most 32767"
+        )));
+    }
     let rounding = plan.rounding;
+    let round = rounding == Rounding::RoundHalfUp;
     let mut d = Data::new(map, data_words);
     let samples = d.alloc(12 * dofs as u32);
     let outputs = d.alloc(2 * plan.modules.len() as u32);
-    let mut layer_buffers = vec![d.alloc(3)];
+
+    // The network's per-unit words (activations, biases, the lookup's
+    // temporaries and constants) on one data page where they fit, so that
+    // a unit needs no LDPK; the sigmoid table (read through AR1) follows.
+    let units: usize = plan.layers.iter().map(|l| l.outputs).sum();
+    let pm3 = plan.layers.iter().any(|l| pm_code(l.product_shift) == 3);
+    let pm_other = plan.layers.iter().any(|l| pm_code(l.product_shift) != 3);
+    let low_shift = plan.layers.iter().filter(|l| l.index_shift < 16).count();
+    let slots_wanted = (n_layers + 3 + 2 * low_shift) as u32
+        + u32::from(pm3) * (1 + u32::from(round))
+        + u32::from(pm_other);
+    let temps = if table_in_data { 4 } else { 6 };
+    let block_words = 3 + 2 * units as u32 + temps + slots_wanted;
+    let block = match d.alloc_aligned(block_words, 128) {
+        Some(a) => a,
+        None => d.alloc(block_words),
+    };
+    let mut at = block;
+    let mut take = |w: usize| {
+        let a = at;
+        at = at.wrapping_add(w as u16);
+        a
+    };
+    let mut layer_buffers = vec![take(3)];
     for l in &plan.layers {
-        layer_buffers.push(d.alloc(l.outputs as u32));
+        layer_buffers.push(take(l.outputs));
     }
     let mut biases = Vec::new();
     for l in &plan.layers {
-        let base = d.alloc(l.biases.len() as u32);
+        let base = take(l.biases.len());
         for (k, &b) in l.biases.iter().enumerate() {
             d.init.push((base + k as u16, b));
         }
         biases.push(base);
     }
-    // Temporaries.
-    let diffs = d.alloc(10);
-    let d16 = d.alloc(3);
-    let abs_hi = d.alloc(2);
-    let [sign, y0, y1, frac, diff, tmp, yabs, nh, nl, idx] = std::array::from_fn(|_| d.alloc(1));
-    let [q2, q1, q0, rem, nsign] = std::array::from_fn(|_| d.alloc(1));
-    let quotient = d.alloc(2);
-    // The saturating input store doubles ACC through these two words.
-    let doubling = d.alloc(2);
-
-    // Program memory: the vectors, the sigmoid table, the weights, the code.
-    let mut program_init = Vec::new();
-    let table_origin: u32 = map.map_or(0, |m| m.vector_words);
-    let table_base = table_origin as u16;
-    for (k, &v) in plan.table.iter().enumerate() {
-        program_init.push((table_base + k as u16, v));
+    let [idx, frac, diff, sgn] = [take(1), take(1), take(1), take(1)];
+    let (t0w, t1w) = if table_in_data {
+        (0, 0)
+    } else {
+        (take(1), take(1))
+    };
+    let mut slots: Vec<u16> = (0..slots_wanted).map(|_| take(1)).rev().collect();
+    // The table and a copy of its last entry (a clamped sum reads index
+    // `entries` with fraction 0: the last entry exactly).
+    let mut table = plan.table.clone();
+    table.push(plan.table[n]);
+    let vector_words: u32 = map.map_or(0, |m| m.vector_words);
+    // The table is in program memory (after the vectors); with
+    // `table_in_data` the initialisation copies it to data RAM.
+    let pm_table = vector_words as u16;
+    let table_base = if table_in_data {
+        d.alloc(table.len() as u32)
+    } else {
+        pm_table
+    };
+    // A constant of the unit code: in the unit block while slots remain.
+    let mut unit_constant = |d: &mut Data, v: i16| -> u16 {
+        if let Some(&a) = d.constants.get(&v) {
+            return a;
+        }
+        match slots.pop() {
+            Some(a) => {
+                d.init.push((a, v));
+                d.constants.insert(v, a);
+                a
+            }
+            None => d.constant(v),
+        }
+    };
+    let c_buf: Vec<u16> = layer_buffers[..n_layers]
+        .iter()
+        .map(|&b| unit_constant(&mut d, b as i16))
+        .collect();
+    // High word after the shift: the table address (+ 1 in data RAM, where
+    // AR1 reads t1 first) plus the index.
+    let first = table_base.wrapping_add(u16::from(table_in_data));
+    let c_b = unit_constant(&mut d, first as i16);
+    let c_n = unit_constant(&mut d, n as i16);
+    let c_nb = unit_constant(&mut d, first.wrapping_add(n as u16) as i16);
+    let c_pos3 = (pm3 && round).then(|| unit_constant(&mut d, 512));
+    let c_neg3 = pm3.then(|| unit_constant(&mut d, if round { 511 } else { 1023 }));
+    let c_neg0 = pm_other.then(|| unit_constant(&mut d, if round { 32767 } else { -1 }));
+    let mut thresholds = Vec::new();
+    for l in &plan.layers {
+        let th = (n as i64) << l.index_shift;
+        thresholds.push(if l.index_shift < 16 {
+            Some((
+                unit_constant(&mut d, (th >> 16) as i16),
+                unit_constant(&mut d, (th & 0xFFFF) as u16 as i16),
+            ))
+        } else {
+            None
+        });
     }
-    let mut next_pm = table_origin + plan.table.len() as u32;
+
+    // Temporaries of the conditioning.
+    let derived = modules
+        .iter()
+        .any(|&m| plan.modules[m].quantity != Quantity::Position);
+    let diffs = if derived { d.alloc(10) } else { 0 };
+    let d16 = d.alloc(3);
+    let [tmp, nh, nl] = std::array::from_fn(|_| d.alloc(1));
+    let subc = derived && plan.division == super::Division::Subc;
+    // q1, q0 are read as one double word: one block.
+    let q = if subc { d.alloc(5) } else { 0 };
+    let [q2, q1, q0, rem, nsign] = std::array::from_fn(|k| q + k as u16);
+    let quotient = if subc { d.alloc(2) } else { 0 };
+
+    // Program memory: the vectors, the sigmoid table when it is not in
+    // data RAM (read by TBLR), the weights (read by MAC), the code.
+    let mut program_init = Vec::new();
+    let table_origin: u32 = vector_words;
+    let mut next_pm = table_origin;
+    for (k, &v) in table.iter().enumerate() {
+        program_init.push(((next_pm + k as u32) as u16, v));
+    }
+    next_pm += table.len() as u32;
     let mut weight_base = Vec::new();
     for l in &plan.layers {
         weight_base.push(next_pm as u16);
@@ -368,16 +623,17 @@ pub fn compile(
         next_pm += l.weights.len() as u32;
     }
     let table_words = next_pm - table_origin;
-    if next_pm > 32767 {
+    if next_pm > 0xFFFF {
         return Err(Error::Unsupported(format!(
-            "the DSP tables take {table_words} program words: more than the 32K TBLR can address with a positive index"
+            "the DSP weights take {table_words} program words: more than the 64K program space"
         )));
     }
-    let n_tab = d.constant(plan.table_entries() as i16);
-    let t_base = d.constant(table_base as i16);
-    let t_end = d.constant(plan.table[plan.table_entries()]);
 
-    let mut c = Code { ops: Vec::new() };
+    let mut c = Code {
+        ops: Vec::new(),
+        labels: Vec::new(),
+        fixups: Vec::new(),
+    };
     // The initialisation the reset vector reaches: the modes every step
     // relies on (OVM, ARP 1), then IDLE; the step's entry follows.
     c.push(match plan.overflow {
@@ -385,40 +641,72 @@ pub fn compile(
         Overflow::Wrap => Op::Rovm,
     });
     c.push(Op::Larp(1));
+    if table_in_data {
+        // The sigmoid table to data RAM: repeated TBLR, the program address
+        // advancing per repetition, 256 words at most per RPTK.
+        c.push(Op::Lrlk(1, table_base));
+        if pm_table <= 255 {
+            c.push(Op::Lack(pm_table as u8));
+        } else {
+            let a = d.constant(pm_table as i16);
+            c.push(Op::Lac(Addr::Direct(a), 0));
+        }
+        let mut left = table.len();
+        while left > 0 {
+            let chunk = left.min(256);
+            c.push(Op::Rptk((chunk - 1) as u8));
+            c.push(Op::Tblr(Addr::IndInc));
+            left -= chunk;
+            if left > 0 {
+                c.push(Op::Addk(255));
+                c.push(Op::Addk(1));
+            }
+        }
+    }
     c.push(Op::Idle);
     let entry = c.here();
-    // Call targets are patched once the subroutines are placed.
-    let mut net_calls = Vec::new();
-    let mut input_calls: Vec<(u16, u32)> = Vec::new();
+    let net = c.label();
+    let mut stubs = BTreeMap::new();
     for &mi in modules {
         let m = &plan.modules[mi];
         let s = samples + 12 * m.dof as u16;
-        let scale = d.word(m.scale);
-        let rho = d.word(m.rho);
-        let recip = d.word(m.recip);
+        let scale = d.constant(m.scale);
+        let rho = d.constant(m.rho);
+        let recip = if m.quantity == Quantity::Position {
+            0
+        } else {
+            d.constant(m.recip)
+        };
         c.push(Op::Mark(0));
         c.push(Op::Spm(0));
-        let needed = m.quantity.samples_needed() - 1;
-        for k in 0..needed {
-            let hi = s + 2 * k as u16;
-            c.load_double(hi);
-            c.sub_double(hi + 2);
-            c.store_double(diffs + 2 * k as u16);
+        if m.quantity != Quantity::Position {
+            for k in 0..m.quantity.samples_needed() - 1 {
+                let hi = s + 2 * k as u16;
+                c.load_double(hi);
+                c.sub_double(hi + 2);
+                c.store_double(diffs + 2 * k as u16);
+            }
         }
         for j in 0..3u16 {
             let dj = diffs + 2 * j;
-            c.load_double(dj);
             match m.quantity {
-                Quantity::Position => {}
-                Quantity::Velocity => c.sub_double(dj + 2),
+                Quantity::Position => {
+                    c.load_double(s + 2 * j);
+                    c.sub_double(s + 2 * j + 2);
+                }
+                Quantity::Velocity => {
+                    c.load_double(dj);
+                    c.sub_double(dj + 2);
+                }
                 Quantity::Acceleration => {
+                    c.load_double(dj);
                     c.sub_double(dj + 2);
                     c.sub_double(dj + 2);
                     c.add_double(dj + 4);
                 }
             }
             c.add_half(&mut d, m.diff_shift, rounding);
-            c.narrow_input(d16 + j, m.diff_shift, plan.overflow, &mut input_calls);
+            c.narrow_input(d16 + j, m.diff_shift, plan.overflow, &mut stubs);
             c.push(Op::Lt(Addr::Direct(d16 + j)));
             c.push(Op::Mpy(Addr::Direct(scale)));
             c.push(Op::Pac);
@@ -427,18 +715,34 @@ pub fn compile(
                 layer_buffers[0] + j,
                 m.scale_frac,
                 plan.overflow,
-                &mut input_calls,
+                &mut stubs,
             );
         }
-        net_calls.push(c.here());
-        c.push(Op::Call(0));
+        c.branch(Op::Call, net);
         c.push(Op::Mark((n_layers + 1) as u8));
         c.push(Op::Spm(0));
         c.push(Op::Lt(Addr::Direct(layer_buffers[n_layers])));
         c.push(Op::Mpy(Addr::Direct(rho)));
         c.push(Op::Pac);
         c.add_half(&mut d, m.post_shift, rounding);
-        c.sfr(m.post_shift);
+        // `(y rho + half) >> post_shift` as a 32-bit value: when it fits a
+        // word, `SACH` with a shift (and a second store for shifts past 16)
+        // then `LAC` instead of a chain of `SFR`.
+        match m.post_shift {
+            15 => {
+                c.push(Op::Sach(Addr::Direct(tmp), 1, false));
+                c.push(Op::Lac(Addr::Direct(tmp), 0));
+            }
+            ps @ 16..=31 => {
+                c.push(Op::Sach(Addr::Direct(tmp), 0, false));
+                if ps > 16 {
+                    c.push(Op::Lac(Addr::Direct(tmp), (32 - ps) as u8));
+                    c.push(Op::Sach(Addr::Direct(tmp), 0, false));
+                }
+                c.push(Op::Lac(Addr::Direct(tmp), 0));
+            }
+            ps => c.sfr(ps),
+        }
         let out = outputs + 2 * mi as u16;
         match m.quantity {
             Quantity::Position => c.add_double(s),
@@ -486,30 +790,23 @@ pub fn compile(
                     c.push(Op::Sacl(a(q0), 0, false));
                     // The quotient must fit 31 bits.
                     c.push(Op::Lac(a(q2), 0));
-                    let bnz = c.here();
-                    c.push(Op::Bnz(0));
+                    let [ovf, ok, pos, done] = [c.label(), c.label(), c.label(), c.label()];
+                    c.branch(Op::Bnz, ovf);
                     c.load_double(q1);
-                    let bok = c.here();
-                    c.push(Op::Bgez(0));
-                    let ovf = c.here();
+                    c.branch(Op::Bgez, ok);
+                    c.bind(ovf);
                     c.push(Op::CountWrap);
-                    let ok = c.here();
-                    c.ops[bnz as usize] = Op::Bnz(ovf);
-                    c.ops[bok as usize] = Op::Bgez(ok);
+                    c.bind(ok);
                     c.load_double(q1);
                     c.store_double(quotient);
                     c.push(Op::Lac(a(nsign), 0));
-                    let bpos = c.here();
-                    c.push(Op::Bgez(0));
+                    c.branch(Op::Bgez, pos);
                     c.load_double(quotient);
                     c.push(Op::Neg);
-                    let bdone = c.here();
-                    c.push(Op::B(0));
-                    let pos = c.here();
+                    c.branch(Op::B, done);
+                    c.bind(pos);
                     c.load_double(quotient);
-                    let done = c.here();
-                    c.ops[bpos as usize] = Op::Bgez(pos);
-                    c.ops[bdone as usize] = Op::B(done);
+                    c.bind(done);
                 }
             }
         }
@@ -517,175 +814,175 @@ pub fn compile(
     }
     c.push(Op::Idle);
 
-    // The doubling chain of the saturating input stores: `n` doublings of
-    // ACC (`SACH t`, `SACL t+1`, `ADDH t`, `ADDS t+1`: ACC += ACC, saturating
-    // under OVM) from the entry `n` links before the RET.
-    if let Some(longest) = input_calls.iter().map(|&(_, n)| n).max() {
-        let chain = c.here();
-        for _ in 0..longest {
-            c.store_double(doubling);
-            c.add_double(doubling);
-        }
-        c.push(Op::Ret);
-        for &(at, n) in &input_calls {
-            c.ops[at as usize] = Op::Call(chain + 4 * (longest - n) as u16);
-        }
-    }
+    c.saturating_stores(&mut d, &stubs, tmp);
 
-    // The sigmoid subroutines, one per layer (their index shifts differ).
-    let mut sig_entry = Vec::new();
-    for l in &plan.layers {
-        sig_entry.push(c.here());
-        c.push(Op::Sach(Addr::Direct(sign), 0, false));
-        c.push(Op::Abs);
-        c.store_double(abs_hi);
-        // Index and fraction of |s|: index = |s| >> sh, frac = low 15 bits
-        // of |s| >> (sh - 15). |s| < 0 only where ABS wrapped the most
-        // negative sum. Both paths give the same bits (docs/dsp.md).
-        let sh = l.index_shift;
-        let blz;
-        let mut bgez = None;
-        if sh >= 15 {
-            // Compare |s| with entries << sh in 32 bits, then one shift by
-            // sh - 15 leaves the index above bit 15 and the fraction below.
-            blz = c.here();
-            c.push(Op::Blz(0));
-            let threshold = (plan.table_entries() as i64) << sh;
-            if threshold <= i32::MAX as i64 {
-                let t_hi = d.constant((threshold >> 16) as i16);
-                let t_lo = d.constant((threshold & 0xFFFF) as u16 as i16);
-                c.push(Op::Subh(Addr::Direct(t_hi)));
-                c.push(Op::Subs(Addr::Direct(t_lo)));
-                bgez = Some(c.here());
-                c.push(Op::Bgez(0));
-                c.load_double(abs_hi);
-            }
-            c.sfr(sh - 15);
-            c.push(Op::Sach(Addr::Direct(idx), 1, false));
-            // The fraction's 15 bits stored shifted left by one (bit 15 of
-            // the low word, the index's LSB, falls out): 2 frac, unsigned.
-            c.push(Op::Sacl(Addr::Direct(frac), 1, false));
-            c.push(Op::Lac(Addr::Direct(idx), 0));
-            c.push(Op::Add(Addr::Direct(t_base), 0));
-            c.push(Op::Tblr(Addr::Direct(y0)));
-            c.push(Op::Addk(1));
-            c.push(Op::Tblr(Addr::Direct(y1)));
-        } else {
-            c.sfr(sh);
-            blz = c.here();
-            c.push(Op::Blz(0));
-            c.push(Op::Sub(Addr::Direct(n_tab), 0));
-            bgez = Some(c.here());
-            c.push(Op::Bgez(0));
-            c.push(Op::Add(Addr::Direct(n_tab), 0));
-            c.push(Op::Add(Addr::Direct(t_base), 0));
-            c.push(Op::Tblr(Addr::Direct(y0)));
-            c.push(Op::Addk(1));
-            c.push(Op::Tblr(Addr::Direct(y1)));
-            c.load_double(abs_hi);
-            c.narrow(frac, sh - 15, false);
-        }
-        // `doubled`: frac holds 2 frac (sh >= 15); the product 2 frac diff
-        // (MPYU: the table rises, so diff >= 0) rounded at bit 16 is the
-        // same term as frac diff rounded at bit 15.
-        let doubled = sh >= 15;
-        if !doubled {
-            c.push(Op::Lac(Addr::Direct(frac), 0));
-            c.push(Op::Andk(0x7FFF));
-            c.push(Op::Sacl(Addr::Direct(frac), 0, false));
-        }
-        c.push(Op::Lac(Addr::Direct(y1), 0));
-        c.push(Op::Sub(Addr::Direct(y0), 0));
-        c.push(Op::Sacl(Addr::Direct(diff), 0, true));
-        if l.product_shift != 0 {
-            c.push(Op::Spm(0));
-        }
-        c.push(Op::Lt(Addr::Direct(frac)));
-        if doubled {
-            c.push(Op::Mpyu(Addr::Direct(diff)));
-            c.push(Op::Pac);
-            c.add_half(&mut d, 16, rounding);
-            c.narrow(tmp, 16, true);
-        } else {
-            c.push(Op::Mpy(Addr::Direct(diff)));
-            c.push(Op::Pac);
-            c.add_half(&mut d, 15, rounding);
-            c.narrow(tmp, 15, true);
-        }
-        c.push(Op::Lac(Addr::Direct(tmp), 0));
-        c.push(Op::Add(Addr::Direct(y0), 0));
-        let b_fix = c.here();
-        c.push(Op::B(0));
-        let clamp = c.here();
-        if !plan.table_saturated {
-            c.push(Op::CountClip);
-        }
-        c.push(Op::Lac(Addr::Direct(t_end), 0));
-        // The sign fix; the result returns in ACC (the caller stores it).
-        let fix = c.here();
-        c.push(Op::Sacl(Addr::Direct(yabs), 0, false));
-        c.push(Op::Lac(Addr::Direct(sign), 0));
-        let bpos = c.here();
-        c.push(Op::Bgez(0));
-        c.push(Op::Lac(Addr::Direct(yabs), 0));
-        c.push(Op::Neg);
-        c.push(Op::Ret);
-        let pos = c.here();
-        c.push(Op::Lac(Addr::Direct(yabs), 0));
-        c.push(Op::Ret);
-        c.ops[blz as usize] = Op::Blz(clamp);
-        if let Some(at) = bgez {
-            c.ops[at as usize] = Op::Bgez(clamp);
-        }
-        c.ops[b_fix as usize] = Op::B(fix);
-        c.ops[bpos as usize] = Op::Bgez(pos);
-    }
-
-    // The network subroutine.
-    let net = c.here();
+    // The network subroutine: per unit the bias, a repeated MAC over the
+    // inputs (AR1), then the sigmoid inlined on each sign's path.
+    c.bind(net);
+    let c_neg3 = c_neg3.unwrap_or(0);
+    let c_neg0 = c_neg0.unwrap_or(0);
     for (k, l) in plan.layers.iter().enumerate() {
         c.push(Op::Mark((k + 1) as u8));
-        // The sigmoid leaves PM alone when the layer's mode is 0: one SPM.
-        if l.product_shift == 0 {
-            c.push(Op::Spm(0));
-        }
+        let pm = pm_code(l.product_shift);
+        c.push(Op::Spm(pm));
+        let sh = l.index_shift;
+        let clamped = ((n as i64) << sh) <= i32::MAX as i64;
         for i in 0..l.outputs {
-            if l.product_shift != 0 {
-                c.push(Op::Spm(pm_code(l.product_shift)));
-            }
+            let out = layer_buffers[k + 1] + i as u16;
             c.push(Op::Lac(
                 Addr::Direct(biases[k] + i as u16),
                 l.bias_shift as u8,
             ));
             c.push(Op::Mpyk(0));
-            c.push(Op::Lrlk(1, layer_buffers[k]));
+            c.push(Op::Lar(1, Addr::Direct(c_buf[k])));
             if l.inputs > 1 {
                 c.push(Op::Rptk((l.inputs - 1) as u8));
-            }
-            if l.inputs > 256 {
-                return Err(Error::Unsupported(format!(
-                    "layer {}: {} inputs, RPTK repeats at most 256",
-                    k + 1,
-                    l.inputs
-                )));
             }
             c.push(Op::Mac(
                 weight_base[k] + (i * l.inputs) as u16,
                 Addr::IndInc,
             ));
             c.push(Op::Apac);
-            c.push(Op::Call(sig_entry[k]));
-            c.push(Op::Sacl(
-                Addr::Direct(layer_buffers[k + 1] + i as u16),
-                0,
-                true,
-            ));
+            let [neg, next] = [c.label(), c.label()];
+            if compact {
+                // One path for both signs: the sign word, |s|, the sign
+                // fixed after the store.
+                c.push(Op::Sach(Addr::Direct(sgn), 0, false));
+                c.push(Op::Abs);
+            } else {
+                c.branch(Op::Blz, neg);
+            }
+            let paths: &[bool] = if compact { &[false] } else { &[false, true] };
+            for &negative in paths {
+                // Past the table: ACC = 0 before the table address is
+                // added, so the index is `entries` and the fraction 0.
+                let clamp = |c: &mut Code| {
+                    if !plan.table_saturated {
+                        c.push(Op::CountClip);
+                    }
+                    c.push(Op::Zac);
+                };
+                let after = c.label();
+                if negative {
+                    c.bind(neg);
+                    c.push(Op::Neg);
+                }
+                if negative || compact {
+                    if plan.overflow == Overflow::Wrap {
+                        // |most negative| wraps to itself: below the table.
+                        let fine = c.label();
+                        c.branch(Op::Bgez, fine);
+                        if !plan.table_saturated {
+                            c.push(Op::CountClip);
+                        }
+                        c.push(Op::Zalh(Addr::Direct(c_nb)));
+                        c.branch(Op::B, after);
+                        c.bind(fine);
+                    }
+                }
+                // ACC = |s|: index + the table address to the high word,
+                // the 16-bit fraction in the low word.
+                if sh < 16 {
+                    if let (true, Some((hi, lo))) = (clamped, thresholds[k]) {
+                        let fits = c.label();
+                        c.push(Op::Subh(Addr::Direct(hi)));
+                        c.push(Op::Subs(Addr::Direct(lo)));
+                        c.branch(Op::Blz, fits);
+                        clamp(&mut c);
+                        c.bind(fits);
+                        c.push(Op::Addh(Addr::Direct(hi)));
+                        c.push(Op::Adds(Addr::Direct(lo)));
+                    }
+                    c.sfl(16 - sh);
+                    c.push(Op::Addh(Addr::Direct(c_b)));
+                } else {
+                    c.sfr(sh - 16);
+                    if clamped {
+                        let fits = c.label();
+                        c.push(Op::Subh(Addr::Direct(c_n)));
+                        c.branch(Op::Blz, fits);
+                        clamp(&mut c);
+                        c.bind(fits);
+                        c.push(Op::Addh(Addr::Direct(c_nb)));
+                    } else {
+                        c.push(Op::Addh(Addr::Direct(c_b)));
+                    }
+                }
+                c.bind(after);
+                c.push(Op::Sach(Addr::Direct(idx), 0, false));
+                c.push(Op::Sacl(Addr::Direct(frac), 0, false));
+                let t0 = if table_in_data {
+                    // t1 (AR1 steps back to t0), t1 - t0.
+                    c.push(Op::Lar(1, Addr::Direct(idx)));
+                    c.push(Op::Lt(Addr::Direct(frac)));
+                    c.push(Op::Lac(Addr::IndDec, 0));
+                    c.push(Op::Sub(Addr::Ind, 0));
+                    Addr::Ind
+                } else {
+                    c.push(Op::Lac(Addr::Direct(idx), 0));
+                    c.push(Op::Tblr(Addr::Direct(t0w)));
+                    c.push(Op::Addk(1));
+                    c.push(Op::Tblr(Addr::Direct(t1w)));
+                    c.push(Op::Lt(Addr::Direct(frac)));
+                    c.push(Op::Lac(Addr::Direct(t1w), 0));
+                    c.push(Op::Sub(Addr::Direct(t0w), 0));
+                    Addr::Direct(t0w)
+                };
+                c.push(Op::Sacl(Addr::Direct(diff), 0, true));
+                if pm == 3 {
+                    // PM >> 6: t0 << 10 plus half, the product >> 6 (the
+                    // same floor as at bit 16), stored with SACH ,6.
+                    if negative {
+                        c.push(Op::Lac(Addr::Direct(c_neg3), 0));
+                        c.push(Op::Sub(t0, 10));
+                    } else if let Some(h) = c_pos3 {
+                        c.push(Op::Lac(Addr::Direct(h), 0));
+                        c.push(Op::Add(t0, 10));
+                    } else {
+                        c.push(Op::Lac(t0, 10));
+                    }
+                    c.push(Op::Mpyu(Addr::Direct(diff)));
+                    c.push(if negative { Op::Spac } else { Op::Apac });
+                    c.push(Op::Sach(Addr::Direct(out), 6, true));
+                } else {
+                    if pm != 0 {
+                        c.push(Op::Spm(0));
+                    }
+                    match (negative, round) {
+                        (false, true) => c.push(Op::Zalr(t0)),
+                        (false, false) => c.push(Op::Zalh(t0)),
+                        (true, true) => {
+                            c.push(Op::Lac(Addr::Direct(c_neg0), 0));
+                            c.push(Op::Subh(t0));
+                        }
+                        (true, false) => {
+                            c.push(Op::Zac);
+                            c.push(Op::Subh(t0));
+                            c.push(Op::Adds(Addr::Direct(c_neg0)));
+                        }
+                    }
+                    c.push(Op::Mpyu(Addr::Direct(diff)));
+                    c.push(if negative { Op::Spac } else { Op::Apac });
+                    if pm != 0 {
+                        c.push(Op::Spm(pm));
+                    }
+                    c.push(Op::Sach(Addr::Direct(out), 0, true));
+                }
+                if compact {
+                    c.push(Op::Lac(Addr::Direct(sgn), 0));
+                    c.branch(Op::Bgez, next);
+                    c.push(Op::Zac);
+                    c.push(Op::Sub(Addr::Direct(out), 0));
+                    c.push(Op::Sacl(Addr::Direct(out), 0, true));
+                } else if !negative {
+                    c.branch(Op::B, next);
+                }
+            }
+            c.bind(next);
         }
     }
     c.push(Op::Ret);
-    for at in net_calls {
-        c.ops[at as usize] = Op::Call(net);
-    }
+    c.resolve();
 
     let (ops, entry) = paged(c.ops, entry)?;
     let code_words: u32 = ops.iter().map(Op::words).sum();
@@ -694,6 +991,7 @@ pub fn compile(
     let data_used = d.used + d.missing;
     let capacity: u32 = d.regions.iter().map(|r| r.1 - r.0).sum();
     if d.missing > 0 || data_used > data_words {
+        *short = table_in_data || !compact;
         let room = capacity.min(data_words);
         let where_ = match map {
             Some(m) => m
@@ -705,20 +1003,22 @@ pub fn compile(
             None => format!("0x0000..0x{:04X}", data_words),
         };
         return Err(Error::Unsupported(format!(
-            "the DSP program needs {data_used} data words (samples {}, outputs {}, activations {}, biases, constants and temporaries); dsp.memory.data_words and the RAM of dsp.memory.map ({where_}) hold {room}: {} too many, the model does not fit",
+            "the DSP program needs {data_used} data words (samples {}, outputs {}, activations {}, sigmoid table {}, biases, constants and temporaries); dsp.memory.data_words and the RAM of dsp.memory.map ({where_}) hold {room}: {} too many, the model does not fit",
             12 * dofs,
             2 * plan.modules.len(),
             3 + plan.layers.iter().map(|l| l.outputs).sum::<usize>(),
+            if table_in_data { table.len() } else { 0 },
             data_used.saturating_sub(room)
         )));
     }
     let vector_words = table_origin;
     if vector_words + code_words + table_words > program_words {
+        *short = table_in_data || !compact;
         return Err(Error::Unsupported(format!(
             "the DSP program needs {} program words (vectors {vector_words}, code {code_words}, sigmoid table {}, weights {}), dsp.memory.program_words is {program_words}: {} too many",
             vector_words + code_words + table_words,
-            plan.table.len(),
-            table_words as usize - plan.table.len(),
+            if table_in_data { 0 } else { table.len() },
+            table_words as usize - if table_in_data { 0 } else { table.len() },
             vector_words + code_words + table_words - program_words
         )));
     }
@@ -734,7 +1034,8 @@ pub fn compile(
             data_words: data_used,
             code_words,
             table_words,
-            table_origin: table_base,
+            table_origin: table_origin as u16,
+            sigmoid_table: if table_in_data { table_base } else { 0 },
             code_origin: ((table_origin + table_words) as u16),
             entry: entry_address,
         },
@@ -764,7 +1065,8 @@ pub fn operand(op: &Op) -> Option<Addr> {
         | Op::Macd(_, a)
         | Op::Rpt(a)
         | Op::Subc(a)
-        | Op::Tblr(a) => Some(a),
+        | Op::Tblr(a)
+        | Op::Lar(_, a) => Some(a),
         _ => None,
     }
 }

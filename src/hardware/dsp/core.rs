@@ -108,6 +108,8 @@ pub enum Op {
     Lark(u8, u8),
     /// `LRLK ar, k`: AR = k (16 bits; two words).
     Lrlk(u8, u16),
+    /// `LAR ar, dma`: AR = word (the table pointer of the inlined sigmoid).
+    Lar(u8, Addr),
     /// `LARP k`: ARP = k.
     Larp(u8),
     /// `LDPK k`: DP = k (9 bits: the data page of direct operands).
@@ -145,6 +147,9 @@ pub enum Op {
     /// Annotation (no cycle): count a wrap the program detected (a quotient
     /// too large for its word).
     CountWrap,
+    /// Annotation (no cycle): count a saturation the program detected (a
+    /// network input clamped by the compare-and-branch store).
+    CountSat,
 }
 
 /// Cost classes of the chip file's cycle table.
@@ -183,7 +188,7 @@ impl Op {
             | Op::Bz(_)
             | Op::Bnz(_)
             | Op::Call(_) => 2,
-            Op::Mark(_) | Op::CountClip | Op::CountWrap => 0,
+            Op::Mark(_) | Op::CountClip | Op::CountWrap | Op::CountSat => 0,
             _ => 1,
         }
     }
@@ -198,7 +203,7 @@ impl Op {
             Op::Call(_) | Op::Ret => Class::Call,
             Op::Tblr(_) => Class::TableRead,
             Op::Mac(..) | Op::Macd(..) => Class::MacFirst,
-            Op::Mark(_) | Op::CountClip | Op::CountWrap => Class::Free,
+            Op::Mark(_) | Op::CountClip | Op::CountWrap | Op::CountSat => Class::Free,
             _ => Class::Basic,
         }
     }
@@ -438,6 +443,18 @@ impl Core {
                         Op::Mac(..) | Op::Macd(..) => {
                             cycles += self.mac(next, repeat, bus);
                         }
+                        Op::Tblr(a) => {
+                            // The program address advances per repetition
+                            // (held in the prefetch counter); ACC is read once.
+                            cycles += bus.cycles(Class::TableRead) as u64
+                                + bus.cycles(Class::MacRepeat) as u64 * (repeat as u64 - 1);
+                            let base = self.acc as u16;
+                            for r in 0..repeat {
+                                let d = self.address(a);
+                                let v = bus.program(base.wrapping_add(r as u16));
+                                bus.write(d, v);
+                            }
+                        }
                         Op::Sfr | Op::Sfl => {
                             // A repeated shift in one go (the same as `repeat` single shifts).
                             cycles += bus.cycles(Class::Basic) as u64 * repeat as u64;
@@ -475,6 +492,7 @@ impl Core {
                 }
                 Op::CountClip => self.counters[self.stage].clipped += 1,
                 Op::CountWrap => self.counters[self.stage].wraps += 1,
+                Op::CountSat => self.counters[self.stage].saturations += 1,
                 _ => {
                     cycles += bus.cycles(op.class()) as u64;
                     executed += 1;
@@ -615,6 +633,10 @@ impl Core {
             Op::Rovm => self.ovm = false,
             Op::Lark(r, k) => self.ar[r as usize & 7] = k as u16,
             Op::Lrlk(r, k) => self.ar[r as usize & 7] = k,
+            Op::Lar(r, a) => {
+                let a = self.address(a);
+                self.ar[r as usize & 7] = bus.read(a) as u16;
+            }
             Op::Larp(k) => self.arp = k & 7,
             Op::Ldpk(k) => self.dp = k & 0x1FF,
             Op::Subc(a) => {
@@ -679,6 +701,7 @@ impl Core {
             Op::Mark(k) => self.stage = (k as usize).min(MAX_STAGES - 1),
             Op::CountClip => self.counters[self.stage].clipped += 1,
             Op::CountWrap => self.counters[self.stage].wraps += 1,
+            Op::CountSat => self.counters[self.stage].saturations += 1,
             Op::Rptk(_) | Op::Rpt(_) | Op::Mac(..) | Op::Macd(..) | Op::Idle => {}
         }
         Ok(())
@@ -742,6 +765,7 @@ impl std::fmt::Display for Op {
             Op::Rovm => write!(f, "ROVM"),
             Op::Lark(r, k) => write!(f, "LARK  AR{r},{k}"),
             Op::Lrlk(r, k) => write!(f, "LRLK  AR{r},0x{k:04X}"),
+            Op::Lar(r, a) => write!(f, "LAR   AR{r},{a}"),
             Op::Larp(k) => write!(f, "LARP  {k}"),
             Op::Ldpk(k) => write!(f, "LDPK  {k}"),
             Op::Rptk(k) => write!(f, "RPTK  {k}"),
@@ -760,6 +784,7 @@ impl std::fmt::Display for Op {
             Op::Mark(k) => write!(f, "; --- stage {k}"),
             Op::CountClip => write!(f, "; (emulator: count a clipped table read)"),
             Op::CountWrap => write!(f, "; (emulator: count a quotient overflow)"),
+            Op::CountSat => write!(f, "; (emulator: count a clamped input)"),
         }
     }
 }

@@ -37,7 +37,11 @@ pub fn sample_to_fixed(v: f64, frac: u32, c: &mut CounterSet) -> i32 {
 }
 
 /// The bipolar sigmoid of a sum in Q`layer.acc_frac`, by the table with
-/// linear interpolation and odd symmetry; counts into `c`.
+/// linear interpolation and odd symmetry; counts into `c`. The fraction is
+/// the 16 bits of `|sum|` below the index (`(|sum| >> (index_shift - 16)) &
+/// 0xFFFF`), multiplied unsigned by the rising table's difference and
+/// rounded at bit 16 (docs/dsp.md, "The sigmoid"): what the inlined `MPYU`
+/// interpolation of the program computes.
 pub fn sigmoid(plan: &FixedPlan, layer: &LayerPlan, sum: i32, c: &mut CounterSet) -> i16 {
     let mode = plan.overflow;
     let negative = sum < 0;
@@ -50,11 +54,16 @@ pub fn sigmoid(plan: &FixedPlan, layer: &LayerPlan, sum: i32, c: &mut CounterSet
         }
         plan.table[n as usize] as i32
     } else {
-        let frac = (arith::narrow(a, layer.index_shift - 15, false, c) as i32) & 0x7FFF;
+        let sh = layer.index_shift;
+        let frac = if sh >= 16 {
+            (a >> (sh - 16)) & 0xFFFF
+        } else {
+            (a << (16 - sh)) & 0xFFFF
+        };
         let t0 = plan.table[index as usize] as i32;
         let t1 = plan.table[index as usize + 1] as i32;
         let diff = arith::narrow(t1 - t0, 0, true, c) as i32;
-        let term = arith::store16(frac * diff, 15, plan.rounding, mode, c) as i32;
+        let term = arith::store16(frac * diff, 16, plan.rounding, mode, c) as i32;
         arith::add(t0, term, mode, c)
     };
     let y = if negative {

@@ -11,7 +11,7 @@
 
 use std::collections::BTreeMap;
 
-use super::asm::{self, BranchOp, ImmOp, Ind, Instr, LongOp, Mem, MemOp, PlainOp, PmOp};
+use super::asm::{self, ArOp, BranchOp, ImmOp, Ind, Instr, LongOp, Mem, MemOp, PlainOp, PmOp};
 use super::asm::{ShiftOp, StoreOp};
 use super::core::{Addr, Core, CycleTable, OnChip, Op};
 use crate::{Error, Result};
@@ -281,6 +281,7 @@ fn to_core(instr: &Instr, at: u16, target: &dyn Fn(u16, u16) -> Result<u16>) -> 
         Instr::Spm(k) => Op::Spm(k),
         Instr::Lark(r, k) => Op::Lark(r, k),
         Instr::Lrlk(r, k) => Op::Lrlk(r, k),
+        Instr::Ar(ArOp::Lar, r, m) => Op::Lar(r, a!(m)),
         Instr::Larp(k) => Op::Larp(k),
         Instr::Ldpk(k) => Op::Ldpk(k),
         Instr::Plain(o) => match o {
