@@ -578,6 +578,37 @@ fn kat_shifts_branches_loops_and_table_reads() {
     assert_eq!(c.acc, 11);
 }
 
+#[test]
+fn kat_lar_points_an_auxiliary_register_and_a_repeated_tblr_copies_a_table() {
+    // LAR AR1 from a word (the inlined sigmoid's table pointer); `*-` reads
+    // then steps back, `*` reads the word below: T[1] - T[0].
+    let ops = [
+        Op::Lar(1, d(0x10)),
+        Op::Larp(1),
+        Op::Lac(Addr::IndDec, 0),
+        Op::Sub(Addr::Ind, 0),
+    ];
+    let (c, _) = kat(&ops, &[(0x10, 0x21), (0x20, 700), (0x21, 950)]);
+    assert_eq!(c.ar[1], 0x20);
+    assert_eq!(c.acc, 250);
+    // RPTK 2; TBLR *+: three program words from ACC's address on, AR1
+    // advancing; table_read (3) then 1 per further word, plus the RPTK.
+    let ops = [
+        Op::Lrlk(1, 0x40),
+        Op::Larp(1),
+        Op::Lack(0x30),
+        Op::Rptk(2),
+        Op::Tblr(Addr::IndInc),
+    ];
+    let (c, bus) = kat_with_program(&ops, &[], &[(0x30, 11), (0x31, -22), (0x32, 33)]);
+    assert_eq!(&bus.data[0x40..0x43], &[11, -22, 33]);
+    assert_eq!(c.ar[1], 0x43);
+    assert_eq!(c.acc, 0x30, "ACC is not stepped");
+    assert_eq!(c.cycles[0], 2 + 1 + 1 + 1 + (3 + 2) + 1);
+    // A broken copy (the address not advancing) would give three 11s.
+    assert_ne!(&bus.data[0x40..0x43], &[11, 11, 11]);
+}
+
 mod properties {
     use super::*;
     use anticipator::hardware::dsp::{Overflow, Rounding};

@@ -1,11 +1,12 @@
 //! The compiler from a [`FixedPlan`] to a TMS320C25 program: the data
-//! memory layout (samples, outputs, activations, biases, constants,
-//! temporaries), the program-memory tables (weights for `MAC`, the sigmoid
-//! table for `TBLR`), and the code: one block per module (preconditioning,
-//! `CALL` of the network, postconditioning), the network subroutine (one
-//! repeated `MAC` per unit), one sigmoid subroutine per layer, and (with
-//! `Saturate`) the doubling chain that moves each network input into the
-//! accumulator's high word so that OVM clamps it before `SACH` stores it.
+//! memory layout (samples, outputs, the network's per-unit words on one data
+//! page, the sigmoid table, constants, temporaries), the program-memory
+//! tables (the sigmoid table, copied to data RAM at reset, and the weights
+//! for `MAC`), and the code: the initialisation, one block per module
+//! (preconditioning, `CALL` of the network, postconditioning), the shared
+//! saturating-store subroutines, and the network subroutine (per unit a
+//! repeated `MAC`, then the sigmoid inlined on each sign's path: docs/dsp.md,
+//! "The program").
 //!
 //! The program must fit the chip file's memory sizes; if it does not, the
 //! error says which part does not fit and by how much.

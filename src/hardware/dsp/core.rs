@@ -6,7 +6,7 @@
 //! that another memory map or timing plugs in without touching the core.
 //!
 //! Instructions are held decoded (an enum, not 16-bit opcodes); each knows
-//! its size in program words for the memory check. Two annotations that are
+//! its size in program words for the memory check. Annotations that are
 //! not C25 instructions and take no cycle carry the emulator's bookkeeping:
 //! [`Op::Mark`] (the stage that the following instructions belong to, for the
 //! per-stage cycles and counters) and [`Op::CountClip`] (a table read past
