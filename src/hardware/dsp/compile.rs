@@ -509,7 +509,7 @@ fn compile_with(
     let slots_wanted = (n_layers + 3 + 2 * low_shift) as u32
         + u32::from(pm3) * (1 + u32::from(round))
         + u32::from(pm_other);
-    let temps = if table_in_data { 4 } else { 6 };
+    let temps = if table_in_data { 5 } else { 7 };
     let block_words = 3 + 2 * units as u32 + temps + slots_wanted;
     let block = match d.alloc_aligned(block_words, 128) {
         Some(a) => a,
@@ -533,7 +533,7 @@ fn compile_with(
         }
         biases.push(base);
     }
-    let [idx, frac, diff, sgn] = [take(1), take(1), take(1), take(1)];
+    let [idx, frac, diff, sgn, ytmp] = [take(1), take(1), take(1), take(1), take(1)];
     let (t0w, t1w) = if table_in_data {
         (0, 0)
     } else {
@@ -828,22 +828,46 @@ fn compile_with(
         c.push(Op::Spm(pm));
         let sh = l.index_shift;
         let clamped = ((n as i64) << sh) <= i32::MAX as i64;
-        for i in 0..l.outputs {
-            let out = layer_buffers[k + 1] + i as u16;
-            c.push(Op::Lac(
-                Addr::Direct(biases[k] + i as u16),
-                l.bias_shift as u8,
-            ));
-            c.push(Op::Mpyk(0));
-            c.push(Op::Lar(1, Addr::Direct(c_buf[k])));
-            if l.inputs > 1 {
-                c.push(Op::Rptk((l.inputs - 1) as u8));
+        // Compact: the units CALL one sigmoid per layer (placed after the
+        // layer's units, jumped over), which returns the word in ACC.
+        let sig = c.label();
+        let mut items: Vec<Option<usize>> = (0..l.outputs).map(Some).collect();
+        if compact {
+            items.push(None);
+        }
+        for item in items {
+            let out = match item {
+                Some(i) => layer_buffers[k + 1] + i as u16,
+                None => ytmp,
+            };
+            let skip = c.label();
+            match item {
+                Some(i) => {
+                    c.push(Op::Lac(
+                        Addr::Direct(biases[k] + i as u16),
+                        l.bias_shift as u8,
+                    ));
+                    c.push(Op::Mpyk(0));
+                    c.push(Op::Lar(1, Addr::Direct(c_buf[k])));
+                    if l.inputs > 1 {
+                        c.push(Op::Rptk((l.inputs - 1) as u8));
+                    }
+                    c.push(Op::Mac(
+                        weight_base[k] + (i * l.inputs) as u16,
+                        Addr::IndInc,
+                    ));
+                    c.push(Op::Apac);
+                    if compact {
+                        c.branch(Op::Call, sig);
+                        c.push(Op::Sacl(Addr::Direct(out), 0, true));
+                        continue;
+                    }
+                }
+                None => {
+                    c.branch(Op::B, skip);
+                    c.bind(sig);
+                }
             }
-            c.push(Op::Mac(
-                weight_base[k] + (i * l.inputs) as u16,
-                Addr::IndInc,
-            ));
-            c.push(Op::Apac);
             let [neg, next] = [c.label(), c.label()];
             if compact {
                 // One path for both signs: the sign word, |s|, the sign
@@ -970,16 +994,21 @@ fn compile_with(
                     c.push(Op::Sach(Addr::Direct(out), 0, true));
                 }
                 if compact {
+                    let pos = c.label();
                     c.push(Op::Lac(Addr::Direct(sgn), 0));
-                    c.branch(Op::Bgez, next);
+                    c.branch(Op::Bgez, pos);
                     c.push(Op::Zac);
                     c.push(Op::Sub(Addr::Direct(out), 0));
-                    c.push(Op::Sacl(Addr::Direct(out), 0, true));
+                    c.push(Op::Ret);
+                    c.bind(pos);
+                    c.push(Op::Lac(Addr::Direct(out), 0));
+                    c.push(Op::Ret);
                 } else if !negative {
                     c.branch(Op::B, next);
                 }
             }
             c.bind(next);
+            c.bind(skip);
         }
     }
     c.push(Op::Ret);
@@ -1018,8 +1047,8 @@ fn compile_with(
         return Err(Error::Unsupported(format!(
             "the DSP program needs {} program words (vectors {vector_words}, code {code_words}, sigmoid table {}, weights {}), dsp.memory.program_words is {program_words}: {} too many",
             vector_words + code_words + table_words,
-            if table_in_data { 0 } else { table.len() },
-            table_words as usize - if table_in_data { 0 } else { table.len() },
+            table.len(),
+            table_words as usize - table.len(),
             vector_words + code_words + table_words - program_words
         )));
     }
