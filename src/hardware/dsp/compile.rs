@@ -892,18 +892,16 @@ fn compile_with(
                     c.bind(neg);
                     c.push(Op::Neg);
                 }
-                if negative || compact {
-                    if plan.overflow == Overflow::Wrap {
-                        // |most negative| wraps to itself: below the table.
-                        let fine = c.label();
-                        c.branch(Op::Bgez, fine);
-                        if !plan.table_saturated {
-                            c.push(Op::CountClip);
-                        }
-                        c.push(Op::Zalh(Addr::Direct(c_nb)));
-                        c.branch(Op::B, after);
-                        c.bind(fine);
+                if (negative || compact) && plan.overflow == Overflow::Wrap {
+                    // |most negative| wraps to itself: below the table.
+                    let fine = c.label();
+                    c.branch(Op::Bgez, fine);
+                    if !plan.table_saturated {
+                        c.push(Op::CountClip);
                     }
+                    c.push(Op::Zalh(Addr::Direct(c_nb)));
+                    c.branch(Op::B, after);
+                    c.bind(fine);
                 }
                 // ACC = |s|: index + the table address to the high word,
                 // the 16-bit fraction in the low word.
