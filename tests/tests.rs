@@ -20,5 +20,6 @@ mod fuzz_regressions;
 mod hostile;
 mod network;
 mod predictor;
+mod profile;
 mod real_data;
 mod report_out;

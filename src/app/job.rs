@@ -287,6 +287,8 @@ pub enum Job {
         /// Write the one-page report (`report.md`, `.html`, `.json`,
         /// `.csv` and the compare plot) here.
         out: Option<PathBuf>,
+        /// Add the per-layer fixed-point profile (always on a saved page).
+        profile: bool,
     },
     /// The latency budget of one period.
     Budget {
@@ -558,11 +560,19 @@ pub fn run(job: Job, progress: &dyn Progress) -> Result<Outcome> {
             cubic,
             measured,
             out,
+            profile,
         } => {
             let chips = harness::chip_paths_or_default(&chips)?;
+            let mut profiled = None;
             let (report, metadata, steps) = match measured {
                 Some(m) => {
                     let report = measured_run(&run, chips.clone(), vision_latency, m, progress)?;
+                    if profile || out.is_some() {
+                        profiled = Some(crate::render::profile::unavailable(
+                            &report,
+                            "not computed on a measured file (--input): the profile runs over scenarios",
+                        ));
+                    }
                     let metadata = Metadata::new(&RunFacts {
                         command: run.command.clone(),
                         seed: run.seed,
@@ -582,11 +592,15 @@ pub fn run(job: Job, progress: &dyn Progress) -> Result<Outcome> {
                         .config(chips, period, vision_latency, cubic)
                         .map_err(hint)?;
                     let report = harness_run(&config, progress).map_err(hint)?;
+                    if profile || out.is_some() {
+                        profiled = Some(crate::render::profile::run(&config, &report)?);
+                    }
                     (report, run.metadata(&config)?, steps_of(&config)?)
                 }
             };
             let diagnostics = failures(&report);
             let mut doc = ReportDocument::new(metadata, report, steps);
+            doc.profile = profiled;
             let mut notes = vec![];
             if let Some(dir) = &out {
                 for f in doc.write(dir)? {

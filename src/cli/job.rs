@@ -128,6 +128,7 @@ impl Command {
                         jitter_tolerance: a.jitter_tolerance,
                     }),
                     out: a.out,
+                    profile: a.profile,
                 };
                 (job, a.format.format())
             }

@@ -437,6 +437,10 @@ struct ReportArgs {
     /// report.json, report.csv and the compare plot.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
+    /// Add the per-layer fixed-point profile (ranges, headroom, overflows) of
+    /// every fixed-point part; a saved page (--out) always has it.
+    #[arg(long)]
+    profile: bool,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]

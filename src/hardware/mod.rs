@@ -30,6 +30,7 @@ pub mod implementation;
 pub mod overflow;
 pub mod part;
 pub mod planner;
+pub mod profile;
 pub mod reference;
 pub mod registry;
 pub mod vectors;

@@ -9,6 +9,7 @@ pub mod latency_figure;
 pub mod metadata;
 mod output;
 pub mod pages;
+pub mod profile;
 pub mod report;
 pub mod studies;
 pub mod sweep_figure;

@@ -110,6 +110,9 @@ pub struct ReportDocument {
     pub verdict: Vec<String>,
     /// Plots: `(title, SVG text, file name)`, filled by [`Self::write`].
     pub plots: Vec<(String, String, String)>,
+    /// The per-layer fixed-point profile (`report --profile`, and every
+    /// saved page), when it was computed.
+    pub profile: Option<crate::hardware::profile::Profile>,
 }
 
 /// A number anywhere in `v` under `key` (the first in document order).
@@ -217,6 +220,7 @@ impl ReportDocument {
             steps,
             verdict,
             plots: vec![],
+            profile: None,
         }
     }
 
@@ -286,6 +290,9 @@ impl ReportDocument {
             if !r.notes.is_empty() {
                 blocks.push(Block::List(r.notes.clone()));
             }
+        }
+        if let Some(p) = &self.profile {
+            blocks.extend(super::profile::blocks(p));
         }
         blocks.push(Block::Heading(2, "Arithmetic".into()));
         blocks.push(Block::List(
@@ -369,6 +376,9 @@ impl ReportDocument {
             serde_json::to_value(&self.decisions).map_err(err)?,
         );
         doc.insert("steps".into(), self.steps.into());
+        if let Some(p) = &self.profile {
+            doc.insert("profile".into(), serde_json::to_value(p).map_err(err)?);
+        }
         doc.insert(
             "verdict".into(),
             serde_json::to_value(&self.verdict).map_err(err)?,

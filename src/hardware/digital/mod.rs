@@ -20,6 +20,7 @@ pub mod arith;
 pub mod array;
 pub mod direct;
 pub mod mapping;
+pub mod profile;
 pub mod program;
 pub mod vectors;
 

@@ -19,6 +19,7 @@ pub mod float;
 pub mod image;
 pub mod model;
 pub mod plan;
+pub mod profile;
 pub mod vectors;
 
 use std::path::Path;
