@@ -802,19 +802,45 @@ pub fn tick_labels(ticks: &[f64]) -> Vec<String> {
             })
             .collect()
     };
+    // Ticks a log axis repeats (the same decade boundary twice, a few
+    // ulps apart) are one tick: they share the first one's label and do
+    // not force more digits on the whole axis.
+    let first_of: Vec<usize> = (0..snapped.len())
+        .map(|i| {
+            (0..i)
+                .find(|&j| same_tick(snapped[j], snapped[i]))
+                .unwrap_or(i)
+        })
+        .collect();
     let mut last = render(0);
     for digits in 0..=16 {
-        let labels = render(digits);
+        let mut labels = render(digits);
+        for (i, &j) in first_of.iter().enumerate() {
+            if j != i {
+                labels[i] = labels[j].clone();
+            }
+        }
         let mut seen = std::collections::HashSet::new();
         if labels
             .iter()
-            .all(|l| !l.is_empty() && seen.insert(l.clone()))
+            .zip(&first_of)
+            .enumerate()
+            .all(|(i, (l, &j))| !l.is_empty() && (j != i || seen.insert(l.clone())))
         {
             return labels;
         }
         last = labels;
     }
     last
+}
+
+/// Relative distance under which two ticks are the same tick.
+const SAME_TICK: f64 = 1e-9;
+
+/// Whether ticks `a` and `b` are within [`SAME_TICK`] of each other,
+/// relative to the larger magnitude.
+fn same_tick(a: f64, b: f64) -> bool {
+    a == b || (a - b).abs() <= SAME_TICK * a.abs().max(b.abs())
 }
 
 /// The tick values plotters draws on an axis (the mesh's bold lines).
@@ -1176,6 +1202,35 @@ mod tests {
             tick_labels(&[100.0, 1000.0, 10000.0]),
             ["100", "1000", "10000"]
         );
+    }
+
+    #[test]
+    fn ticks_a_log_axis_repeats_share_one_short_label() {
+        // sweeps.png's log panels: the decade tick came twice, 1e-12
+        // relative apart, and the search for distinct labels printed
+        // "0.010000000001".
+        let ticks = [0.001, 0.002, 0.005, 0.01, 0.01 * (1.0 + 1e-12), 0.02, 0.05];
+        let labels = tick_labels(&ticks);
+        assert_eq!(
+            labels,
+            [
+                "0.001", "0.002", "0.005", "0.010", "0.010", "0.020", "0.050"
+            ]
+        );
+        assert!(labels.iter().all(|l| l.len() <= 5), "{labels:?}");
+        // The variance-ratio panel's own axis (0.05 .. 1.8, log): plotters
+        // gives 1.0 twice, and no number of digits told the two apart.
+        let ratio = log_ticks(0.05, 1.8);
+        assert!(ratio.windows(2).any(|w| same_tick(w[0], w[1])), "{ratio:?}");
+        let labels = tick_labels(&ratio);
+        assert!(labels.iter().all(|l| l.len() <= 3), "{labels:?}");
+        assert!(one_format(&labels), "{labels:?}");
+        // Broken case: ticks 1e-6 relative apart are different ticks and
+        // keep distinct labels, with the digits that takes.
+        let close = [1.0, 1.000001, 2.0];
+        let labels = tick_labels(&close);
+        assert_ne!(labels[0], labels[1], "{labels:?}");
+        assert!(same_tick(1.0, 1.0 + 1e-10) && !same_tick(1.0, 1.000001));
     }
 
     #[test]
