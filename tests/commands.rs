@@ -196,7 +196,12 @@ fn sweep_prints_table_json_and_csv_with_the_budget() {
         "--format",
         "csv",
     ]));
-    assert!(csv.starts_with("value,position_rms_pct"), "{csv}");
+    // The first column is named for the parameter, as in the saved CSV.
+    assert!(
+        csv.starts_with("dsp.formats.weight_frac_bits,position_rms_pct"),
+        "{csv}"
+    );
+    assert!(!csv.starts_with("value,"), "{csv}");
     assert_eq!(csv.lines().count(), 1 + 3);
     // The default scenarios, a clock sweep.
     let md = stdout(&ok(&[

@@ -88,17 +88,8 @@ pub fn render(output: &Output, format: Format) -> Result<String> {
         (Output::Budgets(b), Format::Json) => pretty(b),
         (Output::Sweep(s), Format::Markdown) => Ok(pages::sweep_markdown(s)),
         (Output::Sweep(s), Format::Json) => pretty(s),
-        (Output::Sweep(s), Format::Csv) => {
-            let mut w = csv::Writer::from_writer(vec![]);
-            for p in &s.points {
-                w.serialize(p)
-                    .map_err(|e| Error::Unsupported(format!("sweep CSV: {e}")))?;
-            }
-            let bytes = w
-                .into_inner()
-                .map_err(|e| Error::Unsupported(format!("sweep CSV: {e}")))?;
-            String::from_utf8(bytes).map_err(|e| Error::Unsupported(e.to_string()))
-        }
+        // The saved sweep's CSV: the parameter's name heads the first column.
+        (Output::Sweep(s), Format::Csv) => pages::sweep_csv(s),
         (Output::Comparison(c), Format::Markdown) => Ok(compare::markdown(c)),
         (Output::Comparison(c), Format::Json) => pretty(c),
         (Output::Comparison(c), Format::Csv) => compare::csv(c),
