@@ -332,3 +332,35 @@ fn report_profile_covers_every_row_over_the_reports_windows() {
     assert!(text.contains("| layer 1 sums |"), "{text}");
     assert!(text.contains("No fixed-point profile:"), "{text}");
 }
+
+#[test]
+fn the_cnus_clipped_values_are_the_models_clipped_conversions() {
+    // Differences of up to 18 mm over rho = 8: inputs past the Q7 word's
+    // +-1, which the host's conversion clips (once per value), and sums
+    // past the table, which the unit clips (once per node).
+    let circle: Vec<f64> = (0..60).map(|k| 120.0 * (k as f64 * 0.15).sin()).collect();
+    let cnu = ChipFile::load(Path::new(CNU)).unwrap().chip;
+    let p = profiled(&cnu, &[run_of(&circle, 8.0)]);
+    let model = |name: &str| {
+        p.model_counters
+            .iter()
+            .find(|c| c.0 == name)
+            .unwrap_or_else(|| panic!("{name}"))
+            .1
+    };
+    let inputs = stage(&p, "network inputs");
+    assert!(inputs.clipped > 0);
+    assert_eq!(inputs.clipped, model("input").clipped);
+    for k in 1..=3 {
+        let index = stage(&p, &format!("layer {k} index"));
+        assert_eq!(
+            index.clipped,
+            model(&format!("layer {k}")).clipped,
+            "layer {k}"
+        );
+    }
+    // Broken case: the gentle ramp clips nothing, in either count.
+    let q = profiled(&cnu, &[run_of(&ramp(), 8.0)]);
+    assert_eq!(stage(&q, "network inputs").clipped, 0);
+    assert!(q.model_counters.iter().all(|c| c.1.clipped == 0));
+}
