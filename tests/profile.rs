@@ -8,9 +8,10 @@ use std::path::Path;
 use anticipator::hardware::Deployment;
 use anticipator::hardware::chip_file::ChipFile;
 use anticipator::hardware::profile::{
-    ChipProfile, ImplementationProfile, ProfileRun, StageProfile, headroom_bits, profile_chip,
+    ImplementationProfile, ProfileRun, StageProfile, headroom_bits,
 };
 use anticipator::predict::{ObjectKind, Rho, RhoTable, Window};
+use anticipator::render::profile::{ChipProfile, profile_chip};
 
 use crate::common::{chip_text, load_chip_text, run_cli, stderr, stdout};
 

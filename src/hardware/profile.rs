@@ -14,17 +14,16 @@
 //! and an out-of-range value shows as what it should have been (a negative
 //! headroom) rather than as the clamped word. The kinds' passes are
 //! [`super::dsp::profile`] and [`super::digital::profile`]; this module holds
-//! the shared types and picks the pass for a chip file.
+//! only the kind-independent types they share (it names no kind, as
+//! [`super::cost`] does not), and `render::profile` picks the pass for a
+//! chip file.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use serde::Serialize;
 
-use super::chip_file::{ChipFile, Part};
 use super::cost::CounterSet;
-use super::dsp::DspSpec;
 use super::part::Deployment;
-use crate::Result;
 use crate::predict::Window;
 
 /// What the arithmetic does with a value outside its stage's format.
@@ -289,45 +288,6 @@ pub struct ProfileRun {
     pub deployment: Deployment,
     /// The windows the report predicts from, in order.
     pub windows: Vec<Window>,
-}
-
-/// What profiling one chip file gave.
-#[derive(Clone, Debug, PartialEq)]
-pub enum ChipProfile {
-    /// A fixed-point part, profiled.
-    Profiled(Box<ImplementationProfile>),
-    /// A part without a fixed-point format, and why.
-    NotFixedPoint(String),
-}
-
-/// Profiles `chip` (read from `path`) over `runs`: the fixed-point DSP and
-/// the digital neural unit have a profile; a float DSP and an analog array
-/// say why they have none.
-pub fn profile_chip(
-    chip: &ChipFile,
-    path: Option<&Path>,
-    runs: &[ProfileRun],
-) -> Result<ChipProfile> {
-    let source = path.map_or(chip.name.clone(), |p| p.display().to_string());
-    let mut p = match &chip.part {
-        Part::Dsp(DspSpec::Fixed(spec)) => super::dsp::profile::profile(spec, &source, runs)?,
-        Part::Dsp(DspSpec::Float(_)) => {
-            return Ok(ChipProfile::NotFixedPoint(
-                "32-bit floating point: no fixed-point format to profile".into(),
-            ));
-        }
-        Part::DigitalNeuralUnit(spec) => super::digital::profile::profile(spec, runs)?,
-        Part::AnalogArray(_) => {
-            return Ok(ChipProfile::NotFixedPoint(
-                "analog array: continuous values with noise and offsets, no fixed-point format \
-                 (its precision is `analog enob`)"
-                    .into(),
-            ));
-        }
-    };
-    p.name = chip.name.clone();
-    p.chip_file = path.map(Path::to_path_buf);
-    Ok(ChipProfile::Profiled(Box::new(p)))
 }
 
 /// `v / 2^e` rounded half up (`e > 0`), truncated (floor) when `half_up`

@@ -4,14 +4,17 @@
 //! the run's noise and seed, every full window of its one-step pass), and
 //! its tables ([`blocks`], [`stage_table`]).
 //!
-//! The pass itself is [`crate::hardware::profile`]; this module only feeds
-//! it the report's windows and lays out what it found.
+//! The passes are the kinds' (`hardware::dsp::profile`,
+//! `hardware::digital::profile`, on the types of [`crate::hardware::profile`]);
+//! this module picks the pass for a chip file ([`profile_chip`]), feeds it
+//! the report's windows and lays out what it found.
+
+use std::path::Path;
 
 use crate::Result;
-use crate::hardware::chip_file::ChipFile;
-use crate::hardware::profile::{
-    ChipProfile, ImplementationProfile, Profile, ProfileRun, Unprofiled, profile_chip,
-};
+use crate::hardware::chip_file::{ChipFile, Part};
+use crate::hardware::dsp::DspSpec;
+use crate::hardware::profile::{ImplementationProfile, Profile, ProfileRun, Unprofiled};
 use crate::hardware::{Deployment, ImplementationKind};
 use crate::harness::{HarnessConfig, Report};
 use crate::motion::{NoiseDistribution, NoiseLevel, Scenario};
@@ -56,6 +59,47 @@ pub fn runs(config: &HarnessConfig) -> Result<Vec<ProfileRun>> {
         });
     }
     Ok(out)
+}
+
+/// What profiling one chip file gave.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ChipProfile {
+    /// A fixed-point part, profiled.
+    Profiled(Box<ImplementationProfile>),
+    /// A part without a fixed-point format, and why.
+    NotFixedPoint(String),
+}
+
+/// Profiles `chip` (read from `path`) over `runs`: the fixed-point DSP and
+/// the digital neural unit have a profile; a float DSP and an analog array
+/// say why they have none.
+pub fn profile_chip(
+    chip: &ChipFile,
+    path: Option<&Path>,
+    runs: &[ProfileRun],
+) -> Result<ChipProfile> {
+    let source = path.map_or(chip.name.clone(), |p| p.display().to_string());
+    let mut p = match &chip.part {
+        Part::Dsp(DspSpec::Fixed(spec)) => {
+            crate::hardware::dsp::profile::profile(spec, &source, runs)?
+        }
+        Part::Dsp(DspSpec::Float(_)) => {
+            return Ok(ChipProfile::NotFixedPoint(
+                "32-bit floating point: no fixed-point format to profile".into(),
+            ));
+        }
+        Part::DigitalNeuralUnit(spec) => crate::hardware::digital::profile::profile(spec, runs)?,
+        Part::AnalogArray(_) => {
+            return Ok(ChipProfile::NotFixedPoint(
+                "analog array: continuous values with noise and offsets, no fixed-point format \
+                 (its precision is `analog enob`)"
+                    .into(),
+            ));
+        }
+    };
+    p.name = chip.name.clone();
+    p.chip_file = path.map(Path::to_path_buf);
+    Ok(ChipProfile::Profiled(Box::new(p)))
 }
 
 /// Profiles every implementation of `report` over `runs`: each chip file's
