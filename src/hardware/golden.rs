@@ -161,6 +161,13 @@ pub fn verify(dir: &Path) -> Result<VerifySummary> {
     vectors::verify_with(dir, rebuild)
 }
 
+/// [`verify`] of a manifest given as bytes against the files of `files`
+/// (a directory held in memory: [`vectors::InMemory`]), with nothing read
+/// from or written to disk: what the `vectors` fuzz target runs.
+pub fn verify_bytes(files: &dyn vectors::VectorFiles, manifest: &[u8]) -> Result<VerifySummary> {
+    vectors::verify_bytes(files, manifest, rebuild)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

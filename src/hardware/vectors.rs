@@ -12,6 +12,7 @@
 //! [`VectorModel`], and [`crate::hardware::golden`] writes the manifest's
 //! configuration and rebuilds the model through the registry.
 
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
@@ -302,8 +303,12 @@ fn csv_text(t: &Table) -> String {
     let mut s = t.columns.join(",");
     s.push('\n');
     for row in &t.rows {
-        let cells: Vec<String> = row.iter().map(i64::to_string).collect();
-        s.push_str(&cells.join(","));
+        for (c, v) in row.iter().enumerate() {
+            if c > 0 {
+                s.push(',');
+            }
+            let _ = write!(s, "{v}");
+        }
         s.push('\n');
     }
     s
@@ -329,8 +334,14 @@ fn header_text(name: &str, tables: &[Table]) -> String {
             (t.rows.len() * t.columns.len()).max(1)
         ));
         for row in &t.rows {
-            let cells: Vec<String> = row.iter().map(i64::to_string).collect();
-            s.push_str(&format!("    {},\n", cells.join(", ")));
+            s.push_str("    ");
+            for (c, v) in row.iter().enumerate() {
+                if c > 0 {
+                    s.push_str(", ");
+                }
+                let _ = write!(s, "{v}");
+            }
+            s.push_str(",\n");
         }
         if t.rows.is_empty() {
             s.push_str("    0\n");
@@ -341,50 +352,145 @@ fn header_text(name: &str, tables: &[Table]) -> String {
     s
 }
 
-/// Reads a table's CSV file, checked against its manifest entry.
-fn read_table(dir: &Path, e: &TableEntry) -> Result<Table> {
-    let path = confined(dir, &format!("tables[{}].file", e.name), &e.file)?;
-    let src = path.display().to_string();
-    let text = crate::io::read_capped(&path, crate::io::MAX_TABLE_FILE, "vectors table")?;
+/// Where [`verify_in`] reads the files a manifest names: a vectors
+/// directory on disk ([`Directory`]) or the files held in memory
+/// ([`InMemory`], what the fuzz target uses so that no input touches the
+/// file system).
+pub trait VectorFiles {
+    /// The manifest's name in errors (`v/manifest.json`).
+    fn manifest_name(&self) -> String;
+    /// The display name of the file `name` in errors (`v/weights_l1.csv`).
+    fn display(&self, name: &str) -> String;
+    /// The text of `name`, a path found in the manifest at `field`, of at
+    /// most `cap` bytes (`what` names the kind of file); refused, naming the
+    /// manifest and the entry, when it is not a plain name inside the
+    /// vectors (see [`confined`]).
+    fn read(&self, field: &str, name: &str, cap: u64, what: &str) -> Result<String>;
+}
+
+/// A vectors directory on disk: paths confined to it, reads capped.
+#[derive(Clone, Copy, Debug)]
+pub struct Directory<'a>(pub &'a Path);
+
+impl VectorFiles for Directory<'_> {
+    fn manifest_name(&self) -> String {
+        self.0.join(MANIFEST).display().to_string()
+    }
+    fn display(&self, name: &str) -> String {
+        self.0.join(name).display().to_string()
+    }
+    fn read(&self, field: &str, name: &str, cap: u64, what: &str) -> Result<String> {
+        let path = confined(self.0, field, name)?;
+        crate::io::read_capped(&path, cap, what)
+    }
+}
+
+/// The files of a vectors directory held in memory, by file name, with
+/// `label` standing for the directory in errors. The same rules as on disk:
+/// a name that is not a plain relative path is refused, a missing file is
+/// an error, a text past the cap is refused.
+#[derive(Clone, Debug, Default)]
+pub struct InMemory {
+    /// Stands for the directory in errors.
+    pub label: String,
+    /// File name -> contents.
+    pub files: std::collections::BTreeMap<String, String>,
+}
+
+impl InMemory {
+    /// Every regular file of `dir` read into memory (capped as on disk).
+    pub fn load(dir: &Path) -> Result<Self> {
+        let mut files = std::collections::BTreeMap::new();
+        for entry in std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))? {
+            let entry = entry.map_err(|e| Error::io(dir, e))?;
+            let path = entry.path();
+            if path.is_file() {
+                let name = entry.file_name().to_string_lossy().into_owned();
+                let text =
+                    crate::io::read_capped(&path, crate::io::MAX_TABLE_FILE, "vectors file")?;
+                files.insert(name, text);
+            }
+        }
+        Ok(InMemory {
+            label: dir.display().to_string(),
+            files,
+        })
+    }
+}
+
+impl VectorFiles for InMemory {
+    fn manifest_name(&self) -> String {
+        self.display(MANIFEST)
+    }
+    fn display(&self, name: &str) -> String {
+        format!("{}/{name}", self.label)
+    }
+    fn read(&self, field: &str, name: &str, cap: u64, what: &str) -> Result<String> {
+        plain_name(&self.manifest_name(), field, name)?;
+        let text = self
+            .files
+            .get(name)
+            .ok_or_else(|| Error::invalid(self.display(name), "file", "not found".to_string()))?;
+        if text.len() as u64 > cap {
+            return Err(Error::invalid(
+                self.display(name),
+                "size",
+                format!(
+                    "{} bytes: larger than the {cap}-byte cap of a {what}",
+                    text.len()
+                ),
+            ));
+        }
+        Ok(text.clone())
+    }
+}
+
+/// Parses a table's CSV text (`src` names it), checked against its
+/// manifest entry.
+fn parse_table(src: &str, text: &str, e: &TableEntry) -> Result<Table> {
     let mut lines = text.lines();
-    let header: Vec<String> = lines
-        .next()
-        .unwrap_or("")
+    let header_line = lines.next().unwrap_or("");
+    if !header_line
         .split(',')
-        .map(str::to_string)
-        .collect();
-    if header != e.columns {
+        .eq(e.columns.iter().map(String::as_str))
+    {
+        let header: Vec<&str> = header_line.split(',').collect();
         return Err(Error::invalid(
-            &src,
+            src,
             "row 0 (header)",
             format!("columns {header:?}, the manifest says {:?}", e.columns),
         ));
     }
-    let mut rows = Vec::new();
+    let width = e.columns.len();
+    let mut rows = Vec::with_capacity(e.rows.min(1 << 16));
     for (r, line) in lines.enumerate() {
-        let mut row = Vec::with_capacity(header.len());
+        let mut row = Vec::with_capacity(width);
         for (c, cell) in line.split(',').enumerate() {
             let v: i64 = cell.trim().parse().map_err(|_| {
                 Error::invalid(
-                    &src,
-                    format!("row {}, column {}", r + 1, header.get(c).map_or("?", |s| s)),
+                    src,
+                    format!(
+                        "row {}, column {}",
+                        r + 1,
+                        e.columns.get(c).map_or("?", |s| s)
+                    ),
                     format!("{cell:?} is not an integer"),
                 )
             })?;
             row.push(v);
         }
-        if row.len() != header.len() {
+        if row.len() != width {
             return Err(Error::invalid(
-                &src,
+                src,
                 format!("row {}", r + 1),
-                format!("{} values, {} columns", row.len(), header.len()),
+                format!("{} values, {} columns", row.len(), width),
             ));
         }
         rows.push(row);
     }
     if rows.len() != e.rows {
         return Err(Error::invalid(
-            &src,
+            src,
             "rows",
             format!("{} rows, the manifest says {}", rows.len(), e.rows),
         ));
@@ -397,44 +503,52 @@ fn read_table(dir: &Path, e: &TableEntry) -> Result<Table> {
     })
 }
 
+/// Refuses `name` (found in `manifest` at `field`) unless it is a
+/// non-empty relative path of plain components (no absolute path, no `..`).
+fn plain_name(manifest: &str, field: &str, name: &str) -> Result<()> {
+    let refuse = |why: &str| Err(Error::invalid(manifest, field, format!("{name:?}: {why}")));
+    if name.is_empty() {
+        return refuse("empty path");
+    }
+    if !Path::new(name)
+        .components()
+        .all(|c| matches!(c, std::path::Component::Normal(_)))
+    {
+        return refuse("a path inside the vectors directory is needed (no absolute path, no ..)");
+    }
+    Ok(())
+}
+
 /// `name`, a path found in the manifest of `dir` at `field`, resolved
 /// inside `dir` only: refused if absolute, if it has a `..` (or any
 /// component but a plain name), or if it resolves (through a symlink)
 /// outside the directory; the error names the manifest and the entry.
 pub fn confined(dir: &Path, field: &str, name: &str) -> Result<PathBuf> {
     let manifest = dir.join(MANIFEST).display().to_string();
-    let refuse = |why: &str| Err(Error::invalid(&manifest, field, format!("{name:?}: {why}")));
-    let relative = Path::new(name);
-    if name.is_empty() {
-        return refuse("empty path");
-    }
-    if !relative
-        .components()
-        .all(|c| matches!(c, std::path::Component::Normal(_)))
-    {
-        return refuse("a path inside the vectors directory is needed (no absolute path, no ..)");
-    }
-    let path = dir.join(relative);
+    plain_name(&manifest, field, name)?;
+    let path = dir.join(name);
     if let (Ok(root), Ok(real)) = (dir.canonicalize(), path.canonicalize())
         && !real.starts_with(&root)
     {
-        return refuse("resolves (through a symlink) outside the vectors directory");
+        return Err(Error::invalid(
+            &manifest,
+            field,
+            format!("{name:?}: resolves (through a symlink) outside the vectors directory"),
+        ));
     }
     Ok(path)
 }
 
-/// Reads a vectors directory's manifest.
-pub fn read_manifest(dir: &Path) -> Result<Manifest> {
-    let path = dir.join(MANIFEST);
-    let text = crate::io::read_capped(&path, crate::io::MAX_TEXT_FILE, "vectors manifest")?;
-    let m: Manifest = serde_json::from_str(&text).map_err(|e| Error::Parse {
-        path: path.clone(),
+/// Parses a manifest's text; `path` names it in errors.
+pub fn parse_manifest(text: &str, path: &str) -> Result<Manifest> {
+    let m: Manifest = serde_json::from_str(text).map_err(|e| Error::Parse {
+        path: PathBuf::from(path),
         location: format!("{}:{}", e.line(), e.column()),
         message: e.to_string(),
     })?;
     if m.format != FORMAT || m.version != 1 {
         return Err(Error::invalid(
-            path.display().to_string(),
+            path,
             "format",
             format!(
                 "{:?} version {}, expected {FORMAT:?} version 1",
@@ -443,6 +557,13 @@ pub fn read_manifest(dir: &Path) -> Result<Manifest> {
         ));
     }
     Ok(m)
+}
+
+/// Reads a vectors directory's manifest.
+pub fn read_manifest(dir: &Path) -> Result<Manifest> {
+    let path = dir.join(MANIFEST);
+    let text = crate::io::read_capped(&path, crate::io::MAX_TEXT_FILE, "vectors manifest")?;
+    parse_manifest(&text, &path.display().to_string())
 }
 
 /// Recomputes every table of the vectors in `dir` with the model `rebuild`
@@ -454,9 +575,55 @@ pub fn verify_with(
     rebuild: impl Fn(&Manifest) -> Result<Box<dyn VectorModel>>,
 ) -> Result<VerifySummary> {
     let manifest = read_manifest(dir)?;
+    // Every path is confined before anything but the manifest is read.
     confined(dir, "header", &manifest.header)?;
     for (k, e) in manifest.tables.iter().enumerate() {
         confined(dir, &format!("tables[{k}].file"), &e.file)?;
+    }
+    verify_in(&Directory(dir), manifest, rebuild)
+}
+
+/// [`verify_with`] on a manifest given as bytes (at most
+/// [`crate::io::MAX_TEXT_FILE`], UTF-8) and the files of `files`.
+pub fn verify_bytes(
+    files: &dyn VectorFiles,
+    manifest: &[u8],
+    rebuild: impl Fn(&Manifest) -> Result<Box<dyn VectorModel>>,
+) -> Result<VerifySummary> {
+    let name = files.manifest_name();
+    if manifest.len() as u64 > crate::io::MAX_TEXT_FILE {
+        return Err(Error::invalid(
+            &name,
+            "size",
+            format!(
+                "{} bytes: larger than the {}-byte cap of a vectors manifest",
+                manifest.len(),
+                crate::io::MAX_TEXT_FILE
+            ),
+        ));
+    }
+    let text = std::str::from_utf8(manifest).map_err(|e| {
+        Error::invalid(
+            &name,
+            "encoding",
+            format!("not UTF-8 text (byte {})", e.valid_up_to()),
+        )
+    })?;
+    let manifest = parse_manifest(text, &name)?;
+    verify_in(files, manifest, rebuild)
+}
+
+/// Checks the parsed `manifest` against the tables the model `rebuild`
+/// makes of it recomputes, reading the files it names from `files`.
+pub fn verify_in(
+    files: &dyn VectorFiles,
+    manifest: Manifest,
+    rebuild: impl Fn(&Manifest) -> Result<Box<dyn VectorModel>>,
+) -> Result<VerifySummary> {
+    let manifest_name = files.manifest_name();
+    plain_name(&manifest_name, "header", &manifest.header)?;
+    for (k, e) in manifest.tables.iter().enumerate() {
+        plain_name(&manifest_name, &format!("tables[{k}].file"), &e.file)?;
     }
     let model = rebuild(&manifest).map_err(|e| match e {
         // Name the manifest the configuration came from.
@@ -464,15 +631,13 @@ pub fn verify_with(
             source_name,
             field,
             message,
-        } if source_name == "vectors manifest" => {
-            Error::invalid(dir.join(MANIFEST).display().to_string(), field, message)
-        }
+        } if source_name == "vectors manifest" => Error::invalid(&manifest_name, field, message),
         e => e,
     })?;
     let fresh = model.tables()?;
     if fresh.len() != manifest.tables.len() {
         return Err(Error::invalid(
-            dir.join(MANIFEST).display().to_string(),
+            &manifest_name,
             "tables",
             format!(
                 "{} tables listed, the model computes {}",
@@ -482,12 +647,11 @@ pub fn verify_with(
         ));
     }
     let mut values = 0;
-    let mut loaded = Vec::new();
     for (e, f) in manifest.tables.iter().zip(&fresh) {
-        let src = dir.join(&e.file).display().to_string();
+        let src = files.display(&e.file);
         if e.c_type != f.c_type {
             return Err(Error::invalid(
-                dir.join(MANIFEST).display().to_string(),
+                &manifest_name,
                 format!("tables[{}].c_type", e.name),
                 format!("{:?}, the model writes {:?}", e.c_type, f.c_type),
             ));
@@ -502,7 +666,13 @@ pub fn verify_with(
                 ),
             ));
         }
-        let t = read_table(dir, e)?;
+        let text = files.read(
+            &format!("tables[{}].file", e.name),
+            &e.file,
+            crate::io::MAX_TABLE_FILE,
+            "vectors table",
+        )?;
+        let t = parse_table(&src, &text, e)?;
         if t.rows.len() != f.rows.len() {
             return Err(Error::invalid(
                 &src,
@@ -524,10 +694,13 @@ pub fn verify_with(
             }
         }
         values += t.rows.len() * t.columns.len();
-        loaded.push(t);
     }
-    let header = confined(dir, "header", &manifest.header)?;
-    let text = crate::io::read_capped(&header, crate::io::MAX_TABLE_FILE, "vectors header")?;
+    let text = files.read(
+        "header",
+        &manifest.header,
+        crate::io::MAX_TABLE_FILE,
+        "vectors header",
+    )?;
     let expected = header_text(&manifest.name, &fresh);
     if text != expected {
         let line = text
@@ -538,7 +711,7 @@ pub fn verify_with(
         let got = text.lines().nth(line).unwrap_or("<end of file>");
         let want = expected.lines().nth(line).unwrap_or("<end of file>");
         return Err(Error::invalid(
-            header.display().to_string(),
+            files.display(&manifest.header),
             format!("line {}", line + 1),
             format!("the file has {got:?}, recomputed {want:?}"),
         ));
@@ -546,7 +719,7 @@ pub fn verify_with(
     let io = model.io()?;
     if manifest.io != io {
         return Err(Error::invalid(
-            dir.join(MANIFEST).display().to_string(),
+            &manifest_name,
             "io",
             format!(
                 "{}, the model computes {}",
@@ -559,13 +732,12 @@ pub fn verify_with(
         ));
     }
     for (name, expected) in model.images()? {
-        let path = dir.join(&name);
-        let text = crate::io::read_capped(&path, crate::io::MAX_TABLE_FILE, "vectors image")?;
-        model.compare_image(&path.display().to_string(), &text, &expected)?;
+        let text = files.read("images", &name, crate::io::MAX_TABLE_FILE, "vectors image")?;
+        model.compare_image(&files.display(&name), &text, &expected)?;
     }
     Ok(VerifySummary {
         name: manifest.name,
-        tables: loaded.len(),
+        tables: fresh.len(),
         values,
     })
 }

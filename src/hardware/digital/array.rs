@@ -175,6 +175,35 @@ impl CnuArray {
         modules: usize,
         parts: Parts,
     ) -> Result<Self> {
+        Self::build(spec, network, modules, parts, true)
+    }
+
+    /// [`CnuArray::new`] without the training-set accuracy note (333
+    /// evaluations of the integer network): what golden vectors need, which
+    /// never read the report notes.
+    pub fn for_vectors(
+        spec: &DigitalUnitSpec,
+        chip: &dyn ChipHeader,
+        deployment: &Deployment,
+    ) -> Result<Self> {
+        let mut a = Self::build(
+            spec,
+            &deployment.network,
+            deployment.kind.modules(),
+            chip.parts(),
+            false,
+        )?;
+        a.info.name = chip.name().to_string();
+        Ok(a)
+    }
+
+    fn build(
+        spec: &DigitalUnitSpec,
+        network: &Network,
+        modules: usize,
+        parts: Parts,
+        accuracy: bool,
+    ) -> Result<Self> {
         spec.validate("digital unit", "digital")?;
         let net = QuantizedNetwork::new(spec, network)?;
         let mapping = Mapping::new(
@@ -237,11 +266,17 @@ impl CnuArray {
             preloads.push(layer_preloads);
         }
         let timing = timing(spec, &mapping, &programs);
-        let (err_rms, err_max) = training_set_error(&net, network)?;
+        let (err_rms, err_max) = if accuracy {
+            training_set_error(&net, network)?
+        } else {
+            (0.0, 0.0)
+        };
         let mut notes = mapping.summary();
-        notes.push(format!(
-            "network output vs f64 on the 333 training inputs: rms {err_rms:.5}, max {err_max:.5} (normalised units)"
-        ));
+        if accuracy {
+            notes.push(format!(
+                "network output vs f64 on the 333 training inputs: rms {err_rms:.5}, max {err_max:.5} (normalised units)"
+            ));
+        }
         notes.push(format!(
             "{used} units of {} allowed; latency {} cycles = {:.2} us per step; full pipeline {:.0} steps/s (limited by {}); one unit rated {:.0} patterns/s",
             parts.max(),

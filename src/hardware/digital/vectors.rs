@@ -55,7 +55,7 @@ impl VectorModel for CnuVectors {
             rho: self.path.rho.clone(),
             seed: 0,
         };
-        let array = CnuArray::new(spec, &self.chip, None, &deployment)?;
+        let array = CnuArray::for_vectors(spec, &self.chip, &deployment)?;
         let net = array.network().clone();
         let mapping = array.mapping().clone();
         let timing = array.timing().clone();

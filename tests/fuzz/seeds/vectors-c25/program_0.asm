@@ -1,1381 +1,1526 @@
-; anticipator DSP program: 1562 code words, 737 table words in program memory, 208 data words
+; anticipator DSP program: 1701 code words, 737 table words in program memory, 208 data words
         SOVM
         LARP  1
+        IDLE
         ; --- stage 0
         SPM   0
-        ZALH  0x0000
-        ADDS  0x0001
-        SUBH  0x0002
-        SUBS  0x0003
-        SACH  0x008B
-        SACL  0x008C
-        ZALH  0x0002
-        ADDS  0x0003
-        SUBH  0x0004
-        SUBS  0x0005
-        SACH  0x008D
-        SACL  0x008E
-        ZALH  0x0004
-        ADDS  0x0005
-        SUBH  0x0006
-        SUBS  0x0007
-        SACH  0x008F
-        SACL  0x0090
-        ZALH  0x008B
-        ADDS  0x008C
-        ADD   0x00B4,1
-        CALL  L782
-        SACH  0x0095
-        LT    0x0095
-        MPY   0x00B1
+        LDPK  4
+        ZALH  0x0200
+        ADDS  0x0201
+        SUBH  0x0202
+        SUBS  0x0203
+        LDPK  5
+        SACH  0x028B
+        SACL  0x028C
+        LDPK  4
+        ZALH  0x0202
+        ADDS  0x0203
+        SUBH  0x0204
+        SUBS  0x0205
+        LDPK  5
+        SACH  0x028D
+        SACL  0x028E
+        LDPK  4
+        ZALH  0x0204
+        ADDS  0x0205
+        SUBH  0x0206
+        SUBS  0x0207
+        LDPK  5
+        SACH  0x028F
+        SACL  0x0290
+        ZALH  0x028B
+        ADDS  0x028C
+        ADD   0x02B3,1
+        CALL  L946
+        LDPK  5
+        SACH  0x0295
+        LT    0x0295
+        MPY   0x02B0
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0036
-        ZALH  0x008D
-        ADDS  0x008E
-        ADD   0x00B4,1
-        CALL  L782
-        SACH  0x0096
-        LT    0x0096
-        MPY   0x00B1
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0236
+        LDPK  5
+        ZALH  0x028D
+        ADDS  0x028E
+        ADD   0x02B3,1
+        CALL  L946
+        LDPK  5
+        SACH  0x0296
+        LT    0x0296
+        MPY   0x02B0
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0037
-        ZALH  0x008F
-        ADDS  0x0090
-        ADD   0x00B4,1
-        CALL  L782
-        SACH  0x0097
-        LT    0x0097
-        MPY   0x00B1
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0237
+        LDPK  5
+        ZALH  0x028F
+        ADDS  0x0290
+        ADD   0x02B3,1
+        CALL  L946
+        LDPK  5
+        SACH  0x0297
+        LT    0x0297
+        MPY   0x02B0
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0038
-        CALL  L966
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0238
+        CALL  L1119
         ; --- stage 4
         SPM   0
-        LT    0x0061
-        MPY   0x00B2
+        LDPK  4
+        LT    0x0261
+        LDPK  5
+        MPY   0x02B1
         PAC
-        ADD   0x00B4,13
+        ADD   0x02B3,13
         RPTK  13
         SFR
-        ADDH  0x0000
-        ADDS  0x0001
-        SACH  0x0024
-        SACL  0x0025
+        LDPK  4
+        ADDH  0x0200
+        ADDS  0x0201
+        SACH  0x0224
+        SACL  0x0225
         ; --- stage 0
         SPM   0
-        ZALH  0x0000
-        ADDS  0x0001
-        SUBH  0x0002
-        SUBS  0x0003
-        SACH  0x008B
-        SACL  0x008C
-        ZALH  0x0002
-        ADDS  0x0003
-        SUBH  0x0004
-        SUBS  0x0005
-        SACH  0x008D
-        SACL  0x008E
-        ZALH  0x0004
-        ADDS  0x0005
-        SUBH  0x0006
-        SUBS  0x0007
-        SACH  0x008F
-        SACL  0x0090
-        ZALH  0x0006
-        ADDS  0x0007
-        SUBH  0x0008
-        SUBS  0x0009
-        SACH  0x0091
-        SACL  0x0092
-        ZALH  0x008B
-        ADDS  0x008C
-        SUBH  0x008D
-        SUBS  0x008E
-        CALL  L766
-        SACH  0x0095
-        LT    0x0095
-        MPY   0x00B5
+        ZALH  0x0200
+        ADDS  0x0201
+        SUBH  0x0202
+        SUBS  0x0203
+        LDPK  5
+        SACH  0x028B
+        SACL  0x028C
+        LDPK  4
+        ZALH  0x0202
+        ADDS  0x0203
+        SUBH  0x0204
+        SUBS  0x0205
+        LDPK  5
+        SACH  0x028D
+        SACL  0x028E
+        LDPK  4
+        ZALH  0x0204
+        ADDS  0x0205
+        SUBH  0x0206
+        SUBS  0x0207
+        LDPK  5
+        SACH  0x028F
+        SACL  0x0290
+        LDPK  4
+        ZALH  0x0206
+        ADDS  0x0207
+        SUBH  0x0208
+        SUBS  0x0209
+        LDPK  5
+        SACH  0x0291
+        SACL  0x0292
+        ZALH  0x028B
+        ADDS  0x028C
+        SUBH  0x028D
+        SUBS  0x028E
+        CALL  L930
+        LDPK  5
+        SACH  0x0295
+        LT    0x0295
+        MPY   0x02B4
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0036
-        ZALH  0x008D
-        ADDS  0x008E
-        SUBH  0x008F
-        SUBS  0x0090
-        CALL  L766
-        SACH  0x0096
-        LT    0x0096
-        MPY   0x00B5
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0236
+        LDPK  5
+        ZALH  0x028D
+        ADDS  0x028E
+        SUBH  0x028F
+        SUBS  0x0290
+        CALL  L930
+        LDPK  5
+        SACH  0x0296
+        LT    0x0296
+        MPY   0x02B4
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0037
-        ZALH  0x008F
-        ADDS  0x0090
-        SUBH  0x0091
-        SUBS  0x0092
-        CALL  L766
-        SACH  0x0097
-        LT    0x0097
-        MPY   0x00B5
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0237
+        LDPK  5
+        ZALH  0x028F
+        ADDS  0x0290
+        SUBH  0x0291
+        SUBS  0x0292
+        CALL  L930
+        LDPK  5
+        SACH  0x0297
+        LT    0x0297
+        MPY   0x02B4
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0038
-        CALL  L966
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0238
+        CALL  L1119
         ; --- stage 4
         SPM   0
-        LT    0x0061
-        MPY   0x00B6
+        LDPK  4
+        LT    0x0261
+        LDPK  5
+        MPY   0x02B5
         PAC
-        ADDH  0x00B8
+        ADDH  0x02B7
         RPTK  17
         SFR
-        ADDH  0x008B
-        ADDS  0x008C
-        SACH  0x00A2
-        SACL  0x00A3
-        LT    0x00B7
-        MPYU  0x00A3
+        ADDH  0x028B
+        ADDS  0x028C
+        SACH  0x02A1
+        SACL  0x02A2
+        LT    0x02B6
+        MPYU  0x02A2
         PAC
-        SACH  0x009F
-        LAC   0x009F
-        MPY   0x00A2
+        SACH  0x029F
+        LAC   0x029F
+        MPY   0x02A1
         APAC
-        SACH  0x0026
-        SACL  0x0027
+        LDPK  4
+        SACH  0x0226
+        SACL  0x0227
         ; --- stage 0
         SPM   0
-        ZALH  0x0000
-        ADDS  0x0001
-        SUBH  0x0002
-        SUBS  0x0003
-        SACH  0x008B
-        SACL  0x008C
-        ZALH  0x0002
-        ADDS  0x0003
-        SUBH  0x0004
-        SUBS  0x0005
-        SACH  0x008D
-        SACL  0x008E
-        ZALH  0x0004
-        ADDS  0x0005
-        SUBH  0x0006
-        SUBS  0x0007
-        SACH  0x008F
-        SACL  0x0090
-        ZALH  0x0006
-        ADDS  0x0007
-        SUBH  0x0008
-        SUBS  0x0009
-        SACH  0x0091
-        SACL  0x0092
-        ZALH  0x0008
-        ADDS  0x0009
-        SUBH  0x000A
-        SUBS  0x000B
-        SACH  0x0093
-        SACL  0x0094
-        ZALH  0x008B
-        ADDS  0x008C
-        SUBH  0x008D
-        SUBS  0x008E
-        SUBH  0x008D
-        SUBS  0x008E
-        ADDH  0x008F
-        ADDS  0x0090
-        CALL  L762
-        SACH  0x0095
-        LT    0x0095
-        MPY   0x00B9
+        ZALH  0x0200
+        ADDS  0x0201
+        SUBH  0x0202
+        SUBS  0x0203
+        LDPK  5
+        SACH  0x028B
+        SACL  0x028C
+        LDPK  4
+        ZALH  0x0202
+        ADDS  0x0203
+        SUBH  0x0204
+        SUBS  0x0205
+        LDPK  5
+        SACH  0x028D
+        SACL  0x028E
+        LDPK  4
+        ZALH  0x0204
+        ADDS  0x0205
+        SUBH  0x0206
+        SUBS  0x0207
+        LDPK  5
+        SACH  0x028F
+        SACL  0x0290
+        LDPK  4
+        ZALH  0x0206
+        ADDS  0x0207
+        SUBH  0x0208
+        SUBS  0x0209
+        LDPK  5
+        SACH  0x0291
+        SACL  0x0292
+        LDPK  4
+        ZALH  0x0208
+        ADDS  0x0209
+        SUBH  0x020A
+        SUBS  0x020B
+        LDPK  5
+        SACH  0x0293
+        SACL  0x0294
+        ZALH  0x028B
+        ADDS  0x028C
+        SUBH  0x028D
+        SUBS  0x028E
+        SUBH  0x028D
+        SUBS  0x028E
+        ADDH  0x028F
+        ADDS  0x0290
+        CALL  L926
+        LDPK  5
+        SACH  0x0295
+        LT    0x0295
+        MPY   0x02B8
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0036
-        ZALH  0x008D
-        ADDS  0x008E
-        SUBH  0x008F
-        SUBS  0x0090
-        SUBH  0x008F
-        SUBS  0x0090
-        ADDH  0x0091
-        ADDS  0x0092
-        CALL  L762
-        SACH  0x0096
-        LT    0x0096
-        MPY   0x00B9
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0236
+        LDPK  5
+        ZALH  0x028D
+        ADDS  0x028E
+        SUBH  0x028F
+        SUBS  0x0290
+        SUBH  0x028F
+        SUBS  0x0290
+        ADDH  0x0291
+        ADDS  0x0292
+        CALL  L926
+        LDPK  5
+        SACH  0x0296
+        LT    0x0296
+        MPY   0x02B8
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0037
-        ZALH  0x008F
-        ADDS  0x0090
-        SUBH  0x0091
-        SUBS  0x0092
-        SUBH  0x0091
-        SUBS  0x0092
-        ADDH  0x0093
-        ADDS  0x0094
-        CALL  L762
-        SACH  0x0097
-        LT    0x0097
-        MPY   0x00B9
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0237
+        LDPK  5
+        ZALH  0x028F
+        ADDS  0x0290
+        SUBH  0x0291
+        SUBS  0x0292
+        SUBH  0x0291
+        SUBS  0x0292
+        ADDH  0x0293
+        ADDS  0x0294
+        CALL  L926
+        LDPK  5
+        SACH  0x0297
+        LT    0x0297
+        MPY   0x02B8
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0038
-        CALL  L966
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0238
+        CALL  L1119
         ; --- stage 4
         SPM   0
-        LT    0x0061
-        MPY   0x00BA
+        LDPK  4
+        LT    0x0261
+        LDPK  5
+        MPY   0x02B9
         PAC
-        ADDH  0x00BC
+        ADDH  0x02BB
         RPTK  18
         SFR
-        ADDH  0x008B
-        ADDS  0x008C
-        SUBH  0x008D
-        SUBS  0x008E
-        SACH  0x00A2
-        SACL  0x00A3
-        LT    0x00BB
-        MPYU  0x00A3
+        ADDH  0x028B
+        ADDS  0x028C
+        SUBH  0x028D
+        SUBS  0x028E
+        SACH  0x02A1
+        SACL  0x02A2
+        LT    0x02BA
+        MPYU  0x02A2
         PAC
-        SACH  0x009F
-        LAC   0x009F
-        MPY   0x00A2
+        SACH  0x029F
+        LAC   0x029F
+        MPY   0x02A1
         APAC
-        SACH  0x0028
-        SACL  0x0029
+        LDPK  4
+        SACH  0x0228
+        SACL  0x0229
         ; --- stage 0
         SPM   0
-        ZALH  0x000C
-        ADDS  0x000D
-        SUBH  0x000E
-        SUBS  0x000F
-        SACH  0x008B
-        SACL  0x008C
-        ZALH  0x000E
-        ADDS  0x000F
-        SUBH  0x0010
-        SUBS  0x0011
-        SACH  0x008D
-        SACL  0x008E
-        ZALH  0x0010
-        ADDS  0x0011
-        SUBH  0x0012
-        SUBS  0x0013
-        SACH  0x008F
-        SACL  0x0090
-        ZALH  0x008B
-        ADDS  0x008C
-        ADD   0x00B4,1
-        CALL  L782
-        SACH  0x0095
-        LT    0x0095
-        MPY   0x00BD
+        ZALH  0x020C
+        ADDS  0x020D
+        SUBH  0x020E
+        SUBS  0x020F
+        LDPK  5
+        SACH  0x028B
+        SACL  0x028C
+        LDPK  4
+        ZALH  0x020E
+        ADDS  0x020F
+        SUBH  0x0210
+        SUBS  0x0211
+        LDPK  5
+        SACH  0x028D
+        SACL  0x028E
+        LDPK  4
+        ZALH  0x0210
+        ADDS  0x0211
+        SUBH  0x0212
+        SUBS  0x0213
+        LDPK  5
+        SACH  0x028F
+        SACL  0x0290
+        ZALH  0x028B
+        ADDS  0x028C
+        ADD   0x02B3,1
+        CALL  L946
+        LDPK  5
+        SACH  0x0295
+        LT    0x0295
+        MPY   0x02BC
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0036
-        ZALH  0x008D
-        ADDS  0x008E
-        ADD   0x00B4,1
-        CALL  L782
-        SACH  0x0096
-        LT    0x0096
-        MPY   0x00BD
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0236
+        LDPK  5
+        ZALH  0x028D
+        ADDS  0x028E
+        ADD   0x02B3,1
+        CALL  L946
+        LDPK  5
+        SACH  0x0296
+        LT    0x0296
+        MPY   0x02BC
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0037
-        ZALH  0x008F
-        ADDS  0x0090
-        ADD   0x00B4,1
-        CALL  L782
-        SACH  0x0097
-        LT    0x0097
-        MPY   0x00BD
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0237
+        LDPK  5
+        ZALH  0x028F
+        ADDS  0x0290
+        ADD   0x02B3,1
+        CALL  L946
+        LDPK  5
+        SACH  0x0297
+        LT    0x0297
+        MPY   0x02BC
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0038
-        CALL  L966
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0238
+        CALL  L1119
         ; --- stage 4
         SPM   0
-        LT    0x0061
-        MPY   0x00BE
+        LDPK  4
+        LT    0x0261
+        LDPK  5
+        MPY   0x02BD
         PAC
-        ADD   0x00B4,13
+        ADD   0x02B3,13
         RPTK  13
         SFR
-        ADDH  0x000C
-        ADDS  0x000D
-        SACH  0x002A
-        SACL  0x002B
+        LDPK  4
+        ADDH  0x020C
+        ADDS  0x020D
+        SACH  0x022A
+        SACL  0x022B
         ; --- stage 0
         SPM   0
-        ZALH  0x000C
-        ADDS  0x000D
-        SUBH  0x000E
-        SUBS  0x000F
-        SACH  0x008B
-        SACL  0x008C
-        ZALH  0x000E
-        ADDS  0x000F
-        SUBH  0x0010
-        SUBS  0x0011
-        SACH  0x008D
-        SACL  0x008E
-        ZALH  0x0010
-        ADDS  0x0011
-        SUBH  0x0012
-        SUBS  0x0013
-        SACH  0x008F
-        SACL  0x0090
-        ZALH  0x0012
-        ADDS  0x0013
-        SUBH  0x0014
-        SUBS  0x0015
-        SACH  0x0091
-        SACL  0x0092
-        ZALH  0x008B
-        ADDS  0x008C
-        SUBH  0x008D
-        SUBS  0x008E
-        CALL  L766
-        SACH  0x0095
-        LT    0x0095
-        MPY   0x00C0
+        ZALH  0x020C
+        ADDS  0x020D
+        SUBH  0x020E
+        SUBS  0x020F
+        LDPK  5
+        SACH  0x028B
+        SACL  0x028C
+        LDPK  4
+        ZALH  0x020E
+        ADDS  0x020F
+        SUBH  0x0210
+        SUBS  0x0211
+        LDPK  5
+        SACH  0x028D
+        SACL  0x028E
+        LDPK  4
+        ZALH  0x0210
+        ADDS  0x0211
+        SUBH  0x0212
+        SUBS  0x0213
+        LDPK  5
+        SACH  0x028F
+        SACL  0x0290
+        LDPK  4
+        ZALH  0x0212
+        ADDS  0x0213
+        SUBH  0x0214
+        SUBS  0x0215
+        LDPK  5
+        SACH  0x0291
+        SACL  0x0292
+        ZALH  0x028B
+        ADDS  0x028C
+        SUBH  0x028D
+        SUBS  0x028E
+        CALL  L930
+        LDPK  5
+        SACH  0x0295
+        LT    0x0295
+        MPY   0x02BF
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0036
-        ZALH  0x008D
-        ADDS  0x008E
-        SUBH  0x008F
-        SUBS  0x0090
-        CALL  L766
-        SACH  0x0096
-        LT    0x0096
-        MPY   0x00C0
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0236
+        LDPK  5
+        ZALH  0x028D
+        ADDS  0x028E
+        SUBH  0x028F
+        SUBS  0x0290
+        CALL  L930
+        LDPK  5
+        SACH  0x0296
+        LT    0x0296
+        MPY   0x02BF
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0037
-        ZALH  0x008F
-        ADDS  0x0090
-        SUBH  0x0091
-        SUBS  0x0092
-        CALL  L766
-        SACH  0x0097
-        LT    0x0097
-        MPY   0x00C0
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0237
+        LDPK  5
+        ZALH  0x028F
+        ADDS  0x0290
+        SUBH  0x0291
+        SUBS  0x0292
+        CALL  L930
+        LDPK  5
+        SACH  0x0297
+        LT    0x0297
+        MPY   0x02BF
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0038
-        CALL  L966
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0238
+        CALL  L1119
         ; --- stage 4
         SPM   0
-        LT    0x0061
-        MPY   0x00C1
+        LDPK  4
+        LT    0x0261
+        LDPK  5
+        MPY   0x02C0
         PAC
-        ADDH  0x00B8
+        ADDH  0x02B7
         RPTK  17
         SFR
-        ADDH  0x008B
-        ADDS  0x008C
-        SACH  0x00A2
-        SACL  0x00A3
-        LT    0x00C2
-        MPYU  0x00A3
+        ADDH  0x028B
+        ADDS  0x028C
+        SACH  0x02A1
+        SACL  0x02A2
+        LT    0x02C1
+        MPYU  0x02A2
         PAC
-        SACH  0x009F
-        LAC   0x009F
-        MPY   0x00A2
+        SACH  0x029F
+        LAC   0x029F
+        MPY   0x02A1
         APAC
-        SACH  0x002C
-        SACL  0x002D
+        LDPK  4
+        SACH  0x022C
+        SACL  0x022D
         ; --- stage 0
         SPM   0
-        ZALH  0x000C
-        ADDS  0x000D
-        SUBH  0x000E
-        SUBS  0x000F
-        SACH  0x008B
-        SACL  0x008C
-        ZALH  0x000E
-        ADDS  0x000F
-        SUBH  0x0010
-        SUBS  0x0011
-        SACH  0x008D
-        SACL  0x008E
-        ZALH  0x0010
-        ADDS  0x0011
-        SUBH  0x0012
-        SUBS  0x0013
-        SACH  0x008F
-        SACL  0x0090
-        ZALH  0x0012
-        ADDS  0x0013
-        SUBH  0x0014
-        SUBS  0x0015
-        SACH  0x0091
-        SACL  0x0092
-        ZALH  0x0014
-        ADDS  0x0015
-        SUBH  0x0016
-        SUBS  0x0017
-        SACH  0x0093
-        SACL  0x0094
-        ZALH  0x008B
-        ADDS  0x008C
-        SUBH  0x008D
-        SUBS  0x008E
-        SUBH  0x008D
-        SUBS  0x008E
-        ADDH  0x008F
-        ADDS  0x0090
-        CALL  L762
-        SACH  0x0095
-        LT    0x0095
-        MPY   0x00C3
+        ZALH  0x020C
+        ADDS  0x020D
+        SUBH  0x020E
+        SUBS  0x020F
+        LDPK  5
+        SACH  0x028B
+        SACL  0x028C
+        LDPK  4
+        ZALH  0x020E
+        ADDS  0x020F
+        SUBH  0x0210
+        SUBS  0x0211
+        LDPK  5
+        SACH  0x028D
+        SACL  0x028E
+        LDPK  4
+        ZALH  0x0210
+        ADDS  0x0211
+        SUBH  0x0212
+        SUBS  0x0213
+        LDPK  5
+        SACH  0x028F
+        SACL  0x0290
+        LDPK  4
+        ZALH  0x0212
+        ADDS  0x0213
+        SUBH  0x0214
+        SUBS  0x0215
+        LDPK  5
+        SACH  0x0291
+        SACL  0x0292
+        LDPK  4
+        ZALH  0x0214
+        ADDS  0x0215
+        SUBH  0x0216
+        SUBS  0x0217
+        LDPK  5
+        SACH  0x0293
+        SACL  0x0294
+        ZALH  0x028B
+        ADDS  0x028C
+        SUBH  0x028D
+        SUBS  0x028E
+        SUBH  0x028D
+        SUBS  0x028E
+        ADDH  0x028F
+        ADDS  0x0290
+        CALL  L926
+        LDPK  5
+        SACH  0x0295
+        LT    0x0295
+        MPY   0x02C2
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0036
-        ZALH  0x008D
-        ADDS  0x008E
-        SUBH  0x008F
-        SUBS  0x0090
-        SUBH  0x008F
-        SUBS  0x0090
-        ADDH  0x0091
-        ADDS  0x0092
-        CALL  L762
-        SACH  0x0096
-        LT    0x0096
-        MPY   0x00C3
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0236
+        LDPK  5
+        ZALH  0x028D
+        ADDS  0x028E
+        SUBH  0x028F
+        SUBS  0x0290
+        SUBH  0x028F
+        SUBS  0x0290
+        ADDH  0x0291
+        ADDS  0x0292
+        CALL  L926
+        LDPK  5
+        SACH  0x0296
+        LT    0x0296
+        MPY   0x02C2
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0037
-        ZALH  0x008F
-        ADDS  0x0090
-        SUBH  0x0091
-        SUBS  0x0092
-        SUBH  0x0091
-        SUBS  0x0092
-        ADDH  0x0093
-        ADDS  0x0094
-        CALL  L762
-        SACH  0x0097
-        LT    0x0097
-        MPY   0x00C3
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0237
+        LDPK  5
+        ZALH  0x028F
+        ADDS  0x0290
+        SUBH  0x0291
+        SUBS  0x0292
+        SUBH  0x0291
+        SUBS  0x0292
+        ADDH  0x0293
+        ADDS  0x0294
+        CALL  L926
+        LDPK  5
+        SACH  0x0297
+        LT    0x0297
+        MPY   0x02C2
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0038
-        CALL  L966
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0238
+        CALL  L1119
         ; --- stage 4
         SPM   0
-        LT    0x0061
-        MPY   0x00C4
+        LDPK  4
+        LT    0x0261
+        LDPK  5
+        MPY   0x02C3
         PAC
-        ADDH  0x00BC
+        ADDH  0x02BB
         RPTK  18
         SFR
-        ADDH  0x008B
-        ADDS  0x008C
-        SUBH  0x008D
-        SUBS  0x008E
-        SACH  0x00A2
-        SACL  0x00A3
-        LT    0x00C5
-        MPYU  0x00A3
+        ADDH  0x028B
+        ADDS  0x028C
+        SUBH  0x028D
+        SUBS  0x028E
+        SACH  0x02A1
+        SACL  0x02A2
+        LT    0x02C4
+        MPYU  0x02A2
         PAC
-        SACH  0x009F
-        LAC   0x009F
-        MPY   0x00A2
+        SACH  0x029F
+        LAC   0x029F
+        MPY   0x02A1
         APAC
-        SACH  0x002E
-        SACL  0x002F
+        LDPK  4
+        SACH  0x022E
+        SACL  0x022F
         ; --- stage 0
         SPM   0
-        ZALH  0x0018
-        ADDS  0x0019
-        SUBH  0x001A
-        SUBS  0x001B
-        SACH  0x008B
-        SACL  0x008C
-        ZALH  0x001A
-        ADDS  0x001B
-        SUBH  0x001C
-        SUBS  0x001D
-        SACH  0x008D
-        SACL  0x008E
-        ZALH  0x001C
-        ADDS  0x001D
-        SUBH  0x001E
-        SUBS  0x001F
-        SACH  0x008F
-        SACL  0x0090
-        ZALH  0x008B
-        ADDS  0x008C
-        CALL  L770
-        SACH  0x0095
-        LT    0x0095
-        MPY   0x00C6
+        ZALH  0x0218
+        ADDS  0x0219
+        SUBH  0x021A
+        SUBS  0x021B
+        LDPK  5
+        SACH  0x028B
+        SACL  0x028C
+        LDPK  4
+        ZALH  0x021A
+        ADDS  0x021B
+        SUBH  0x021C
+        SUBS  0x021D
+        LDPK  5
+        SACH  0x028D
+        SACL  0x028E
+        LDPK  4
+        ZALH  0x021C
+        ADDS  0x021D
+        SUBH  0x021E
+        SUBS  0x021F
+        LDPK  5
+        SACH  0x028F
+        SACL  0x0290
+        ZALH  0x028B
+        ADDS  0x028C
+        CALL  L934
+        LDPK  5
+        SACH  0x0295
+        LT    0x0295
+        MPY   0x02C5
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0036
-        ZALH  0x008D
-        ADDS  0x008E
-        CALL  L770
-        SACH  0x0096
-        LT    0x0096
-        MPY   0x00C6
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0236
+        LDPK  5
+        ZALH  0x028D
+        ADDS  0x028E
+        CALL  L934
+        LDPK  5
+        SACH  0x0296
+        LT    0x0296
+        MPY   0x02C5
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0037
-        ZALH  0x008F
-        ADDS  0x0090
-        CALL  L770
-        SACH  0x0097
-        LT    0x0097
-        MPY   0x00C6
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0237
+        LDPK  5
+        ZALH  0x028F
+        ADDS  0x0290
+        CALL  L934
+        LDPK  5
+        SACH  0x0297
+        LT    0x0297
+        MPY   0x02C5
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0038
-        CALL  L966
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0238
+        CALL  L1119
         ; --- stage 4
         SPM   0
-        LT    0x0061
-        MPY   0x00C7
+        LDPK  4
+        LT    0x0261
+        LDPK  5
+        MPY   0x02C6
         PAC
-        ADDH  0x00B4
+        ADDH  0x02B3
         RPTK  16
         SFR
-        ADDH  0x0018
-        ADDS  0x0019
-        SACH  0x0030
-        SACL  0x0031
+        LDPK  4
+        ADDH  0x0218
+        ADDS  0x0219
+        SACH  0x0230
+        SACL  0x0231
         ; --- stage 0
         SPM   0
-        ZALH  0x0018
-        ADDS  0x0019
-        SUBH  0x001A
-        SUBS  0x001B
-        SACH  0x008B
-        SACL  0x008C
-        ZALH  0x001A
-        ADDS  0x001B
-        SUBH  0x001C
-        SUBS  0x001D
-        SACH  0x008D
-        SACL  0x008E
-        ZALH  0x001C
-        ADDS  0x001D
-        SUBH  0x001E
-        SUBS  0x001F
-        SACH  0x008F
-        SACL  0x0090
-        ZALH  0x001E
-        ADDS  0x001F
-        SUBH  0x0020
-        SUBS  0x0021
-        SACH  0x0091
-        SACL  0x0092
-        ZALH  0x008B
-        ADDS  0x008C
-        SUBH  0x008D
-        SUBS  0x008E
-        CALL  L762
-        SACH  0x0095
-        LT    0x0095
-        MPY   0x00C9
+        ZALH  0x0218
+        ADDS  0x0219
+        SUBH  0x021A
+        SUBS  0x021B
+        LDPK  5
+        SACH  0x028B
+        SACL  0x028C
+        LDPK  4
+        ZALH  0x021A
+        ADDS  0x021B
+        SUBH  0x021C
+        SUBS  0x021D
+        LDPK  5
+        SACH  0x028D
+        SACL  0x028E
+        LDPK  4
+        ZALH  0x021C
+        ADDS  0x021D
+        SUBH  0x021E
+        SUBS  0x021F
+        LDPK  5
+        SACH  0x028F
+        SACL  0x0290
+        LDPK  4
+        ZALH  0x021E
+        ADDS  0x021F
+        SUBH  0x0220
+        SUBS  0x0221
+        LDPK  5
+        SACH  0x0291
+        SACL  0x0292
+        ZALH  0x028B
+        ADDS  0x028C
+        SUBH  0x028D
+        SUBS  0x028E
+        CALL  L926
+        LDPK  5
+        SACH  0x0295
+        LT    0x0295
+        MPY   0x02C8
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0036
-        ZALH  0x008D
-        ADDS  0x008E
-        SUBH  0x008F
-        SUBS  0x0090
-        CALL  L762
-        SACH  0x0096
-        LT    0x0096
-        MPY   0x00C9
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0236
+        LDPK  5
+        ZALH  0x028D
+        ADDS  0x028E
+        SUBH  0x028F
+        SUBS  0x0290
+        CALL  L926
+        LDPK  5
+        SACH  0x0296
+        LT    0x0296
+        MPY   0x02C8
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0037
-        ZALH  0x008F
-        ADDS  0x0090
-        SUBH  0x0091
-        SUBS  0x0092
-        CALL  L762
-        SACH  0x0097
-        LT    0x0097
-        MPY   0x00C9
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0237
+        LDPK  5
+        ZALH  0x028F
+        ADDS  0x0290
+        SUBH  0x0291
+        SUBS  0x0292
+        CALL  L926
+        LDPK  5
+        SACH  0x0297
+        LT    0x0297
+        MPY   0x02C8
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0038
-        CALL  L966
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0238
+        CALL  L1119
         ; --- stage 4
         SPM   0
-        LT    0x0061
-        MPY   0x00CA
+        LDPK  4
+        LT    0x0261
+        LDPK  5
+        MPY   0x02C9
         PAC
-        ADDH  0x00BC
+        ADDH  0x02BB
         RPTK  18
         SFR
-        ADDH  0x008B
-        ADDS  0x008C
-        SACH  0x00A2
-        SACL  0x00A3
-        LT    0x00CB
-        MPYU  0x00A3
+        ADDH  0x028B
+        ADDS  0x028C
+        SACH  0x02A1
+        SACL  0x02A2
+        LT    0x02CA
+        MPYU  0x02A2
         PAC
-        SACH  0x009F
-        LAC   0x009F
-        MPY   0x00A2
+        SACH  0x029F
+        LAC   0x029F
+        MPY   0x02A1
         APAC
-        SACH  0x0032
-        SACL  0x0033
+        LDPK  4
+        SACH  0x0232
+        SACL  0x0233
         ; --- stage 0
         SPM   0
-        ZALH  0x0018
-        ADDS  0x0019
-        SUBH  0x001A
-        SUBS  0x001B
-        SACH  0x008B
-        SACL  0x008C
-        ZALH  0x001A
-        ADDS  0x001B
-        SUBH  0x001C
-        SUBS  0x001D
-        SACH  0x008D
-        SACL  0x008E
-        ZALH  0x001C
-        ADDS  0x001D
-        SUBH  0x001E
-        SUBS  0x001F
-        SACH  0x008F
-        SACL  0x0090
-        ZALH  0x001E
-        ADDS  0x001F
-        SUBH  0x0020
-        SUBS  0x0021
-        SACH  0x0091
-        SACL  0x0092
-        ZALH  0x0020
-        ADDS  0x0021
-        SUBH  0x0022
-        SUBS  0x0023
-        SACH  0x0093
-        SACL  0x0094
-        ZALH  0x008B
-        ADDS  0x008C
-        SUBH  0x008D
-        SUBS  0x008E
-        SUBH  0x008D
-        SUBS  0x008E
-        ADDH  0x008F
-        ADDS  0x0090
-        CALL  L762
-        SACH  0x0095
-        LT    0x0095
-        MPY   0x00CC
+        ZALH  0x0218
+        ADDS  0x0219
+        SUBH  0x021A
+        SUBS  0x021B
+        LDPK  5
+        SACH  0x028B
+        SACL  0x028C
+        LDPK  4
+        ZALH  0x021A
+        ADDS  0x021B
+        SUBH  0x021C
+        SUBS  0x021D
+        LDPK  5
+        SACH  0x028D
+        SACL  0x028E
+        LDPK  4
+        ZALH  0x021C
+        ADDS  0x021D
+        SUBH  0x021E
+        SUBS  0x021F
+        LDPK  5
+        SACH  0x028F
+        SACL  0x0290
+        LDPK  4
+        ZALH  0x021E
+        ADDS  0x021F
+        SUBH  0x0220
+        SUBS  0x0221
+        LDPK  5
+        SACH  0x0291
+        SACL  0x0292
+        LDPK  4
+        ZALH  0x0220
+        ADDS  0x0221
+        SUBH  0x0222
+        SUBS  0x0223
+        LDPK  5
+        SACH  0x0293
+        SACL  0x0294
+        ZALH  0x028B
+        ADDS  0x028C
+        SUBH  0x028D
+        SUBS  0x028E
+        SUBH  0x028D
+        SUBS  0x028E
+        ADDH  0x028F
+        ADDS  0x0290
+        CALL  L926
+        LDPK  5
+        SACH  0x0295
+        LT    0x0295
+        MPY   0x02CB
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0036
-        ZALH  0x008D
-        ADDS  0x008E
-        SUBH  0x008F
-        SUBS  0x0090
-        SUBH  0x008F
-        SUBS  0x0090
-        ADDH  0x0091
-        ADDS  0x0092
-        CALL  L762
-        SACH  0x0096
-        LT    0x0096
-        MPY   0x00CC
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0236
+        LDPK  5
+        ZALH  0x028D
+        ADDS  0x028E
+        SUBH  0x028F
+        SUBS  0x0290
+        SUBH  0x028F
+        SUBS  0x0290
+        ADDH  0x0291
+        ADDS  0x0292
+        CALL  L926
+        LDPK  5
+        SACH  0x0296
+        LT    0x0296
+        MPY   0x02CB
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0037
-        ZALH  0x008F
-        ADDS  0x0090
-        SUBH  0x0091
-        SUBS  0x0092
-        SUBH  0x0091
-        SUBS  0x0092
-        ADDH  0x0093
-        ADDS  0x0094
-        CALL  L762
-        SACH  0x0097
-        LT    0x0097
-        MPY   0x00CC
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0237
+        LDPK  5
+        ZALH  0x028F
+        ADDS  0x0290
+        SUBH  0x0291
+        SUBS  0x0292
+        SUBH  0x0291
+        SUBS  0x0292
+        ADDH  0x0293
+        ADDS  0x0294
+        CALL  L926
+        LDPK  5
+        SACH  0x0297
+        LT    0x0297
+        MPY   0x02CB
         PAC
-        ADD   0x00B4,13
-        CALL  L830
-        SACH  0x0038
-        CALL  L966
+        ADD   0x02B3,13
+        CALL  L994
+        LDPK  4
+        SACH  0x0238
+        CALL  L1119
         ; --- stage 4
         SPM   0
-        LT    0x0061
-        MPY   0x00CD
+        LDPK  4
+        LT    0x0261
+        LDPK  5
+        MPY   0x02CC
         PAC
-        ADDH  0x00BC
+        ADDH  0x02BB
         RPTK  18
         SFR
-        ADDH  0x008B
-        ADDS  0x008C
-        SUBH  0x008D
-        SUBS  0x008E
-        SACH  0x00A2
-        SACL  0x00A3
-        LT    0x00CE
-        MPYU  0x00A3
+        ADDH  0x028B
+        ADDS  0x028C
+        SUBH  0x028D
+        SUBS  0x028E
+        SACH  0x02A1
+        SACL  0x02A2
+        LT    0x02CD
+        MPYU  0x02A2
         PAC
-        SACH  0x009F
-        LAC   0x009F
-        MPY   0x00A2
+        SACH  0x029F
+        LAC   0x029F
+        MPY   0x02A1
         APAC
-        SACH  0x0034
-        SACL  0x0035
+        LDPK  4
+        SACH  0x0234
+        SACL  0x0235
         IDLE
-L762    SACH  0x00AC
-        SACL  0x00AD
-        ADDH  0x00AC
-        ADDS  0x00AD
-L766    SACH  0x00AC
-        SACL  0x00AD
-        ADDH  0x00AC
-        ADDS  0x00AD
-L770    SACH  0x00AC
-        SACL  0x00AD
-        ADDH  0x00AC
-        ADDS  0x00AD
-        SACH  0x00AC
-        SACL  0x00AD
-        ADDH  0x00AC
-        ADDS  0x00AD
-        SACH  0x00AC
-        SACL  0x00AD
-        ADDH  0x00AC
-        ADDS  0x00AD
-L782    SACH  0x00AC
-        SACL  0x00AD
-        ADDH  0x00AC
-        ADDS  0x00AD
-        SACH  0x00AC
-        SACL  0x00AD
-        ADDH  0x00AC
-        ADDS  0x00AD
-        SACH  0x00AC
-        SACL  0x00AD
-        ADDH  0x00AC
-        ADDS  0x00AD
-        SACH  0x00AC
-        SACL  0x00AD
-        ADDH  0x00AC
-        ADDS  0x00AD
-        SACH  0x00AC
-        SACL  0x00AD
-        ADDH  0x00AC
-        ADDS  0x00AD
-        SACH  0x00AC
-        SACL  0x00AD
-        ADDH  0x00AC
-        ADDS  0x00AD
-        SACH  0x00AC
-        SACL  0x00AD
-        ADDH  0x00AC
-        ADDS  0x00AD
-        SACH  0x00AC
-        SACL  0x00AD
-        ADDH  0x00AC
-        ADDS  0x00AD
-        SACH  0x00AC
-        SACL  0x00AD
-        ADDH  0x00AC
-        ADDS  0x00AD
-        SACH  0x00AC
-        SACL  0x00AD
-        ADDH  0x00AC
-        ADDS  0x00AD
-        SACH  0x00AC
-        SACL  0x00AD
-        ADDH  0x00AC
-        ADDS  0x00AD
-        SACH  0x00AC
-        SACL  0x00AD
-        ADDH  0x00AC
-        ADDS  0x00AD
-L830    SACH  0x00AC
-        SACL  0x00AD
-        ADDH  0x00AC
-        ADDS  0x00AD
-        SACH  0x00AC
-        SACL  0x00AD
-        ADDH  0x00AC
-        ADDS  0x00AD
+L926    SACH  0x02AB
+        SACL  0x02AC
+        ADDH  0x02AB
+        ADDS  0x02AC
+L930    SACH  0x02AB
+        SACL  0x02AC
+        ADDH  0x02AB
+        ADDS  0x02AC
+L934    SACH  0x02AB
+        SACL  0x02AC
+        ADDH  0x02AB
+        ADDS  0x02AC
+        SACH  0x02AB
+        SACL  0x02AC
+        ADDH  0x02AB
+        ADDS  0x02AC
+        SACH  0x02AB
+        SACL  0x02AC
+        ADDH  0x02AB
+        ADDS  0x02AC
+L946    SACH  0x02AB
+        SACL  0x02AC
+        ADDH  0x02AB
+        ADDS  0x02AC
+        SACH  0x02AB
+        SACL  0x02AC
+        ADDH  0x02AB
+        ADDS  0x02AC
+        SACH  0x02AB
+        SACL  0x02AC
+        ADDH  0x02AB
+        ADDS  0x02AC
+        SACH  0x02AB
+        SACL  0x02AC
+        ADDH  0x02AB
+        ADDS  0x02AC
+        SACH  0x02AB
+        SACL  0x02AC
+        ADDH  0x02AB
+        ADDS  0x02AC
+        SACH  0x02AB
+        SACL  0x02AC
+        ADDH  0x02AB
+        ADDS  0x02AC
+        SACH  0x02AB
+        SACL  0x02AC
+        ADDH  0x02AB
+        ADDS  0x02AC
+        SACH  0x02AB
+        SACL  0x02AC
+        ADDH  0x02AB
+        ADDS  0x02AC
+        SACH  0x02AB
+        SACL  0x02AC
+        ADDH  0x02AB
+        ADDS  0x02AC
+        SACH  0x02AB
+        SACL  0x02AC
+        ADDH  0x02AB
+        ADDS  0x02AC
+        SACH  0x02AB
+        SACL  0x02AC
+        ADDH  0x02AB
+        ADDS  0x02AC
+        SACH  0x02AB
+        SACL  0x02AC
+        ADDH  0x02AB
+        ADDS  0x02AC
+L994    SACH  0x02AB
+        SACL  0x02AC
+        ADDH  0x02AB
+        ADDS  0x02AC
+        SACH  0x02AB
+        SACL  0x02AC
+        ADDH  0x02AB
+        ADDS  0x02AC
         RET
-L839    SACH  0x009A
+L1003   LDPK  5
+        SACH  0x029A
         ABS
-        SACH  0x0098
-        SACL  0x0099
-        BLZ   L868
+        SACH  0x0298
+        SACL  0x0299
+        BLZ   L1029
         RPTK  8
         SFR
-        SACH  0x00A4,1
-        SACL  0x009D
-        LAC   0x00A4
-        ADD   0x00AF
-        TBLR  0x009B
+        SACH  0x02A3,1
+        SACL  0x029D,1
+        LAC   0x02A3
+        ADD   0x02AE
+        TBLR  0x029B
         ADDK  1
-        TBLR  0x009C
-        LAC   0x009D
-        ANDK  0x7FFF
-        SACL  0x009D
-        LAC   0x009C
-        SUB   0x009B
-        SACL  0x009E
-        SPM   0
-        LT    0x009D
-        MPY   0x009E
+        TBLR  0x029C
+        LAC   0x029C
+        SUB   0x029B
+        SACL  0x029E
+        LT    0x029D
+        MPYU  0x029E
         PAC
-        ADD   0x00B4,14
-        SACH  0x009F,1
-        LAC   0x009F
-        ADD   0x009B
-        B     L869
-L868    LAC   0x00B0
-L869    SACL  0x00A0
-        LAC   0x009A
-        BGEZ  L875
-        LAC   0x00A0
+        ADD   0x02B3,15
+        SACH  0x029F
+        LAC   0x029F
+        ADD   0x029B
+        B     L1030
+L1029   LAC   0x02AF
+L1030   SACL  0x02A0
+        LAC   0x029A
+        BGEZ  L1036
+        LAC   0x02A0
         NEG
-        B     L876
-L875    LAC   0x00A0
-L876    SACL  0x00A1
         RET
-L878    SACH  0x009A
+L1036   LAC   0x02A0
+        RET
+L1038   LDPK  5
+        SACH  0x029A
         ABS
-        SACH  0x0098
-        SACL  0x0099
-        BLZ   L912
-        SUBH  0x00CF
-        SUBS  0x00AF
-        BGEZ  L912
-        ZALH  0x0098
-        ADDS  0x0099
+        SACH  0x0298
+        SACL  0x0299
+        BLZ   L1070
+        SUBH  0x02CE
+        SUBS  0x02CF
+        BGEZ  L1070
+        ZALH  0x0298
+        ADDS  0x0299
         RPTK  3
         SFR
-        SACH  0x00A4,1
-        SACL  0x009D
-        LAC   0x00A4
-        ADD   0x00AF
-        TBLR  0x009B
+        SACH  0x02A3,1
+        SACL  0x029D,1
+        LAC   0x02A3
+        ADD   0x02AE
+        TBLR  0x029B
         ADDK  1
-        TBLR  0x009C
-        LAC   0x009D
-        ANDK  0x7FFF
-        SACL  0x009D
-        LAC   0x009C
-        SUB   0x009B
-        SACL  0x009E
+        TBLR  0x029C
+        LAC   0x029C
+        SUB   0x029B
+        SACL  0x029E
         SPM   0
-        LT    0x009D
-        MPY   0x009E
+        LT    0x029D
+        MPYU  0x029E
         PAC
-        ADD   0x00B4,14
-        SACH  0x009F,1
-        LAC   0x009F
-        ADD   0x009B
-        B     L913
-L912    LAC   0x00B0
-L913    SACL  0x00A0
-        LAC   0x009A
-        BGEZ  L919
-        LAC   0x00A0
+        ADD   0x02B3,15
+        SACH  0x029F
+        LAC   0x029F
+        ADD   0x029B
+        B     L1071
+L1070   LAC   0x02AF
+L1071   SACL  0x02A0
+        LAC   0x029A
+        BGEZ  L1077
+        LAC   0x02A0
         NEG
-        B     L920
-L919    LAC   0x00A0
-L920    SACL  0x00A1
         RET
-L922    SACH  0x009A
+L1077   LAC   0x02A0
+        RET
+L1079   SACH  0x029A
         ABS
-        SACH  0x0098
-        SACL  0x0099
-        BLZ   L956
-        SUBH  0x00CF
-        SUBS  0x00AF
-        BGEZ  L956
-        ZALH  0x0098
-        ADDS  0x0099
+        SACH  0x0298
+        SACL  0x0299
+        BLZ   L1110
+        SUBH  0x02CE
+        SUBS  0x02CF
+        BGEZ  L1110
+        ZALH  0x0298
+        ADDS  0x0299
         RPTK  3
         SFR
-        SACH  0x00A4,1
-        SACL  0x009D
-        LAC   0x00A4
-        ADD   0x00AF
-        TBLR  0x009B
+        SACH  0x02A3,1
+        SACL  0x029D,1
+        LAC   0x02A3
+        ADD   0x02AE
+        TBLR  0x029B
         ADDK  1
-        TBLR  0x009C
-        LAC   0x009D
-        ANDK  0x7FFF
-        SACL  0x009D
-        LAC   0x009C
-        SUB   0x009B
-        SACL  0x009E
+        TBLR  0x029C
+        LAC   0x029C
+        SUB   0x029B
+        SACL  0x029E
         SPM   0
-        LT    0x009D
-        MPY   0x009E
+        LT    0x029D
+        MPYU  0x029E
         PAC
-        ADD   0x00B4,14
-        SACH  0x009F,1
-        LAC   0x009F
-        ADD   0x009B
-        B     L957
-L956    LAC   0x00B0
-L957    SACL  0x00A0
-        LAC   0x009A
-        BGEZ  L963
-        LAC   0x00A0
+        ADD   0x02B3,15
+        SACH  0x029F
+        LAC   0x029F
+        ADD   0x029B
+        B     L1111
+L1110   LAC   0x02AF
+L1111   SACL  0x02A0
+        LAC   0x029A
+        BGEZ  L1117
+        LAC   0x02A0
         NEG
-        B     L964
-L963    LAC   0x00A0
-L964    SACL  0x00A1
         RET
-L966    ; --- stage 1
+L1117   LAC   0x02A0
+        RET
+L1119   ; --- stage 1
         SPM   0
-        LAC   0x0062,14
+        LAC   0x0262,14
         MPYK  0
-        LRLK  AR1,0x0036
+        LRLK  AR1,0x0236
         RPTK  2
-        MAC   0x0101,*+
+        MAC   0x0121,*+
         APAC
-        CALL  L839
-        LAC   0x00A1
-        SACL  0x0039
-        SPM   0
-        LAC   0x0063,14
+        CALL  L1003
+        LDPK  4
+        SACL  0x0239
+        LAC   0x0263,14
         MPYK  0
-        LRLK  AR1,0x0036
+        LRLK  AR1,0x0236
         RPTK  2
-        MAC   0x0104,*+
+        MAC   0x0124,*+
         APAC
-        CALL  L839
-        LAC   0x00A1
-        SACL  0x003A
-        SPM   0
-        LAC   0x0064,14
+        CALL  L1003
+        LDPK  4
+        SACL  0x023A
+        LAC   0x0264,14
         MPYK  0
-        LRLK  AR1,0x0036
+        LRLK  AR1,0x0236
         RPTK  2
-        MAC   0x0107,*+
+        MAC   0x0127,*+
         APAC
-        CALL  L839
-        LAC   0x00A1
-        SACL  0x003B
-        SPM   0
-        LAC   0x0065,14
+        CALL  L1003
+        LDPK  4
+        SACL  0x023B
+        LAC   0x0265,14
         MPYK  0
-        LRLK  AR1,0x0036
+        LRLK  AR1,0x0236
         RPTK  2
-        MAC   0x010A,*+
+        MAC   0x012A,*+
         APAC
-        CALL  L839
-        LAC   0x00A1
-        SACL  0x003C
-        SPM   0
-        LAC   0x0066,14
+        CALL  L1003
+        LDPK  4
+        SACL  0x023C
+        LAC   0x0266,14
         MPYK  0
-        LRLK  AR1,0x0036
+        LRLK  AR1,0x0236
         RPTK  2
-        MAC   0x010D,*+
+        MAC   0x012D,*+
         APAC
-        CALL  L839
-        LAC   0x00A1
-        SACL  0x003D
-        SPM   0
-        LAC   0x0067,14
+        CALL  L1003
+        LDPK  4
+        SACL  0x023D
+        LAC   0x0267,14
         MPYK  0
-        LRLK  AR1,0x0036
+        LRLK  AR1,0x0236
         RPTK  2
-        MAC   0x0110,*+
+        MAC   0x0130,*+
         APAC
-        CALL  L839
-        LAC   0x00A1
-        SACL  0x003E
-        SPM   0
-        LAC   0x0068,14
+        CALL  L1003
+        LDPK  4
+        SACL  0x023E
+        LAC   0x0268,14
         MPYK  0
-        LRLK  AR1,0x0036
+        LRLK  AR1,0x0236
         RPTK  2
-        MAC   0x0113,*+
+        MAC   0x0133,*+
         APAC
-        CALL  L839
-        LAC   0x00A1
-        SACL  0x003F
-        SPM   0
-        LAC   0x0069,14
+        CALL  L1003
+        LDPK  4
+        SACL  0x023F
+        LAC   0x0269,14
         MPYK  0
-        LRLK  AR1,0x0036
+        LRLK  AR1,0x0236
         RPTK  2
-        MAC   0x0116,*+
+        MAC   0x0136,*+
         APAC
-        CALL  L839
-        LAC   0x00A1
-        SACL  0x0040
-        SPM   0
-        LAC   0x006A,14
+        CALL  L1003
+        LDPK  4
+        SACL  0x0240
+        LAC   0x026A,14
         MPYK  0
-        LRLK  AR1,0x0036
+        LRLK  AR1,0x0236
         RPTK  2
-        MAC   0x0119,*+
+        MAC   0x0139,*+
         APAC
-        CALL  L839
-        LAC   0x00A1
-        SACL  0x0041
-        SPM   0
-        LAC   0x006B,14
+        CALL  L1003
+        LDPK  4
+        SACL  0x0241
+        LAC   0x026B,14
         MPYK  0
-        LRLK  AR1,0x0036
+        LRLK  AR1,0x0236
         RPTK  2
-        MAC   0x011C,*+
+        MAC   0x013C,*+
         APAC
-        CALL  L839
-        LAC   0x00A1
-        SACL  0x0042
-        SPM   0
-        LAC   0x006C,14
+        CALL  L1003
+        LDPK  4
+        SACL  0x0242
+        LAC   0x026C,14
         MPYK  0
-        LRLK  AR1,0x0036
+        LRLK  AR1,0x0236
         RPTK  2
-        MAC   0x011F,*+
+        MAC   0x013F,*+
         APAC
-        CALL  L839
-        LAC   0x00A1
-        SACL  0x0043
-        SPM   0
-        LAC   0x006D,14
+        CALL  L1003
+        LDPK  4
+        SACL  0x0243
+        LAC   0x026D,14
         MPYK  0
-        LRLK  AR1,0x0036
+        LRLK  AR1,0x0236
         RPTK  2
-        MAC   0x0122,*+
+        MAC   0x0142,*+
         APAC
-        CALL  L839
-        LAC   0x00A1
-        SACL  0x0044
-        SPM   0
-        LAC   0x006E,14
+        CALL  L1003
+        LDPK  4
+        SACL  0x0244
+        LAC   0x026E,14
         MPYK  0
-        LRLK  AR1,0x0036
+        LRLK  AR1,0x0236
         RPTK  2
-        MAC   0x0125,*+
+        MAC   0x0145,*+
         APAC
-        CALL  L839
-        LAC   0x00A1
-        SACL  0x0045
-        SPM   0
-        LAC   0x006F,14
+        CALL  L1003
+        LDPK  4
+        SACL  0x0245
+        LAC   0x026F,14
         MPYK  0
-        LRLK  AR1,0x0036
+        LRLK  AR1,0x0236
         RPTK  2
-        MAC   0x0128,*+
+        MAC   0x0148,*+
         APAC
-        CALL  L839
-        LAC   0x00A1
-        SACL  0x0046
-        SPM   0
-        LAC   0x0070,14
+        CALL  L1003
+        LDPK  4
+        SACL  0x0246
+        LAC   0x0270,14
         MPYK  0
-        LRLK  AR1,0x0036
+        LRLK  AR1,0x0236
         RPTK  2
-        MAC   0x012B,*+
+        MAC   0x014B,*+
         APAC
-        CALL  L839
-        LAC   0x00A1
-        SACL  0x0047
-        SPM   0
-        LAC   0x0071,14
+        CALL  L1003
+        LDPK  4
+        SACL  0x0247
+        LAC   0x0271,14
         MPYK  0
-        LRLK  AR1,0x0036
+        LRLK  AR1,0x0236
         RPTK  2
-        MAC   0x012E,*+
+        MAC   0x014E,*+
         APAC
-        CALL  L839
-        LAC   0x00A1
-        SACL  0x0048
-        SPM   0
-        LAC   0x0072,14
+        CALL  L1003
+        LDPK  4
+        SACL  0x0248
+        LAC   0x0272,14
         MPYK  0
-        LRLK  AR1,0x0036
+        LRLK  AR1,0x0236
         RPTK  2
-        MAC   0x0131,*+
-        APAC
-        CALL  L839
-        LAC   0x00A1
-        SACL  0x0049
-        SPM   0
-        LAC   0x0073,14
-        MPYK  0
-        LRLK  AR1,0x0036
-        RPTK  2
-        MAC   0x0134,*+
-        APAC
-        CALL  L839
-        LAC   0x00A1
-        SACL  0x004A
-        SPM   0
-        LAC   0x0074,14
-        MPYK  0
-        LRLK  AR1,0x0036
-        RPTK  2
-        MAC   0x0137,*+
-        APAC
-        CALL  L839
-        LAC   0x00A1
-        SACL  0x004B
-        SPM   0
-        LAC   0x0075,14
-        MPYK  0
-        LRLK  AR1,0x0036
-        RPTK  2
-        MAC   0x013A,*+
-        APAC
-        CALL  L839
-        LAC   0x00A1
-        SACL  0x004C
-        ; --- stage 2
-        SPM   3
-        LAC   0x0076,9
-        MPYK  0
-        LRLK  AR1,0x0039
-        RPTK  19
-        MAC   0x013D,*+
-        APAC
-        CALL  L878
-        LAC   0x00A1
-        SACL  0x004D
-        SPM   3
-        LAC   0x0077,9
-        MPYK  0
-        LRLK  AR1,0x0039
-        RPTK  19
         MAC   0x0151,*+
         APAC
-        CALL  L878
-        LAC   0x00A1
-        SACL  0x004E
-        SPM   3
-        LAC   0x0078,9
+        CALL  L1003
+        LDPK  4
+        SACL  0x0249
+        LAC   0x0273,14
         MPYK  0
-        LRLK  AR1,0x0039
-        RPTK  19
-        MAC   0x0165,*+
+        LRLK  AR1,0x0236
+        RPTK  2
+        MAC   0x0154,*+
         APAC
-        CALL  L878
-        LAC   0x00A1
-        SACL  0x004F
-        SPM   3
-        LAC   0x0079,9
+        CALL  L1003
+        LDPK  4
+        SACL  0x024A
+        LAC   0x0274,14
         MPYK  0
-        LRLK  AR1,0x0039
-        RPTK  19
-        MAC   0x0179,*+
+        LRLK  AR1,0x0236
+        RPTK  2
+        MAC   0x0157,*+
         APAC
-        CALL  L878
-        LAC   0x00A1
-        SACL  0x0050
-        SPM   3
-        LAC   0x007A,9
+        CALL  L1003
+        LDPK  4
+        SACL  0x024B
+        LAC   0x0275,14
         MPYK  0
-        LRLK  AR1,0x0039
-        RPTK  19
-        MAC   0x018D,*+
+        LRLK  AR1,0x0236
+        RPTK  2
+        MAC   0x015A,*+
         APAC
-        CALL  L878
-        LAC   0x00A1
-        SACL  0x0051
+        CALL  L1003
+        LDPK  4
+        SACL  0x024C
+        ; --- stage 2
         SPM   3
-        LAC   0x007B,9
+        LAC   0x0276,9
         MPYK  0
-        LRLK  AR1,0x0039
+        LRLK  AR1,0x0239
         RPTK  19
-        MAC   0x01A1,*+
+        MAC   0x015D,*+
         APAC
-        CALL  L878
-        LAC   0x00A1
-        SACL  0x0052
+        CALL  L1038
+        LDPK  4
+        SACL  0x024D
         SPM   3
-        LAC   0x007C,9
+        LAC   0x0277,9
         MPYK  0
-        LRLK  AR1,0x0039
+        LRLK  AR1,0x0239
         RPTK  19
-        MAC   0x01B5,*+
+        MAC   0x0171,*+
         APAC
-        CALL  L878
-        LAC   0x00A1
-        SACL  0x0053
+        CALL  L1038
+        LDPK  4
+        SACL  0x024E
         SPM   3
-        LAC   0x007D,9
+        LAC   0x0278,9
         MPYK  0
-        LRLK  AR1,0x0039
+        LRLK  AR1,0x0239
         RPTK  19
-        MAC   0x01C9,*+
+        MAC   0x0185,*+
         APAC
-        CALL  L878
-        LAC   0x00A1
-        SACL  0x0054
+        CALL  L1038
+        LDPK  4
+        SACL  0x024F
         SPM   3
-        LAC   0x007E,9
+        LAC   0x0279,9
         MPYK  0
-        LRLK  AR1,0x0039
+        LRLK  AR1,0x0239
         RPTK  19
-        MAC   0x01DD,*+
+        MAC   0x0199,*+
         APAC
-        CALL  L878
-        LAC   0x00A1
-        SACL  0x0055
+        CALL  L1038
+        LDPK  4
+        SACL  0x0250
         SPM   3
-        LAC   0x007F,9
+        LAC   0x027A,9
         MPYK  0
-        LRLK  AR1,0x0039
+        LRLK  AR1,0x0239
         RPTK  19
-        MAC   0x01F1,*+
+        MAC   0x01AD,*+
         APAC
-        CALL  L878
-        LAC   0x00A1
-        SACL  0x0056
+        CALL  L1038
+        LDPK  4
+        SACL  0x0251
         SPM   3
-        LAC   0x0080,9
+        LAC   0x027B,9
         MPYK  0
-        LRLK  AR1,0x0039
+        LRLK  AR1,0x0239
         RPTK  19
-        MAC   0x0205,*+
+        MAC   0x01C1,*+
         APAC
-        CALL  L878
-        LAC   0x00A1
-        SACL  0x0057
+        CALL  L1038
+        LDPK  4
+        SACL  0x0252
         SPM   3
-        LAC   0x0081,9
+        LAC   0x027C,9
         MPYK  0
-        LRLK  AR1,0x0039
+        LRLK  AR1,0x0239
         RPTK  19
-        MAC   0x0219,*+
+        MAC   0x01D5,*+
         APAC
-        CALL  L878
-        LAC   0x00A1
-        SACL  0x0058
+        CALL  L1038
+        LDPK  4
+        SACL  0x0253
         SPM   3
-        LAC   0x0082,9
+        LAC   0x027D,9
         MPYK  0
-        LRLK  AR1,0x0039
+        LRLK  AR1,0x0239
         RPTK  19
-        MAC   0x022D,*+
+        MAC   0x01E9,*+
         APAC
-        CALL  L878
-        LAC   0x00A1
-        SACL  0x0059
+        CALL  L1038
+        LDPK  4
+        SACL  0x0254
         SPM   3
-        LAC   0x0083,9
+        LAC   0x027E,9
         MPYK  0
-        LRLK  AR1,0x0039
+        LRLK  AR1,0x0239
         RPTK  19
-        MAC   0x0241,*+
+        MAC   0x01FD,*+
         APAC
-        CALL  L878
-        LAC   0x00A1
-        SACL  0x005A
+        CALL  L1038
+        LDPK  4
+        SACL  0x0255
         SPM   3
-        LAC   0x0084,9
+        LAC   0x027F,9
         MPYK  0
-        LRLK  AR1,0x0039
+        LRLK  AR1,0x0239
         RPTK  19
-        MAC   0x0255,*+
+        MAC   0x0211,*+
         APAC
-        CALL  L878
-        LAC   0x00A1
-        SACL  0x005B
+        CALL  L1038
+        LDPK  4
+        SACL  0x0256
         SPM   3
-        LAC   0x0085,9
+        LDPK  5
+        LAC   0x0280,9
         MPYK  0
-        LRLK  AR1,0x0039
+        LRLK  AR1,0x0239
         RPTK  19
-        MAC   0x0269,*+
+        MAC   0x0225,*+
         APAC
-        CALL  L878
-        LAC   0x00A1
-        SACL  0x005C
+        CALL  L1038
+        LDPK  4
+        SACL  0x0257
         SPM   3
-        LAC   0x0086,9
+        LDPK  5
+        LAC   0x0281,9
         MPYK  0
-        LRLK  AR1,0x0039
+        LRLK  AR1,0x0239
         RPTK  19
-        MAC   0x027D,*+
+        MAC   0x0239,*+
         APAC
-        CALL  L878
-        LAC   0x00A1
-        SACL  0x005D
+        CALL  L1038
+        LDPK  4
+        SACL  0x0258
         SPM   3
-        LAC   0x0087,9
+        LDPK  5
+        LAC   0x0282,9
         MPYK  0
-        LRLK  AR1,0x0039
+        LRLK  AR1,0x0239
         RPTK  19
-        MAC   0x0291,*+
+        MAC   0x024D,*+
         APAC
-        CALL  L878
-        LAC   0x00A1
-        SACL  0x005E
+        CALL  L1038
+        LDPK  4
+        SACL  0x0259
         SPM   3
-        LAC   0x0088,9
+        LDPK  5
+        LAC   0x0283,9
         MPYK  0
-        LRLK  AR1,0x0039
+        LRLK  AR1,0x0239
         RPTK  19
-        MAC   0x02A5,*+
+        MAC   0x0261,*+
         APAC
-        CALL  L878
-        LAC   0x00A1
-        SACL  0x005F
+        CALL  L1038
+        LDPK  4
+        SACL  0x025A
         SPM   3
-        LAC   0x0089,9
+        LDPK  5
+        LAC   0x0284,9
         MPYK  0
-        LRLK  AR1,0x0039
+        LRLK  AR1,0x0239
         RPTK  19
-        MAC   0x02B9,*+
+        MAC   0x0275,*+
         APAC
-        CALL  L878
-        LAC   0x00A1
-        SACL  0x0060
+        CALL  L1038
+        LDPK  4
+        SACL  0x025B
+        SPM   3
+        LDPK  5
+        LAC   0x0285,9
+        MPYK  0
+        LRLK  AR1,0x0239
+        RPTK  19
+        MAC   0x0289,*+
+        APAC
+        CALL  L1038
+        LDPK  4
+        SACL  0x025C
+        SPM   3
+        LDPK  5
+        LAC   0x0286,9
+        MPYK  0
+        LRLK  AR1,0x0239
+        RPTK  19
+        MAC   0x029D,*+
+        APAC
+        CALL  L1038
+        LDPK  4
+        SACL  0x025D
+        SPM   3
+        LDPK  5
+        LAC   0x0287,9
+        MPYK  0
+        LRLK  AR1,0x0239
+        RPTK  19
+        MAC   0x02B1,*+
+        APAC
+        CALL  L1038
+        LDPK  4
+        SACL  0x025E
+        SPM   3
+        LDPK  5
+        LAC   0x0288,9
+        MPYK  0
+        LRLK  AR1,0x0239
+        RPTK  19
+        MAC   0x02C5,*+
+        APAC
+        CALL  L1038
+        LDPK  4
+        SACL  0x025F
+        SPM   3
+        LDPK  5
+        LAC   0x0289,9
+        MPYK  0
+        LRLK  AR1,0x0239
+        RPTK  19
+        MAC   0x02D9,*+
+        APAC
+        CALL  L1038
+        LDPK  4
+        SACL  0x0260
         ; --- stage 3
         SPM   3
-        LAC   0x008A,9
+        LDPK  5
+        LAC   0x028A,9
         MPYK  0
-        LRLK  AR1,0x004D
+        LRLK  AR1,0x024D
         RPTK  19
-        MAC   0x02CD,*+
+        MAC   0x02ED,*+
         APAC
-        CALL  L922
-        LAC   0x00A1
-        SACL  0x0061
+        CALL  L1079
+        LDPK  4
+        SACL  0x0261
         RET
