@@ -67,7 +67,17 @@ fn in_flag_terms(e: Error) -> anyhow::Error {
         Some(f)
             if matches!(
                 source_name.as_str(),
-                "options" | "predict" | "sweep" | "training" | "retraining" | "table1"
+                "options"
+                    | "predict"
+                    | "sweep"
+                    | "training"
+                    | "retraining"
+                    | "table1"
+                    | "report"
+                    | "compare"
+                    | "budget"
+                    | "monte carlo"
+                    | "drift study"
             ) =>
         {
             Error::invalid(source_name, f, message).into()

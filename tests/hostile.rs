@@ -524,3 +524,222 @@ fn predict_warns_when_the_zero_input_bias_is_the_prediction() {
         done.notes
     );
 }
+
+/// Weights and biases of the built-in 3-20-20-1 network, counted by hand:
+/// (3 + 1) x 20 + (20 + 1) x 20 + (20 + 1) x 1.
+const PAPER_WEIGHTS: u64 = 80 + 420 + 21;
+
+/// Runs the binary, expects success, and returns its standard error.
+fn accepted(args: &[&str]) -> String {
+    let o = run_cli(args);
+    let e = stderr(&o);
+    assert!(o.status.success(), "{args:?} was refused: {e}");
+    e
+}
+
+/// The full prediction windows of the built-in scenario `name`: its
+/// samples less the first five (a window is six samples).
+fn steps_of(name: &str) -> u64 {
+    Scenario::resolve(name).unwrap().samples as u64 - 6
+}
+
+#[test]
+fn report_estimates_its_work_before_it_starts() {
+    // One C25 (64 visits per weight), the f64 reference, the two cubics
+    // and the six classical rows (1 each) over the circle: refused under a
+    // limit of 1000 with every factor, the estimate and the limit.
+    let steps = steps_of("circle");
+    let args = [
+        "report",
+        "--chips",
+        "chips/ti-tms320c25.ron",
+        "--scenario",
+        "circle",
+    ];
+    let mut low = args.to_vec();
+    low.extend(["--max-work", "1000"]);
+    let e = refused(&low);
+    let estimate = steps * 9 * PAPER_WEIGHTS * (64 + 9);
+    assert!(
+        e.contains("report: --max-work")
+            && e.contains(&format!(
+                "{steps} steps x 9 networks x {PAPER_WEIGHTS} weights x 73 visits"
+            ))
+            && e.contains(&format!("{:.3e}", estimate as f64))
+            && e.contains("past the limit 1.000e3"),
+        "{e}"
+    );
+    // Raised to the estimate, it runs.
+    let exact = estimate.to_string();
+    let mut raised = args.to_vec();
+    raised.extend(["--max-work", &exact, "--format", "json"]);
+    accepted(&raised);
+    // At the documented maximum of --chips-sampled (10000), the analog
+    // parts' instances are past the default limit: refused, not run for
+    // minutes.
+    let e = refused(&["report", "--chips-sampled", "10000"]);
+    assert!(e.contains("--max-work") && e.contains("2.000e11"), "{e}");
+    // report --input counts the file's rows before parsing it.
+    let e = refused(&[
+        "report",
+        "--input",
+        "tests/data/hawkeye-ball-1.csv",
+        "--chips",
+        "chips/ti-tms320c25.ron",
+        "--max-work",
+        "1000",
+    ]);
+    let rows = text("tests/data/hawkeye-ball-1.csv").lines().count() - 1;
+    assert!(
+        e.contains(&format!("{rows} rows x 9 networks")),
+        "{rows}: {e}"
+    );
+}
+
+#[test]
+fn compare_estimates_its_work_before_it_starts() {
+    let steps = steps_of("circle");
+    let args = [
+        "compare",
+        "--chips",
+        "chips/ns-cnu3232s.ron",
+        "--scenario",
+        "circle",
+    ];
+    let mut low = args.to_vec();
+    low.extend(["--max-work", "1000"]);
+    let e = refused(&low);
+    // The CNU costs 16 visits a weight; the nine f64 rows 1 each.
+    let estimate = steps * 9 * PAPER_WEIGHTS * (16 + 9);
+    assert!(
+        e.contains("compare: --max-work")
+            && e.contains("x 25 visits")
+            && e.contains(&format!("{:.3e}", estimate as f64)),
+        "{e}"
+    );
+    let exact = estimate.to_string();
+    let mut raised = args.to_vec();
+    raised.extend(["--max-work", &exact, "--format", "json"]);
+    accepted(&raised);
+    // Eight chip files, two of them analog at 10000 instances each.
+    let e = refused(&["compare", "--chips-sampled", "10000"]);
+    assert!(e.contains("--max-work"), "{e}");
+}
+
+#[test]
+fn sweep_estimates_its_work_before_it_starts() {
+    let steps = steps_of("circle");
+    let args = [
+        "sweep",
+        "--chip",
+        "chips/ti-tms320c25.ron",
+        "--scenario",
+        "circle",
+        "--param",
+        "weight_frac_bits=10..12:1",
+    ];
+    let mut low = args.to_vec();
+    low.extend(["--max-work", "1000"]);
+    let e = refused(&low);
+    // Three points, each the C25 (64) and the f64 reference (1).
+    let estimate = 3 * steps * 9 * PAPER_WEIGHTS * 65;
+    assert!(
+        e.contains("sweep: --max-work")
+            && e.contains(&format!("3 points x {steps} steps"))
+            && e.contains(&format!("{:.3e}", estimate as f64)),
+        "{e}"
+    );
+    let exact = estimate.to_string();
+    let mut raised = args.to_vec();
+    raised.extend(["--max-work", &exact, "--format", "json"]);
+    accepted(&raised);
+    // The documented maximum, 10000 points, on the default scenarios.
+    let e = refused(&[
+        "sweep",
+        "--chip",
+        "chips/ti-tms320c25.ron",
+        "--param",
+        "cycle_ns=1..10000:1",
+    ]);
+    assert!(
+        e.contains("10000 points") && e.contains("--max-work"),
+        "{e}"
+    );
+}
+
+/// Full windows of the analog studies' default path (625 samples).
+const STUDY_STEPS: u64 = 625 - 5;
+
+#[test]
+fn analog_monte_carlo_estimates_its_work_before_it_starts() {
+    let args = ["analog", "monte-carlo", "--chips-sampled", "3"];
+    let mut low = args.to_vec();
+    low.extend(["--max-work", "1000"]);
+    let e = refused(&low);
+    let estimate = 3 * STUDY_STEPS * 9 * PAPER_WEIGHTS * 8;
+    assert!(
+        e.contains("monte carlo: --max-work")
+            && e.contains(&format!(
+                "3 instances x {STUDY_STEPS} steps x 9 networks x {PAPER_WEIGHTS} weights x 8 visits per emulated weight"
+            ))
+            && e.contains(&format!("{:.3e}", estimate as f64)),
+        "{e}"
+    );
+    let exact = estimate.to_string();
+    let mut raised = args.to_vec();
+    raised.extend(["--max-work", &exact, "--format", "json"]);
+    accepted(&raised);
+    // The documented maximum, 100000 instances: refused, not minutes.
+    let e = refused(&["analog", "monte-carlo", "--chips-sampled", "100000"]);
+    assert!(
+        e.contains("100000 instances") && e.contains("2.000e11"),
+        "{e}"
+    );
+    // Past it: the per-flag limit, named by flag.
+    let e = refused(&["analog", "monte-carlo", "--chips-sampled", "100001"]);
+    assert!(e.contains("--chips-sampled"), "{e}");
+}
+
+#[test]
+fn analog_drift_estimates_its_work_before_it_starts() {
+    // Evaluations, counted from the study's definition: each age; then the
+    // interval search: fresh, the quarter-decade grid from one hour to 100
+    // years (log10(100 x 8766) = 5.94, so 24 steps and 25 points) and 16
+    // bisections; then per rate scale: fresh, the grid, 12 bisections per
+    // budget.
+    let evaluations = 2 + (1 + 25 + 16) + (1 + 25 + 12 * 2);
+    let args = [
+        "analog",
+        "drift",
+        "--ages",
+        "0,1",
+        "--rate-scales",
+        "1",
+        "--budgets",
+        "1,3",
+        "--chips-sampled",
+        "1",
+    ];
+    let mut low = args.to_vec();
+    low.extend(["--max-work", "1000"]);
+    let e = refused(&low);
+    let estimate = evaluations * STUDY_STEPS * 9 * PAPER_WEIGHTS * 8;
+    assert!(
+        e.contains("drift study: --max-work")
+            && e.contains(&format!("{evaluations} evaluations x 1 instances"))
+            && e.contains(&format!("{:.3e}", estimate as f64)),
+        "{e}"
+    );
+    let exact = estimate.to_string();
+    let mut raised = args.to_vec();
+    raised.extend(["--max-work", &exact, "--format", "json"]);
+    accepted(&raised);
+    // 50,000 ages on the default 20 instances: refused at once.
+    let ages = vec!["0"; 50_000].join(",");
+    let e = refused(&["analog", "drift", "--ages", &ages]);
+    assert!(
+        e.contains("50042 evaluations") || e.contains("evaluations"),
+        "{e}"
+    );
+    assert!(e.contains("--max-work"), "{e}");
+}

@@ -445,6 +445,23 @@ fn failures(report: &Report) -> Vec<String> {
         .collect()
 }
 
+/// The work budget of one harness run of `config` (`what` names the
+/// command), before it starts: see [`crate::studies::check_harness_work`].
+/// The chip files are loaded to learn their kinds; one that fails to load
+/// is left to the run to report.
+pub fn check_work(what: &str, config: &HarnessConfig) -> Result<()> {
+    let loaded: Vec<ChipFile> = config
+        .chips
+        .iter()
+        .filter_map(|p| ChipFile::load(p).ok().map(|c| c.chip))
+        .collect();
+    let chips: Vec<&ChipFile> = loaded
+        .iter()
+        .chain(config.loaded_chips.iter().map(|c| &c.chip))
+        .collect();
+    crate::studies::check_harness_work(what, config, &chips, 1)
+}
+
 fn harness_run(config: &HarnessConfig, progress: &dyn Progress) -> Result<Report> {
     progress.begin("running implementations", None);
     let report = harness::run(config);
@@ -486,10 +503,62 @@ fn measured_run(
         chips_sampled: run.chips_sampled,
         classical: crate::predict::ClassicalParams::default(),
     };
+    check_measured_work(&config)?;
     progress.begin("running implementations on the measured file", None);
     let report = harness::measured::run(&config);
     progress.end();
     report
+}
+
+/// The work budget of `report --input` before the file is parsed: its rows
+/// (counted in one pass of constant memory) x 3 networks per DOF of its
+/// header x the weights x the cost of the rows and instances, as for the
+/// scenarios ([`crate::studies::check_harness_work`]; the f64 rows, the
+/// cubics and the classical predictors count 1 each).
+fn check_measured_work(config: &harness::measured::MeasuredConfig) -> Result<()> {
+    use std::io::Read;
+    let path = &config.input;
+    let mut input = crate::io::LineCapped::open(path)?;
+    let (mut rows, mut columns, mut first_line) = (0u64, 1u64, true);
+    let mut buf = vec![0u8; 1 << 16];
+    loop {
+        let n = match input.read(&mut buf) {
+            Ok(0) => break,
+            Ok(n) => n,
+            // The reader itself names the problem (a line past the cap).
+            Err(_) => return Ok(()),
+        };
+        for &b in &buf[..n] {
+            if first_line && b == b',' {
+                columns += 1;
+            }
+            if b == b'\n' {
+                rows += 1;
+                first_line = false;
+            }
+        }
+    }
+    let loaded: Vec<ChipFile> = config
+        .chips
+        .iter()
+        .filter_map(|p| ChipFile::load(p).ok().map(|c| c.chip))
+        .collect();
+    let cost = loaded.iter().fold(9u64, |acc, c| {
+        let instances = match c.part {
+            crate::hardware::chip_file::Part::AnalogArray(_) => config.chips_sampled as u64,
+            _ => 1,
+        };
+        acc.saturating_add(instances.saturating_mul(crate::studies::visit_cost(&c.part)))
+    });
+    crate::work::check(
+        "report",
+        &[
+            ("rows", rows.saturating_sub(1)),
+            ("networks", 3 * columns.saturating_sub(1)),
+            ("weights", crate::work::weights_of(&config.network.shape())),
+            ("visits per weight over the rows and instances", cost),
+        ],
+    )
 }
 
 /// Runs `job`.
@@ -581,6 +650,7 @@ pub fn run(job: Job, progress: &dyn Progress) -> Result<Outcome> {
                     let config = run
                         .config(chips, period, vision_latency, cubic)
                         .map_err(hint)?;
+                    check_work("report", &config).map_err(hint)?;
                     let report = harness_run(&config, progress).map_err(hint)?;
                     (report, run.metadata(&config)?, steps_of(&config)?)
                 }
@@ -616,6 +686,7 @@ pub fn run(job: Job, progress: &dyn Progress) -> Result<Outcome> {
             let config = run
                 .config(chips, Some(period), vision_latency, false)
                 .map_err(hint)?;
+            check_work("budget", &config).map_err(hint)?;
             let report = harness_run(&config, progress).map_err(hint)?;
             let budgets = harness::budget::budgets(&report);
             let mut diagnostics = failures(&report);
@@ -720,6 +791,7 @@ pub fn run(job: Job, progress: &dyn Progress) -> Result<Outcome> {
             let config = run
                 .config(chips, period, vision_latency, true)
                 .map_err(hint)?;
+            check_work("compare", &config).map_err(hint)?;
             let report = harness_run(&config, progress).map_err(hint)?;
             let mut comparison = crate::studies::compare::compare(&report);
             let mut notes = vec![];

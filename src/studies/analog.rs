@@ -192,6 +192,12 @@ pub fn monte_carlo(
             format!("{chips_sampled} instances: between 1 and {MAX_INSTANCES}"),
         ));
     }
+    check_study_work(
+        "monte carlo",
+        &[("instances", chips_sampled as u64)],
+        deployment,
+        samples,
+    )?;
     let path = ReferencePath::new(deployment, samples, working_range)?;
     let spec = analog_spec(chip)?;
     // The stages and the mapping of one step, from the first instance
@@ -239,6 +245,47 @@ pub fn monte_carlo(
             .fold(0.0, f64::max),
         instances,
     })
+}
+
+/// The work budget of an analog study ([`crate::work`]): `factors` (the
+/// instances, the evaluations of every instance) x the steps of the path x
+/// the networks of a step x their weights x what a weight costs on the
+/// emulated array ([`crate::work::ANALOG_VISIT_COST`]); the steps are the
+/// full windows of the path.
+fn check_study_work(
+    what: &str,
+    factors: &[(&str, u64)],
+    deployment: &Deployment,
+    samples: &[Vec<f64>],
+) -> Result<()> {
+    let mut all = factors.to_vec();
+    all.extend([
+        (
+            "steps",
+            samples.len().saturating_sub(crate::predict::WINDOW_LEN - 1) as u64,
+        ),
+        ("networks", deployment.kind.modules() as u64),
+        (
+            "weights",
+            crate::work::weights_of(&deployment.network.shape()),
+        ),
+        ("visits per emulated weight", crate::work::ANALOG_VISIT_COST),
+    ]);
+    crate::work::check(what, &all)
+}
+
+/// How many times a drift study measures every instance, at most: each of
+/// `ages` ages, then the interval search (fresh, a grid of quarter decades
+/// from one hour to 100 years, 16 bisections), then for each of
+/// `rate_scales` scales the interval curve (fresh, the grid, 12 bisections
+/// per budget of `budgets`).
+pub fn drift_evaluations(ages: usize, rate_scales: usize, budgets: usize) -> u64 {
+    let hour = 1.0 / (365.25 * 24.0);
+    let grid = ((100.0f64 / hour).log10() * 4.0).ceil() as u64 + 1;
+    let curve = (1 + grid).saturating_add(12u64.saturating_mul(budgets as u64));
+    (ages as u64)
+        .saturating_add(1 + grid + 16)
+        .saturating_add((rate_scales as u64).saturating_mul(curve))
 }
 
 /// Accuracy loss at one age.
@@ -354,6 +401,25 @@ pub fn drift_family(
             format!("{b} % is not a positive budget"),
         ));
     }
+    if chips_sampled == 0 || chips_sampled > MAX_INSTANCES {
+        return Err(Error::invalid(
+            "drift study",
+            "chips_sampled",
+            format!("{chips_sampled} instances: between 1 and {MAX_INSTANCES}"),
+        ));
+    }
+    check_study_work(
+        "drift study",
+        &[
+            (
+                "evaluations",
+                drift_evaluations(ages_years.len(), rate_scales.len(), budgets.len()),
+            ),
+            ("instances", chips_sampled as u64),
+        ],
+        deployment,
+        samples,
+    )?;
     let mut report = drift_study(
         chip,
         deployment,
@@ -444,6 +510,15 @@ pub fn drift_study(
             format!("{a} years is not an age"),
         ));
     }
+    check_study_work(
+        "drift study",
+        &[
+            ("evaluations", drift_evaluations(ages_years.len(), 0, 0)),
+            ("instances", chips_sampled as u64),
+        ],
+        deployment,
+        samples,
+    )?;
     let spec = analog_spec(chip)?;
     let path = ReferencePath::new(deployment, samples, working_range)?;
     let mut boards = instance_seeds(deployment.seed, chips_sampled)

@@ -18,3 +18,65 @@ pub use analog::{
     MAX_INSTANCES, MonteCarloReport, RetrainReport, RetrainSettings, Spread, accuracy_loss,
     drift_family, drift_study, error_budget, instance_seeds, monte_carlo, retrain, step_latency,
 };
+
+/// What one step of a part costs per weight, in weight visits
+/// ([`crate::work`]): 1 for the f64 network, more for an emulated part
+/// (`work::ANALOG_VISIT_COST`, `DSP_VISIT_COST`, `DIGITAL_VISIT_COST`).
+pub fn visit_cost(part: &crate::hardware::chip_file::Part) -> u64 {
+    use crate::hardware::chip_file::Part;
+    match part {
+        Part::AnalogArray(_) => crate::work::ANALOG_VISIT_COST,
+        Part::DigitalNeuralUnit(_) => crate::work::DIGITAL_VISIT_COST,
+        Part::Dsp(_) => crate::work::DSP_VISIT_COST,
+    }
+}
+
+/// The work budget of `runs` harness runs of `config` ([`crate::work`]):
+/// runs x the steps of its scenarios (at its period) x the networks of a
+/// step x their weights x the cost of its sources: 1 for each f64 row (the
+/// network reference; with the cubic references, the two cubics and the six
+/// classical predictors) plus, for each chip file of `chips` (the ones that
+/// load; a file that fails is reported by the run, not counted), its
+/// instances (`chips_sampled` for an analog array, else 1) x
+/// [`visit_cost`]. Refused past the limit, naming `what`.
+pub fn check_harness_work(
+    what: &str,
+    config: &crate::harness::HarnessConfig,
+    chips: &[&crate::hardware::chip_file::ChipFile],
+    runs: u64,
+) -> crate::Result<()> {
+    use crate::hardware::chip_file::Part;
+    let mut steps = 0u64;
+    let mut modules = 0u64;
+    for s in &config.scenarios {
+        let s = match config.period {
+            Some(p) => s.with_period(p)?,
+            None => s.clone(),
+        };
+        steps = steps.saturating_add(s.samples.saturating_sub(crate::predict::WINDOW_LEN) as u64);
+        modules = modules.max(s.object.modules() as u64);
+    }
+    let references: u64 = if config.include_cubic_references {
+        9
+    } else {
+        1
+    };
+    let cost = chips.iter().fold(references, |acc, c| {
+        let instances = match c.part {
+            Part::AnalogArray(_) => config.chips_sampled as u64,
+            _ => 1,
+        };
+        acc.saturating_add(instances.saturating_mul(visit_cost(&c.part)))
+    });
+    let mut factors = Vec::new();
+    if runs != 1 {
+        factors.push(("points", runs));
+    }
+    factors.extend([
+        ("steps", steps),
+        ("networks", modules),
+        ("weights", crate::work::weights_of(&config.network.shape())),
+        ("visits per weight over the rows and instances", cost),
+    ]);
+    crate::work::check(what, &factors)
+}

@@ -609,6 +609,15 @@ pub fn run_sweep(
         .iter()
         .map(|&v| with_value(&base.chip, &path, v, range.integers, layers))
         .collect::<Result<_>>()?;
+    // The work budget (crate::work): every point is one harness run of the
+    // chip (all its instances) and the f64 reference.
+    let base_config = crate::harness::HarnessConfig {
+        chips: vec![],
+        loaded_chips: vec![],
+        include_cubic_references: false,
+        ..config.clone()
+    };
+    super::check_harness_work("sweep", &base_config, &[&base.chip], variants.len() as u64)?;
     // The points are independent runs: they go to the cores a chunk at a
     // time (one point per thread), each chunk collected in order, so the
     // result is the same bits on any thread count and the progress bar still
