@@ -743,3 +743,85 @@ fn analog_drift_estimates_its_work_before_it_starts() {
     );
     assert!(e.contains("--max-work"), "{e}");
 }
+
+/// `vectors` of the built-in model with `layers[0].weights[0][0]` set to
+/// `w`, on `chip_text` written as a chip file: its standard error, and
+/// whether it succeeded and wrote a manifest.
+fn vectors_with_weight(chip_text: &str, w: f64) -> (bool, String, bool) {
+    let tmp = temp_dir();
+    let mut m: Value = serde_json::from_str(&text("src/net/default_model.json")).unwrap();
+    m["layers"][0]["weights"][0][0] = serde_json::json!(w);
+    let model = write(&tmp, "model.json", &serde_json::to_string(&m).unwrap());
+    let chip = write(&tmp, "chip.ron", chip_text);
+    let out = tmp.path().join("v");
+    let o = run_cli(&[
+        "vectors",
+        "--chip",
+        chip.to_str().unwrap(),
+        "--model",
+        model.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--samples",
+        "8",
+    ]);
+    let e = stderr(&o);
+    assert!(!e.contains("panicked"), "{e}");
+    (o.status.success(), e, out.join("manifest.json").exists())
+}
+
+#[test]
+fn one_rule_for_a_weight_a_part_cannot_hold_refused_unless_the_chip_file_saturates() {
+    // The CNU's 8-bit weights hold at most 127 (its coarsest scale is 2^0):
+    // 128 is just outside, 1e308 far outside.
+    let cnu = text("chips/ns-cnu3232s.ron");
+    assert!(
+        cnu.contains("saturate_weights: true"),
+        "the shipped CNU clips"
+    );
+    let strict = cnu.replace("saturate_weights: true", "saturate_weights: false");
+    let (ok, e, wrote) = vectors_with_weight(&strict, 128.0);
+    assert!(!ok && !wrote, "{e}");
+    assert!(
+        e.contains("layers[0].weights[0][0]")
+            && e.contains("128")
+            && e.contains("8-bit weights hold (at most 127)")
+            && e.contains("saturate_weights"),
+        "{e}"
+    );
+    // Deliberately within range: 127 is held exactly, no refusal.
+    let (ok, e, _) = vectors_with_weight(&strict, 127.0);
+    assert!(ok, "{e}");
+    // Opted in: clipped (the shipped file), and 1e308 refused either way.
+    let (ok, e, wrote) = vectors_with_weight(&cnu, 128.0);
+    assert!(ok && wrote, "{e}");
+    for chip in [&cnu, &strict] {
+        let (ok, e, wrote) = vectors_with_weight(chip, 1e308);
+        assert!(!ok && !wrote, "{e}");
+        assert!(
+            e.contains("layers[0].weights[0][0]") && e.contains("1e308"),
+            "{e}"
+        );
+    }
+    // The C25 at 12 fraction bits holds weights below 8 (16-bit words):
+    // 8 is just outside and refused; with saturate_weights it is clipped.
+    let c25 = text("chips/ti-tms320c25.ron").replace(
+        "weight_frac_bits: None",
+        "weight_frac_bits: Some([12, 12, 12])",
+    );
+    let (ok, e, wrote) = vectors_with_weight(&c25, 8.0);
+    assert!(!ok && !wrote, "{e}");
+    assert!(
+        e.contains("8.000000") && e.contains("saturate_weights"),
+        "{e}"
+    );
+    let (ok, e, _) = vectors_with_weight(&c25, 7.9);
+    assert!(ok, "{e}");
+    let clipping = c25.replace("saturate_weights: false", "saturate_weights: true");
+    let (ok, e, wrote) = vectors_with_weight(&clipping, 8.0);
+    assert!(ok && wrote, "{e}");
+    // Not asserted: the C25 with saturate_weights clips a 1e308 weight too
+    // (src/hardware/dsp/plan.rs); the CNU refuses it (docs/reliability.md).
+    let (ok, e, wrote) = vectors_with_weight(&c25, 1e308);
+    assert!(!ok && !wrote, "{e}");
+}

@@ -67,6 +67,13 @@ pub struct DigitalUnitSpec {
     pub activation: ActivationSpec,
     /// Clock and cycle counts.
     pub timing: TimingSpec,
+    /// A weight or bias outside what the unit's words hold is refused,
+    /// naming it (the rule of every part, the DSP's
+    /// `formats.saturate_weights` included), unless this is `true`: then it
+    /// is clipped to the word, counted and warned. Values past 2^53 LSBs
+    /// are refused either way. Absent: `false`.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub saturate_weights: bool,
 }
 
 /// The activation lookup table of a unit.

@@ -234,7 +234,7 @@ impl QuantizedNetwork {
                         "network",
                         format!("layers[{k}].biases[{i}]"),
                         format!(
-                            "{}: far past the {}-bit bias register (at most {})",
+                            "{:e}: far past the {}-bit bias register (at most {})",
                             layer.bias(i),
                             spec.bias_bits,
                             b_top as f64 / acc_scale
@@ -242,6 +242,18 @@ impl QuantizedNetwork {
                     ));
                 }
                 let bq = (b as i64).clamp(-b_top, b_top);
+                if bq as f64 != b && !spec.saturate_weights {
+                    return Err(Error::invalid(
+                        "network",
+                        format!("layers[{k}].biases[{i}]"),
+                        format!(
+                            "{}: outside the {}-bit bias register (at most {} at this layer's scale); refused, not clipped (digital.saturate_weights: true clips it)",
+                            layer.bias(i),
+                            spec.bias_bits,
+                            b_top as f64 / acc_scale
+                        ),
+                    ));
+                }
                 clipped_b += usize::from(bq as f64 != b);
                 biases.push(bq);
                 let mut bound = bq.abs();
@@ -252,7 +264,7 @@ impl QuantizedNetwork {
                             "network",
                             format!("layers[{k}].weights[{i}][{j}]"),
                             format!(
-                                "{}: far past what the {}-bit weights hold (at most {}); refused, not clipped",
+                                "{:e}: far past what the {}-bit weights hold (at most {}); refused, not clipped",
                                 layer.weight(i, j),
                                 spec.weight_bits,
                                 w_top as f64 / scale
@@ -260,7 +272,19 @@ impl QuantizedNetwork {
                         ));
                     }
                     let wq = (w as i64).clamp(-w_top, w_top);
-                    clipped_w += usize::from(wq as f64 != (layer.weight(i, j) * scale).round());
+                    if wq as f64 != w && !spec.saturate_weights {
+                        return Err(Error::invalid(
+                            "network",
+                            format!("layers[{k}].weights[{i}][{j}]"),
+                            format!(
+                                "{}: outside what the {}-bit weights hold (at most {}); refused, not clipped (digital.saturate_weights: true clips it)",
+                                layer.weight(i, j),
+                                spec.weight_bits,
+                                w_top as f64 / scale
+                            ),
+                        ));
+                    }
+                    clipped_w += usize::from(wq as f64 != w);
                     weights.push(wq);
                     bound += wq.abs() * x_max;
                 }
