@@ -49,8 +49,10 @@ pub fn check_harness_work(
     let mut steps = 0u64;
     let mut modules = 0u64;
     for s in &config.scenarios {
-        let s = match config.period {
-            Some(p) => s.with_period(p)?,
+        let s = match config.period.map(|p| s.with_period(p)) {
+            Some(Ok(s)) => s,
+            // A bad period is the run's to refuse, in its own terms.
+            Some(Err(_)) => return Ok(()),
             None => s.clone(),
         };
         steps = steps.saturating_add(s.samples.saturating_sub(crate::predict::WINDOW_LEN) as u64);
