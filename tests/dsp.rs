@@ -1191,6 +1191,23 @@ fn a_bad_memory_map_is_refused_naming_the_field() {
         let e = validated(&[(from, to)]).unwrap_err().to_string();
         assert!(e.contains(field), "{to}: {e}");
     }
+    // Wait states inside the field's range are still refused: the cycle
+    // table is for zero-wait-state memory, so they would be ignored.
+    for (from, to, field) in [
+        (
+            "data_wait_states: 0",
+            "data_wait_states: 1",
+            "data_wait_states",
+        ),
+        (
+            "program_wait_states: 0",
+            "program_wait_states: 2",
+            "program_wait_states",
+        ),
+    ] {
+        let e = validated(&[(from, to)]).unwrap_err().to_string();
+        assert!(e.contains(field) && e.contains("not modelled"), "{to}: {e}");
+    }
     // The shipped map is valid, and a program larger than program memory
     // is refused by name.
     assert!(validated(&[]).is_ok());

@@ -162,7 +162,8 @@ impl MemoryMap {
     }
 
     /// Checks the map: blocks inside the 64K data space, no two overlapping,
-    /// no RAM block over a register, wait states 0..=15, room for the vectors.
+    /// no RAM block over a register, wait states 0 (the only figure the cycle
+    /// model honours), room for the vectors.
     pub fn validate(&self, source: &str, prefix: &str, program_words: u32) -> Result<()> {
         let mut all: Vec<(String, &Block)> = Vec::new();
         for (i, b) in self.registers.iter().enumerate() {
@@ -210,6 +211,17 @@ impl MemoryMap {
             ("program_wait_states", self.program_wait_states),
         ] {
             check::int_in(source, &format!("{prefix}.{field}"), w as u64, 0, 15)?;
+            // The cycle table is for zero-wait-state memory and the core does not
+            // stretch accesses, so a non-zero figure would be silently ignored.
+            if w != 0 {
+                return Err(Error::invalid(
+                    source,
+                    format!("{prefix}.{field}"),
+                    format!(
+                        "{w}: wait states are not modelled yet (the cycle table assumes zero-wait-state memory, so a stretched access would cost nothing); only 0 is accepted"
+                    ),
+                ));
+            }
         }
         if self.vector_words < 2 || self.vector_words >= program_words {
             return Err(Error::invalid(
