@@ -12,7 +12,7 @@ use anticipator::motion::Scenario;
 use anticipator::plot::FigureFormat;
 use anticipator::render::budget::to_markdown;
 use anticipator::render::sweep_figure::write_sweep_plot;
-use anticipator::studies::compare::compare;
+use anticipator::studies::compare::{CompareRow, compare};
 use anticipator::studies::sweep::{SweepRange, resolve_field, run_sweep, with_value};
 
 fn dominates(a: (f64, f64), b: (f64, f64)) -> bool {
@@ -338,6 +338,13 @@ fn compare_marks_the_front_and_draws_titled_plots() {
     // Eight chip files, and the three least-squares FIR programs of each
     // fixed-point DSP (C25, C50).
     assert_eq!(chips.len(), 8 + 2 * 3);
+    // The front is over the parts running the network; the FIR rows stand
+    // beside it (their loss is the distance between two predictors).
+    let (networks, firs): (Vec<&CompareRow>, Vec<&CompareRow>) =
+        chips.iter().copied().partition(|r| r.method == "network");
+    assert_eq!(firs.len(), 2 * 3);
+    assert!(firs.iter().all(|r| !r.pareto), "a FIR row is on the front");
+    let chips = networks;
     for r in &chips {
         let dominated = chips.iter().any(|o| {
             dominates(

@@ -5,8 +5,10 @@
 //! own accuracy, their error at use and their operations counted on the host;
 //! the least-squares fits also run as FIR programs on every fixed-point DSP
 //! (`TI TMS320C25 ls-cubic`: `hardware::dsp::fir`), rows with the DSP's
-//! latency that take part in the Pareto front like every modelled row. Its
-//! table and figure are drawn in `render`.
+//! latency, shown beside the Pareto front, which compares the parts that run
+//! the network (a FIR row's accuracy loss is the distance between two
+//! predictors, not the loss of a part's arithmetic). Its table and figure are
+//! drawn in `render`.
 
 use std::path::PathBuf;
 
@@ -67,8 +69,14 @@ pub struct Comparison {
 
 /// Builds the comparison from a harness report.
 pub fn compare(report: &Report) -> Comparison {
+    // The front compares parts running the same predictor, the network: the
+    // accuracy loss of a FIR row is the distance between two predictors, not
+    // what a part's arithmetic costs, so those rows stand beside the front.
     let chips: Vec<usize> = (0..report.implementations.len())
-        .filter(|&i| report.implementations[i].latency.modelled)
+        .filter(|&i| {
+            let r = &report.implementations[i];
+            r.latency.modelled && r.method == "network"
+        })
         .collect();
     let points: Vec<(f64, f64)> = chips
         .iter()
