@@ -555,3 +555,43 @@ fn experiment_docs_fills_a_fresh_folder_and_prints_a_summary() {
         assert!(filled.contains(&format!("<!-- generated:{b} -->\n\nx\n\n<!-- end:{b} -->")));
     }
 }
+
+#[test]
+fn the_verdict_weighs_accuracy_over_the_parts_running_the_network() {
+    // On the clean circle the C25's FIR ls-line differs from the f64 network
+    // by more than the network's own error (a different predictor, not a
+    // loss of arithmetic); the C25 running the network does not.
+    let out = ok(&[
+        "report",
+        "--scenario",
+        "circle",
+        "--chips",
+        "chips/ti-tms320c25.ron",
+    ]);
+    let md = String::from_utf8(out.stdout).unwrap();
+    let line = md
+        .lines()
+        .find(|l| l.contains("separate the parts"))
+        .unwrap_or_else(|| panic!("no accuracy verdict: {md}"));
+    assert!(line.contains("does not separate"), "{line}");
+    assert!(!line.contains("ls-"), "{line}");
+    // The FIR rows are in the report, and one of them is worse than the
+    // network's own error: the broken definition (every row) would say
+    // accuracy separates the parts.
+    let fir = md
+        .lines()
+        .find(|l| l.starts_with("| TI TMS320C25 ls-line |"))
+        .expect("the FIR row is in the summary");
+    let loss: f64 = fir.split('|').nth(3).unwrap().trim().parse().unwrap();
+    let own: f64 = md
+        .lines()
+        .find(|l| l.starts_with("| float reference (network, f64) |"))
+        .unwrap()
+        .split('|')
+        .nth(7)
+        .unwrap()
+        .trim()
+        .parse()
+        .unwrap();
+    assert!(loss >= own, "ls-line {loss} vs own error {own}");
+}

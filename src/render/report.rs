@@ -767,15 +767,21 @@ pub fn verdict(report: &Report, ds: &[Decision]) -> Vec<String> {
             front.join(", ")
         ));
     }
-    if let Some(reference) = report.implementations.first() {
+    // As the Pareto front: the parts that run the network. A FIR row's loss is
+    // the distance between two predictors, not what the part's arithmetic costs.
+    let networks: Vec<&(&ImplementationReport, &Decision)> =
+        rows.iter().filter(|(r, _)| r.method == "network").collect();
+    if let (Some(reference), false) = (report.implementations.first(), networks.is_empty()) {
         let own = reference.error_vs_truth.position.rms_pct;
-        let within = rows
+        let within = networks
             .iter()
             .all(|(r, _)| r.accuracy_loss.position.rms_pct < own);
-        let (lo, hi) = rows.iter().fold((f64::INFINITY, 0.0f64), |(l, h), (r, _)| {
-            let e = r.error_vs_truth.position.rms_pct;
-            (l.min(e), h.max(e))
-        });
+        let (lo, hi) = networks
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(l, h), (r, _)| {
+                let e = r.error_vs_truth.position.rms_pct;
+                (l.min(e), h.max(e))
+            });
         if within {
             v.push(format!(
                 "Accuracy does not separate the parts: every part's loss against the f64 predictor \
@@ -786,7 +792,7 @@ pub fn verdict(report: &Report, ds: &[Decision]) -> Vec<String> {
                 column(&[Some(hi)])[0]
             ));
         } else {
-            let worse: Vec<&str> = rows
+            let worse: Vec<&str> = networks
                 .iter()
                 .filter(|(r, _)| r.accuracy_loss.position.rms_pct >= own)
                 .map(|(r, _)| r.name.as_str())
