@@ -436,6 +436,27 @@ pub const CLASSICAL_ROWS: [Method; 6] = [
 ];
 
 impl HarnessConfig {
+    /// Each scenario as the run predicts from it: at the run's period (when
+    /// one is set), sampled with the run's noise (none by default) and seed.
+    /// The one place that choice is made, for the harness and for any pass
+    /// that must see the same samples (the fixed-point profile).
+    pub fn sampled_scenarios(&self) -> Result<Vec<(Scenario, crate::motion::Sampled)>> {
+        self.scenarios
+            .iter()
+            .map(|s| {
+                let s = self
+                    .period
+                    .map_or_else(|| Ok(s.clone()), |p| s.with_period(p))?;
+                let (level, distribution) = match self.noise {
+                    Some(d) => (s.noise, d),
+                    None => (NoiseLevel::default(), NoiseDistribution::default()),
+                };
+                let sampled = s.sample(level, distribution, self.seed);
+                Ok((s, sampled))
+            })
+            .collect()
+    }
+
     /// Checks the configuration.
     pub fn validate(&self) -> Result<ObjectKind> {
         let first = self
@@ -502,26 +523,8 @@ impl Source {
 /// [`Report::failures`]; the others are still reported.
 pub fn run(config: &HarnessConfig) -> Result<Report> {
     let object = config.validate()?;
-    let scenarios: Vec<Scenario> = config
-        .scenarios
-        .iter()
-        .map(|s| {
-            config
-                .period
-                .map_or_else(|| Ok(s.clone()), |p| s.with_period(p))
-        })
-        .collect::<Result<_>>()?;
-    let noise_of = |s: &Scenario| match config.noise {
-        Some(d) => (s.noise, d),
-        None => (NoiseLevel::default(), NoiseDistribution::default()),
-    };
-    let sampled: Vec<crate::motion::Sampled> = scenarios
-        .iter()
-        .map(|s| {
-            let (level, distribution) = noise_of(s);
-            s.sample(level, distribution, config.seed)
-        })
-        .collect();
+    let (scenarios, sampled): (Vec<Scenario>, Vec<crate::motion::Sampled>) =
+        config.sampled_scenarios()?.into_iter().unzip();
     let tracks: Vec<track::Track> = scenarios
         .iter()
         .zip(&sampled)

@@ -17,7 +17,6 @@ use crate::hardware::dsp::DspSpec;
 use crate::hardware::profile::{ImplementationProfile, Profile, ProfileRun, Unprofiled};
 use crate::hardware::{Deployment, ImplementationKind};
 use crate::harness::{HarnessConfig, Report};
-use crate::motion::{NoiseDistribution, NoiseLevel, Scenario};
 use crate::predict::Window;
 
 use super::table::{Align, Block, Table, column};
@@ -28,16 +27,7 @@ use super::table::{Align, Block, Table, column};
 /// next sample exists.
 pub fn runs(config: &HarnessConfig) -> Result<Vec<ProfileRun>> {
     let mut out = Vec::new();
-    for s in &config.scenarios {
-        let s: Scenario = match config.period {
-            Some(p) => s.with_period(p)?,
-            None => s.clone(),
-        };
-        let (level, distribution) = match config.noise {
-            Some(d) => (s.noise, d),
-            None => (NoiseLevel::default(), NoiseDistribution::default()),
-        };
-        let sampled = s.sample(level, distribution, config.seed);
+    for (s, sampled) in config.sampled_scenarios()? {
         let mut window = Window::new(s.object);
         let mut windows = Vec::new();
         let n = sampled.measured.len();
