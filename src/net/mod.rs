@@ -10,6 +10,8 @@ pub mod model_file;
 pub mod network;
 pub mod paper_training;
 pub mod rng;
+#[cfg(target_arch = "x86_64")]
+mod simd;
 pub mod trainer;
 pub mod training_set;
 

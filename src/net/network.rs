@@ -268,40 +268,60 @@ impl Network {
 
     /// The network's output for three normalised inputs.
     ///
-    /// On x86-64 machines with AVX2 the same code runs compiled for AVX2
-    /// (chosen at run time); it has no fused multiply-add, so the result is
-    /// the same to the bit either way.
+    /// For the paper's 3-20-20-1 shape on x86-64 the pass runs in the
+    /// hand-vectorised kernel of `net::simd` (each layer across its units,
+    /// four to a vector, the sigmoids in the lanes), built for AVX-512VL or
+    /// AVX2, whichever the CPU has (detected at run time); other shapes and
+    /// CPUs run the portable code (compiled for AVX2 where present). No
+    /// fused multiply-add anywhere, so every path gives the same bits, which
+    /// the tests check.
     #[inline]
     pub fn forward(&self, input: [f64; 3]) -> f64 {
-        // AVX2, not AVX-512: one pass compiled for AVX-512 measured about
-        // 2.2 x slower than for AVX2 back to back (docs/performance.md).
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has just been checked for AVX2.
-            return unsafe { self.forward_avx2(input) };
+        {
+            if let Some(p) = self.paper() {
+                if has_avx512vl() {
+                    // SAFETY: the CPU has just been checked for AVX2 and
+                    // AVX-512F/VL.
+                    return unsafe { super::simd::avx512vl::forward(&p, &input) };
+                }
+                if std::arch::is_x86_feature_detected!("avx2") {
+                    // SAFETY: the CPU has just been checked for AVX2.
+                    return unsafe { super::simd::avx2::forward(&p, &input) };
+                }
+                return p.forward(&input);
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has just been checked for AVX2.
+                return unsafe { self.forward_avx2(input) };
+            }
         }
         self.forward_portable(input)
     }
 
-    /// [`Network::forward`] compiled for one instruction set, `None` where
-    /// the CPU lacks it: the same bits from each (no fused multiply-add in
-    /// any), which the tests check; benches compare their speed.
+    /// [`Network::forward`] built for one instruction set, `None` where the
+    /// CPU lacks it: for the paper's shape, [`Isa::Avx2`] and
+    /// [`Isa::Avx512`] are the two builds of the vector kernel and
+    /// [`Isa::Portable`] the portable pass (the reference). The same bits
+    /// from each (no fused multiply-add in any), which the tests check;
+    /// benches compare their speed.
     pub fn forward_on(&self, isa: Isa, input: [f64; 3]) -> Option<f64> {
         match isa {
             Isa::Portable => Some(self.forward_portable(input)),
             #[cfg(target_arch = "x86_64")]
-            Isa::Avx2 if std::arch::is_x86_feature_detected!("avx2") => {
+            Isa::Avx2 if std::arch::is_x86_feature_detected!("avx2") => Some(match self.paper() {
                 // SAFETY: the CPU has just been checked for AVX2.
-                Some(unsafe { self.forward_avx2(input) })
-            }
+                Some(p) => unsafe { super::simd::avx2::forward(&p, &input) },
+                // SAFETY: as above.
+                None => unsafe { self.forward_avx2(input) },
+            }),
             #[cfg(target_arch = "x86_64")]
-            Isa::Avx512
-                if std::arch::is_x86_feature_detected!("avx512f")
-                    && std::arch::is_x86_feature_detected!("avx512vl") =>
-            {
-                // SAFETY: the CPU has just been checked for AVX-512F and VL.
-                Some(unsafe { self.forward_avx512(input) })
-            }
+            Isa::Avx512 if has_avx512vl() => Some(match self.paper() {
+                // SAFETY: the CPU has just been checked for AVX2 and AVX-512F/VL.
+                Some(p) => unsafe { super::simd::avx512vl::forward(&p, &input) },
+                // SAFETY: as above.
+                None => unsafe { self.forward_avx512(input) },
+            }),
             _ => None,
         }
     }
@@ -449,6 +469,16 @@ impl Network {
     }
 }
 
+/// Whether the CPU has AVX2, AVX-512F and AVX-512VL (the features of the
+/// `avx512vl` kernels).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn has_avx512vl() -> bool {
+    std::arch::is_x86_feature_detected!("avx2")
+        && std::arch::is_x86_feature_detected!("avx512f")
+        && std::arch::is_x86_feature_detected!("avx512vl")
+}
+
 /// An instruction set a forward pass can be compiled for
 /// ([`Network::forward_on`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -457,7 +487,9 @@ pub enum Isa {
     Portable,
     /// x86-64 AVX2 (four f64 to a vector).
     Avx2,
-    /// x86-64 AVX-512F/VL (eight f64 to a vector).
+    /// x86-64 AVX-512F/VL: for the paper's shape, the vector kernel on
+    /// 256-bit vectors with two AVX-512VL instructions; otherwise the
+    /// portable code compiled for AVX-512.
     Avx512,
 }
 
@@ -913,6 +945,103 @@ mod tests {
         }
         // The comparison is sharp: summing in the other order changes bits.
         assert!(reversed_differs > 10, "{reversed_differs}");
+    }
+
+    /// The pass written out independently of the crate's kernels: per unit
+    /// `s = b_i`, `s = s + w_ij x_j` in input order (or reversed, the
+    /// deliberately broken case), then the reference sigmoid.
+    fn plain_pass(net: &Network, x: [f64; 3], reverse: bool) -> f64 {
+        let mut v = x.to_vec();
+        for layer in net.layers() {
+            let rows = layer.rows();
+            v = rows
+                .iter()
+                .enumerate()
+                .map(|(i, row)| {
+                    let mut s = layer.biases()[i];
+                    let order: Vec<usize> = if reverse {
+                        (0..row.len()).rev().collect()
+                    } else {
+                        (0..row.len()).collect()
+                    };
+                    for j in order {
+                        s += row[j] * v[j];
+                    }
+                    bipolar_sigmoid(s)
+                })
+                .collect();
+        }
+        v[0]
+    }
+
+    #[test]
+    fn every_build_of_the_vector_kernel_gives_the_bits_of_the_plain_pass_on_random_networks() {
+        let mut rng = crate::net::SplitMix64::new(17);
+        let mut checked = [0usize; 3];
+        let mut reversed_differs = 0;
+        let mut compared = 0;
+        for n in 0..60 {
+            // Weight scales from small (linear region) to large (saturated
+            // sigmoids, the clamp at 40).
+            let scale = [0.05, 0.5, 1.0, 3.0, 12.0][n % 5];
+            let mut net = Network::zeros(&Network::PAPER_SHAPE).unwrap();
+            for layer in net.layers_mut() {
+                let (w, b) = layer.parts_mut();
+                for v in w.iter_mut().chain(b.iter_mut()) {
+                    *v = rng.next_symmetric(scale);
+                }
+            }
+            let mut inputs: Vec<[f64; 3]> = (0..200)
+                .map(|_| {
+                    [
+                        rng.next_symmetric(2.0),
+                        rng.next_symmetric(2.0),
+                        rng.next_symmetric(2.0),
+                    ]
+                })
+                .collect();
+            inputs.extend([
+                [0.0, 0.0, 0.0],
+                [-0.0, -0.0, -0.0],
+                [1e-310, -1e-310, 5e-324],
+                [1e3, -1e3, 1e3],
+                [1e150, -1e150, 1e-150],
+            ]);
+            for x in inputs {
+                let expected = plain_pass(&net, x, false);
+                let portable = net.forward_on(Isa::Portable, x).unwrap();
+                assert_eq!(portable.to_bits(), expected.to_bits(), "portable {x:?}");
+                assert_eq!(
+                    net.forward(x).to_bits(),
+                    expected.to_bits(),
+                    "forward {x:?}"
+                );
+                for (k, isa) in [Isa::Portable, Isa::Avx2, Isa::Avx512]
+                    .into_iter()
+                    .enumerate()
+                {
+                    if let Some(y) = net.forward_on(isa, x) {
+                        assert_eq!(y.to_bits(), expected.to_bits(), "{isa:?} net {n} {x:?}");
+                        checked[k] += 1;
+                    }
+                }
+                compared += 1;
+                if plain_pass(&net, x, true).to_bits() != expected.to_bits() {
+                    reversed_differs += 1;
+                }
+            }
+        }
+        assert_eq!(checked[0], compared);
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            assert_eq!(checked[1], compared, "the AVX2 kernel ran on every input");
+        }
+        // The comparison is sharp: the same pass with its sums in the other
+        // order differs in the last bits on most inputs.
+        assert!(
+            reversed_differs > compared / 4,
+            "{reversed_differs} of {compared}"
+        );
     }
 
     #[test]
