@@ -20,8 +20,11 @@ fn forward(c: &mut Criterion) {
             black_box(net.forward(black_box(inputs[k])))
         })
     });
-    // The same pass compiled for each instruction set, back to back (the
-    // machine is shared: compare these with each other, not across runs).
+    // The same pass built for each instruction set, back to back (the
+    // machine is shared: compare these with each other, not across runs):
+    // the portable pass, and the vector kernel of `net::simd` built for AVX2
+    // and for AVX-512VL (256-bit vectors; `forward_3_20_20_1` picks the
+    // best the CPU has).
     for (name, isa) in [
         ("forward_isa_portable", Isa::Portable),
         ("forward_isa_avx2", Isa::Avx2),
