@@ -19,8 +19,10 @@
 //!
 //! - [`avx512vl`]: 256-bit vectors with the AVX-512VL forms of two steps,
 //!   `vscalefpd` for `2^k` and a single `vpternlogq` for the sign; 32 vector
-//!   registers. Only 256-bit vectors: on this project's machine a pass on
-//!   512-bit vectors measured slower (`docs/performance.md`).
+//!   registers. Only 256-bit vectors: on this project's machine the same
+//!   kernel on 512-bit vectors (8 + 8 + 4 lanes) measured about 20 % slower
+//!   than on 256-bit ones (119 ns against 99 ns a pass, back to back), and
+//!   512-bit code also slows the 256-bit code around it.
 //! - [`avx2`]: the same with integer shifts for `2^k` and `and`/`andnot`/`or`
 //!   for the sign.
 //!
