@@ -133,7 +133,7 @@ pub fn rebuild(manifest: &Manifest) -> Result<Box<dyn VectorModel>> {
             known.join(" and ")
         )));
     }
-    let inputs: VectorInputs = serde_json::from_value(manifest.config.clone()).map_err(|e| {
+    let inputs = VectorInputs::deserialize(&manifest.config).map_err(|e| {
         Error::invalid(
             "vectors manifest",
             "config",
@@ -152,6 +152,16 @@ pub fn rebuild(manifest: &Manifest) -> Result<Box<dyn VectorModel>> {
         )));
     }
     inputs.model(&chip.name)
+}
+
+/// The files of the vectors `manifest` describes, recomputed in memory from
+/// its configuration (the model [`rebuild`] makes, written as
+/// [`vectors::write`] would): a directory current with this build from a
+/// manifest alone, what the `vectors` fuzz target verifies its inputs
+/// against.
+pub fn render(manifest: &Manifest) -> Result<vectors::Rendered> {
+    let model = rebuild(manifest)?;
+    vectors::render(model.as_ref(), &manifest.kind, manifest.config.clone())
 }
 
 /// Recomputes every table of the vectors in `dir` and compares them with

@@ -12,6 +12,7 @@
 //! [`VectorModel`], and [`crate::hardware::golden`] writes the manifest's
 //! configuration and rebuilds the model through the registry.
 
+use std::borrow::Cow;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -230,15 +231,56 @@ const MANIFEST: &str = "manifest.json";
 
 /// Writes the tables of `model` into `dir` (created if needed), with a
 /// manifest recording `kind` and `config` (everything needed to rebuild the
-/// model), then the model's listings.
+/// model), then the model's listings: the files of [`render`], in its order.
 pub fn write(
     model: &dyn VectorModel,
     kind: &str,
     config: serde_json::Value,
     dir: &Path,
 ) -> Result<VectorsSummary> {
-    let tables = model.tables()?;
+    let rendered = render(model, kind, config)?;
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let mut files = Vec::new();
+    for (name, text) in rendered.files {
+        let path = dir.join(name);
+        std::fs::write(&path, text).map_err(|e| Error::io(&path, e))?;
+        files.push(path);
+    }
+    Ok(VectorsSummary {
+        dir: dir.to_path_buf(),
+        tables: rendered.tables,
+        values: rendered.values,
+        files,
+    })
+}
+
+/// The files of a vectors directory, computed but not written.
+#[derive(Clone, Debug)]
+pub struct Rendered {
+    /// `(file name, contents)` in the order [`write`] writes them: the
+    /// tables' CSV files, the C header, `manifest.json`, the listings and
+    /// the images.
+    pub files: Vec<(String, String)>,
+    /// Tables.
+    pub tables: usize,
+    /// Values over all tables.
+    pub values: usize,
+}
+
+impl Rendered {
+    /// The files held in memory, `label` standing for the directory.
+    pub fn in_memory(&self, label: &str) -> InMemory {
+        InMemory {
+            label: label.to_string(),
+            files: self.files.iter().cloned().collect(),
+        }
+    }
+}
+
+/// The files [`write`] writes for `model`, computed in memory: every table
+/// checked against its C type first.
+pub fn render(model: &dyn VectorModel, kind: &str, config: serde_json::Value) -> Result<Rendered> {
+    let tables = model.tables()?;
     let mut files = Vec::new();
     let mut values = 0;
     for t in &tables {
@@ -253,15 +295,10 @@ pub fn write(
                 )));
             }
         }
-        let path = dir.join(t.file());
-        std::fs::write(&path, csv_text(t)).map_err(|e| Error::io(&path, e))?;
+        files.push((t.file(), csv_text(t)));
         values += t.rows.len() * t.columns.len();
-        files.push(path);
     }
-    let header = dir.join(HEADER);
-    std::fs::write(&header, header_text(&model.name(), &tables))
-        .map_err(|e| Error::io(&header, e))?;
-    files.push(header);
+    files.push((HEADER.to_string(), header_text(&model.name(), &tables)));
     let manifest = Manifest {
         format: FORMAT.into(),
         version: 1,
@@ -281,21 +318,15 @@ pub fn write(
         config,
         io: model.io()?,
     };
-    let path = dir.join(MANIFEST);
     let text = serde_json::to_string_pretty(&manifest)
-        .map_err(|e| Error::Unsupported(format!("{}: {e}", path.display())))?;
-    std::fs::write(&path, text + "\n").map_err(|e| Error::io(&path, e))?;
-    files.push(path);
-    for (name, text) in model.listings()?.into_iter().chain(model.images()?) {
-        let path = dir.join(name);
-        std::fs::write(&path, text).map_err(|e| Error::io(&path, e))?;
-        files.push(path);
-    }
-    Ok(VectorsSummary {
-        dir: dir.to_path_buf(),
+        .map_err(|e| Error::Unsupported(format!("{MANIFEST}: {e}")))?;
+    files.push((MANIFEST.to_string(), text + "\n"));
+    files.extend(model.listings()?);
+    files.extend(model.images()?);
+    Ok(Rendered {
+        files,
         tables: tables.len(),
         values,
-        files,
     })
 }
 
@@ -365,7 +396,7 @@ pub trait VectorFiles {
     /// most `cap` bytes (`what` names the kind of file); refused, naming the
     /// manifest and the entry, when it is not a plain name inside the
     /// vectors (see [`confined`]).
-    fn read(&self, field: &str, name: &str, cap: u64, what: &str) -> Result<String>;
+    fn read(&self, field: &str, name: &str, cap: u64, what: &str) -> Result<Cow<'_, str>>;
 }
 
 /// A vectors directory on disk: paths confined to it, reads capped.
@@ -379,9 +410,13 @@ impl VectorFiles for Directory<'_> {
     fn display(&self, name: &str) -> String {
         self.0.join(name).display().to_string()
     }
-    fn read(&self, field: &str, name: &str, cap: u64, what: &str) -> Result<String> {
+    fn read(&self, field: &str, name: &str, cap: u64, what: &str) -> Result<Cow<'_, str>> {
         let path = confined(self.0, field, name)?;
-        crate::io::read_capped(&path, cap, what)
+        if !path.exists() {
+            // The same error as a directory held in memory gives.
+            return Err(not_found(self.display(name)));
+        }
+        crate::io::read_capped(&path, cap, what).map(Cow::Owned)
     }
 }
 
@@ -425,12 +460,12 @@ impl VectorFiles for InMemory {
     fn display(&self, name: &str) -> String {
         format!("{}/{name}", self.label)
     }
-    fn read(&self, field: &str, name: &str, cap: u64, what: &str) -> Result<String> {
+    fn read(&self, field: &str, name: &str, cap: u64, what: &str) -> Result<Cow<'_, str>> {
         plain_name(&self.manifest_name(), field, name)?;
         let text = self
             .files
             .get(name)
-            .ok_or_else(|| Error::invalid(self.display(name), "file", "not found".to_string()))?;
+            .ok_or_else(|| not_found(self.display(name)))?;
         if text.len() as u64 > cap {
             return Err(Error::invalid(
                 self.display(name),
@@ -441,8 +476,13 @@ impl VectorFiles for InMemory {
                 ),
             ));
         }
-        Ok(text.clone())
+        Ok(Cow::Borrowed(text))
     }
+}
+
+/// A file the manifest names is missing (`path` as displayed).
+fn not_found(path: String) -> Error {
+    Error::invalid(path, "file", "not found: the manifest names it".to_string())
 }
 
 /// Parses a table's CSV text (`src` names it), checked against its
@@ -625,6 +665,19 @@ pub fn verify_in(
     for (k, e) in manifest.tables.iter().enumerate() {
         plain_name(&manifest_name, &format!("tables[{k}].file"), &e.file)?;
     }
+    // The files first, each against its manifest entry (its columns, its
+    // rows, integers only): what the manifest and the files say alone is
+    // checked before the model is rebuilt and every table recomputed.
+    let mut parsed = Vec::with_capacity(manifest.tables.len().min(1 << 10));
+    for e in &manifest.tables {
+        let text = files.read(
+            &format!("tables[{}].file", e.name),
+            &e.file,
+            crate::io::MAX_TABLE_FILE,
+            "vectors table",
+        )?;
+        parsed.push(parse_table(&files.display(&e.file), &text, e)?);
+    }
     let model = rebuild(&manifest).map_err(|e| match e {
         // Name the manifest the configuration came from.
         Error::Invalid {
@@ -647,7 +700,7 @@ pub fn verify_in(
         ));
     }
     let mut values = 0;
-    for (e, f) in manifest.tables.iter().zip(&fresh) {
+    for ((e, f), t) in manifest.tables.iter().zip(&fresh).zip(&parsed) {
         let src = files.display(&e.file);
         if e.c_type != f.c_type {
             return Err(Error::invalid(
@@ -666,13 +719,6 @@ pub fn verify_in(
                 ),
             ));
         }
-        let text = files.read(
-            &format!("tables[{}].file", e.name),
-            &e.file,
-            crate::io::MAX_TABLE_FILE,
-            "vectors table",
-        )?;
-        let t = parse_table(&src, &text, e)?;
         if t.rows.len() != f.rows.len() {
             return Err(Error::invalid(
                 &src,
