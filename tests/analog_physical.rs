@@ -807,3 +807,104 @@ fn the_spread_comparators_are_seeded_and_deterministic() {
     let mut inst = instance(&ideal(&s), &one, 1, 1);
     assert!(max_output_diff_pct(&mut inst, &one) < 1e-12);
 }
+
+/// `ChipInstance::new` of `net` on `s` for 9 modules: the instance, or the
+/// error as text.
+fn try_instance(s: &AnalogArraySpec, net: &Network) -> Result<ChipInstance, String> {
+    let mapping = plan(&net.shape(), 9, s, etann().parts).unwrap();
+    ChipInstance::new(s, net, &mapping, 1).map_err(|e| e.to_string())
+}
+
+#[test]
+fn a_weight_past_the_analog_grid_is_refused_unless_the_chip_file_saturates() {
+    let chip = etann();
+    let shipped = spec(&chip).clone();
+    assert!(shipped.saturate_weights, "the shipped ETANN file opts in");
+    let mut strict = shipped.clone();
+    strict.saturate_weights = false;
+    // Layer 2 sees the hidden outputs output_low..output_high mapped to
+    // -1..1 (a = 2 / (high - low)); a weight w is stored as a w / gain on a
+    // grid of 2^(bits-1) - 1 steps of weight_max / (2^(bits-1) - 1) per
+    // side, so it holds |w| up to weight_max gain / a, and a value rounds
+    // past the grid from 127.5 steps on. All from the chip file.
+    let a = 2.0 / (strict.output_high - strict.output_low);
+    let levels = 2f64.powi(strict.weight_bits as i32 - 1) - 1.0;
+    let top = strict.weight_max * strict.sigmoid_gain / a;
+    let past = (levels + 0.5) / levels * top * (1.0 + 1e-9);
+    assert_eq!(top, 2.0, "the shipped numbers: 1 x 4 / 2");
+    let net = network();
+    // The shipped model needs no clipping at the shipped settings.
+    let inst = try_instance(&strict, &net).unwrap();
+    assert_eq!(inst.programming_clips().at_programming(), 0);
+    let with = |w: f64| {
+        let mut n = net.clone();
+        n.layers_mut()[1].set_weight(0, 3, w);
+        n
+    };
+    // Just inside: the grid's top, and a value that rounds down to it.
+    for w in [top, -top, (levels + 0.49) / levels * top] {
+        let inst = try_instance(&strict, &with(w)).unwrap_or_else(|e| panic!("{w}: {e}"));
+        assert_eq!(inst.programming_clips().targets_clipped, 0, "{w}");
+    }
+    // Just past: refused, naming the weight, its value and the range.
+    for w in [past, -past] {
+        let e = try_instance(&strict, &with(w)).err().expect("refused");
+        for part in [
+            "network: layers[1].weights[0][3]".to_string(),
+            format!("{w}"),
+            "layer 2, unit 0, input 3".into(),
+            format!("at most {top}"),
+            "analog.saturate_weights: true".into(),
+        ] {
+            assert!(e.contains(&part), "{part:?} not in {e}");
+        }
+        // Opted in (the shipped file): clipped, once per module, and warned.
+        let inst = try_instance(&shipped, &with(w)).unwrap();
+        assert_eq!(inst.programming_clips().targets_clipped, 9);
+    }
+    let d = Deployment {
+        network: with(past),
+        kind: ObjectKind::Planar,
+        period: 0.04,
+        rho: RhoTable::uniform(3, Rho::uniform(22.5)),
+        seed: 1,
+    };
+    let notes = build(&chip, None, &d).unwrap().info().notes.clone();
+    assert!(
+        notes.iter().any(|n| n.contains("9 targets past the grid")),
+        "{notes:?}"
+    );
+    let e = build(&with_spec(&chip, strict.clone()), None, &d)
+        .err()
+        .expect("refused by the strict file")
+        .to_string();
+    assert!(e.contains("layers[1].weights[0][3]"), "{e}");
+    // A bias past the 16 bias rows: refused the same way.
+    let mut big = net.clone();
+    big.layers_mut()[2].biases_mut()[0] = 200.0;
+    let e = try_instance(&strict, &big).err().expect("refused");
+    assert!(
+        e.contains("layers[2].biases[0]")
+            && e.contains("200")
+            && e.contains("16 bias rows")
+            && e.contains("saturate_weights"),
+        "{e}"
+    );
+    // Why the shipped file opts in: the ENOB sensitivity study halves
+    // sigmoid_gain, and the shipped model's hidden weights then ask for
+    // more than the grid holds (weight_max x 2 / 2 = 1).
+    let mut half = strict.clone();
+    half.sigmoid_gain *= 0.5;
+    let e = try_instance(&half, &net)
+        .err()
+        .expect("refused at half gain");
+    assert!(e.contains("at most 1"), "{e}");
+    half.saturate_weights = true;
+    assert!(
+        try_instance(&half, &net)
+            .unwrap()
+            .programming_clips()
+            .targets_clipped
+            > 0
+    );
+}

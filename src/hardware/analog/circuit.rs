@@ -519,6 +519,63 @@ pub fn layer1_volts(spec: &AnalogArraySpec, network: &Network) -> f64 {
     }
 }
 
+/// The refusal of weight `[i][j]` of layer `l` (0-based), `w` in network
+/// units, whose target `a w / sigmoid_gain` lies past the weight grid.
+fn weight_refused(
+    spec: &AnalogArraySpec,
+    l: usize,
+    i: usize,
+    j: usize,
+    w: f64,
+    a: f64,
+    v1: f64,
+) -> Error {
+    let top = spec.weight_max * spec.sigmoid_gain / a;
+    let scale = if l == 0 {
+        format!("the DAC's range {} at {} chip volts", spec.dac.range, v1)
+    } else {
+        format!(
+            "the previous layer's outputs {}..{} mapped to -1..1",
+            spec.output_low, spec.output_high
+        )
+    };
+    Error::invalid(
+        "network",
+        format!("layers[{l}].weights[{i}][{j}]"),
+        format!(
+            "{w}: past the analog weight grid at layer {}, unit {i}, input {j} (|w| at most {top}: weight_max {} x sigmoid_gain {} / {a} for {scale}); refused, not clipped (analog.saturate_weights: true clips it)",
+            l + 1,
+            spec.weight_max,
+            spec.sigmoid_gain
+        ),
+    )
+}
+
+/// The refusal of bias `i` of layer `l` (0-based): the bias plus the
+/// `correction` programming folds into it needs more than the `held` cell
+/// units the bias rows hold.
+fn bias_refused(
+    spec: &AnalogArraySpec,
+    l: usize,
+    i: usize,
+    bias: f64,
+    correction: f64,
+    held: f64,
+) -> Error {
+    let top = held * spec.sigmoid_gain * spec.bias_input;
+    Error::invalid(
+        "network",
+        format!("layers[{l}].biases[{i}]"),
+        format!(
+            "{bias}: past what the {} bias rows hold at layer {}, unit {i} (the bias plus the folded correction {correction} must be within +-{top}: {held} x sigmoid_gain {} x bias_input {}); refused, not clipped (analog.saturate_weights: true clips it)",
+            spec.bias_rows,
+            l + 1,
+            spec.sigmoid_gain,
+            spec.bias_input
+        ),
+    )
+}
+
 impl ChipInstance {
     /// Programs `network` for every module placed by `mapping` on an
     /// instance drawn from `seed`, freshly programmed.
@@ -656,8 +713,11 @@ impl ChipInstance {
     /// the instance's programming error. The bias of a column is split
     /// over its bias rows, each at most `weight_max` minus the headroom
     /// ([`program_headroom`]) so that programming error cannot clip it.
-    /// Keeps the instance's fixed pattern and drift condition; what could
-    /// not be stored is in [`ChipInstance::programming_clips`].
+    /// Keeps the instance's fixed pattern and drift condition. A weight
+    /// past the grid or a bias past the bias rows is refused unless the
+    /// spec's `saturate_weights` is set; then it is clipped, and what could
+    /// not be stored is in [`ChipInstance::programming_clips`] (as are the
+    /// weights the programming error took past full scale, never refused).
     pub fn program(&mut self, network: &Network) -> Result<()> {
         let spec = self.spec.clone();
         let lsb = spec.weight_lsb();
@@ -670,7 +730,10 @@ impl ChipInstance {
         let means = input_means(network);
         let v1 = layer1_volts(&spec, network);
         let g = spec.sigmoid_gain;
-        for layers in &mut self.modules {
+        for (module, layers) in self.modules.iter_mut().enumerate() {
+            // Every module holds the same network: the refusals are checked
+            // on the first.
+            let refuse = module == 0 && !spec.saturate_weights;
             for (l, (cl, nl)) in layers.iter_mut().zip(network.layers()).enumerate() {
                 if cl.inputs != nl.inputs() || cl.outputs != nl.outputs() {
                     return Err(Error::Unsupported(format!(
@@ -695,6 +758,9 @@ impl ChipInstance {
                     for (j, &mean) in m.iter().enumerate().take(cl.inputs) {
                         let w = nl.weight(i, j);
                         let (target, clip) = quantise_symmetric(a * w / g, lsb, levels);
+                        if clip && refuse {
+                            return Err(weight_refused(&spec, l, i, j, w, a, v1));
+                        }
                         let programmed = target * g / a;
                         correction += c * programmed - (programmed - w) * mean;
                         clips.targets_clipped += clip as u64;
@@ -721,6 +787,10 @@ impl ChipInstance {
                         cells.push(cell);
                     }
                     if rest.abs() > 0.5 * lsb {
+                        if refuse {
+                            let held = f64::from(spec.bias_rows) * row_max;
+                            return Err(bias_refused(&spec, l, i, nl.bias(i), correction, held));
+                        }
                         clips.biases_clipped += 1;
                     }
                     cl.bias_cells.push(cells);

@@ -209,6 +209,15 @@ pub struct AnalogArraySpec {
     /// Host cycles to write one DAC code or read one ADC result over the
     /// board's bus.
     pub host_io_cycles_per_word: u32,
+    /// A weight whose target lies past the weight grid (`weight_max` at
+    /// this `sigmoid_gain`), or a bias past what the bias rows hold, is
+    /// refused when programmed, naming the layer, unit, input, value and
+    /// range (the rule of every part: the CNU's `digital.saturate_weights`,
+    /// the DSP's `formats.saturate_weights`), unless this is `true`: then
+    /// it is clipped to the grid, counted
+    /// ([`circuit::ProgrammingClips`]) and warned. Absent: `false`.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub saturate_weights: bool,
 }
 
 impl PartKind for AnalogArraySpec {
