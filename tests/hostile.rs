@@ -9,7 +9,8 @@ use crate::common::{run_cli, stderr, temp_dir, write};
 use anticipator::experiments::table1::MAX_RUNS;
 use anticipator::experiments::{Table1Config, evaluate_row, table1_with};
 use anticipator::hardware::chip_file::ChipFile;
-use anticipator::hardware::golden::verify;
+use anticipator::hardware::golden::{verify, verify_bytes};
+use anticipator::hardware::vectors::InMemory;
 use anticipator::motion::scenario::Scenario;
 use anticipator::net::{ModelFile, TrainConfig};
 use serde_json::Value;
@@ -824,4 +825,197 @@ fn one_rule_for_a_weight_a_part_cannot_hold_refused_unless_the_chip_file_saturat
     // (src/hardware/dsp/plan.rs); the CNU refuses it (docs/reliability.md).
     let (ok, e, wrote) = vectors_with_weight(&c25, 1e308);
     assert!(!ok && !wrote, "{e}");
+}
+
+/// A vectors directory written by the binary, as file name -> text.
+fn vectors_files(chip: &str) -> std::collections::BTreeMap<String, String> {
+    let tmp = temp_dir();
+    let out = tmp.path().join("v");
+    let o = run_cli(&[
+        "vectors",
+        "--chip",
+        chip,
+        "--samples",
+        "6",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    InMemory::load(&out).unwrap().files
+}
+
+/// `verify` of `files` written to a directory, and `verify_bytes` of the
+/// same files held in memory under the directory's name: both outcomes as
+/// text, `Err` when they differ.
+fn both_verifies(
+    files: &std::collections::BTreeMap<String, String>,
+    memory: &std::collections::BTreeMap<String, String>,
+) -> Result<String, String> {
+    let tmp = temp_dir();
+    let dir = tmp.path().join("v");
+    std::fs::create_dir(&dir).unwrap();
+    for (name, text) in files {
+        std::fs::write(dir.join(name), text).unwrap();
+    }
+    let on_disk = match verify(&dir) {
+        Ok(s) => format!("ok {} tables", s.tables),
+        Err(e) => e.to_string(),
+    };
+    let held = InMemory {
+        label: dir.display().to_string(),
+        files: memory.clone(),
+    };
+    let manifest = memory.get("manifest.json").map_or("", String::as_str);
+    let in_memory = match verify_bytes(&held, manifest.as_bytes()) {
+        Ok(s) => format!("ok {} tables", s.tables),
+        Err(e) => e.to_string(),
+    };
+    if on_disk == in_memory {
+        Ok(on_disk)
+    } else {
+        Err(format!("on disk: {on_disk}\nin memory: {in_memory}"))
+    }
+}
+
+/// Edits the manifest of `files` as JSON.
+fn edit_manifest(
+    files: &mut std::collections::BTreeMap<String, String>,
+    edit: impl FnOnce(&mut Value),
+) {
+    let mut m: Value = serde_json::from_str(&files["manifest.json"]).unwrap();
+    edit(&mut m);
+    files.insert("manifest.json".into(), serde_json::to_string(&m).unwrap());
+}
+
+#[test]
+fn the_in_memory_verify_gives_the_errors_of_the_on_disk_verify() {
+    let cnu = vectors_files("chips/ns-cnu3232s.ron");
+    let c25 = vectors_files("chips/ti-tms320c25.ron");
+    // Deliberately good: both directories verify both ways.
+    for files in [&cnu, &c25] {
+        let out = both_verifies(files, files).unwrap();
+        assert!(out.starts_with("ok "), "{out}");
+    }
+    // Each corruption, and what the message must say (values read from the
+    // files as written, not from the checker).
+    let mut cases: Vec<(
+        &str,
+        std::collections::BTreeMap<String, String>,
+        Vec<String>,
+    )> = Vec::new();
+    // An edited value: layer_1.csv row 2, its last column (an output),
+    // plus one.
+    let mut f = cnu.clone();
+    let layer = f["layer_1.csv"].clone();
+    let mut lines: Vec<String> = layer.lines().map(String::from).collect();
+    let column = lines[0].split(',').next_back().unwrap().to_string();
+    let mut cells: Vec<String> = lines[2].split(',').map(String::from).collect();
+    let last = cells.len() - 1;
+    let old: i64 = cells[last].parse().unwrap();
+    cells[last] = (old + 1).to_string();
+    lines[2] = cells.join(",");
+    f.insert("layer_1.csv".into(), lines.join("\n") + "\n");
+    cases.push((
+        "edited value",
+        f,
+        vec![
+            "layer_1.csv".into(),
+            format!("row 2, column {column}"),
+            format!("the file has {}, recomputed {old}", old + 1),
+        ],
+    ));
+    // A ragged row: weights_l1.csv row 1 loses its last value.
+    let mut f = cnu.clone();
+    let table = f["weights_l1.csv"].clone();
+    let mut lines: Vec<String> = table.lines().map(String::from).collect();
+    let width = lines[0].split(',').count();
+    let cut = lines[1].rfind(',').unwrap();
+    lines[1].truncate(cut);
+    f.insert("weights_l1.csv".into(), lines.join("\n") + "\n");
+    cases.push((
+        "ragged row",
+        f,
+        vec![
+            "weights_l1.csv".into(),
+            format!("row 1: {} values, {width} columns", width - 1),
+        ],
+    ));
+    // A bad c_type: the first int16 table listed as int32.
+    let mut f = cnu.clone();
+    let mut name = String::new();
+    edit_manifest(&mut f, |m| {
+        let t = m["tables"]
+            .as_array_mut()
+            .unwrap()
+            .iter_mut()
+            .find(|t| t["c_type"] == "int16")
+            .expect("the CNU writes int16 tables");
+        name = t["name"].as_str().unwrap().to_string();
+        t["c_type"] = Value::String("int32".into());
+    });
+    cases.push((
+        "bad c_type",
+        f,
+        vec![
+            "manifest.json".into(),
+            format!("tables[{name}].c_type: Int32, the model writes Int16"),
+        ],
+    ));
+    // A path escaping the folder.
+    for escape in ["../../etc/passwd", "/etc/passwd"] {
+        let mut f = cnu.clone();
+        edit_manifest(&mut f, |m| {
+            m["tables"][1]["file"] = Value::String(escape.into());
+        });
+        cases.push((
+            "path escaping the folder",
+            f,
+            vec![
+                "manifest.json".into(),
+                format!("tables[1].file: {escape:?}"),
+                "a path inside the vectors directory is needed".into(),
+            ],
+        ));
+    }
+    // An edited program.img word: the first program word listed, plus one.
+    let mut f = c25.clone();
+    let image = f["program.img"].clone();
+    let mut lines: Vec<String> = image.lines().map(String::from).collect();
+    let k = lines.iter().position(|l| l.starts_with("p ")).unwrap();
+    let (address, word) = (lines[k][2..6].to_string(), &lines[k][7..11]);
+    let old = u16::from_str_radix(word, 16).unwrap();
+    let new = old.wrapping_add(1);
+    lines[k] = format!("p {address} {new:04X}");
+    f.insert("program.img".into(), lines.join("\n") + "\n");
+    cases.push((
+        "edited program.img word",
+        f,
+        vec![
+            "program.img".into(),
+            format!("program address 0x{address}: the file has {new:04X}, recomputed {old:04X}"),
+        ],
+    ));
+    // A missing file, for each kind: a table and the image.
+    for (files, missing) in [(&cnu, "weights_l2.csv"), (&c25, "program.img")] {
+        let mut f = files.clone();
+        f.remove(missing);
+        cases.push((
+            "missing file",
+            f,
+            vec![format!("{missing}: file: not found")],
+        ));
+    }
+    for (what, files, wanted) in &cases {
+        let e = both_verifies(files, files).unwrap_or_else(|d| panic!("{what}: {d}"));
+        for w in wanted {
+            assert!(e.contains(w.as_str()), "{what}: {w:?} not in {e}");
+        }
+        assert!(!e.starts_with("ok "), "{what}: accepted");
+    }
+    // Deliberately broken: the comparison sees a difference when the two
+    // sides are not the same directory (a file missing in memory only).
+    let mut fewer = cnu.clone();
+    fewer.remove("weights_l2.csv");
+    let d = both_verifies(&cnu, &fewer).unwrap_err();
+    assert!(d.contains("ok ") && d.contains("not found"), "{d}");
 }
