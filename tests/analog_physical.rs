@@ -848,7 +848,7 @@ fn a_weight_past_the_analog_grid_is_refused_unless_the_chip_file_saturates() {
     }
     // Just past: refused, naming the weight, its value and the range.
     for w in [past, -past] {
-        let e = try_instance(&strict, &with(w)).err().expect("refused");
+        let e = try_instance(&strict, &with(w)).expect_err("refused");
         for part in [
             "network: layers[1].weights[0][3]".to_string(),
             format!("{w}"),
@@ -882,7 +882,7 @@ fn a_weight_past_the_analog_grid_is_refused_unless_the_chip_file_saturates() {
     // A bias past the 16 bias rows: refused the same way.
     let mut big = net.clone();
     big.layers_mut()[2].biases_mut()[0] = 200.0;
-    let e = try_instance(&strict, &big).err().expect("refused");
+    let e = try_instance(&strict, &big).expect_err("refused");
     assert!(
         e.contains("layers[2].biases[0]")
             && e.contains("200")
@@ -895,9 +895,7 @@ fn a_weight_past_the_analog_grid_is_refused_unless_the_chip_file_saturates() {
     // more than the grid holds (weight_max x 2 / 2 = 1).
     let mut half = strict.clone();
     half.sigmoid_gain *= 0.5;
-    let e = try_instance(&half, &net)
-        .err()
-        .expect("refused at half gain");
+    let e = try_instance(&half, &net).expect_err("refused at half gain");
     assert!(e.contains("at most 1"), "{e}");
     half.saturate_weights = true;
     assert!(
