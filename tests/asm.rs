@@ -965,7 +965,7 @@ fn the_loader_refuses_words_outside_the_modelled_subset_naming_the_address() {
     let e = img
         .load(
             0x20,
-            anticipator::hardware::dsp::core::CycleTable { by_class: [1; 8] },
+            anticipator::hardware::dsp::core::CycleTable { by_class: [1; 10] },
         )
         .unwrap_err()
         .to_string();
@@ -979,7 +979,7 @@ fn the_loader_refuses_words_outside_the_modelled_subset_naming_the_address() {
     let mut l = img
         .load(
             0x21,
-            anticipator::hardware::dsp::core::CycleTable { by_class: [1; 8] },
+            anticipator::hardware::dsp::core::CycleTable { by_class: [1; 10] },
         )
         .unwrap();
     l.reset().unwrap();

@@ -399,7 +399,7 @@ fn kat(ops: &[Op], data: &[(u16, i16)]) -> (Core, OnChip) {
 
 fn kat_with_program(ops: &[Op], data: &[(u16, i16)], pm: &[(u16, i16)]) -> (Core, OnChip) {
     let costs = CycleTable {
-        by_class: [1, 2, 2, 2, 3, 3, 1, 0],
+        by_class: [1, 2, 2, 2, 3, 3, 1, 0, 2, 4],
     };
     let mut bus = OnChip::new(costs);
     for &(a, v) in data {

@@ -973,6 +973,8 @@ pub fn from_core(op: &Op) -> Option<Source> {
         Op::Rpt(a) => I::Mem(MemOp::Rpt, m(a)),
         Op::Subc(a) => I::Mem(MemOp::Subc, m(a)),
         Op::Tblr(a) => I::Mem(MemOp::Tblr, m(a)),
+        Op::Tblw(a) => I::Mem(MemOp::Tblw, m(a)),
+        Op::Blkp(p, a) => I::Pm(PmOp::Blkp, p, m(a)),
         Op::B(t) => br(BranchOp::B, t),
         Op::Banz(t) => I::Branch(BranchOp::Banz, l(t), Ind::Dec, None),
         Op::Bgez(t) => br(BranchOp::Bgez, t),

@@ -249,6 +249,7 @@ fn to_core(instr: &Instr, at: u16, target: &dyn Fn(u16, u16) -> Result<u16>) -> 
                 MemOp::Rpt => Op::Rpt(x),
                 MemOp::Subc => Op::Subc(x),
                 MemOp::Tblr => Op::Tblr(x),
+                MemOp::Tblw => Op::Tblw(x),
                 _ => return refuse(),
             }
         }
@@ -277,6 +278,7 @@ fn to_core(instr: &Instr, at: u16, target: &dyn Fn(u16, u16) -> Result<u16>) -> 
         Instr::Long(LongOp::Andk, k, 0) => Op::Andk(k),
         Instr::Pm(PmOp::Mac, p, m) => Op::Mac(p, a!(m)),
         Instr::Pm(PmOp::Macd, p, m) => Op::Macd(p, a!(m)),
+        Instr::Pm(PmOp::Blkp, p, m) => Op::Blkp(p, a!(m)),
         Instr::Mpyk(k) => Op::Mpyk(k),
         Instr::Spm(k) => Op::Spm(k),
         Instr::Lark(r, k) => Op::Lark(r, k),

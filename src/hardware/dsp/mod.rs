@@ -253,8 +253,15 @@ pub struct Cycles {
     pub table_read: u32,
     /// A `MAC`/`MACD` on its own, or the first of a repeated block.
     pub mac_first: u32,
-    /// Each further repetition of a repeated `MAC`/`MACD`.
+    /// Each further repetition of a repeated `MAC`/`MACD`, and of a
+    /// repeated `TBLR`/`TBLW`/`BLKP` (one word per cycle once the first is
+    /// done: the C5x repeat rule, docs/dsp.md "Cycle costs").
     pub mac_repeat: u32,
+    /// `TBLW` (program-memory write) on its own, or the first of a repeat.
+    pub table_write: u32,
+    /// `BLKP` (program-to-data block move) on its own, or the first of a
+    /// repeat.
+    pub block_move: u32,
 }
 
 /// Operation costs of a float part (cycles).
@@ -539,6 +546,8 @@ impl FixedSpec {
             ("table_read", c.table_read),
             ("mac_first", c.mac_first),
             ("mac_repeat", c.mac_repeat),
+            ("table_write", c.table_write),
+            ("block_move", c.block_move),
         ] {
             check::int_in(
                 source,

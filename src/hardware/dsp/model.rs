@@ -7,7 +7,7 @@
 use std::path::Path;
 
 use super::compile::{Program, compile};
-use super::core::{Core, CycleTable, OnChip};
+use super::core::{Core, CycleTable, Decoded, OnChip};
 use super::float::FloatNetwork;
 use super::plan::{FixedPlan, stage_names};
 use super::{DspSpec, FixedSpec, FloatSpec, direct};
@@ -32,6 +32,8 @@ pub fn split_modules(modules: usize, parts: usize) -> Vec<Vec<usize>> {
 pub struct Unit {
     /// The compiled program.
     pub program: Program,
+    /// `program.ops` decoded once for the run loop, with the bus's costs.
+    pub decoded: Decoded,
     /// The core.
     pub core: Core,
     /// Its memory.
@@ -76,9 +78,15 @@ impl Emulator {
                 bus.program[a as usize] = v;
             }
             // Reset: the program initialises itself and executes IDLE.
+            let decoded = Decoded::new(&program.ops, &bus);
             let mut core = Core::new();
-            core.run(&program.ops, &mut bus, 0, 1_000_000)?;
-            units.push(Unit { program, core, bus });
+            core.run_decoded(&decoded, &mut bus, 0, 1_000_000)?;
+            units.push(Unit {
+                program,
+                decoded,
+                core,
+                bus,
+            });
         }
         Ok(Emulator { plan, units, dofs })
     }
@@ -118,12 +126,8 @@ impl Emulator {
                 }
             }
             unit.core.clear_tallies();
-            unit.core.run(
-                &unit.program.ops,
-                &mut unit.bus,
-                unit.program.entry,
-                50_000_000,
-            )?;
+            unit.core
+                .run_decoded(&unit.decoded, &mut unit.bus, unit.program.entry, 50_000_000)?;
             let out = unit.program.layout.outputs as usize;
             for &m in &unit.program.modules {
                 let hi = unit.bus.data[out + 2 * m] as i32;
