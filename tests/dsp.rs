@@ -303,6 +303,54 @@ fn weights_too_large_for_the_format_are_named_or_saturated_if_asked() {
 }
 
 #[test]
+fn a_weight_past_2_pow_53_lsbs_is_refused_even_when_saturating() {
+    // Q15 weights (the chip file forces it) with saturation on: a weight
+    // of 2^38 is 2^53 LSBs, the last magnitude f64 holds exactly, and is
+    // saturated to the word; the next f64 above it is refused (issue 16,
+    // the CNU's rule), naming the layer, unit, input and value.
+    let chip = validated(&[
+        (
+            "weight_frac_bits: None",
+            "weight_frac_bits: Some([15, 15, 15])",
+        ),
+        ("saturate_weights: false", "saturate_weights: true"),
+    ])
+    .unwrap();
+    let (_, network) = default_model().unwrap();
+    let bound = 2f64.powi(38);
+    let past = f64::from_bits(bound.to_bits() + 1);
+    assert!(past * 32768.0 > 9_007_199_254_740_992.0);
+    let with = |w: f64| {
+        let mut n = network.clone();
+        n.layers_mut()[1].set_weight(4, 7, w);
+        build(&chip, None, &deployment(n))
+    };
+    for w in [bound, -bound] {
+        assert!(with(w).is_ok(), "{w:e} is within 2^53 LSBs: saturated");
+    }
+    for w in [past, -past, f64::MAX] {
+        let e = match with(w) {
+            Err(e) => e.to_string(),
+            Ok(_) => panic!("{w:e} is past 2^53 LSBs: must be refused"),
+        };
+        assert!(
+            e.contains("layers[1].weights[4][7]")
+                && e.contains(&format!("{w:e}"))
+                && e.contains("2^53"),
+            "{e}"
+        );
+    }
+    // The same bound for a bias.
+    let mut n = network.clone();
+    n.layers_mut()[2].biases_mut()[0] = past;
+    let e = match build(&chip, None, &deployment(n)) {
+        Err(e) => e.to_string(),
+        Ok(_) => panic!("a bias past 2^53 LSBs must be refused"),
+    };
+    assert!(e.contains("layers[2].biases[0]"), "{e}");
+}
+
+#[test]
 fn a_program_too_large_for_memory_says_what_does_not_fit() {
     let (_, network) = default_model().unwrap();
     for (from, to, what) in [

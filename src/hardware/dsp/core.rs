@@ -812,7 +812,12 @@ impl Regs<'_> {
                 3 => self.p >> 6,
                 _ => self.shifted_p(),
             };
-            self.alu_add(sp as i64);
+            // The sum of two words of 32 bits overflows rarely: the 64-bit
+            // path (counting, saturating) only when it does.
+            match self.acc.checked_add(sp) {
+                Some(v) => self.acc = v,
+                None => self.alu_add(sp as i64),
+            }
             let w = bus.read(addr);
             self.t = w;
             self.p = w as i32 * bus.program(d.y.wrapping_add(r as u16)) as i32;

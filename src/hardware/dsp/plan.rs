@@ -320,6 +320,11 @@ impl FixedPlan {
     }
 }
 
+/// Values past 2^53 LSBs (where f64 stops holding every integer, so the
+/// value says nothing a word could keep) are refused whatever the clipping
+/// rule, as the CNU does (`digital/program.rs`).
+const EXACT: f64 = 9_007_199_254_740_992.0;
+
 fn quantise_layer(
     layer: &crate::net::Layer,
     k: usize,
@@ -328,7 +333,18 @@ fn quantise_layer(
     source: &str,
 ) -> Result<LayerPlan> {
     let limit = 32767.0 / (frac as f64).exp2();
-    let q = |v: f64, what: String| -> Result<i16> {
+    let q = |v: f64, field: String, what: String| -> Result<i16> {
+        let lsb = v * (frac as f64).exp2();
+        if lsb.is_nan() || lsb.abs() > EXACT {
+            return Err(Error::invalid(
+                "network",
+                field,
+                format!(
+                    "layer {} {what} = {v:e}: {lsb:e} LSBs of Q{frac}, far past what a 16-bit word holds (at most {limit:.6}; the bound is 2^53 LSBs); refused, not clipped, whatever dsp.formats.saturate_weights says",
+                    k + 1
+                ),
+            ));
+        }
         match quantise(v, frac) {
             Some(x) => Ok(x),
             None if saturate => Ok(if v > 0.0 { i16::MAX } else { i16::MIN }),
@@ -347,9 +363,17 @@ fn quantise_layer(
     let mut biases = Vec::with_capacity(layer.outputs());
     for i in 0..layer.outputs() {
         for j in 0..layer.inputs() {
-            weights.push(q(layer.weight(i, j), format!("weight [{i}][{j}]"))?);
+            weights.push(q(
+                layer.weight(i, j),
+                format!("layers[{k}].weights[{i}][{j}]"),
+                format!("weight [{i}][{j}]"),
+            )?);
         }
-        biases.push(q(layer.bias(i), format!("bias [{i}]"))?);
+        biases.push(q(
+            layer.bias(i),
+            format!("layers[{k}].biases[{i}]"),
+            format!("bias [{i}]"),
+        )?);
     }
     Ok(LayerPlan {
         inputs: layer.inputs(),
