@@ -137,6 +137,9 @@ const TABLE: &[Row] = &[
     r("TBLW *+", &[0x59A0], ADDR),
     r("BLKP 0xFF00,0x0060", &[0xFC60, 0xFF00], MAP),
     r("BLKD 0x0300,*+", &[0xFDA0, 0x0300], MAP),
+    r("TBLW 0x0060", &[0x5960], MAP),
+    r("BLKP 0x0020,*+", &[0xFCA0, 0x0020], MAP),
+    r("BLKP 0x0120,*-,AR2", &[0xFC9A, 0x0120], MAP),
     r("DMOV *-", &[0x5690], ADDR),
     // Data page: LDPK 1100 100k kkkk kkkk, LDP 52.
     r("LDPK 511", &[0xC9FF], MAP),
@@ -286,6 +289,8 @@ fn the_table_covers_every_instruction_the_core_models() {
         Op::Rpt(Addr::Ind),
         Op::Subc(Addr::Ind),
         Op::Tblr(Addr::Ind),
+        Op::Tblw(Addr::Ind),
+        Op::Blkp(0, Addr::Ind),
         Op::B(0),
         Op::Banz(0),
         Op::Bgez(0),
@@ -955,6 +960,55 @@ fn the_image_run_by_its_io_block_reproduces_outputs_csv_and_an_edit_is_named() {
     assert!(e.contains("program.img") && e.contains("line"), "{e}");
     std::fs::write(out.join("program.img"), &text).unwrap();
     anticipator::hardware::golden::verify(&out).unwrap();
+}
+
+#[test]
+fn tblw_and_blkp_load_from_the_image_and_run_with_their_cycles() {
+    use anticipator::hardware::dsp::image::Image;
+    let spec =
+        match ChipFile::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("chips/ti-tms320c25.ron"))
+            .unwrap()
+            .chip
+            .part
+        {
+            anticipator::hardware::chip_file::Part::Dsp(
+                anticipator::hardware::dsp::DspSpec::Fixed(s),
+            ) => s,
+            _ => panic!("not a fixed-point DSP"),
+        };
+    // Reset B 0020h: IDLE. Entry 0021h: LACK 40h; TBLW 0060h (pm[40h] =
+    // d[60h]); BLKP 0040h,0061h (d[61h] = pm[40h]); IDLE. The words are
+    // the known-answer encodings (TBLW 59AA, BLKP FCAA + pma).
+    let text = "p 0000 FF80\np 0001 0020\np 0020 CE1F\np 0021 CA40\np 0022 5960\n\
+                p 0023 FC61\np 0024 0040\np 0025 CE1F\nd 0060 1234\n";
+    let img = Image::parse(text, "t.img").unwrap();
+    let mut l = img
+        .load(
+            0x21,
+            anticipator::hardware::dsp::core::CycleTable::from_spec(&spec.cycles),
+        )
+        .unwrap();
+    assert_eq!(
+        &l.ops[2..5],
+        &[
+            Op::Lack(0x40),
+            Op::Tblw(Addr::Direct(0x60)),
+            Op::Blkp(0x40, Addr::Direct(0x61))
+        ]
+    );
+    l.reset().unwrap();
+    let cycles = l.step(&[]).unwrap();
+    // The word went to program memory and came back: a TBLW that wrote
+    // nothing (a broken copy) would leave 0 at 61h.
+    assert_eq!(l.read(0x61, 1), [0x1234]);
+    assert_ne!(l.read(0x61, 1), [0]);
+    // LACK, TBLW, BLKP, IDLE at the chip file's costs.
+    let c = &spec.cycles;
+    assert_eq!(
+        cycles,
+        (c.basic + c.table_write + c.block_move + c.basic) as u64
+    );
+    assert_eq!(cycles, 1 + 2 + 4 + 1);
 }
 
 #[test]

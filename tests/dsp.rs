@@ -657,6 +657,52 @@ fn kat_lar_points_an_auxiliary_register_and_a_repeated_tblr_copies_a_table() {
     assert_ne!(&bus.data[0x40..0x43], &[11, 11, 11]);
 }
 
+#[test]
+fn kat_tblw_and_blkp_single_and_repeated() {
+    // TBLW: pm[ACC low word] = word; TableWrite costs 2 in kat's table.
+    let ops = [Op::Lack(0x30), Op::Tblw(d(5))];
+    let (c, bus) = kat(&ops, &[(5, 77)]);
+    assert_eq!(bus.program[0x30], 77);
+    assert_eq!(c.cycles[0], 1 + 2 + 1);
+    // RPTK 2; TBLW *+: three data words to pm[30h..33h], the program
+    // address advancing (ACC read once); table_write then 1 per further word.
+    let ops = [
+        Op::Lrlk(1, 0x40),
+        Op::Larp(1),
+        Op::Lack(0x30),
+        Op::Rptk(2),
+        Op::Tblw(Addr::IndInc),
+    ];
+    let (c, bus) = kat(&ops, &[(0x40, 5), (0x41, -6), (0x42, 7)]);
+    assert_eq!(&bus.program[0x30..0x33], &[5, -6, 7]);
+    assert_ne!(&bus.program[0x30..0x33], &[7, 0, 0], "a copy not advancing");
+    assert_eq!(c.ar[1], 0x43);
+    assert_eq!(c.acc, 0x30);
+    assert_eq!(c.cycles[0], 2 + 1 + 1 + 1 + (2 + 2) + 1);
+    // BLKP pma, dma: word = pm[pma]; BlockMove costs 4.
+    let (c, bus) = kat_with_program(&[Op::Blkp(0x31, d(9))], &[], &[(0x31, -99)]);
+    assert_eq!(bus.data[9], -99);
+    assert_eq!(c.cycles[0], 4 + 1);
+    // RPTK 2; BLKP 30h,*+: the source advances per repetition, the
+    // destination by AR1; block_move then 1 per further word.
+    let ops = [
+        Op::Lrlk(1, 0x50),
+        Op::Larp(1),
+        Op::Rptk(2),
+        Op::Blkp(0x30, Addr::IndInc),
+    ];
+    let (c, bus) = kat_with_program(&ops, &[], &[(0x30, 11), (0x31, -22), (0x32, 33)]);
+    assert_eq!(&bus.data[0x50..0x53], &[11, -22, 33]);
+    assert_ne!(
+        &bus.data[0x50..0x53],
+        &[11, 11, 11],
+        "a source not advancing"
+    );
+    assert_eq!(c.ar[1], 0x53);
+    assert_eq!(c.instructions, 1 + 1 + 1 + 3 + 1);
+    assert_eq!(c.cycles[0], 2 + 1 + 1 + (4 + 2) + 1);
+}
+
 mod properties {
     use super::*;
     use anticipator::hardware::dsp::{Overflow, Rounding};
