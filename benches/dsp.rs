@@ -1,7 +1,9 @@
 //! Speed of the emulated TMS320C25 core: one prediction step of the default
 //! deployment (9 modules of the shipped 3-20-20-1 network) on the
 //! instruction-level model, reported in emulated instructions per second
-//! (criterion's elements/s). Goal: at least 200 million per second.
+//! (criterion's elements/s). Goal: at least 300 million per second (issue
+//! 17). The emulator runs the program it decoded once at load
+//! (`Core::run_decoded`), as any caller stepping many times should.
 
 use std::path::Path;
 
