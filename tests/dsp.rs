@@ -303,6 +303,54 @@ fn weights_too_large_for_the_format_are_named_or_saturated_if_asked() {
 }
 
 #[test]
+fn a_weight_past_2_pow_53_lsbs_is_refused_even_when_saturating() {
+    // Q15 weights (the chip file forces it) with saturation on: a weight
+    // of 2^38 is 2^53 LSBs, the last magnitude f64 holds exactly, and is
+    // saturated to the word; the next f64 above it is refused (issue 16,
+    // the CNU's rule), naming the layer, unit, input and value.
+    let chip = validated(&[
+        (
+            "weight_frac_bits: None",
+            "weight_frac_bits: Some([15, 15, 15])",
+        ),
+        ("saturate_weights: false", "saturate_weights: true"),
+    ])
+    .unwrap();
+    let (_, network) = default_model().unwrap();
+    let bound = 2f64.powi(38);
+    let past = f64::from_bits(bound.to_bits() + 1);
+    assert!(past * 32768.0 > 9_007_199_254_740_992.0);
+    let with = |w: f64| {
+        let mut n = network.clone();
+        n.layers_mut()[1].set_weight(4, 7, w);
+        build(&chip, None, &deployment(n))
+    };
+    for w in [bound, -bound] {
+        assert!(with(w).is_ok(), "{w:e} is within 2^53 LSBs: saturated");
+    }
+    for w in [past, -past, f64::MAX] {
+        let e = match with(w) {
+            Err(e) => e.to_string(),
+            Ok(_) => panic!("{w:e} is past 2^53 LSBs: must be refused"),
+        };
+        assert!(
+            e.contains("layers[1].weights[4][7]")
+                && e.contains(&format!("{w:e}"))
+                && e.contains("2^53"),
+            "{e}"
+        );
+    }
+    // The same bound for a bias.
+    let mut n = network.clone();
+    n.layers_mut()[2].biases_mut()[0] = past;
+    let e = match build(&chip, None, &deployment(n)) {
+        Err(e) => e.to_string(),
+        Ok(_) => panic!("a bias past 2^53 LSBs must be refused"),
+    };
+    assert!(e.contains("layers[2].biases[0]"), "{e}");
+}
+
+#[test]
 fn a_program_too_large_for_memory_says_what_does_not_fit() {
     let (_, network) = default_model().unwrap();
     for (from, to, what) in [
@@ -399,7 +447,7 @@ fn kat(ops: &[Op], data: &[(u16, i16)]) -> (Core, OnChip) {
 
 fn kat_with_program(ops: &[Op], data: &[(u16, i16)], pm: &[(u16, i16)]) -> (Core, OnChip) {
     let costs = CycleTable {
-        by_class: [1, 2, 2, 2, 3, 3, 1, 0],
+        by_class: [1, 2, 2, 2, 3, 3, 1, 0, 2, 4],
     };
     let mut bus = OnChip::new(costs);
     for &(a, v) in data {
@@ -607,6 +655,52 @@ fn kat_lar_points_an_auxiliary_register_and_a_repeated_tblr_copies_a_table() {
     assert_eq!(c.cycles[0], 2 + 1 + 1 + 1 + (3 + 2) + 1);
     // A broken copy (the address not advancing) would give three 11s.
     assert_ne!(&bus.data[0x40..0x43], &[11, 11, 11]);
+}
+
+#[test]
+fn kat_tblw_and_blkp_single_and_repeated() {
+    // TBLW: pm[ACC low word] = word; TableWrite costs 2 in kat's table.
+    let ops = [Op::Lack(0x30), Op::Tblw(d(5))];
+    let (c, bus) = kat(&ops, &[(5, 77)]);
+    assert_eq!(bus.program[0x30], 77);
+    assert_eq!(c.cycles[0], 1 + 2 + 1);
+    // RPTK 2; TBLW *+: three data words to pm[30h..33h], the program
+    // address advancing (ACC read once); table_write then 1 per further word.
+    let ops = [
+        Op::Lrlk(1, 0x40),
+        Op::Larp(1),
+        Op::Lack(0x30),
+        Op::Rptk(2),
+        Op::Tblw(Addr::IndInc),
+    ];
+    let (c, bus) = kat(&ops, &[(0x40, 5), (0x41, -6), (0x42, 7)]);
+    assert_eq!(&bus.program[0x30..0x33], &[5, -6, 7]);
+    assert_ne!(&bus.program[0x30..0x33], &[7, 0, 0], "a copy not advancing");
+    assert_eq!(c.ar[1], 0x43);
+    assert_eq!(c.acc, 0x30);
+    assert_eq!(c.cycles[0], 2 + 1 + 1 + 1 + (2 + 2) + 1);
+    // BLKP pma, dma: word = pm[pma]; BlockMove costs 4.
+    let (c, bus) = kat_with_program(&[Op::Blkp(0x31, d(9))], &[], &[(0x31, -99)]);
+    assert_eq!(bus.data[9], -99);
+    assert_eq!(c.cycles[0], 4 + 1);
+    // RPTK 2; BLKP 30h,*+: the source advances per repetition, the
+    // destination by AR1; block_move then 1 per further word.
+    let ops = [
+        Op::Lrlk(1, 0x50),
+        Op::Larp(1),
+        Op::Rptk(2),
+        Op::Blkp(0x30, Addr::IndInc),
+    ];
+    let (c, bus) = kat_with_program(&ops, &[], &[(0x30, 11), (0x31, -22), (0x32, 33)]);
+    assert_eq!(&bus.data[0x50..0x53], &[11, -22, 33]);
+    assert_ne!(
+        &bus.data[0x50..0x53],
+        &[11, 11, 11],
+        "a source not advancing"
+    );
+    assert_eq!(c.ar[1], 0x53);
+    assert_eq!(c.instructions, 1 + 1 + 1 + 3 + 1);
+    assert_eq!(c.cycles[0], 2 + 1 + 1 + (4 + 2) + 1);
 }
 
 mod properties {
