@@ -303,6 +303,53 @@ fn weights_too_large_for_the_format_are_named_or_saturated_if_asked() {
 }
 
 #[test]
+fn weights_clipped_by_saturate_weights_are_counted_in_the_build_notes() {
+    // Q15 forced with saturation on: every weight or bias of the shipped
+    // model at or past 32767.5 / 32768 cannot be held and is clipped. The
+    // count per layer is taken from the model file here, not from the plan.
+    let chip = validated(&[
+        (
+            "weight_frac_bits: None",
+            "weight_frac_bits: Some([15, 15, 15])",
+        ),
+        ("saturate_weights: false", "saturate_weights: true"),
+    ])
+    .unwrap();
+    let (_, network) = default_model().unwrap();
+    let limit = 32767.5 / 32768.0;
+    let built = build(&chip, None, &deployment(network.clone())).unwrap();
+    let notes = &built.info().notes;
+    let mut expected_any = false;
+    for (k, layer) in network.layers().iter().enumerate() {
+        let weights = (0..layer.outputs())
+            .flat_map(|i| (0..layer.inputs()).map(move |j| (i, j)))
+            .filter(|&(i, j)| layer.weight(i, j).abs() >= limit)
+            .count();
+        let biases = (0..layer.outputs())
+            .filter(|&i| layer.bias(i).abs() >= limit)
+            .count();
+        for (n, what) in [(weights, "weights"), (biases, "biases")] {
+            let note = format!("layer {}: {n} {what} clipped to the 16-bit word", k + 1);
+            let found = notes.iter().any(|m| m.starts_with(&note));
+            assert_eq!(found, n > 0, "{note:?} in {notes:?}");
+            expected_any |= n > 0;
+        }
+    }
+    assert!(
+        expected_any,
+        "the shipped model has weights past Q15's range"
+    );
+    // Broken case: without saturation the same formats are refused, so
+    // nothing is clipped silently either way.
+    let strict = validated(&[(
+        "weight_frac_bits: None",
+        "weight_frac_bits: Some([15, 15, 15])",
+    )])
+    .unwrap();
+    assert!(build(&strict, None, &deployment(network)).is_err());
+}
+
+#[test]
 fn a_weight_past_2_pow_53_lsbs_is_refused_even_when_saturating() {
     // Q15 weights (the chip file forces it) with saturation on: a weight
     // of 2^38 is 2^53 LSBs, the last magnitude f64 holds exactly, and is

@@ -195,7 +195,7 @@ impl FixedPlan {
                 order = vec![s];
             }
             let plan = loop {
-                let candidate =
+                let (candidate, clipped) =
                     quantise_layer(layer, k, weight_frac, formats.saturate_weights, source)?;
                 let mut chosen = None;
                 for &shift in &order {
@@ -230,6 +230,17 @@ impl FixedPlan {
                         l.bias_shift = bias_shift;
                         l.index_shift = index_shift;
                         l.headroom_used = bound / i32::MAX as f64;
+                        // Clipping is the chip file's choice (saturate_weights), never silent:
+                        // the same note as the CNU's, one per layer and kind.
+                        for (n, what) in [(clipped.weights, "weights"), (clipped.biases, "biases")]
+                        {
+                            if n > 0 {
+                                notes.push(format!(
+                                    "layer {}: {n} {what} clipped to the 16-bit word (Q{weight_frac}, dsp.formats.saturate_weights)",
+                                    k + 1
+                                ));
+                            }
+                        }
                         break l;
                     }
                     None if given_frac.is_none() && weight_frac > 0 => weight_frac -= 1,
@@ -325,15 +336,23 @@ impl FixedPlan {
 /// rule, as the CNU does (`digital/program.rs`).
 const EXACT: f64 = 9_007_199_254_740_992.0;
 
+/// How many of a layer's values `quantise_layer` clipped (with `saturate_weights`).
+#[derive(Clone, Copy, Default)]
+struct Clipped {
+    weights: usize,
+    biases: usize,
+}
+
 fn quantise_layer(
     layer: &crate::net::Layer,
     k: usize,
     frac: i32,
     saturate: bool,
     source: &str,
-) -> Result<LayerPlan> {
+) -> Result<(LayerPlan, Clipped)> {
     let limit = 32767.0 / (frac as f64).exp2();
-    let q = |v: f64, field: String, what: String| -> Result<i16> {
+    let mut clipped = Clipped::default();
+    let mut q = |v: f64, field: String, what: String, count: fn(&mut Clipped)| -> Result<i16> {
         let lsb = v * (frac as f64).exp2();
         if lsb.is_nan() || lsb.abs() > EXACT {
             return Err(Error::invalid(
@@ -347,7 +366,10 @@ fn quantise_layer(
         }
         match quantise(v, frac) {
             Some(x) => Ok(x),
-            None if saturate => Ok(if v > 0.0 { i16::MAX } else { i16::MIN }),
+            None if saturate => {
+                count(&mut clipped);
+                Ok(if v > 0.0 { i16::MAX } else { i16::MIN })
+            }
             None => Err(Error::invalid(
                 source,
                 "dsp.formats.weight_frac_bits",
@@ -367,15 +389,17 @@ fn quantise_layer(
                 layer.weight(i, j),
                 format!("layers[{k}].weights[{i}][{j}]"),
                 format!("weight [{i}][{j}]"),
+                |c| c.weights += 1,
             )?);
         }
         biases.push(q(
             layer.bias(i),
             format!("layers[{k}].biases[{i}]"),
             format!("bias [{i}]"),
+            |c| c.biases += 1,
         )?);
     }
-    Ok(LayerPlan {
+    let plan = LayerPlan {
         inputs: layer.inputs(),
         outputs: layer.outputs(),
         weights,
@@ -387,7 +411,8 @@ fn quantise_layer(
         bias_shift: 0,
         index_shift: 0,
         headroom_used: 0.0,
-    })
+    };
+    Ok((plan, clipped))
 }
 
 /// The largest |partial sum| any input in the format can give.
