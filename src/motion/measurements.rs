@@ -21,6 +21,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
+use super::csv_rows::{RecordError, Records, trimmed_text};
 use crate::predict::{
     ClassicalParams, DisplacementMap, Dof, DofSet, Method, ObjectKind, OnlineConfig,
     OnlinePredictor, Prediction, Quantity, Rho, RhoTable, WINDOW_LEN,
@@ -746,13 +747,13 @@ pub fn parse_measurements(
 
 /// The row parser of [`read_measurements`] and [`MeasurementStream`]: the
 /// header checked against the named DOF sets, then one row at a time into
-/// a reused record (no allocation per row).
+/// a reused record (no allocation per row), split by
+/// [`super::csv_rows::Records`].
 pub struct RowReader<R: std::io::Read> {
     source: String,
     /// The DOFs the header names, in column order.
     pub dofs: DofSet,
-    reader: csv::Reader<R>,
-    record: csv::ByteRecord,
+    records: Records<R>,
     headers: Vec<String>,
     rows: usize,
 }
@@ -760,9 +761,7 @@ pub struct RowReader<R: std::io::Read> {
 impl<R: std::io::Read> RowReader<R> {
     /// Reads and checks the header of `input`; `source` names it in errors.
     pub fn new(input: R, source: &str) -> Result<Self> {
-        // Fields are trimmed here, in place, not by the reader (whose trim
-        // copies every record into a new one).
-        let (reader, headers) = csv_with_t_header(input, source, csv::Trim::Headers)?;
+        let (records, headers) = records_with_t_header(input, source)?;
         let names: Vec<&str> = headers[1..].iter().map(String::as_str).collect();
         let dofs = DofSet::NAMED
             .into_iter()
@@ -782,8 +781,7 @@ impl<R: std::io::Read> RowReader<R> {
         Ok(RowReader {
             source: source.to_string(),
             dofs,
-            reader,
-            record: csv::ByteRecord::new(),
+            records,
             headers,
             rows: 0,
         })
@@ -793,20 +791,20 @@ impl<R: std::io::Read> RowReader<R> {
     /// `dofs.len()` of the array), or `None` at the end of the input.
     pub fn next_row(&mut self) -> Result<Option<(f64, [f64; 6])>> {
         if !self
-            .reader
-            .read_byte_record(&mut self.record)
-            .map_err(|e| csv_error(&self.source, e))?
+            .records
+            .next_record()
+            .map_err(|e| record_error(&self.source, e))?
         {
             return Ok(None);
         }
         self.rows += 1;
         let row = self.rows + 1;
-        if !self.record.as_slice().is_ascii() {
+        if !self.records.as_slice().is_ascii() {
             return self.text_row(row).map(Some);
         }
         let mut t = 0.0;
         let mut values = [0.0; 6];
-        for (c, (field, name)) in self.record.iter().zip(&self.headers).enumerate() {
+        for (c, (field, name)) in self.records.iter().zip(&self.headers).enumerate() {
             let field = field.trim_ascii();
             let v = super::number::parse_f64(field).ok_or_else(|| {
                 Error::invalid(
@@ -824,34 +822,16 @@ impl<R: std::io::Read> RowReader<R> {
         Ok(Some((t, values)))
     }
 
-    /// A record that is not ASCII, read as the reader's text records read
-    /// it: ASCII-trimmed, checked for UTF-8 (the same error, word for
-    /// word), trimmed of Unicode white space, each field by `str::parse`.
+    /// A record that is not ASCII, read as the `csv` crate's trimming text
+    /// records read it: ASCII-trimmed, checked for UTF-8 (the same error,
+    /// word for word), trimmed of Unicode white space, each field by
+    /// `str::parse`.
     #[cold]
     fn text_row(&self, row: usize) -> Result<(f64, [f64; 6])> {
-        let mut bytes = self.record.clone();
-        bytes.trim();
-        let record = csv::StringRecord::from_byte_record(bytes).map_err(|e| {
-            let (record, line, byte) = self
-                .record
-                .position()
-                .map_or((0, 0, 0), |p| (p.record(), p.line(), p.byte()));
-            let e = e.utf8_error();
-            Error::invalid(
-                &self.source,
-                format!("row {line}"),
-                format!(
-                    "CSV parse error: record {record} (line {line}, field: {}, byte: {byte}): invalid utf-8: invalid UTF-8 in field {} near byte index {}",
-                    e.field(),
-                    e.field(),
-                    e.valid_up_to()
-                ),
-            )
-        })?;
+        let fields = text_fields(&self.source, &self.records)?;
         let mut t = 0.0;
         let mut values = [0.0; 6];
-        for (c, (field, name)) in record.iter().zip(&self.headers).enumerate() {
-            let field = field.trim();
+        for (c, (field, name)) in fields.iter().zip(&self.headers).enumerate() {
             let v: f64 = field.parse().map_err(|_| {
                 Error::invalid(
                     &self.source,
@@ -867,6 +847,23 @@ impl<R: std::io::Read> RowReader<R> {
         }
         Ok((t, values))
     }
+}
+
+/// The fields of the current record as the `csv` crate's trimming text
+/// reader gives them (see [`super::csv_rows::trimmed_text`]); a UTF-8
+/// failure names the record's line, in the crate's words.
+fn text_fields<'a, R: std::io::Read>(
+    source: &str,
+    records: &'a Records<R>,
+) -> Result<Vec<&'a str>> {
+    trimmed_text(records.iter()).map_err(|(field, valid)| {
+        let pos = records.position();
+        Error::invalid(
+            source,
+            format!("row {}", pos.line),
+            super::csv_rows::utf8_message(pos, field, valid),
+        )
+    })
 }
 
 /// How many leading rows [`MeasurementStream`] reads before it yields the
@@ -1595,20 +1592,24 @@ fn header_error(source: &str, headers: &[String], expected: &str) -> Error {
 
 /// What `header` made of the header, the times and the DOF values of a CSV
 /// whose first column is `t`; the header is checked before any row is read.
+/// Fields are trimmed, checked and parsed as the `csv` crate's trimming
+/// text reader and `str::parse` take them.
 fn read_columns<T>(
     input: impl std::io::Read,
     source: &str,
     header: impl FnOnce(&[String]) -> Result<T>,
 ) -> Result<(T, Vec<f64>, Vec<Vec<f64>>)> {
-    let (mut reader, headers) = csv_with_t_header(input, source, csv::Trim::All)?;
+    let (mut records, headers) = records_with_t_header(input, source)?;
     let checked = header(&headers)?;
     let mut times = Vec::new();
     let mut samples = Vec::new();
-    for (k, record) in reader.records().enumerate() {
-        let record = record.map_err(|e| csv_error(source, e))?;
+    let mut k = 0;
+    while records.next_record().map_err(|e| record_error(source, e))? {
         let row = k + 2;
+        k += 1;
+        let fields = text_fields(source, &records)?;
         let mut values = Vec::with_capacity(headers.len());
-        for (field, name) in record.iter().zip(&headers) {
+        for (field, name) in fields.iter().zip(&headers) {
             let v: f64 = field.parse().map_err(|_| {
                 Error::invalid(
                     source,
@@ -1624,21 +1625,28 @@ fn read_columns<T>(
     Ok((checked, times, samples))
 }
 
-/// A CSV reader over `input` (trimming as `trim` says; the header is
-/// always trimmed) and its header, which must start with `t`: what every
-/// measurement and path reader opens with.
-fn csv_with_t_header<R: std::io::Read>(
+/// The records of `input` and its header (trimmed of Unicode white space,
+/// as the `csv` crate trims a header; refused when it is not UTF-8, in the
+/// crate's words), which must start with `t`: what every measurement reader
+/// opens with.
+fn records_with_t_header<R: std::io::Read>(
     input: R,
     source: &str,
-    trim: csv::Trim,
-) -> Result<(csv::Reader<R>, Vec<String>)> {
-    let mut reader = csv::ReaderBuilder::new().trim(trim).from_reader(input);
-    let headers: Vec<String> = reader
-        .headers()
-        .map_err(|e| csv_error(source, e))?
-        .iter()
-        .map(str::to_string)
-        .collect();
+) -> Result<(Records<R>, Vec<String>)> {
+    let mut records = Records::new(input);
+    records.next_record().map_err(|e| record_error(source, e))?;
+    let mut headers = Vec::with_capacity(records.len());
+    for (i, field) in records.iter().enumerate() {
+        let text = std::str::from_utf8(field).map_err(|e| {
+            let pos = records.position();
+            Error::invalid(
+                source,
+                format!("row {}", pos.line),
+                super::csv_rows::utf8_message(pos, i, e.valid_up_to()),
+            )
+        })?;
+        headers.push(text.trim().to_string());
+    }
     if headers.first().map(String::as_str) != Some("t") {
         return Err(Error::invalid(
             source,
@@ -1649,18 +1657,11 @@ fn csv_with_t_header<R: std::io::Read>(
             ),
         ));
     }
-    Ok((reader, headers))
+    Ok((records, headers))
 }
 
-fn csv_error(source: &str, e: csv::Error) -> Error {
-    let location = e
-        .position()
-        .map(|p| format!("row {}", p.line()))
-        .unwrap_or_else(|| "file".to_string());
-    match e.kind() {
-        csv::ErrorKind::Io(_) => Error::invalid(source, "file", e.to_string()),
-        _ => Error::invalid(source, location, e.to_string()),
-    }
+fn record_error(source: &str, e: RecordError) -> Error {
+    Error::invalid(source, e.location(), e.to_string())
 }
 
 /// The header of a prediction CSV: `t`, positions, `v_` velocities, `a_` accelerations.
