@@ -269,6 +269,8 @@ pub enum Job {
         jitter_tolerance: f64,
         /// Write the predictions here instead of into the outcome.
         output: Option<PathBuf>,
+        /// The formats of the input and the predictions (CSV unless asked).
+        formats: super::predict::Formats,
     },
     /// Every implementation over the scenarios.
     Report {
@@ -591,6 +593,7 @@ pub fn run(job: Job, progress: &dyn Progress) -> Result<Outcome> {
             rho_auto,
             jitter_tolerance,
             output,
+            formats,
         } => {
             let (file, network) = crate::net::load_model(model.as_deref())?;
             let given = Rho {
@@ -612,7 +615,7 @@ pub fn run(job: Job, progress: &dyn Progress) -> Result<Outcome> {
             };
             // Streams: the predictions go to `output` or standard output
             // as they are made (src/app/predict.rs).
-            let done = super::predict::run_to(&job, output.as_deref())?;
+            let done = super::predict::run_to_formats(&job, output.as_deref(), formats)?;
             let output = Output::Nothing;
             Ok(Outcome {
                 output,

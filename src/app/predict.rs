@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 
 use crate::Result;
 use crate::motion::Measurements;
+pub use crate::motion::binary::StreamFormat;
 use crate::motion::measurements::{
     DomainCounter, DomainShare, MeasurementStream, ScoreCounter, prediction_header_for, round_time,
     time_decimals,
@@ -232,10 +233,34 @@ pub fn domain_notes(domain: &[DomainShare], rho: &RhoTable, auto: bool) -> Vec<S
 /// Runs the job, the predictions to standard output (`output` `None`) or
 /// to the file `output`, which is removed again when the run fails.
 pub fn run_to(job: &PredictJob, output: Option<&Path>) -> Result<PredictOutcome> {
+    run_to_formats(job, output, Formats::default())
+}
+
+/// The formats of `predict`'s input and output (`--input-format`,
+/// `--output-format`): CSV unless asked, or the binary records of
+/// [`crate::motion::binary`] (docs/streaming.md).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Formats {
+    /// The measurements'.
+    pub input: StreamFormat,
+    /// The predictions'.
+    pub output: StreamFormat,
+}
+
+/// [`run_to`] with the input and output in `formats`.
+pub fn run_to_formats(
+    job: &PredictJob,
+    output: Option<&Path>,
+    formats: Formats,
+) -> Result<PredictOutcome> {
     match output {
         Some(path) => {
             let file = std::fs::File::create(path).map_err(|e| crate::Error::io(path, e))?;
-            let done = run(job, &mut std::io::BufWriter::with_capacity(1 << 16, file));
+            let done = run_formats(
+                job,
+                &mut std::io::BufWriter::with_capacity(1 << 16, file),
+                formats,
+            );
             if done.is_err() {
                 let _ = std::fs::remove_file(path);
             }
@@ -243,7 +268,39 @@ pub fn run_to(job: &PredictJob, output: Option<&Path>) -> Result<PredictOutcome>
         }
         None => {
             let stdout = std::io::stdout().lock();
-            run(job, &mut std::io::BufWriter::with_capacity(1 << 16, stdout))
+            run_formats(
+                job,
+                &mut std::io::BufWriter::with_capacity(1 << 16, stdout),
+                formats,
+            )
+        }
+    }
+}
+
+/// [`run`] with the input and output in `formats`. A binary input is read
+/// as it is (no line cap: its records have no lines; its header is capped
+/// at [`crate::motion::binary::MAX_HEADER`]).
+pub fn run_formats(
+    job: &PredictJob,
+    out: &mut dyn Write,
+    formats: Formats,
+) -> Result<PredictOutcome> {
+    check_horizon(job.horizon)?;
+    match formats.input {
+        StreamFormat::Csv => {
+            let stream = MeasurementStream::open(&job.input, job.jitter_tolerance)?;
+            run_stream_as(job, stream, out, formats.output)
+        }
+        StreamFormat::Binary => {
+            let path = &job.input;
+            let file = std::fs::File::open(path).map_err(|e| crate::Error::io(path, e))?;
+            let stream = MeasurementStream::with_format(
+                file,
+                &path.display().to_string(),
+                job.jitter_tolerance,
+                StreamFormat::Binary,
+            )?;
+            run_stream_as(job, stream, out, formats.output)
         }
     }
 }
@@ -262,8 +319,20 @@ pub fn run(job: &PredictJob, out: &mut dyn Write) -> Result<PredictOutcome> {
 /// that has the measurements in memory or from a pipe uses.
 pub fn run_stream<R: std::io::Read>(
     job: &PredictJob,
+    stream: MeasurementStream<R>,
+    out: &mut dyn Write,
+) -> Result<PredictOutcome> {
+    run_stream_as(job, stream, out, StreamFormat::Csv)
+}
+
+/// [`run_stream`] writing the predictions in `format`: CSV, or binary
+/// records ([`crate::motion::binary`]) of the same columns and the same
+/// bits (the CSV text reads back to them).
+pub fn run_stream_as<R: std::io::Read>(
+    job: &PredictJob,
     mut stream: MeasurementStream<R>,
     out: &mut dyn Write,
+    format: StreamFormat,
 ) -> Result<PredictOutcome> {
     check_horizon(job.horizon)?;
     let dofs = stream.dofs();
@@ -289,7 +358,7 @@ pub fn run_stream<R: std::io::Read>(
     let ahead = job.horizon as f64 * period;
     let mut domain = (job.method == Method::Network).then(|| DomainCounter::new(dofs, &rho));
     let mut score = ScoreCounter::new(dofs, job.horizon);
-    let mut line = RowWriter::new(dofs);
+    let mut line = RowWriter::with_format(dofs, format);
     let mut rows = 0usize;
     let io = |e: std::io::Error| crate::Error::Unsupported(format!("writing predictions: {e}"));
     for sample in stream.by_ref() {
@@ -321,7 +390,7 @@ pub fn run_stream<R: std::io::Read>(
         }
         score.predicted(sample.index, &p.position);
         if rows == 0 {
-            out.write_all(line.header().as_bytes()).map_err(io)?;
+            out.write_all(&line.header_bytes()).map_err(io)?;
         }
         rows += 1;
         out.write_all(line.row(round_time(sample.time + ahead, decimals), &p))
@@ -385,15 +454,33 @@ pub struct RowWriter {
     dofs: usize,
     names: DofSet,
     buffer: Vec<u8>,
+    format: StreamFormat,
 }
 
 impl RowWriter {
-    /// A writer for predictions of `dofs`.
+    /// A writer for predictions of `dofs`, as CSV.
     pub fn new(dofs: DofSet) -> Self {
+        RowWriter::with_format(dofs, StreamFormat::Csv)
+    }
+
+    /// A writer for predictions of `dofs` in `format`.
+    pub fn with_format(dofs: DofSet, format: StreamFormat) -> Self {
         RowWriter {
             dofs: dofs.len(),
             names: dofs,
             buffer: Vec::with_capacity(512),
+            format,
+        }
+    }
+
+    /// The header in the writer's format: the CSV header line, or the
+    /// binary stream's magic and column lines.
+    pub fn header_bytes(&self) -> Vec<u8> {
+        match self.format {
+            StreamFormat::Csv => self.header().into_bytes(),
+            StreamFormat::Binary => {
+                crate::motion::binary::header(&prediction_header_for(self.names))
+            }
         }
     }
 
@@ -404,10 +491,19 @@ impl RowWriter {
         h
     }
 
-    /// The line of the prediction `p` for the instant `t`.
+    /// The line (or binary record) of the prediction `p` for the instant `t`.
     pub fn row(&mut self, t: f64, p: &Prediction) -> &[u8] {
         use crate::motion::number::write_f64;
         self.buffer.clear();
+        if self.format == StreamFormat::Binary {
+            self.buffer.extend_from_slice(&t.to_le_bytes());
+            for q in Quantity::ALL {
+                for &v in &p.get(q)[..self.dofs] {
+                    self.buffer.extend_from_slice(&v.to_le_bytes());
+                }
+            }
+            return &self.buffer;
+        }
         write_f64(&mut self.buffer, t);
         for q in Quantity::ALL {
             for &v in &p.get(q)[..self.dofs] {

@@ -108,6 +108,10 @@ impl Command {
                     rho_auto: auto,
                     jitter_tolerance: a.jitter_tolerance,
                     output: a.output,
+                    formats: anticipator::app::predict::Formats {
+                        input: a.input_format.format(),
+                        output: a.output_format.format(),
+                    },
                 };
                 (job, Format::Csv)
             }

@@ -575,4 +575,26 @@ struct PredictArgs {
     /// Normalisation of the acceleration modules' inputs (default: the model's rho).
     #[arg(long)]
     rho_acceleration: Option<f64>,
+    /// Format of --input: csv, or binary (little-endian f64 records, docs/streaming.md).
+    #[arg(long, value_enum, default_value = "csv")]
+    input_format: StreamFormatArg,
+    /// Format of the predictions: csv, or binary (docs/streaming.md).
+    #[arg(long, value_enum, default_value = "csv")]
+    output_format: StreamFormatArg,
+}
+
+/// `--input-format`, `--output-format` of `predict`.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum StreamFormatArg {
+    Csv,
+    Binary,
+}
+
+impl StreamFormatArg {
+    fn format(self) -> anticipator::app::predict::StreamFormat {
+        match self {
+            StreamFormatArg::Csv => anticipator::app::predict::StreamFormat::Csv,
+            StreamFormatArg::Binary => anticipator::app::predict::StreamFormat::Binary,
+        }
+    }
 }

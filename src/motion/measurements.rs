@@ -21,6 +21,7 @@ use std::path::Path;
 
 use serde::Serialize;
 
+use super::binary::{BinaryRecords, StreamFormat};
 use super::csv_rows::{RecordError, Records, trimmed_text};
 use crate::predict::{
     ClassicalParams, DisplacementMap, Dof, DofSet, Method, ObjectKind, OnlineConfig,
@@ -753,35 +754,50 @@ pub struct RowReader<R: std::io::Read> {
     source: String,
     /// The DOFs the header names, in column order.
     pub dofs: DofSet,
-    records: Records<R>,
+    input: Rows<R>,
     headers: Vec<String>,
     rows: usize,
+}
+
+/// Where a [`RowReader`]'s rows come from.
+enum Rows<R> {
+    Csv(Records<R>),
+    Binary(BinaryRecords<R>),
 }
 
 impl<R: std::io::Read> RowReader<R> {
     /// Reads and checks the header of `input`; `source` names it in errors.
     pub fn new(input: R, source: &str) -> Result<Self> {
         let (records, headers) = records_with_t_header(input, source)?;
-        let names: Vec<&str> = headers[1..].iter().map(String::as_str).collect();
-        let dofs = DofSet::NAMED
-            .into_iter()
-            .find(|set| {
-                set.as_slice()
-                    .iter()
-                    .map(|d| d.name())
-                    .eq(names.iter().copied())
-            })
-            .ok_or_else(|| {
-                header_error(
-                    source,
-                    &headers,
-                    "t,x,y,theta (planar), t,x,y,z,theta,phi,psi (spatial) or t,x,y,z (a point)",
-                )
-            })?;
+        let dofs = named_dofs(source, &headers)?;
         Ok(RowReader {
             source: source.to_string(),
             dofs,
-            records,
+            input: Rows::Csv(records),
+            headers,
+            rows: 0,
+        })
+    }
+
+    /// [`RowReader::new`] of `input` in `format`: a binary record stream
+    /// ([`super::binary`]) names its columns as a CSV header does.
+    pub fn with_format(input: R, source: &str, format: StreamFormat) -> Result<Self> {
+        if format == StreamFormat::Csv {
+            return RowReader::new(input, source);
+        }
+        let (binary, headers) = BinaryRecords::new(input, source)?;
+        if headers.first().map(String::as_str) != Some("t") {
+            return Err(Error::invalid(
+                source,
+                "header",
+                format!("{:?}: the first column must be t", headers[0]),
+            ));
+        }
+        let dofs = named_dofs(source, &headers)?;
+        Ok(RowReader {
+            source: source.to_string(),
+            dofs,
+            input: Rows::Binary(binary),
             headers,
             rows: 0,
         })
@@ -790,8 +806,20 @@ impl<R: std::io::Read> RowReader<R> {
     /// The next row: its time and its DOF values (the first
     /// `dofs.len()` of the array), or `None` at the end of the input.
     pub fn next_row(&mut self) -> Result<Option<(f64, [f64; 6])>> {
-        if !self
-            .records
+        let records = match &mut self.input {
+            Rows::Csv(records) => records,
+            Rows::Binary(binary) => {
+                let mut record = [0.0; 7];
+                if !binary.next_record(&mut record)? {
+                    return Ok(None);
+                }
+                self.rows += 1;
+                let mut values = [0.0; 6];
+                values.copy_from_slice(&record[1..]);
+                return Ok(Some((record[0], values)));
+            }
+        };
+        if !records
             .next_record()
             .map_err(|e| record_error(&self.source, e))?
         {
@@ -799,12 +827,12 @@ impl<R: std::io::Read> RowReader<R> {
         }
         self.rows += 1;
         let row = self.rows + 1;
-        if !self.records.as_slice().is_ascii() {
-            return self.text_row(row).map(Some);
+        if !records.as_slice().is_ascii() {
+            return text_row(&self.source, records, &self.headers, row).map(Some);
         }
         let mut t = 0.0;
         let mut values = [0.0; 6];
-        for (c, (field, name)) in self.records.iter().zip(&self.headers).enumerate() {
+        for (c, (field, name)) in records.iter().zip(&self.headers).enumerate() {
             let field = field.trim_ascii();
             let v = super::number::parse_f64(field).ok_or_else(|| {
                 Error::invalid(
@@ -821,32 +849,56 @@ impl<R: std::io::Read> RowReader<R> {
         }
         Ok(Some((t, values)))
     }
+}
 
-    /// A record that is not ASCII, read as the `csv` crate's trimming text
-    /// records read it: ASCII-trimmed, checked for UTF-8 (the same error,
-    /// word for word), trimmed of Unicode white space, each field by
-    /// `str::parse`.
-    #[cold]
-    fn text_row(&self, row: usize) -> Result<(f64, [f64; 6])> {
-        let fields = text_fields(&self.source, &self.records)?;
-        let mut t = 0.0;
-        let mut values = [0.0; 6];
-        for (c, (field, name)) in fields.iter().zip(&self.headers).enumerate() {
-            let v: f64 = field.parse().map_err(|_| {
-                Error::invalid(
-                    &self.source,
-                    format!("row {row}, column {name}"),
-                    format!("{field:?} is not a number"),
-                )
-            })?;
-            if c == 0 {
-                t = v;
-            } else {
-                values[c - 1] = v;
-            }
+/// A record that is not ASCII, read as the `csv` crate's trimming text
+/// records read it: ASCII-trimmed, checked for UTF-8 (the same error, word
+/// for word), trimmed of Unicode white space, each field by `str::parse`.
+#[cold]
+fn text_row<R: std::io::Read>(
+    source: &str,
+    records: &Records<R>,
+    headers: &[String],
+    row: usize,
+) -> Result<(f64, [f64; 6])> {
+    let fields = text_fields(source, records)?;
+    let mut t = 0.0;
+    let mut values = [0.0; 6];
+    for (c, (field, name)) in fields.iter().zip(headers).enumerate() {
+        let v: f64 = field.parse().map_err(|_| {
+            Error::invalid(
+                source,
+                format!("row {row}, column {name}"),
+                format!("{field:?} is not a number"),
+            )
+        })?;
+        if c == 0 {
+            t = v;
+        } else {
+            values[c - 1] = v;
         }
-        Ok((t, values))
     }
+    Ok((t, values))
+}
+
+/// The named DOF set whose columns follow `t` in `headers`.
+fn named_dofs(source: &str, headers: &[String]) -> Result<DofSet> {
+    let names: Vec<&str> = headers[1..].iter().map(String::as_str).collect();
+    DofSet::NAMED
+        .into_iter()
+        .find(|set| {
+            set.as_slice()
+                .iter()
+                .map(|d| d.name())
+                .eq(names.iter().copied())
+        })
+        .ok_or_else(|| {
+            header_error(
+                source,
+                headers,
+                "t,x,y,theta (planar), t,x,y,z,theta,phi,psi (spatial) or t,x,y,z (a point)",
+            )
+        })
 }
 
 /// The fields of the current record as the `csv` crate's trimming text
@@ -1040,7 +1092,18 @@ impl<R: std::io::Read> MeasurementStream<R> {
     /// Reads the header and the first [`LEAD_ROWS`] rows of `input` and
     /// fixes the period; `source` names the input in errors.
     pub fn new(input: R, source: &str, tolerance: f64) -> Result<Self> {
-        let mut rows = RowReader::new(input, source)?;
+        MeasurementStream::with_format(input, source, tolerance, StreamFormat::Csv)
+    }
+
+    /// [`MeasurementStream::new`] of `input` in `format` (CSV, or the
+    /// binary records of [`super::binary`]).
+    pub fn with_format(
+        input: R,
+        source: &str,
+        tolerance: f64,
+        format: StreamFormat,
+    ) -> Result<Self> {
+        let mut rows = RowReader::with_format(input, source, format)?;
         check_tolerance(source, tolerance)?;
         let mut lead = Vec::new();
         while lead.len() < LEAD_ROWS {

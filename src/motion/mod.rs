@@ -2,6 +2,7 @@
 //! scenarios (trajectories with their sampling and working range) with
 //! seeded measurement noise.
 
+pub mod binary;
 pub mod csv_rows;
 pub mod measurements;
 pub mod noise;
