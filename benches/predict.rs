@@ -1,7 +1,8 @@
 //! Streaming `predict` in process (issues 16 and 17): samples per second of
 //! the whole path (CSV parsing, the predictor, the domain and score counts,
 //! CSV formatting) over planar measurements held in memory, with the
-//! network and with the cubic, written to a sink; and, before the timings,
+//! network and with the cubic, written to a sink; the same with binary
+//! records in and out (`_binary`, docs/streaming.md); and, before the timings,
 //! the peak heap of streaming 10 k, 1 M and 10 M generated rows, measured
 //! with a counting global allocator (constant memory: the peak must not
 //! grow with the row count).
@@ -14,7 +15,9 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::io::Read;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use anticipator::app::predict::{Method, PredictJob, RhoChoice, run_stream};
+use anticipator::app::predict::{
+    Method, PredictJob, RhoChoice, StreamFormat, run_stream, run_stream_as,
+};
 use anticipator::motion::measurements::MeasurementStream;
 use anticipator::predict::Rho;
 use criterion::{Criterion, Throughput, criterion_group};
@@ -136,10 +139,41 @@ fn memory() {
     }
 }
 
+/// [`stream`] of binary records in, binary records out
+/// (`--input-format binary --output-format binary`).
+fn stream_binary(job: &PredictJob, input: impl Read) -> usize {
+    let stream = MeasurementStream::with_format(input, "generated", 0.01, StreamFormat::Binary)
+        .expect("the records read");
+    let done = run_stream_as(job, stream, &mut std::io::sink(), StreamFormat::Binary)
+        .expect("the records predict");
+    done.rows
+}
+
+/// The binary records of the CSV `text` (its numbers parsed by `str::parse`).
+fn to_binary(text: &[u8]) -> Vec<u8> {
+    let text = std::str::from_utf8(text).unwrap();
+    let mut lines = text.lines();
+    let names: Vec<String> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let mut out = anticipator::motion::binary::header(&names);
+    for line in lines {
+        anticipator::motion::binary::push_record(
+            &mut out,
+            line.split(',').map(|v| v.parse::<f64>().unwrap()),
+        );
+    }
+    out
+}
+
 fn throughput(c: &mut Criterion) {
     const ROWS: usize = 200_000;
     let mut text = Vec::new();
     Rows::new(ROWS).read_to_end(&mut text).unwrap();
+    let binary = to_binary(&text);
     let mut group = c.benchmark_group("predict_stream");
     group.throughput(Throughput::Elements(ROWS as u64));
     group.sample_size(10);
@@ -147,6 +181,9 @@ fn throughput(c: &mut Criterion) {
         let job = job(method);
         group.bench_function(format!("planar_{method}"), |b| {
             b.iter(|| stream(&job, &text[..]))
+        });
+        group.bench_function(format!("planar_{method}_binary"), |b| {
+            b.iter(|| stream_binary(&job, &binary[..]))
         });
     }
     group.finish();

@@ -475,3 +475,259 @@ fn the_batched_modules_give_the_bits_of_one_module_at_a_time() {
         assert_eq!(broken_differs, checked);
     }
 }
+
+/// `predict --input-format binary` / `--output-format binary`
+/// (docs/streaming.md): the same numbers as the CSV path, bit for bit, and
+/// malformed binary input refused with the record and the byte offset.
+mod binary_stream {
+    use std::path::Path;
+
+    use crate::common::{temp_dir, write};
+    use anticipator::app::predict::{
+        Formats, PredictJob, RhoChoice, StreamFormat, run, run_formats,
+    };
+    use anticipator::motion::read_measurements;
+    use anticipator::predict::{Method, Rho};
+
+    const MAGIC: &[u8] = b"anticipator-f64-le 1\n";
+
+    /// The binary stream of `header` and `rows`, laid out by hand.
+    fn binary(header: &str, rows: &[Vec<f64>]) -> Vec<u8> {
+        let mut v = MAGIC.to_vec();
+        v.extend_from_slice(header.as_bytes());
+        v.push(b'\n');
+        for r in rows {
+            for x in r {
+                v.extend_from_slice(&x.to_le_bytes());
+            }
+        }
+        v
+    }
+
+    /// The records of a binary stream: its column line and the values.
+    fn records(bytes: &[u8]) -> (String, Vec<Vec<f64>>) {
+        assert!(bytes.starts_with(MAGIC));
+        let rest = &bytes[MAGIC.len()..];
+        let end = rest.iter().position(|&c| c == b'\n').unwrap();
+        let names = String::from_utf8(rest[..end].to_vec()).unwrap();
+        let columns = names.split(',').count();
+        let body = &rest[end + 1..];
+        assert_eq!(body.len() % (8 * columns), 0);
+        let rows = body
+            .chunks_exact(8 * columns)
+            .map(|r| {
+                r.chunks_exact(8)
+                    .map(|b| f64::from_le_bytes(b.try_into().unwrap()))
+                    .collect()
+            })
+            .collect();
+        (names, rows)
+    }
+
+    fn job(input: &Path, method: Method) -> PredictJob {
+        let (_, net) = anticipator::net::default_model().unwrap();
+        PredictJob {
+            input: input.to_path_buf(),
+            method,
+            network: Some(net),
+            rho: RhoChoice::Auto(Rho::uniform(22.5)),
+            horizon: 2,
+            jitter_tolerance: 0.01,
+        }
+    }
+
+    fn formats(input: StreamFormat, output: StreamFormat) -> Formats {
+        Formats { input, output }
+    }
+
+    #[test]
+    fn binary_input_and_output_carry_the_csv_paths_numbers_bit_for_bit() {
+        let tmp = temp_dir();
+        // A planar file with a gap, jitter and a backwards step, and the
+        // Hawk-Eye point file.
+        let mut text = String::from("t,x,y,theta\n");
+        for k in 0..200 {
+            let mut t = k as f64 * 0.02 + if k >= 90 { 0.1 } else { 0.0 };
+            if k % 7 == 3 {
+                t += 1e-4;
+            }
+            if k == 150 {
+                t -= 0.05;
+            }
+            let s = 3.0 * t;
+            text.push_str(&format!(
+                "{t},{},{},{}\n",
+                100.0 * s.sin(),
+                40.0 * s,
+                170.0 + 20.0 * s
+            ));
+        }
+        let odd = write(&tmp, "odd.csv", &text);
+        let hawkeye = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/hawkeye-ball-1.csv");
+        for input in [odd, hawkeye] {
+            let file = read_measurements(&input, 0.01).unwrap();
+            let header: Vec<&str> = std::iter::once("t")
+                .chain(file.dofs.as_slice().iter().map(|d| d.name()))
+                .collect();
+            let rows: Vec<Vec<f64>> = file
+                .times
+                .iter()
+                .zip(&file.samples)
+                .map(|(t, s)| std::iter::once(*t).chain(s.iter().copied()).collect())
+                .collect();
+            let bin = tmp.path().join("in.bin");
+            std::fs::write(&bin, binary(&header.join(","), &rows)).unwrap();
+            for &method in Method::ALL.iter() {
+                let mut csv = Vec::new();
+                let done = run(&job(&input, method), &mut csv).unwrap();
+                // Binary in, CSV out: the CSV path's bytes and notes.
+                let mut from_binary = Vec::new();
+                let done_b = run_formats(
+                    &job(&bin, method),
+                    &mut from_binary,
+                    formats(StreamFormat::Binary, StreamFormat::Csv),
+                )
+                .unwrap();
+                assert_eq!(
+                    String::from_utf8(from_binary).unwrap(),
+                    String::from_utf8(csv.clone()).unwrap(),
+                    "{method}"
+                );
+                assert_eq!(done_b.score, done.score);
+                assert_eq!(done_b.rows, done.rows);
+                assert_eq!(done_b.notes[1..], done.notes[1..], "{method}");
+                // CSV in, binary out: the CSV's numbers, read back, bit for bit.
+                let mut out = Vec::new();
+                let done_o = run_formats(
+                    &job(&input, method),
+                    &mut out,
+                    formats(StreamFormat::Csv, StreamFormat::Binary),
+                )
+                .unwrap();
+                assert_eq!(done_o.notes, done.notes);
+                let (names, got) = records(&out);
+                let text = String::from_utf8(csv).unwrap();
+                let mut lines = text.lines();
+                assert_eq!(names, lines.next().unwrap());
+                let want: Vec<Vec<f64>> = lines
+                    .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+                    .collect();
+                assert_eq!(got.len(), want.len());
+                assert!(got.len() > 100);
+                let bits = |rows: &[Vec<f64>]| -> Vec<Vec<u64>> {
+                    rows.iter()
+                        .map(|r| r.iter().map(|v| v.to_bits()).collect())
+                        .collect()
+                };
+                assert_eq!(bits(&got), bits(&want), "{method}");
+                // The broken case: the numbers at six decimals are not
+                // those bits.
+                let rounded: Vec<Vec<f64>> = got
+                    .iter()
+                    .map(|r| {
+                        r.iter()
+                            .map(|v| format!("{v:.6}").parse().unwrap())
+                            .collect()
+                    })
+                    .collect();
+                assert_ne!(bits(&rounded), bits(&want));
+            }
+        }
+    }
+
+    fn refused(bytes: &[u8]) -> String {
+        let tmp = temp_dir();
+        let path = tmp.path().join("bad.bin");
+        std::fs::write(&path, bytes).unwrap();
+        let mut out = Vec::new();
+        let e = run_formats(
+            &job(&path, Method::Cubic),
+            &mut out,
+            formats(StreamFormat::Binary, StreamFormat::Binary),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("bad.bin"), "{e}");
+        e
+    }
+
+    fn good_rows(n: usize) -> Vec<Vec<f64>> {
+        (0..n)
+            .map(|k| {
+                let t = k as f64 * 0.02;
+                vec![t, t.sin(), t * t * t, 30.0 * (2.0 * t).cos()]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn malformed_binary_input_is_refused_naming_the_offset_or_record() {
+        let good = binary("t,x,y,theta", &good_rows(20));
+        // The broken case: the good stream predicts.
+        let tmp = temp_dir();
+        let path = tmp.path().join("good.bin");
+        std::fs::write(&path, &good).unwrap();
+        let mut out = Vec::new();
+        let done = run_formats(
+            &job(&path, Method::Cubic),
+            &mut out,
+            formats(StreamFormat::Binary, StreamFormat::Binary),
+        )
+        .unwrap();
+        assert_eq!(done.rows, 15);
+
+        // A CSV given as binary.
+        let e = refused(b"t,x,y,theta\n0,1,2,3\n");
+        assert!(e.contains("not the binary record format"), "{e}");
+        // Another version of the format.
+        let mut v2 = good.clone();
+        v2[MAGIC.len() - 2] = b'2';
+        assert!(refused(&v2).contains("not the binary record format"));
+        // The column line cut off, or never ended within the cap.
+        let e = refused(b"anticipator-f64-le 1\nt,x,y");
+        assert!(e.contains("byte 21"), "{e}");
+        let mut long = MAGIC.to_vec();
+        long.extend(std::iter::repeat_n(b'y', 10_000));
+        assert!(refused(&long).contains("header cap"));
+        // Columns that are no DOF set.
+        let e = refused(&binary("t,x,q", &good_rows(20)));
+        assert!(e.contains("header") && e.contains("\"q\""), "{e}");
+        let e = refused(&binary("x,y,theta,t", &good_rows(20)));
+        assert!(e.contains("first column must be t"), "{e}");
+        // A record cut short: header 33 bytes, records of 32.
+        let mut cut = good.clone();
+        cut.truncate(33 + 32 * 12 + 5);
+        let e = refused(&cut);
+        assert!(
+            e.contains("record 12") && e.contains("byte offset 422") && e.contains("5 bytes into"),
+            "{e}"
+        );
+        // A NaN in record 7 (row 9, as a CSV counts it).
+        let mut rows = good_rows(20);
+        rows[7][2] = f64::NAN;
+        let e = refused(&binary("t,x,y,theta", &rows));
+        assert!(e.contains("row 9, column y") && e.contains("NaN"), "{e}");
+        // Too few records.
+        assert!(refused(&binary("t,x,y,theta", &good_rows(4))).contains("4 samples"));
+        // Random bytes after a good header, any length: an error or a
+        // prediction, never a panic.
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        for len in [0, 1, 7, 8, 31, 32, 33, 200, 1000] {
+            let mut bytes = MAGIC.to_vec();
+            bytes.extend_from_slice(b"t,x,y,theta\n");
+            for _ in 0..len {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                bytes.push((state >> 56) as u8);
+            }
+            let path = tmp.path().join("random.bin");
+            std::fs::write(&path, &bytes).unwrap();
+            let _ = run_formats(
+                &job(&path, Method::Cubic),
+                &mut Vec::new(),
+                formats(StreamFormat::Binary, StreamFormat::Csv),
+            );
+        }
+    }
+}
