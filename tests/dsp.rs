@@ -275,14 +275,22 @@ fn bad_chip_files_are_refused_with_their_field_path() {
     }
 }
 
+/// The C25 file with every layer's weights forced to Q15 (which cannot hold
+/// the shipped model's weights of about 1.9), saturating them or not.
+fn q15_chip(saturate: bool) -> ChipFile {
+    let frac = (
+        "weight_frac_bits: None",
+        "weight_frac_bits: Some([15, 15, 15])",
+    );
+    let clip = ("saturate_weights: false", "saturate_weights: true");
+    let replacements: &[(&str, &str)] = if saturate { &[frac, clip] } else { &[frac] };
+    validated(replacements).unwrap()
+}
+
 #[test]
 fn weights_too_large_for_the_format_are_named_or_saturated_if_asked() {
     let (_, network) = default_model().unwrap();
-    let chip = validated(&[(
-        "weight_frac_bits: None",
-        "weight_frac_bits: Some([15, 15, 15])",
-    )])
-    .unwrap();
+    let chip = q15_chip(false);
     let e = match build(&chip, None, &deployment(network.clone())) {
         Err(e) => e.to_string(),
         Ok(_) => panic!("Q15 cannot hold weights of 1.8"),
@@ -291,14 +299,7 @@ fn weights_too_large_for_the_format_are_named_or_saturated_if_asked() {
         e.contains("layer 1") && e.contains("over by") && e.contains("weight ["),
         "{e}"
     );
-    let chip = validated(&[
-        (
-            "weight_frac_bits: None",
-            "weight_frac_bits: Some([15, 15, 15])",
-        ),
-        ("saturate_weights: false", "saturate_weights: true"),
-    ])
-    .unwrap();
+    let chip = q15_chip(true);
     assert!(build(&chip, None, &deployment(network)).is_ok());
 }
 
@@ -307,14 +308,7 @@ fn weights_clipped_by_saturate_weights_are_counted_in_the_build_notes() {
     // Q15 forced with saturation on: every weight or bias of the shipped
     // model at or past 32767.5 / 32768 cannot be held and is clipped. The
     // count per layer is taken from the model file here, not from the plan.
-    let chip = validated(&[
-        (
-            "weight_frac_bits: None",
-            "weight_frac_bits: Some([15, 15, 15])",
-        ),
-        ("saturate_weights: false", "saturate_weights: true"),
-    ])
-    .unwrap();
+    let chip = q15_chip(true);
     let (_, network) = default_model().unwrap();
     let limit = 32767.5 / 32768.0;
     let built = build(&chip, None, &deployment(network.clone())).unwrap();
@@ -341,11 +335,7 @@ fn weights_clipped_by_saturate_weights_are_counted_in_the_build_notes() {
     );
     // Broken case: without saturation the same formats are refused, so
     // nothing is clipped silently either way.
-    let strict = validated(&[(
-        "weight_frac_bits: None",
-        "weight_frac_bits: Some([15, 15, 15])",
-    )])
-    .unwrap();
+    let strict = q15_chip(false);
     assert!(build(&strict, None, &deployment(network)).is_err());
 }
 
@@ -355,14 +345,7 @@ fn a_weight_past_2_pow_53_lsbs_is_refused_even_when_saturating() {
     // of 2^38 is 2^53 LSBs, the last magnitude f64 holds exactly, and is
     // saturated to the word; the next f64 above it is refused (issue 16,
     // the CNU's rule), naming the layer, unit, input and value.
-    let chip = validated(&[
-        (
-            "weight_frac_bits: None",
-            "weight_frac_bits: Some([15, 15, 15])",
-        ),
-        ("saturate_weights: false", "saturate_weights: true"),
-    ])
-    .unwrap();
+    let chip = q15_chip(true);
     let (_, network) = default_model().unwrap();
     let bound = 2f64.powi(38);
     let past = f64::from_bits(bound.to_bits() + 1);

@@ -8,6 +8,7 @@
 pub mod activation;
 pub mod model_file;
 pub mod network;
+mod paper_shape;
 pub mod paper_training;
 pub mod rng;
 #[cfg(target_arch = "x86_64")]

@@ -725,29 +725,7 @@ pub(crate) mod paper {
     use super::super::activation::bipolar_sigmoid;
     use super::Layer;
 
-    /// Hidden-layer width.
-    pub const H: usize = 20;
-
-    /// The weights of a 3-20-20-1 network, by input.
-    #[derive(Clone, Copy)]
-    pub struct Weights<'a> {
-        pub w1: &'a [[f64; H]; 3],
-        pub b1: &'a [f64; H],
-        pub w2: &'a [[f64; H]; H],
-        pub b2: &'a [f64; H],
-        pub w3: &'a [f64; H],
-        pub b3: f64,
-    }
-
-    /// Mutable weights of a 3-20-20-1 network, by input.
-    pub struct WeightsMut<'a> {
-        pub w1: &'a mut [[f64; H]; 3],
-        pub b1: &'a mut [f64; H],
-        pub w2: &'a mut [[f64; H]; H],
-        pub b2: &'a mut [f64; H],
-        pub w3: &'a mut [f64; H],
-        pub b3: &'a mut f64,
-    }
+    pub use super::super::paper_shape::{H, Weights, WeightsMut};
 
     fn columns<const I: usize>(w: &[f64]) -> Option<&[[f64; H]; I]> {
         w.as_chunks::<H>().0.try_into().ok()

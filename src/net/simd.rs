@@ -34,7 +34,7 @@
 //! which a sign does not change under round-to-nearest.
 
 use super::activation::bipolar_sigmoid;
-use super::network::paper::{H, Weights};
+use super::paper_shape::{H, Weights};
 
 /// `ln 2` split as in `activation.rs` (fdlibm's constants).
 const LN2_HI: f64 = f64::from_bits(0x3FE6_2E42_FEE0_0000);
