@@ -8,6 +8,7 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 
 use anticipator::net::{Isa, TrainConfig, Trainer, TrainingSet, default_model};
+use anticipator::predict::DisplacementMap;
 
 fn forward(c: &mut Criterion) {
     let (_, net) = default_model().expect("default model");
@@ -59,9 +60,9 @@ fn forward_lanes(c: &mut Criterion) {
             black_box(net.forward_lanes(black_box(&blocks[k])))
         })
     });
-    // The nine modules of one planar sample (streaming predict): eight in
-    // lanes and one alone, as `DisplacementMap::displacements` does, against
-    // nine in lanes.
+    // The nine modules of one planar sample (streaming predict): through
+    // `DisplacementMap::displacements` itself (eight in lanes and one
+    // alone), against nine in lanes.
     let nines: Vec<[[f64; 3]; 9]> = set
         .patterns
         .as_chunks::<9>()
@@ -72,10 +73,10 @@ fn forward_lanes(c: &mut Criterion) {
     c.bench_function("planar_sample_9_passes_8_lanes_plus_1", |b| {
         b.iter(|| {
             k = (k + 1) % nines.len();
-            let x = black_box(&nines[k]);
-            let (eight, one) = x.split_at(8);
-            let lanes = net.forward_lanes::<8>(eight.try_into().unwrap());
-            black_box((lanes, net.forward(one[0])))
+            // The streaming path itself: eight in lanes and one alone.
+            let mut out = [0.0; 9];
+            net.displacements(black_box(&nines[k]), &mut out);
+            black_box(out)
         })
     });
     c.bench_function("planar_sample_9_passes_9_lanes", |b| {

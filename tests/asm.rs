@@ -978,7 +978,8 @@ fn tblw_and_blkp_load_from_the_image_and_run_with_their_cycles() {
         };
     // Reset B 0020h: IDLE. Entry 0021h: LACK 40h; TBLW 0060h (pm[40h] =
     // d[60h]); BLKP 0040h,0061h (d[61h] = pm[40h]); IDLE. The words are
-    // the known-answer encodings (TBLW 59AA, BLKP FCAA + pma).
+    // the known-answer encodings (TBLW 59dd, BLKP FCdd + pma) with the
+    // direct addresses dd = 60h and 61h.
     let text = "p 0000 FF80\np 0001 0020\np 0020 CE1F\np 0021 CA40\np 0022 5960\n\
                 p 0023 FC61\np 0024 0040\np 0025 CE1F\nd 0060 1234\n";
     let img = Image::parse(text, "t.img").unwrap();

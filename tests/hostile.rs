@@ -735,11 +735,13 @@ fn analog_drift_estimates_its_work_before_it_starts() {
     let mut raised = args.to_vec();
     raised.extend(["--max-work", &exact, "--format", "json"]);
     accepted(&raised);
-    // 50,000 ages on the default 20 instances: refused at once.
+    // 50,000 ages on the default 20 instances, rate scales
+    // 0.25,0.5,1,2,4 and budgets 1,2,3,5: refused at once, counted as above.
     let ages = vec!["0"; 50_000].join(",");
     let e = refused(&["analog", "drift", "--ages", &ages]);
+    let evaluations = 50_000 + (1 + 25 + 16) + 5 * (1 + 25 + 12 * 4);
     assert!(
-        e.contains("50042 evaluations") || e.contains("evaluations"),
+        e.contains(&format!("{evaluations} evaluations x 20 instances")),
         "{e}"
     );
     assert!(e.contains("--max-work"), "{e}");
@@ -821,10 +823,12 @@ fn one_rule_for_a_weight_a_part_cannot_hold_refused_unless_the_chip_file_saturat
     let clipping = c25.replace("saturate_weights: false", "saturate_weights: true");
     let (ok, e, wrote) = vectors_with_weight(&clipping, 8.0);
     assert!(ok && wrote, "{e}");
-    // Not asserted: the C25 with saturate_weights clips a 1e308 weight too
-    // (src/hardware/dsp/plan.rs); the CNU refuses it (docs/reliability.md).
+    // 1e308 is past 2^53 LSBs: refused with or without saturate_weights,
+    // as on the CNU.
     let (ok, e, wrote) = vectors_with_weight(&c25, 1e308);
     assert!(!ok && !wrote, "{e}");
+    let (ok, e, wrote) = vectors_with_weight(&clipping, 1e308);
+    assert!(!ok && !wrote && e.contains("2^53"), "{e}");
 }
 
 /// A vectors directory written by the binary, as file name -> text.

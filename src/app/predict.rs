@@ -230,12 +230,6 @@ pub fn domain_notes(domain: &[DomainShare], rho: &RhoTable, auto: bool) -> Vec<S
     notes
 }
 
-/// Runs the job, the predictions to standard output (`output` `None`) or
-/// to the file `output`, which is removed again when the run fails.
-pub fn run_to(job: &PredictJob, output: Option<&Path>) -> Result<PredictOutcome> {
-    run_to_formats(job, output, Formats::default())
-}
-
 /// The formats of `predict`'s input and output (`--input-format`,
 /// `--output-format`): CSV unless asked, or the binary records of
 /// [`crate::motion::binary`] (docs/streaming.md).
@@ -247,7 +241,9 @@ pub struct Formats {
     pub output: StreamFormat,
 }
 
-/// [`run_to`] with the input and output in `formats`.
+/// Runs the job with the input and output in `formats`, the predictions to
+/// standard output (`output` `None`) or to the file `output`, which is
+/// removed again when the run fails.
 pub fn run_to_formats(
     job: &PredictJob,
     output: Option<&Path>,
@@ -310,9 +306,7 @@ pub fn run_formats(
 /// to `out` as the samples come. Nothing is written when the input fails
 /// before the first prediction; an error later stops the output there.
 pub fn run(job: &PredictJob, out: &mut dyn Write) -> Result<PredictOutcome> {
-    check_horizon(job.horizon)?;
-    let stream = MeasurementStream::open(&job.input, job.jitter_tolerance)?;
-    run_stream(job, stream, out)
+    run_formats(job, out, Formats::default())
 }
 
 /// [`run`] over an open stream (`job.input` is not read): what a caller
@@ -458,11 +452,6 @@ pub struct RowWriter {
 }
 
 impl RowWriter {
-    /// A writer for predictions of `dofs`, as CSV.
-    pub fn new(dofs: DofSet) -> Self {
-        RowWriter::with_format(dofs, StreamFormat::Csv)
-    }
-
     /// A writer for predictions of `dofs` in `format`.
     pub fn with_format(dofs: DofSet, format: StreamFormat) -> Self {
         RowWriter {

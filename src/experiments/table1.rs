@@ -352,11 +352,7 @@ fn runs_for(scenario: &Scenario, runs: usize) -> usize {
 /// The work budget of `runs` runs (crate::work): every run predicts the
 /// reference length's steps, each step one network pass per DOF.
 fn check_work(runs: u64, network: &Network) -> Result<()> {
-    let weights: u64 = network
-        .layers()
-        .iter()
-        .map(|l| ((l.inputs() + 1) * l.outputs()) as u64)
-        .sum();
+    let weights = crate::work::weights_of(&network.shape());
     crate::work::check(
         "table1",
         &[

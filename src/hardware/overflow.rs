@@ -5,6 +5,13 @@
 
 use serde::{Deserialize, Serialize};
 
+/// The largest magnitude, in LSBs of a word's format, that a weight or bias
+/// may have before any clipping rule applies: 2^53, where f64 stops holding
+/// every integer, so a value past it says nothing a word could keep. Every
+/// part with word formats (the CNU, the DSPs) refuses such a value whatever
+/// its `saturate_weights` says.
+pub const EXACT_LSBS: f64 = 9_007_199_254_740_992.0;
+
 /// What a register or accumulator does when a result leaves its range.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Overflow {

@@ -344,6 +344,15 @@ pub struct ImplementationReport {
     pub instances: Option<InstanceSpread>,
 }
 
+impl ImplementationReport {
+    /// Whether it runs the network (every chip does; a DSP's FIR rows run
+    /// their `ls-*` fit): the rows whose loss is what a part's arithmetic
+    /// costs, which the Pareto front and the verdict weigh.
+    pub fn runs_network(&self) -> bool {
+        self.method == Method::Network.name()
+    }
+}
+
 /// A chip file that could not be loaded, built or run.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Failure {

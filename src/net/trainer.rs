@@ -107,9 +107,7 @@ impl TrainConfig {
                 format!("{layers} layers: at most {}", super::model_file::MAX_LAYERS),
             );
         }
-        let weights = self.shape.windows(2).fold(0u64, |n, w| {
-            n.saturating_add(((w[0] as u64).saturating_add(1)).saturating_mul(w[1] as u64))
-        });
+        let weights = crate::work::weights_of(&self.shape);
         if weights > Self::MAX_WEIGHTS {
             return bad(
                 "hidden",

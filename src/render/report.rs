@@ -770,7 +770,7 @@ pub fn verdict(report: &Report, ds: &[Decision]) -> Vec<String> {
     // As the Pareto front: the parts that run the network. A FIR row's loss is
     // the distance between two predictors, not what the part's arithmetic costs.
     let networks: Vec<&(&ImplementationReport, &Decision)> =
-        rows.iter().filter(|(r, _)| r.method == "network").collect();
+        rows.iter().filter(|(r, _)| r.runs_network()).collect();
     if let (Some(reference), false) = (report.implementations.first(), networks.is_empty()) {
         let own = reference.error_vs_truth.position.rms_pct;
         let within = networks

@@ -718,12 +718,7 @@ pub fn retrain(
     }
     // The work budget (crate::work): every epoch runs every pattern through
     // every tuning instance; measuring runs them through the held-out ones.
-    let weights: u64 = deployment
-        .network
-        .layers()
-        .iter()
-        .map(|l| ((l.inputs() + 1) * l.outputs()) as u64)
-        .sum();
+    let weights = crate::work::weights_of(&deployment.network.shape());
     let patterns = TrainingSet::paper().len() as u64;
     crate::work::check(
         "retraining",

@@ -75,7 +75,7 @@ pub fn compare(report: &Report) -> Comparison {
     let chips: Vec<usize> = (0..report.implementations.len())
         .filter(|&i| {
             let r = &report.implementations[i];
-            r.latency.modelled && r.method == "network"
+            r.latency.modelled && r.runs_network()
         })
         .collect();
     let points: Vec<(f64, f64)> = chips

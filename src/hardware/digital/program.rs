@@ -14,9 +14,8 @@ use super::{ActivationFunction, DigitalUnitSpec, Overflow, Rounding};
 use crate::net::Network;
 use crate::{Error, Result};
 
-/// Values past 2^53 LSBs (where f64 stops holding every integer) are
-/// refused rather than saturated.
-const EXACT: f64 = 9_007_199_254_740_992.0;
+// Values past 2^53 LSBs are refused rather than saturated.
+use crate::hardware::overflow::EXACT_LSBS as EXACT;
 
 /// One layer, quantised.
 #[derive(Clone, Debug, PartialEq)]

@@ -114,13 +114,15 @@ pub struct Layout {
     pub data_words: u32,
     /// Program words: code.
     pub code_words: u32,
-    /// Program words: the weights (read by `MAC`).
+    /// Program words: the sigmoid table when it stays in program memory
+    /// (read by `TBLR`), then the weights (read by `MAC`).
     pub table_words: u32,
-    /// Program address of the weights: just past the reset and interrupt
+    /// Program address of those tables: just past the reset and interrupt
     /// vectors.
     pub table_origin: u16,
     /// Data address of the sigmoid table (`entries + 1` words, read through
-    /// AR1 by the inlined sigmoid).
+    /// AR1 by the inlined sigmoid); 0 when the table stays in program
+    /// memory.
     pub sigmoid_table: u16,
     /// Program address of the first instruction (after the tables): the
     /// initialisation the reset vector branches to.
@@ -626,7 +628,7 @@ fn compile_with(
     let table_words = next_pm - table_origin;
     if next_pm > 0xFFFF {
         return Err(Error::Unsupported(format!(
-            "the DSP weights take {table_words} program words: more than the 64K program space"
+            "the DSP tables (sigmoid and weights) take {table_words} program words: more than the 64K program space"
         )));
     }
 

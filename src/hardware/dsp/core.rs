@@ -828,8 +828,10 @@ impl Regs<'_> {
         }
     }
 
-    /// Executes one instruction (the run loop's own kinds do nothing here,
-    /// but a stage mark, as a repeated instruction, sets the stage).
+    /// Executes one instruction. The run loop handles its own kinds (repeat,
+    /// MAC, IDLE, stage marks, counters) itself; they reach here only as
+    /// the repeated instruction of an `RPT`, where a mark sets the stage and
+    /// a counter counts, and the others do nothing.
     #[inline(always)]
     fn exec<B: Bus>(&mut self, d: &Slot, bus: &mut B, pc: &mut u16) -> Result<()> {
         match d.kind {

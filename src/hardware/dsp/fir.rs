@@ -44,7 +44,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::core::{Addr, Core, CycleTable, OnChip, Op};
+use super::core::{Addr, Core, CycleTable, Decoded, OnChip, Op};
 use super::model::{split_modules, window_samples};
 use super::{FixedSpec, Memory, Overflow, Rounding};
 use crate::hardware::cost::{CounterSet, Counters, Stage, StepCost};
@@ -509,6 +509,8 @@ impl FirProgram {
 #[derive(Clone)]
 struct Unit {
     program: FirProgram,
+    /// `program.ops` decoded once, with the bus's costs (every step runs it).
+    decoded: Decoded,
     core: Core,
     bus: OnChip,
 }
@@ -553,9 +555,15 @@ impl FirEmulator {
             for &(a, v) in &program.program_init {
                 bus.program[a as usize] = v;
             }
+            let decoded = Decoded::new(&program.ops, &bus);
             let mut core = Core::new();
-            core.run(&program.ops, &mut bus, 0, 1_000)?;
-            units.push(Unit { program, core, bus });
+            core.run_decoded(&decoded, &mut bus, 0, 1_000)?;
+            units.push(Unit {
+                program,
+                decoded,
+                core,
+                bus,
+            });
         }
         Ok(FirEmulator {
             design,
@@ -607,12 +615,8 @@ impl FirEmulator {
                 unit.bus.data[b + offset::CLAMPS as usize] = 0;
             }
             unit.core.clear_tallies();
-            unit.core.run(
-                &unit.program.ops,
-                &mut unit.bus,
-                unit.program.entry,
-                100_000,
-            )?;
+            unit.core
+                .run_decoded(&unit.decoded, &mut unit.bus, unit.program.entry, 100_000)?;
             for &(dof, b) in &unit.program.blocks {
                 let out = b as usize + offset::OUTPUTS as usize;
                 for q in 0..3 {

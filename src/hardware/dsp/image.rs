@@ -13,7 +13,7 @@ use std::collections::BTreeMap;
 
 use super::asm::{self, ArOp, BranchOp, ImmOp, Ind, Instr, LongOp, Mem, MemOp, PlainOp, PmOp};
 use super::asm::{ShiftOp, StoreOp};
-use super::core::{Addr, Core, CycleTable, OnChip, Op};
+use super::core::{Addr, Core, CycleTable, Decoded, OnChip, Op};
 use crate::{Error, Result};
 
 /// The whole memory an image describes: every word of the program and data
@@ -183,6 +183,7 @@ impl Image {
             bus.program[k] = self.program[k] as i16;
             bus.data[k] = self.data[k] as i16;
         }
+        let decoded = Decoded::new(&ops, &bus);
         Ok(Loaded {
             reset: index[&0],
             entry: index[&entry],
@@ -190,6 +191,7 @@ impl Image {
             addresses,
             bus,
             core: Core::new(),
+            decoded,
         })
     }
 }
@@ -333,6 +335,9 @@ pub struct Loaded {
     pub bus: OnChip,
     /// The core.
     pub core: Core,
+    /// `ops` decoded for the run loop with the bus's costs, at load and
+    /// again at every [`Loaded::reset`] (each step runs it).
+    decoded: Decoded,
 }
 
 impl std::fmt::Debug for Loaded {
@@ -349,8 +354,9 @@ impl Loaded {
     /// until `IDLE` (the program's initialisation).
     pub fn reset(&mut self) -> Result<()> {
         self.core = Core::new();
+        self.decoded = Decoded::new(&self.ops, &self.bus);
         self.core
-            .run(&self.ops, &mut self.bus, self.reset, MAX_RUN)
+            .run_decoded(&self.decoded, &mut self.bus, self.reset, MAX_RUN)
             .map_err(|e| self.at(e))
     }
 
@@ -365,7 +371,7 @@ impl Loaded {
         }
         self.core.clear_tallies();
         self.core
-            .run(&self.ops, &mut self.bus, self.entry, MAX_RUN)
+            .run_decoded(&self.decoded, &mut self.bus, self.entry, MAX_RUN)
             .map_err(|e| self.at(e))?;
         Ok(self.core.cycles.iter().sum())
     }

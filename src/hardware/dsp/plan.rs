@@ -331,10 +331,9 @@ impl FixedPlan {
     }
 }
 
-/// Values past 2^53 LSBs (where f64 stops holding every integer, so the
-/// value says nothing a word could keep) are refused whatever the clipping
-/// rule, as the CNU does (`digital/program.rs`).
-const EXACT: f64 = 9_007_199_254_740_992.0;
+// Values past 2^53 LSBs are refused whatever the clipping rule, as the CNU
+// does.
+use crate::hardware::overflow::EXACT_LSBS as EXACT;
 
 /// How many of a layer's values `quantise_layer` clipped (with `saturate_weights`).
 #[derive(Clone, Copy, Default)]
