@@ -151,19 +151,22 @@ pub struct Program {
 
 /// The data allocator: first fit over the map's RAM regions (contiguous
 /// blocks merged, an allocation never straddles two regions), with an
-/// aligned form that puts the network's per-unit words on one data page;
-/// what does not fit is counted in `missing` and refused at the end.
-struct Data {
+/// aligned form that puts the network's per-unit words on one data page
+/// (and the FIR program's DOF blocks on theirs, [`super::fir`]); what does
+/// not fit is counted in `missing` and refused at the end.
+pub(super) struct Data {
     free: Vec<(u32, u32)>,
     regions: Vec<(u32, u32)>,
-    used: u32,
+    /// Words allocated.
+    pub(super) used: u32,
     missing: u32,
     init: Vec<(u16, i16)>,
     constants: BTreeMap<i16, u16>,
 }
 
 impl Data {
-    fn new(map: Option<&MemoryMap>, data_words: u32) -> Self {
+    /// The free RAM of `map` (or one flat RAM of `data_words` from 0).
+    pub(super) fn new(map: Option<&MemoryMap>, data_words: u32) -> Self {
         let mut regions: Vec<(u32, u32)> = Vec::new();
         match map {
             Some(m) => {
@@ -192,7 +195,7 @@ impl Data {
         })
     }
     /// The first free run of `words` starting on a multiple of `align`.
-    fn alloc_aligned(&mut self, words: u32, align: u32) -> Option<u16> {
+    pub(super) fn alloc_aligned(&mut self, words: u32, align: u32) -> Option<u16> {
         for i in 0..self.free.len() {
             let (s, e) = self.free[i];
             let a = s.div_ceil(align) * align;
@@ -222,8 +225,12 @@ impl Data {
     }
 }
 
-struct Code {
-    ops: Vec<Op>,
+/// Code being generated: instructions, and branches to labels patched
+/// once every label is bound ([`Code::resolve`]). The network compiler
+/// here and the FIR compiler ([`super::fir`]) both emit through it.
+pub(super) struct Code {
+    /// The instructions so far.
+    pub(super) ops: Vec<Op>,
     /// Label addresses (instruction indices; `u16::MAX` until bound).
     labels: Vec<u16>,
     /// Branches to patch: (instruction index, label).
@@ -232,28 +239,41 @@ struct Code {
 
 /// A branch target not yet placed.
 #[derive(Clone, Copy)]
-struct Label(usize);
+pub(super) struct Label(usize);
 
 impl Code {
-    fn here(&self) -> u16 {
+    /// No code yet.
+    pub(super) fn new() -> Self {
+        Code {
+            ops: Vec::new(),
+            labels: Vec::new(),
+            fixups: Vec::new(),
+        }
+    }
+    /// The index of the next instruction.
+    pub(super) fn here(&self) -> u16 {
         self.ops.len() as u16
     }
-    fn push(&mut self, op: Op) {
+    /// Appends `op`.
+    pub(super) fn push(&mut self, op: Op) {
         self.ops.push(op);
     }
-    fn label(&mut self) -> Label {
+    /// A new label, bound later by [`Self::bind`].
+    pub(super) fn label(&mut self) -> Label {
         self.labels.push(u16::MAX);
         Label(self.labels.len() - 1)
     }
-    fn bind(&mut self, l: Label) {
+    /// Binds `l` to the next instruction.
+    pub(super) fn bind(&mut self, l: Label) {
         self.labels[l.0] = self.here();
     }
     /// A branch (`make` builds it from its target) to `l`, patched by [`Self::resolve`].
-    fn branch(&mut self, make: fn(u16) -> Op, l: Label) {
+    pub(super) fn branch(&mut self, make: fn(u16) -> Op, l: Label) {
         self.fixups.push((self.ops.len(), l.0));
         self.ops.push(make(0));
     }
-    fn resolve(&mut self) {
+    /// Patches every branch with its label's address.
+    pub(super) fn resolve(&mut self) {
         for &(at, l) in &self.fixups {
             let t = self.labels[l];
             self.ops[at] = match self.ops[at] {
@@ -632,11 +652,7 @@ fn compile_with(
         )));
     }
 
-    let mut c = Code {
-        ops: Vec::new(),
-        labels: Vec::new(),
-        fixups: Vec::new(),
-    };
+    let mut c = Code::new();
     // The initialisation the reset vector reaches: the modes every step
     // relies on (OVM, ARP 1), then IDLE; the step's entry follows.
     c.push(match plan.overflow {

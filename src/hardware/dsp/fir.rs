@@ -44,8 +44,9 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use super::compile::{Code, Data};
 use super::core::{Addr, Core, CycleTable, Decoded, OnChip, Op};
-use super::model::{split_modules, window_samples};
+use super::model::{boot, split_modules, window_samples};
 use super::{FixedSpec, Memory, Overflow, Rounding};
 use crate::hardware::cost::{CounterSet, Counters, Stage, StepCost};
 use crate::hardware::implementation::{Implementation, ImplementationInfo, Tolerance};
@@ -292,34 +293,26 @@ pub struct FirProgram {
 }
 
 /// Data addresses of `count` 32-word blocks in the part's RAM (the map's
-/// blocks in order, or one flat RAM from 0), aligned so none spans a page.
+/// RAM, or one flat RAM from 0), each the first free one aligned so none
+/// spans a page, by the network compiler's allocator.
 fn place_blocks(memory: &Memory, count: usize) -> Result<Vec<u16>> {
-    let regions: Vec<(u32, u32, String)> = match &memory.map {
-        Some(m) => m
-            .usable()
-            .iter()
-            .map(|b| (b.start, b.start + b.words, b.name.clone()))
-            .collect(),
-        None => vec![(0, memory.data_words, "data RAM".into())],
-    };
+    let mut data = Data::new(memory.map.as_deref(), memory.data_words);
     let mut out = Vec::new();
-    let mut used = 0u32;
-    for (start, end, _) in &regions {
-        let mut a = start.div_ceil(BLOCK_WORDS) * BLOCK_WORDS;
-        while a + BLOCK_WORDS <= *end
-            && out.len() < count
-            && used + BLOCK_WORDS <= memory.data_words
-        {
-            out.push(a as u16);
-            used += BLOCK_WORDS;
-            a += BLOCK_WORDS;
+    while out.len() < count && data.used + BLOCK_WORDS <= memory.data_words {
+        match data.alloc_aligned(BLOCK_WORDS, BLOCK_WORDS) {
+            Some(a) => out.push(a),
+            None => break,
         }
     }
     if out.len() < count {
-        let where_: Vec<String> = regions
-            .iter()
-            .map(|(s, e, n)| format!("{n} 0x{s:04X}..0x{e:04X}"))
-            .collect();
+        let where_: Vec<String> = match &memory.map {
+            Some(m) => m
+                .usable()
+                .iter()
+                .map(|b| format!("{} 0x{:04X}..0x{:04X}", b.name, b.start, b.start + b.words))
+                .collect(),
+            None => vec![format!("data RAM 0x0000..0x{:04X}", memory.data_words)],
+        };
         return Err(Error::Unsupported(format!(
             "the least-squares FIR program needs {} data words ({count} DOF blocks of {BLOCK_WORDS} words: samples, differences, outputs, constants), dsp.memory.data_words ({}) and the RAM of dsp.memory.map ({}) hold {} such blocks: the model does not fit",
             count as u32 * BLOCK_WORDS,
@@ -331,37 +324,16 @@ fn place_blocks(memory: &Memory, count: usize) -> Result<Vec<u16>> {
     Ok(out)
 }
 
-struct Code {
-    ops: Vec<Op>,
-}
-
-impl Code {
-    fn push(&mut self, op: Op) -> usize {
-        self.ops.push(op);
-        self.ops.len() - 1
+/// ACC = ACC >> n, adding half an LSB (the word at `one`) first when rounding.
+fn shift_right(c: &mut Code, one: u16, n: u32, rounding: Rounding) {
+    if n == 0 {
+        return;
     }
-    fn here(&self) -> u16 {
-        self.ops.len() as u16
+    if rounding == Rounding::RoundHalfUp {
+        c.push(Op::Add(Addr::Direct(one), (n - 1) as u8));
     }
-    fn patch(&mut self, at: usize, target: u16) {
-        self.ops[at] = match self.ops[at] {
-            Op::B(_) => Op::B(target),
-            Op::Bz(_) => Op::Bz(target),
-            Op::Blz(_) => Op::Blz(target),
-            other => other,
-        };
-    }
-    /// ACC = ACC >> n, adding half an LSB first when rounding.
-    fn shift_right(&mut self, one: u16, n: u32, rounding: Rounding) {
-        if n == 0 {
-            return;
-        }
-        if rounding == Rounding::RoundHalfUp {
-            self.push(Op::Add(Addr::Direct(one), (n - 1) as u8));
-        }
-        self.push(Op::Rptk((n - 1) as u8));
-        self.push(Op::Sfr);
-    }
+    c.push(Op::Rptk((n - 1) as u8));
+    c.push(Op::Sfr);
 }
 
 /// Compiles `design` for the DOFs `dofs` of one DSP with `memory`.
@@ -396,7 +368,7 @@ pub fn compile(design: &FirDesign, dofs: &[usize], memory: &Memory) -> Result<Fi
         data_init.push((b + offset::MIN, i16::MIN));
     }
 
-    let mut c = Code { ops: Vec::new() };
+    let mut c = Code::new();
     c.push(match design.overflow {
         Overflow::Saturate => Op::Sovm,
         Overflow::Wrap => Op::Rovm,
@@ -418,7 +390,7 @@ pub fn compile(design: &FirDesign, dofs: &[usize], memory: &Memory) -> Result<Fi
             c.push(Op::Adds(at(offset::SAMPLES + 2 * k + 1)));
             c.push(Op::Subh(at(offset::SAMPLES)));
             c.push(Op::Subs(at(offset::SAMPLES + 1)));
-            c.shift_right(one, s, rounding);
+            shift_right(&mut c, one, s, rounding);
             match design.overflow {
                 Overflow::Wrap => {
                     c.push(Op::Sacl(dk, 0, true));
@@ -428,21 +400,19 @@ pub fn compile(design: &FirDesign, dofs: &[usize], memory: &Memory) -> Result<Fi
                     c.push(Op::Add(Addr::Direct(one), 15));
                     c.push(Op::Sach(at(offset::TMP), 0, false));
                     c.push(Op::Lac(at(offset::TMP), 0));
-                    let fits = c.push(Op::Bz(0));
-                    let negative = c.push(Op::Blz(0));
+                    let (done, neg, store) = (c.label(), c.label(), c.label());
+                    c.branch(Op::Bz, done);
+                    c.branch(Op::Blz, neg);
                     c.push(Op::Lac(at(offset::MAX), 0));
-                    let to_store = c.push(Op::B(0));
-                    let neg = c.here();
+                    c.branch(Op::B, store);
+                    c.bind(neg);
                     c.push(Op::Lac(at(offset::MIN), 0));
-                    let store = c.here();
+                    c.bind(store);
                     c.push(Op::Sacl(dk, 0, false));
                     c.push(Op::Lac(at(offset::CLAMPS), 0));
                     c.push(Op::Addk(1));
                     c.push(Op::Sacl(at(offset::CLAMPS), 0, false));
-                    let done = c.here();
-                    c.patch(fits, done);
-                    c.patch(negative, neg);
-                    c.patch(to_store, store);
+                    c.bind(done);
                 }
             }
         }
@@ -458,7 +428,7 @@ pub fn compile(design: &FirDesign, dofs: &[usize], memory: &Memory) -> Result<Fi
             let out = offset::OUTPUTS + 2 * q as u16;
             if q == 0 {
                 let n = (coef.frac - s as i32).max(0) as u32;
-                c.shift_right(one, n, rounding);
+                shift_right(&mut c, one, n, rounding);
                 c.push(Op::Addh(at(offset::SAMPLES)));
                 c.push(Op::Adds(at(offset::SAMPLES + 1)));
             }
@@ -467,6 +437,7 @@ pub fn compile(design: &FirDesign, dofs: &[usize], memory: &Memory) -> Result<Fi
         }
     }
     c.push(Op::Idle);
+    c.resolve();
     let code_words: u32 = c.ops.iter().map(Op::words).sum();
     let program_words = vector_words + table_words + code_words;
     if program_words > memory.program_words {
@@ -548,16 +519,13 @@ impl FirEmulator {
         let mut units = Vec::new();
         for group in split_modules(dofs, parts) {
             let program = compile(&design, &group, &spec.memory)?;
-            let mut bus = OnChip::new(costs);
-            for &(a, v) in &program.data_init {
-                bus.data[a as usize] = v;
-            }
-            for &(a, v) in &program.program_init {
-                bus.program[a as usize] = v;
-            }
-            let decoded = Decoded::new(&program.ops, &bus);
-            let mut core = Core::new();
-            core.run_decoded(&decoded, &mut bus, 0, 1_000)?;
+            let (decoded, core, bus) = boot(
+                &program.ops,
+                &program.data_init,
+                &program.program_init,
+                costs,
+                1_000,
+            )?;
             units.push(Unit {
                 program,
                 decoded,

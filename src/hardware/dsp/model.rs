@@ -7,7 +7,7 @@
 use std::path::Path;
 
 use super::compile::{Program, compile};
-use super::core::{Core, CycleTable, Decoded, OnChip};
+use super::core::{Core, CycleTable, Decoded, OnChip, Op};
 use super::float::FloatNetwork;
 use super::plan::{FixedPlan, stage_names};
 use super::{DspSpec, FixedSpec, FloatSpec, direct};
@@ -25,6 +25,31 @@ pub fn split_modules(modules: usize, parts: usize) -> Vec<Vec<usize>> {
         .map(|p| (p * per..((p + 1) * per).min(modules)).collect())
         .filter(|v: &Vec<usize>| !v.is_empty())
         .collect()
+}
+
+/// Boots one DSP: fresh on-chip memory with `costs`, loaded with
+/// `data_init` and `program_init`; `ops` decoded once (with those costs);
+/// then the reset: the program's initialisation from address 0 up to its
+/// `IDLE`, at most `max_instructions`. The network's programs and the
+/// least-squares FIR's ([`super::fir`]) start alike.
+pub(super) fn boot(
+    ops: &[Op],
+    data_init: &[(u16, i16)],
+    program_init: &[(u16, i16)],
+    costs: CycleTable,
+    max_instructions: u64,
+) -> Result<(Decoded, Core, OnChip)> {
+    let mut bus = OnChip::new(costs);
+    for &(a, v) in data_init {
+        bus.data[a as usize] = v;
+    }
+    for &(a, v) in program_init {
+        bus.program[a as usize] = v;
+    }
+    let decoded = Decoded::new(ops, &bus);
+    let mut core = Core::new();
+    core.run_decoded(&decoded, &mut bus, 0, max_instructions)?;
+    Ok((decoded, core, bus))
 }
 
 /// One emulated DSP: its program, core and memory.
@@ -70,17 +95,13 @@ impl Emulator {
         let mut units = Vec::new();
         for group in split_modules(plan.modules.len(), parts) {
             let program = compile(&plan, &group, dofs, &spec.memory)?;
-            let mut bus = OnChip::new(costs);
-            for &(a, v) in &program.data_init {
-                bus.data[a as usize] = v;
-            }
-            for &(a, v) in &program.program_init {
-                bus.program[a as usize] = v;
-            }
-            // Reset: the program initialises itself and executes IDLE.
-            let decoded = Decoded::new(&program.ops, &bus);
-            let mut core = Core::new();
-            core.run_decoded(&decoded, &mut bus, 0, 1_000_000)?;
+            let (decoded, core, bus) = boot(
+                &program.ops,
+                &program.data_init,
+                &program.program_init,
+                costs,
+                1_000_000,
+            )?;
             units.push(Unit {
                 program,
                 decoded,
