@@ -786,13 +786,7 @@ impl<R: std::io::Read> RowReader<R> {
             return RowReader::new(input, source);
         }
         let (binary, headers) = BinaryRecords::new(input, source)?;
-        if headers.first().map(String::as_str) != Some("t") {
-            return Err(Error::invalid(
-                source,
-                "header",
-                format!("{:?}: the first column must be t", headers[0]),
-            ));
-        }
+        check_t_header(source, &headers)?;
         let dofs = named_dofs(source, &headers)?;
         Ok(RowReader {
             source: source.to_string(),
@@ -835,11 +829,7 @@ impl<R: std::io::Read> RowReader<R> {
         for (c, (field, name)) in records.iter().zip(&self.headers).enumerate() {
             let field = field.trim_ascii();
             let v = super::number::parse_f64(field).ok_or_else(|| {
-                Error::invalid(
-                    &self.source,
-                    format!("row {row}, column {name}"),
-                    format!("{:?} is not a number", String::from_utf8_lossy(field)),
-                )
+                not_a_number(&self.source, row, name, &String::from_utf8_lossy(field))
             })?;
             if c == 0 {
                 t = v;
@@ -865,13 +855,9 @@ fn text_row<R: std::io::Read>(
     let mut t = 0.0;
     let mut values = [0.0; 6];
     for (c, (field, name)) in fields.iter().zip(headers).enumerate() {
-        let v: f64 = field.parse().map_err(|_| {
-            Error::invalid(
-                source,
-                format!("row {row}, column {name}"),
-                format!("{field:?} is not a number"),
-            )
-        })?;
+        let v: f64 = field
+            .parse()
+            .map_err(|_| not_a_number(source, row, name, field))?;
         if c == 0 {
             t = v;
         } else {
@@ -1673,13 +1659,9 @@ fn read_columns<T>(
         let fields = text_fields(source, &records)?;
         let mut values = Vec::with_capacity(headers.len());
         for (field, name) in fields.iter().zip(&headers) {
-            let v: f64 = field.parse().map_err(|_| {
-                Error::invalid(
-                    source,
-                    format!("row {row}, column {name}"),
-                    format!("{field:?} is not a number"),
-                )
-            })?;
+            let v: f64 = field
+                .parse()
+                .map_err(|_| not_a_number(source, row, name, field))?;
             values.push(v);
         }
         times.push(values[0]);
@@ -1710,17 +1692,33 @@ fn records_with_t_header<R: std::io::Read>(
         })?;
         headers.push(text.trim().to_string());
     }
-    if headers.first().map(String::as_str) != Some("t") {
-        return Err(Error::invalid(
-            source,
-            "header",
-            format!(
-                "{:?}: the first column must be t",
-                headers.first().map(String::as_str).unwrap_or("")
-            ),
-        ));
-    }
+    check_t_header(source, &headers)?;
     Ok((records, headers))
+}
+
+/// Refuses a header whose first column is not `t` (an empty header names
+/// `""`): what every measurement reader, CSV or binary, requires.
+fn check_t_header(source: &str, headers: &[String]) -> Result<()> {
+    let first = headers.first().map(String::as_str);
+    if first == Some("t") {
+        return Ok(());
+    }
+    Err(Error::invalid(
+        source,
+        "header",
+        format!("{:?}: the first column must be t", first.unwrap_or("")),
+    ))
+}
+
+/// The error of a field that does not parse as a number: row `row` (1 is
+/// the header), column `name`, the field's text quoted.
+#[cold]
+fn not_a_number(source: &str, row: usize, name: &str, field: &str) -> Error {
+    Error::invalid(
+        source,
+        format!("row {row}, column {name}"),
+        format!("{field:?} is not a number"),
+    )
 }
 
 fn record_error(source: &str, e: RecordError) -> Error {
