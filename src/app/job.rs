@@ -547,13 +547,8 @@ fn check_measured_work(config: &harness::measured::MeasuredConfig) -> Result<()>
         .iter()
         .filter_map(|p| ChipFile::load(p).ok().map(|c| c.chip))
         .collect();
-    let cost = loaded.iter().fold(9u64, |acc, c| {
-        let instances = match c.part {
-            crate::hardware::chip_file::Part::AnalogArray(_) => config.chips_sampled as u64,
-            _ => 1,
-        };
-        acc.saturating_add(instances.saturating_mul(crate::studies::visit_cost(&c.part)))
-    });
+    let cost =
+        crate::studies::sources_cost(9, loaded.iter().map(|c| &c.part), config.chips_sampled);
     crate::work::check(
         "report",
         &[

@@ -31,6 +31,25 @@ pub fn visit_cost(part: &crate::hardware::chip_file::Part) -> u64 {
     }
 }
 
+/// The cost per weight of a step's sources, in weight visits: `references`
+/// (1 for each f64 row) plus, for each part of `parts`, its instances
+/// (`chips_sampled` for an analog array, else 1) x [`visit_cost`];
+/// saturating. What a harness run and `report --input` both count.
+pub fn sources_cost<'a>(
+    references: u64,
+    parts: impl IntoIterator<Item = &'a crate::hardware::chip_file::Part>,
+    chips_sampled: usize,
+) -> u64 {
+    use crate::hardware::chip_file::Part;
+    parts.into_iter().fold(references, |acc, part| {
+        let instances = match part {
+            Part::AnalogArray(_) => chips_sampled as u64,
+            _ => 1,
+        };
+        acc.saturating_add(instances.saturating_mul(visit_cost(part)))
+    })
+}
+
 /// The work budget of `runs` harness runs of `config` ([`crate::work`]):
 /// runs x the steps of its scenarios (at its period) x the networks of a
 /// step x their weights x the cost of its sources: 1 for each f64 row (the
@@ -45,7 +64,6 @@ pub fn check_harness_work(
     chips: &[&crate::hardware::chip_file::ChipFile],
     runs: u64,
 ) -> crate::Result<()> {
-    use crate::hardware::chip_file::Part;
     let mut steps = 0u64;
     let mut modules = 0u64;
     for s in &config.scenarios {
@@ -63,13 +81,11 @@ pub fn check_harness_work(
     } else {
         1
     };
-    let cost = chips.iter().fold(references, |acc, c| {
-        let instances = match c.part {
-            Part::AnalogArray(_) => config.chips_sampled as u64,
-            _ => 1,
-        };
-        acc.saturating_add(instances.saturating_mul(visit_cost(&c.part)))
-    });
+    let cost = sources_cost(
+        references,
+        chips.iter().map(|c| &c.part),
+        config.chips_sampled,
+    );
     let mut factors = Vec::new();
     if runs != 1 {
         factors.push(("points", runs));
