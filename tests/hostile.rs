@@ -544,6 +544,37 @@ fn steps_of(name: &str) -> u64 {
     Scenario::resolve(name).unwrap().samples as u64 - 6
 }
 
+/// The `--max-work` edge of one command line `args`, whose work the test
+/// computed as `estimate`: under a limit of 1000 it is refused by `what`
+/// with the flag, each of `factors` (the estimate's factors as the message
+/// spells them), the estimate and the limit; at exactly the estimate it
+/// runs. Returns the refusal's standard error.
+fn refused_below_its_estimate(
+    what: &str,
+    args: &[&str],
+    estimate: u64,
+    factors: &[&str],
+) -> String {
+    let mut low = args.to_vec();
+    low.extend(["--max-work", "1000"]);
+    let e = refused(&low);
+    assert!(e.contains(&format!("{what}: --max-work")), "{what}: {e}");
+    for factor in factors {
+        assert!(e.contains(factor), "{what}: no {factor:?} in {e}");
+    }
+    assert!(
+        e.contains(&format!("{:.3e}", estimate as f64)),
+        "{what}: {estimate}: {e}"
+    );
+    assert!(e.contains("past the limit 1.000e3"), "{what}: {e}");
+    // Raised to the estimate, it runs.
+    let exact = estimate.to_string();
+    let mut raised = args.to_vec();
+    raised.extend(["--max-work", &exact, "--format", "json"]);
+    accepted(&raised);
+    e
+}
+
 #[test]
 fn report_estimates_its_work_before_it_starts() {
     // One C25 (64 visits per weight), the f64 reference, the two cubics
@@ -557,24 +588,15 @@ fn report_estimates_its_work_before_it_starts() {
         "--scenario",
         "circle",
     ];
-    let mut low = args.to_vec();
-    low.extend(["--max-work", "1000"]);
-    let e = refused(&low);
     let estimate = steps * 9 * PAPER_WEIGHTS * (64 + 9);
-    assert!(
-        e.contains("report: --max-work")
-            && e.contains(&format!(
-                "{steps} steps x 9 networks x {PAPER_WEIGHTS} weights x 73 visits"
-            ))
-            && e.contains(&format!("{:.3e}", estimate as f64))
-            && e.contains("past the limit 1.000e3"),
-        "{e}"
+    refused_below_its_estimate(
+        "report",
+        &args,
+        estimate,
+        &[&format!(
+            "{steps} steps x 9 networks x {PAPER_WEIGHTS} weights x 73 visits"
+        )],
     );
-    // Raised to the estimate, it runs.
-    let exact = estimate.to_string();
-    let mut raised = args.to_vec();
-    raised.extend(["--max-work", &exact, "--format", "json"]);
-    accepted(&raised);
     // At the documented maximum of --chips-sampled (10000), the analog
     // parts' instances are past the default limit: refused, not run for
     // minutes.
@@ -607,21 +629,9 @@ fn compare_estimates_its_work_before_it_starts() {
         "--scenario",
         "circle",
     ];
-    let mut low = args.to_vec();
-    low.extend(["--max-work", "1000"]);
-    let e = refused(&low);
     // The CNU costs 16 visits a weight; the nine f64 rows 1 each.
     let estimate = steps * 9 * PAPER_WEIGHTS * (16 + 9);
-    assert!(
-        e.contains("compare: --max-work")
-            && e.contains("x 25 visits")
-            && e.contains(&format!("{:.3e}", estimate as f64)),
-        "{e}"
-    );
-    let exact = estimate.to_string();
-    let mut raised = args.to_vec();
-    raised.extend(["--max-work", &exact, "--format", "json"]);
-    accepted(&raised);
+    refused_below_its_estimate("compare", &args, estimate, &["x 25 visits"]);
     // Eight chip files, two of them analog at 10000 instances each.
     let e = refused(&["compare", "--chips-sampled", "10000"]);
     assert!(e.contains("--max-work"), "{e}");
@@ -639,21 +649,14 @@ fn sweep_estimates_its_work_before_it_starts() {
         "--param",
         "weight_frac_bits=10..12:1",
     ];
-    let mut low = args.to_vec();
-    low.extend(["--max-work", "1000"]);
-    let e = refused(&low);
     // Three points, each the C25 (64) and the f64 reference (1).
     let estimate = 3 * steps * 9 * PAPER_WEIGHTS * 65;
-    assert!(
-        e.contains("sweep: --max-work")
-            && e.contains(&format!("3 points x {steps} steps"))
-            && e.contains(&format!("{:.3e}", estimate as f64)),
-        "{e}"
+    refused_below_its_estimate(
+        "sweep",
+        &args,
+        estimate,
+        &[&format!("3 points x {steps} steps")],
     );
-    let exact = estimate.to_string();
-    let mut raised = args.to_vec();
-    raised.extend(["--max-work", &exact, "--format", "json"]);
-    accepted(&raised);
     // The documented maximum, 10000 points, on the default scenarios.
     let e = refused(&[
         "sweep",
@@ -674,22 +677,15 @@ const STUDY_STEPS: u64 = 625 - 5;
 #[test]
 fn analog_monte_carlo_estimates_its_work_before_it_starts() {
     let args = ["analog", "monte-carlo", "--chips-sampled", "3"];
-    let mut low = args.to_vec();
-    low.extend(["--max-work", "1000"]);
-    let e = refused(&low);
     let estimate = 3 * STUDY_STEPS * 9 * PAPER_WEIGHTS * 8;
-    assert!(
-        e.contains("monte carlo: --max-work")
-            && e.contains(&format!(
-                "3 instances x {STUDY_STEPS} steps x 9 networks x {PAPER_WEIGHTS} weights x 8 visits per emulated weight"
-            ))
-            && e.contains(&format!("{:.3e}", estimate as f64)),
-        "{e}"
+    refused_below_its_estimate(
+        "monte carlo",
+        &args,
+        estimate,
+        &[&format!(
+            "3 instances x {STUDY_STEPS} steps x 9 networks x {PAPER_WEIGHTS} weights x 8 visits per emulated weight"
+        )],
     );
-    let exact = estimate.to_string();
-    let mut raised = args.to_vec();
-    raised.extend(["--max-work", &exact, "--format", "json"]);
-    accepted(&raised);
     // The documented maximum, 100000 instances: refused, not minutes.
     let e = refused(&["analog", "monte-carlo", "--chips-sampled", "100000"]);
     assert!(
@@ -721,20 +717,13 @@ fn analog_drift_estimates_its_work_before_it_starts() {
         "--chips-sampled",
         "1",
     ];
-    let mut low = args.to_vec();
-    low.extend(["--max-work", "1000"]);
-    let e = refused(&low);
     let estimate = evaluations * STUDY_STEPS * 9 * PAPER_WEIGHTS * 8;
-    assert!(
-        e.contains("drift study: --max-work")
-            && e.contains(&format!("{evaluations} evaluations x 1 instances"))
-            && e.contains(&format!("{:.3e}", estimate as f64)),
-        "{e}"
+    refused_below_its_estimate(
+        "drift study",
+        &args,
+        estimate,
+        &[&format!("{evaluations} evaluations x 1 instances")],
     );
-    let exact = estimate.to_string();
-    let mut raised = args.to_vec();
-    raised.extend(["--max-work", &exact, "--format", "json"]);
-    accepted(&raised);
     // 50,000 ages on the default 20 instances, rate scales
     // 0.25,0.5,1,2,4 and budgets 1,2,3,5: refused at once, counted as above.
     let ages = vec!["0"; 50_000].join(",");
