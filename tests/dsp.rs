@@ -952,10 +952,28 @@ fn golden_vectors_verify_fresh_and_fail_on_one_corrupted_value() {
     assert!(anticipator::hardware::golden::verify(&out).is_err());
 }
 
+/// Whether `extra` cycles, what the shared-path sigmoid adds to a layer of
+/// `units` sigmoids over `modules` modules on the fast path, are the
+/// derived figure: per unit, counted
+/// from the C25 file's classes (basic 1, branch 2, call 2) over the two
+/// sigmoid sequences of docs/dsp.md. The fast path spends `BLZ` (2) and,
+/// on the positive side, `B next` (2), on the negative `NEG` (1) and up to
+/// one more interpolation word: 4, or 3 to 4. The shared path spends `CALL`
+/// (2), `SACH sgn; ABS` (2), the unit's `SACL` after the return (1), `LAC
+/// sgn; BGEZ` (3) and `LAC y; RET` (3) or `ZAC; SUB y; RET` (4): 11 or 12.
+/// So 7 to 9 per unit, plus one `B` over the shared sigmoid (2) per
+/// module.
+fn is_the_shared_paths_cost(extra: u64, units: u64, modules: u64) -> bool {
+    (7 * units..=9 * units + 2 * modules).contains(&extra)
+}
+
 #[test]
 fn spatial_objects_run_eighteen_modules_in_the_c25_memory() {
     let (_, network) = default_model().unwrap();
     let chip = load("ti-tms320c25.ron");
+    // The same part with program memory to spare: 18 modules compile to
+    // the fast path (each sign its own sigmoid path), as 9 do in 4K words.
+    let roomy = validated(&[("program_words: 4096", "program_words: 16384")]).unwrap();
     let d = Deployment {
         network: network.clone(),
         kind: ObjectKind::Spatial,
@@ -964,6 +982,7 @@ fn spatial_objects_run_eighteen_modules_in_the_c25_memory() {
         seed: 1,
     };
     let mut imp = build(&chip, None, &d).unwrap();
+    let mut fast = build(&roomy, None, &d).unwrap();
     let reference = FloatPredictor::new(network, d.rho.clone(), PERIOD).unwrap();
     let mut w = Window::new(ObjectKind::Spatial);
     for k in 0..30 {
@@ -972,15 +991,38 @@ fn spatial_objects_run_eighteen_modules_in_the_c25_memory() {
         if !w.is_full() {
             continue;
         }
-        let (mut a, mut b) = (Prediction::new(6), Prediction::new(6));
+        let (mut a, mut b, mut f) = (Prediction::new(6), Prediction::new(6), Prediction::new(6));
         reference.predict(&w, &mut a).unwrap();
         let cost = imp.predict(&w, &mut b).unwrap();
+        let fast_cost = fast.predict(&w, &mut f).unwrap();
         assert_eq!(b.dofs, 6);
         for i in 0..6 {
             assert!((a.position[i] - b.position[i]).abs() < 0.01, "dof {i}");
         }
-        // 18 modules: well above the planar step (17,340 cycles for 9).
-        assert!(cost.cycles() > 30_000, "{}", cost.cycles());
+        // Both layouts compute the same words.
+        assert_eq!(b.position, f.position);
+        // 18 modules in 4K words: the fast step plus, in each layer, the
+        // shared path's cost per unit; the pre- and postconditioning the same.
+        let stage = |c: &anticipator::hardware::StepCost, k: usize| c.stages[k].cycles;
+        assert_eq!(cost.stages.len(), 5);
+        for k in [0, 4] {
+            assert_eq!(stage(&cost, k), stage(&fast_cost, k), "stage {k}");
+        }
+        for (k, units) in [(1, 18 * 20), (2, 18 * 20), (3, 18)] {
+            let extra = stage(&cost, k).checked_sub(stage(&fast_cost, k)).unwrap();
+            assert!(
+                is_the_shared_paths_cost(extra, units, 18),
+                "layer {k}: {} - {} = {extra}",
+                stage(&cost, k),
+                stage(&fast_cost, k)
+            );
+            // Broken cases: the fast layer itself, or this layer's cost
+            // counted for another layer's units, is not the figure.
+            assert!(!is_the_shared_paths_cost(0, units, 18));
+            let other = if k == 3 { 18 * 20 } else { 18 };
+            assert!(!is_the_shared_paths_cost(extra, other, 18), "layer {k}");
+        }
+        assert!(cost.cycles() > fast_cost.cycles());
     }
     assert!(imp.counters().total().is_clean());
 }
