@@ -334,6 +334,95 @@ fn report_profile_covers_every_row_over_the_reports_windows() {
     assert!(text.contains("No fixed-point profile:"), "{text}");
 }
 
+/// The CNU's clipped conversions over `windows` (planar, `rho` for every
+/// module), computed here from the chip file's text and the model file's
+/// weights, not by the model: the host's input word `round(x * 2^fx)` of
+/// each `x = difference / rho`, clipped outside the `input_bits` range;
+/// then each layer in integers, as the chip file and docs/cnu.md
+/// define it: weights at the finest scale `2^fw` that holds the layer's
+/// largest weight in `weight_bits` (`fx` = `input_frac_bits` for layer 1,
+/// `output_bits - 1` after), biases at `2^(fx + fw)`, every partial sum
+/// saturated to `accumulator_bits`, the sum shifted right by
+/// `fx + fw - (index_bits - 1 - span_log2)` rounding half up, and the index
+/// clipped outside the `index_bits` range to the table, whose entry `i` is
+/// the bipolar sigmoid at `i / 2^(index_bits - 1 - span_log2)` in
+/// `output_bits - 1` fraction bits. `narrow` shrinks both clip ranges by
+/// that many LSBs at the top (the broken case). Returns the clipped inputs
+/// and the clipped indices of each layer.
+fn cnu_clips(text: &str, windows: &[Window], rho: f64, narrow: i64) -> (u64, Vec<u64>) {
+    assert!(text.contains("overflow: Saturate") && text.contains("rounding: RoundHalfUp"));
+    let bits = |key: &str| field(text, key);
+    let (in_lo, in_hi) = range(bits("input_bits"));
+    let in_hi = in_hi - narrow;
+    let (ix_lo, ix_hi) = range(bits("index_bits"));
+    let ix_hi = ix_hi - narrow;
+    let (acc_lo, acc_hi) = range(bits("accumulator_bits"));
+    let w_top = range(bits("weight_bits")).1;
+    let b_top = range(bits("bias_bits")).1;
+    let out_frac = bits("output_bits") - 1;
+    let index_frac = bits("index_bits") - 1 - bits("span_log2");
+    let table = |i: i64| {
+        let y = anticipator::net::bipolar_sigmoid(i as f64 / (1i64 << index_frac) as f64);
+        let top = (1i64 << out_frac) - 1;
+        ((y * (1i64 << out_frac) as f64).round() as i64).clamp(-top, top)
+    };
+    let network = anticipator::net::load_model(None).unwrap().1;
+    let (mut inputs, mut indices) = (0u64, vec![0u64; network.layers().len()]);
+    for w in windows {
+        for dof in 0..3 {
+            let p = w.history(dof);
+            let d1 = |k: usize| p[k] - p[k + 1];
+            let d2 = |k: usize| d1(k) - d1(k + 1);
+            let d3 = |k: usize| d2(k) - d2(k + 1);
+            for module in [
+                [d1(0), d1(1), d1(2)],
+                [d2(0), d2(1), d2(2)],
+                [d3(0), d3(1), d3(2)],
+            ] {
+                let fx0 = bits("input_frac_bits");
+                let mut x: Vec<i64> = module
+                    .iter()
+                    .map(|&d| {
+                        let v = (d / rho * (1i64 << fx0) as f64).round() as i64;
+                        inputs += u64::from(v < in_lo || v > in_hi);
+                        v.clamp(in_lo, in_hi)
+                    })
+                    .collect();
+                for (k, layer) in network.layers().iter().enumerate() {
+                    let fx = if k == 0 { fx0 } else { out_frac };
+                    let largest = (0..layer.outputs())
+                        .flat_map(|i| (0..layer.inputs()).map(move |j| (i, j)))
+                        .fold(0.0f64, |m, (i, j)| m.max(layer.weight(i, j).abs()));
+                    let fw = (0..=40)
+                        .rev()
+                        .find(|&f| (largest * (1i64 << f) as f64).round() as i64 <= w_top)
+                        .unwrap();
+                    let shift = fx + fw - index_frac;
+                    assert!((0..=bits("shift_max")).contains(&shift), "layer {k}");
+                    let y: Vec<i64> = (0..layer.outputs())
+                        .map(|i| {
+                            let b = (layer.bias(i) * (1i64 << (fx + fw)) as f64).round() as i64;
+                            let mut acc = b.clamp(-b_top, b_top);
+                            for (j, &xj) in x.iter().enumerate() {
+                                let wq = ((layer.weight(i, j) * (1i64 << fw) as f64).round()
+                                    as i64)
+                                    .clamp(-w_top, w_top);
+                                acc = (acc + wq * xj).clamp(acc_lo, acc_hi);
+                            }
+                            let d = 1i64 << shift;
+                            let index = acc.div_euclid(d) + i64::from(2 * acc.rem_euclid(d) >= d);
+                            indices[k] += u64::from(index < ix_lo || index > ix_hi);
+                            table(index.clamp(ix_lo, ix_hi))
+                        })
+                        .collect();
+                    x = y;
+                }
+            }
+        }
+    }
+    (inputs, indices)
+}
+
 #[test]
 fn the_cnus_clipped_values_are_the_models_clipped_conversions() {
     // Differences of up to 18 mm over rho = 8: inputs past the Q7 word's
@@ -341,7 +430,8 @@ fn the_cnus_clipped_values_are_the_models_clipped_conversions() {
     // past the table, which the unit clips (once per node).
     let circle: Vec<f64> = (0..60).map(|k| 120.0 * (k as f64 * 0.15).sin()).collect();
     let cnu = ChipFile::load(Path::new(CNU)).unwrap().chip;
-    let p = profiled(&cnu, &[run_of(&circle, 8.0)]);
+    let run = run_of(&circle, 8.0);
+    let p = profiled(&cnu, std::slice::from_ref(&run));
     let model = |name: &str| {
         p.model_counters
             .iter()
@@ -349,17 +439,47 @@ fn the_cnus_clipped_values_are_the_models_clipped_conversions() {
             .unwrap_or_else(|| panic!("{name}"))
             .1
     };
+    // The counts computed here from the chip file and the model file.
+    let text = chip_text("ns-cnu3232s.ron");
+    let (want_inputs, want_indices) = cnu_clips(&text, &run.windows, 8.0, 0);
     let inputs = stage(&p, "network inputs");
     assert!(inputs.clipped > 0);
+    assert_eq!(inputs.clipped, want_inputs);
     assert_eq!(inputs.clipped, model("input").clipped);
     for k in 1..=3 {
         let index = stage(&p, &format!("layer {k} index"));
+        assert_eq!(index.clipped, want_indices[k - 1], "layer {k}");
         assert_eq!(
             index.clipped,
             model(&format!("layer {k}")).clipped,
             "layer {k}"
         );
     }
+    // The shipped table spans |s| < 8, past every sum here; spanning
+    // |s| < 2 (the chip file edited) it clips in every layer, as computed.
+    let narrow_table = text.replace("span_log2: 3", "span_log2: 1");
+    let q = profiled(
+        &load_chip_text(&narrow_table).unwrap(),
+        std::slice::from_ref(&run),
+    );
+    let (_, want) = cnu_clips(&narrow_table, &run.windows, 8.0, 0);
+    assert!(want.iter().all(|&n| n > 0), "{want:?}");
+    let got: Vec<u64> = (1..=3)
+        .map(|k| stage(&q, &format!("layer {k} index")).clipped)
+        .collect();
+    assert_eq!(got, want);
+    // Broken case: an index range one LSB short at the top counts otherwise.
+    assert_ne!(cnu_clips(&narrow_table, &run.windows, 8.0, 1).1, got);
+    // A ramp whose differences are exactly 127/128 of rho: the largest
+    // input word, 127, fits and nothing is clipped; broken case: an input
+    // range one LSB short at the top clips every first difference.
+    let edge: Vec<f64> = (0..20).map(|k| k as f64 * 8.0 * 127.0 / 128.0).collect();
+    let edge = run_of(&edge, 8.0);
+    let e = profiled(&cnu, std::slice::from_ref(&edge));
+    let clipped = stage(&e, "network inputs").clipped;
+    assert_eq!(clipped, cnu_clips(&text, &edge.windows, 8.0, 0).0);
+    assert_eq!(clipped, 0);
+    assert_ne!(clipped, cnu_clips(&text, &edge.windows, 8.0, 1).0);
     // Broken case: the gentle ramp clips nothing, in either count.
     let q = profiled(&cnu, &[run_of(&ramp(), 8.0)]);
     assert_eq!(stage(&q, "network inputs").clipped, 0);
