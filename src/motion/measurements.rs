@@ -894,14 +894,25 @@ fn text_fields<'a, R: std::io::Read>(
     source: &str,
     records: &'a Records<R>,
 ) -> Result<Vec<&'a str>> {
-    trimmed_text(records.iter()).map_err(|(field, valid)| {
-        let pos = records.position();
-        Error::invalid(
-            source,
-            format!("row {}", pos.line),
-            super::csv_rows::utf8_message(pos, field, valid),
-        )
-    })
+    trimmed_text(records.iter()).map_err(|(field, valid)| utf8_error(source, records, field, valid))
+}
+
+/// The error of field `field` of the current record of `records`, not
+/// UTF-8 past byte `valid`: at the record's line, in the `csv` crate's
+/// words ([`super::csv_rows::utf8_message`]).
+#[cold]
+fn utf8_error<R: std::io::Read>(
+    source: &str,
+    records: &Records<R>,
+    field: usize,
+    valid: usize,
+) -> Error {
+    let pos = records.position();
+    Error::invalid(
+        source,
+        format!("row {}", pos.line),
+        super::csv_rows::utf8_message(pos, field, valid),
+    )
 }
 
 /// How many leading rows [`MeasurementStream`] reads before it yields the
@@ -1682,14 +1693,8 @@ fn records_with_t_header<R: std::io::Read>(
     records.next_record().map_err(|e| record_error(source, e))?;
     let mut headers = Vec::with_capacity(records.len());
     for (i, field) in records.iter().enumerate() {
-        let text = std::str::from_utf8(field).map_err(|e| {
-            let pos = records.position();
-            Error::invalid(
-                source,
-                format!("row {}", pos.line),
-                super::csv_rows::utf8_message(pos, i, e.valid_up_to()),
-            )
-        })?;
+        let text = std::str::from_utf8(field)
+            .map_err(|e| utf8_error(source, &records, i, e.valid_up_to()))?;
         headers.push(text.trim().to_string());
     }
     check_t_header(source, &headers)?;
