@@ -390,10 +390,9 @@ impl Network {
     pub fn forward_lanes<const B: usize>(&self, inputs: &[[f64; 3]; B]) -> [f64; B] {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-            {
-                // SAFETY: the CPU has just been checked for AVX-512F and VL.
+            if has_avx512vl() {
+                // SAFETY: the CPU has just been checked for AVX2 and
+                // AVX-512F/VL.
                 return unsafe { self.forward_lanes_avx512(inputs) };
             }
             if std::arch::is_x86_feature_detected!("avx2") {
@@ -984,6 +983,11 @@ mod tests {
                 [1e-310, -1e-310, 5e-324],
                 [1e3, -1e3, 1e3],
                 [1e150, -1e150, 1e-150],
+                [f64::INFINITY, 0.5, -0.5],
+                [f64::NEG_INFINITY, f64::INFINITY, 0.0],
+                [f64::NAN, 0.1, 0.2],
+                [-f64::NAN, -0.1, 0.2],
+                [60.0, -30.0, 700.0],
             ]);
             for x in inputs {
                 let expected = plain_pass(&net, x, false);

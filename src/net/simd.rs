@@ -32,8 +32,25 @@
 //! exact); and the sigmoid's `(-m / (2 + m)).copysign(x)` is
 //! `(m / (2 + m)).copysign(x)`, since `copysign` keeps only the magnitude,
 //! which a sign does not change under round-to-nearest.
+//!
+//! Two more exact rewrites shorten the sigmoid's dependent chain (a pass is
+//! three sigmoids and two 20-long chains of adds, one after the other):
+//!
+//! - The clamp `min(|x|, 40)` is off the chain: the lanes are computed from
+//!   `|x|` itself and, at the end, those with `|x| > 40` or NaN (a mask
+//!   computed in parallel) take `+-1` with the sign of `x`, which is what the
+//!   clamp gives them (`f(40)` is 1 to the last bit; `min` turns NaN into 40).
+//!   The other lanes do the clamped lanes' operations on the same values.
+//! - `m = 2^k expm1(r) + (2^k - 1)` with `expm1(r) = r + r^2 p` is
+//!   computed as `(2^k r + (2^k r^2) p) + (2^k - 1)`: multiplying by a power
+//!   of two that keeps the result normal is exact and commutes with
+//!   rounding, so `2^k fl(r + fl(r^2 p)) = fl(2^k r + fl((2^k r^2) p))`, and
+//!   the two products by `2^k` run beside the polynomial instead of after it
+//!   (two more operations, four cycles less on the chain).
+//!
+//! A unit test compares every build with an independent plain pass, bit for
+//! bit, on inputs that reach the clamp, infinities and NaN included.
 
-use super::activation::bipolar_sigmoid;
 use super::paper_shape::{H, Weights};
 
 /// `ln 2` split as in `activation.rs` (fdlibm's constants).
@@ -66,20 +83,26 @@ macro_rules! kernel {
         $(#[$doc:meta])*
         $name:ident, $features:literal,
         scale($t:ident, $k:ident) = $scale:expr,
-        sign($q:ident, $x:ident) = $sign:expr $(,)?
+        finish($q:ident, $x:ident, $a:ident) = $finish:expr $(,)?
     ) => {
         $(#[$doc])*
         pub mod $name {
             use std::arch::x86_64::*;
 
-            use super::{CLAMP, H, LN2_HI, LN2_LO, ROUND_MAGIC, Weights, bipolar_sigmoid};
+            use super::{CLAMP, H, LN2_HI, LN2_LO, ROUND_MAGIC, Weights};
 
-            /// [`bipolar_sigmoid`] of four lanes, its operations in its order.
+            /// [`bipolar_sigmoid`](crate::net::bipolar_sigmoid) of four
+            /// lanes, the same bits, rewritten
+            /// for a shorter dependent chain (see the module docs): no clamp
+            /// on the way in (lanes beyond it are replaced at the end), and
+            /// `2^k` applied to `r` and `r^2` before the polynomial's last
+            /// product instead of after its last add.
             #[target_feature(enable = $features)]
             #[inline]
             fn sigmoid4($x: __m256d) -> __m256d {
                 let abs_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(i64::MAX));
-                let a = _mm256_min_pd(_mm256_and_pd($x, abs_mask), c!(CLAMP));
+                let $a = _mm256_and_pd($x, abs_mask);
+                let a = $a;
                 // expm1(-a): t = -a log2 e + magic, k = t - magic,
                 // r = (-a - k ln2_hi) - k ln2_lo.
                 let $t = _mm256_add_pd(
@@ -105,11 +128,26 @@ macro_rules! kernel {
                     _mm256_add_pd(ab, _mm256_mul_pd(r4, cd)),
                     _mm256_mul_pd(r8, ef),
                 );
-                let em_r = _mm256_add_pd(r, _mm256_mul_pd(r2, p));
                 let scale: __m256d = $scale;
-                let m = _mm256_add_pd(_mm256_mul_pd(scale, em_r), _mm256_sub_pd(scale, c!(1.0)));
+                // scale (r + r2 p) as scale r + (scale r2) p: the same bits,
+                // since a product by a power of two in the normal range is
+                // exact and commutes with every rounding.
+                let sr = _mm256_mul_pd(scale, r);
+                let sr2 = _mm256_mul_pd(scale, r2);
+                let scaled_em_r = _mm256_add_pd(sr, _mm256_mul_pd(sr2, p));
+                let m = _mm256_add_pd(scaled_em_r, _mm256_sub_pd(scale, c!(1.0)));
                 let $q = _mm256_div_pd(m, _mm256_add_pd(c!(2.0), m));
-                $sign
+                $finish
+            }
+
+            /// [`sigmoid4`] of four values, for the tests.
+            #[cfg(test)]
+            #[target_feature(enable = $features)]
+            pub fn sigmoid_lanes(x: [f64; 4]) -> [f64; 4] {
+                let mut out = [0.0; 4];
+                // SAFETY: four f64 in and out of [f64; 4] arrays.
+                unsafe { _mm256_storeu_pd(out.as_mut_ptr(), sigmoid4(_mm256_loadu_pd(x.as_ptr()))) };
+                out
             }
 
             /// Four f64 from `p[4 v..4 v + 4]`, for `v` in `0..5`.
@@ -172,21 +210,23 @@ macro_rules! kernel {
                     }
                 }
                 // Output: the 20 products w3_j h2_j in vectors, then added
-                // to b3 one by one in the order j = 0, 1, ...
+                // to b3 one by one in the order j = 0, 1, ..., the first
+                // straight from its register; its sigmoid in lane 0.
                 let c = load(w.w3);
-                let mut products = [0.0; H];
-                store(&mut products, [
+                let products = [
                     _mm256_mul_pd(c[0], sigmoid4(s[0])),
                     _mm256_mul_pd(c[1], sigmoid4(s[1])),
                     _mm256_mul_pd(c[2], sigmoid4(s[2])),
                     _mm256_mul_pd(c[3], sigmoid4(s[3])),
                     _mm256_mul_pd(c[4], sigmoid4(s[4])),
-                ]);
-                let mut o = w.b3;
-                for p in products {
+                ];
+                let mut stored = [0.0; H];
+                store(&mut stored, products);
+                let mut o = w.b3 + _mm256_cvtsd_f64(products[0]);
+                for &p in &stored[1..] {
                     o += p;
                 }
-                bipolar_sigmoid(o)
+                _mm256_cvtsd_f64(sigmoid4(_mm256_set1_pd(o)))
             }
         }
     };
@@ -198,12 +238,24 @@ kernel!(
     avx512vl,
     "avx2,avx512f,avx512vl",
     scale(t, k) = _mm256_scalef_pd(_mm256_set1_pd(1.0), k),
-    // Bit select: the sign bit from x, the rest from q.
-    sign(q, x) = _mm256_castsi256_pd(_mm256_ternarylogic_epi64::<0xCA>(
-        _mm256_castpd_si256(_mm256_set1_pd(-0.0)),
-        _mm256_castpd_si256(x),
-        _mm256_castpd_si256(q),
-    )),
+    // Lanes with |x| <= 40: the sign bit from x, the rest from q (one
+    // masked bit select); the others (|x| > 40 or NaN) keep +-1 with x's
+    // sign, what the clamp at 40 gives them.
+    finish(q, x, a) = {
+        let sign = _mm256_castpd_si256(_mm256_set1_pd(-0.0));
+        let small = _mm256_cmp_pd_mask::<_CMP_LE_OQ>(a, _mm256_set1_pd(CLAMP));
+        let one = _mm256_ternarylogic_epi64::<0xCA>(
+            sign,
+            _mm256_castpd_si256(x),
+            _mm256_castpd_si256(_mm256_set1_pd(1.0)),
+        );
+        _mm256_castsi256_pd(_mm256_mask_ternarylogic_epi64::<0xE4>(
+            one,
+            small,
+            _mm256_castpd_si256(q),
+            sign,
+        ))
+    },
 );
 
 kernel!(
@@ -217,8 +269,93 @@ kernel!(
             _mm256_set1_epi64x(1023_i64.wrapping_sub(ROUND_MAGIC.to_bits() as i64)),
         )))
     },
-    sign(q, x) = {
+    // As above with a compare mask: q's magnitude in the lanes with
+    // |x| <= 40, 1 in the others, and x's sign.
+    finish(q, x, a) = {
         let sign = _mm256_set1_pd(-0.0);
-        _mm256_or_pd(_mm256_andnot_pd(sign, q), _mm256_and_pd(sign, x))
+        let big = _mm256_cmp_pd::<_CMP_NLE_UQ>(a, _mm256_set1_pd(CLAMP));
+        let one = _mm256_or_pd(
+            _mm256_and_pd(sign, x),
+            _mm256_and_pd(big, _mm256_set1_pd(1.0)),
+        );
+        _mm256_or_pd(_mm256_andnot_pd(_mm256_or_pd(big, sign), q), one)
     },
 );
+
+#[cfg(test)]
+mod tests {
+    use crate::net::activation::bipolar_sigmoid;
+
+    /// Values around every branch of the rewrite: both sides of the clamp at
+    /// 40, the range where `2^k` would leave the normal range if it were not
+    /// clamped (about 708 to 745), zeros, subnormals, infinities and NaN of
+    /// both signs, and a fine scan of -50..50.
+    fn values() -> Vec<f64> {
+        let mut v = vec![
+            0.0,
+            -0.0,
+            5e-324,
+            -1e-310,
+            1e-20,
+            39.999_999_999_999_99,
+            40.0,
+            40.000_000_000_000_01,
+            41.0,
+            700.0,
+            708.5,
+            720.0,
+            745.2,
+            1e300,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NAN,
+            -f64::NAN,
+            f64::from_bits(0x7FF0_0000_0000_0001),
+        ];
+        let negatives: Vec<f64> = v.iter().map(|x| -x).collect();
+        v.extend(negatives);
+        let mut x = -50.0;
+        while x < 50.0 {
+            v.push(x);
+            x += 0.000_913;
+        }
+        v
+    }
+
+    #[test]
+    fn the_vector_sigmoid_gives_the_scalar_bits_beyond_the_clamp_and_on_nan() {
+        let v = values();
+        let mut checked = 0;
+        for chunk in v.chunks_exact(4) {
+            let x: [f64; 4] = chunk.try_into().unwrap();
+            let expected = x.map(|x| bipolar_sigmoid(x).to_bits());
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has AVX2.
+                let y = unsafe { super::avx2::sigmoid_lanes(x) };
+                assert_eq!(y.map(f64::to_bits), expected, "avx2 {x:?}");
+                checked += 1;
+            }
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                // SAFETY: the CPU has AVX2 and AVX-512F/VL.
+                let y = unsafe { super::avx512vl::sigmoid_lanes(x) };
+                assert_eq!(y.map(f64::to_bits), expected, "avx512vl {x:?}");
+            }
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            assert_eq!(checked, v.len() / 4);
+        }
+        // The comparison is sharp: the sigmoid without its clamp (straight
+        // from libm's expm1) gives NaN, not +-1, on the NaN lanes.
+        let unclamped = |x: f64| {
+            let m = (-x.abs()).exp_m1();
+            (-m / (2.0 + m)).copysign(x)
+        };
+        let differs = v
+            .iter()
+            .filter(|&&x| unclamped(x).to_bits() != bipolar_sigmoid(x).to_bits())
+            .count();
+        assert!(differs >= 4, "{differs}");
+    }
+}
