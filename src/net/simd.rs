@@ -6,10 +6,11 @@
 //! order `j = 0, 1, ...`, five vector multiplies and adds
 //! `s_i = s_i + w_ij x_j` over its 20 units: each unit's sum is still
 //! `b_i + w_i0 x_0 + w_i1 x_1 + ...` in that order, one rounding per multiply
-//! and per add. The sigmoid of four units runs as the operations of
-//! [`bipolar_sigmoid`](super::activation::bipolar_sigmoid), in its order,
-//! in the four lanes of a vector; the output unit's sum adds the 20 products
-//! in order and takes the scalar sigmoid. No fused multiply-add is used, so
+//! and per add. The sigmoid of four units gives the bits of
+//! [`bipolar_sigmoid`](super::activation::bipolar_sigmoid) in the four lanes
+//! of a vector (its operations, with the two exact rewrites below); the
+//! output unit's sum adds the 20 products in order and takes the same
+//! sigmoid in lane 0. No fused multiply-add is used, so
 //! every kernel here gives the bits of the portable pass
 //! (`network::paper::Weights::forward`), which a unit test checks over many
 //! random networks and inputs.
