@@ -731,3 +731,165 @@ mod binary_stream {
         }
     }
 }
+
+/// The streaming predictor keeps each module's map inputs from one sample
+/// to the next and computes only the newest (issue 17): pinned against
+/// the paper's modules written out here from Appendices A and B, over a
+/// track whose angles wrap, with restarts, one and three periods ahead.
+mod streamed_modules {
+    use anticipator::predict::online::build;
+    use anticipator::predict::{
+        ClassicalParams, DofSet, Method, OnlineConfig, Prediction, Rho, RhoTable,
+    };
+
+    /// The angle moved by a multiple of 360 to the branch nearest `previous`.
+    fn unwrap(previous: f64, raw: f64) -> f64 {
+        let d = raw - previous;
+        previous + (d - 360.0 * ((d + 180.0) / 360.0).floor())
+    }
+
+    /// The paper's cubic (Appendix A), term by term.
+    fn cubic(d1: f64, d2: f64, d3: f64) -> f64 {
+        d1 + (d1 - d2) / 2.0 + (d1 - 2.0 * d2 + d3) / 6.0
+    }
+
+    /// One instant of the nine (or eighteen) modules of Appendix B from
+    /// the unwrapped histories `h[dof]` (latest first); `lag` shifts the
+    /// acceleration module's oldest input one sample further back (the
+    /// broken case: what a window kept one sample stale would give).
+    fn modules(h: &[[f64; 6]], rho: &[Rho], period: f64, lag: bool) -> [Vec<f64>; 3] {
+        let mut out = [vec![], vec![], vec![]];
+        for (p, r) in h.iter().zip(rho) {
+            let d = |k: usize| p[k] - p[k + 1];
+            let a = |k: usize| p[k] - 2.0 * p[k + 1] + p[k + 2];
+            let e = |k: usize| p[k] - 3.0 * p[k + 1] + 3.0 * p[k + 2] - p[k + 3];
+            let (rp, rv, ra) = (r.position, r.velocity, r.acceleration);
+            let next_d = cubic(d(0) / rp, d(1) / rp, d(2) / rp) * rp;
+            let next_a = cubic(a(0) / rv, a(1) / rv, a(2) / rv) * rv;
+            let third = if lag { e(1) } else { e(2) };
+            let next_e = cubic(e(0) / ra, e(1) / ra, third / ra) * ra;
+            out[0].push(p[0] + next_d);
+            out[1].push((p[0] - p[1] + next_a) / period);
+            out[2].push((p[0] - 2.0 * p[1] + p[2] + next_e) / (period * period));
+        }
+        out
+    }
+
+    /// The paper's prediction `horizon` periods ahead of the histories `h`
+    /// (each predicted position fed back as a measurement), positions on
+    /// the branch of the latest raw sample (`branch` = raw - unwrapped).
+    fn plain(
+        h: &[[f64; 6]],
+        branch: &[f64],
+        rho: &[Rho],
+        period: f64,
+        horizon: usize,
+        lag: bool,
+    ) -> Vec<u64> {
+        let mut h = h.to_vec();
+        let mut out = modules(&h, rho, period, lag);
+        for _ in 1..horizon {
+            for (p, &x) in h.iter_mut().zip(&out[0]) {
+                p.rotate_right(1);
+                p[0] = x;
+            }
+            out = modules(&h, rho, period, lag);
+        }
+        for (x, b) in out[0].iter_mut().zip(branch) {
+            *x += b;
+        }
+        out.iter().flatten().map(|v| v.to_bits()).collect()
+    }
+
+    fn bits(p: &Prediction) -> Vec<u64> {
+        [&p.position, &p.velocity, &p.acceleration]
+            .iter()
+            .flat_map(|a| a[..p.dofs].iter().map(|v| v.to_bits()))
+            .collect()
+    }
+
+    #[test]
+    fn the_streamed_cubic_gives_the_bits_of_the_papers_modules() {
+        let period = 0.02;
+        for (dofs, angles) in [
+            (DofSet::PLANAR, &[2usize][..]),
+            (DofSet::SPATIAL, &[3, 4, 5][..]),
+        ] {
+            let n = dofs.len();
+            let rho: Vec<Rho> = (0..n)
+                .map(|i| Rho {
+                    position: 22.5 + i as f64,
+                    velocity: 3.0 + 0.25 * i as f64,
+                    acceleration: 0.7,
+                })
+                .collect();
+            let table = RhoTable(rho.clone());
+            for horizon in [1, 3] {
+                let config = OnlineConfig {
+                    dofs,
+                    period,
+                    horizon,
+                    rho: &table,
+                    classical: ClassicalParams::default(),
+                    network: None,
+                };
+                let mut streamed = build(Method::Cubic, &config).unwrap();
+                let mut h = vec![[0.0; 6]; n];
+                let mut branch = vec![0.0; n];
+                let mut filled = 0;
+                let (mut checked, mut broken_differs) = (0, 0);
+                let mut out = Prediction::new(n);
+                for k in 0..600 {
+                    // A restart every 97 samples: the kept inputs must go.
+                    if k % 97 == 96 {
+                        streamed.restart();
+                        filled = 0;
+                    }
+                    let s = k as f64 * period;
+                    let raw: Vec<f64> = (0..n)
+                        .map(|i| {
+                            if angles.contains(&i) {
+                                // Several turns a second: the raw angle wraps.
+                                (170.0 * (0.9 * s + i as f64).sin() + 900.0 * s) % 360.0 - 180.0
+                            } else {
+                                150.0 * (0.7 * s + i as f64).sin() + 3.0 * s * s
+                            }
+                        })
+                        .collect();
+                    for i in 0..n {
+                        let v = if angles.contains(&i) && filled > 0 {
+                            unwrap(h[i][0], raw[i])
+                        } else {
+                            raw[i]
+                        };
+                        h[i].rotate_right(1);
+                        h[i][0] = v;
+                        branch[i] = raw[i] - v;
+                    }
+                    filled += 1;
+                    let made = streamed.push_into(&raw, &mut out).unwrap();
+                    assert_eq!(made, filled >= 6, "{dofs} sample {k}");
+                    if !made {
+                        continue;
+                    }
+                    let got = bits(&out);
+                    assert_eq!(
+                        got,
+                        plain(&h, &branch, &rho, period, horizon, false),
+                        "{dofs} horizon {horizon} sample {k}"
+                    );
+                    checked += 1;
+                    if got != plain(&h, &branch, &rho, period, horizon, true) {
+                        broken_differs += 1;
+                    }
+                }
+                // 600 samples in segments of 96, 97 x 5 and 19: 5 fewer
+                // predictions in each of the seven.
+                assert_eq!(checked, 600 - 7 * 5, "{dofs} horizon {horizon}");
+                assert_eq!(broken_differs, checked, "{dofs} horizon {horizon}");
+                // The angles did wrap, so the branch offsets were exercised.
+                assert!(branch.iter().any(|&b| b != 0.0), "{dofs}");
+            }
+        }
+    }
+}

@@ -355,41 +355,41 @@ pub fn run_stream_as<R: std::io::Read>(
     let mut line = RowWriter::with_format(dofs, format);
     let mut rows = 0usize;
     let io = |e: std::io::Error| crate::Error::Unsupported(format!("writing predictions: {e}"));
-    for sample in stream.by_ref() {
-        let sample = sample?;
-        let restart = sample.restart.is_some();
-        if restart {
-            predictor.restart();
-        }
-        score.measured(sample.index, &sample.values, restart);
-        if let Some(d) = domain.as_mut() {
-            d.push(&sample.values, restart);
-        }
-        let Some(p) = predictor.push(&sample.values[..dofs.len()])? else {
-            continue;
-        };
-        for q in Quantity::ALL {
-            if let Some(i) = p.get(q).iter().position(|v| !v.is_finite()) {
-                return Err(crate::Error::invalid(
-                    stream.source(),
-                    format!("row {}", sample.index + 2),
-                    format!(
-                        "the predicted {} of {} is {}: the measurements are too large for double precision at this period",
-                        q.name(),
-                        dofs.as_slice()[i].name(),
-                        p.get(q)[i]
-                    ),
-                ));
+    let mut p = Prediction::new(dofs.len());
+    let streamed = (|| -> Result<()> {
+        for sample in stream.by_ref() {
+            let sample = sample?;
+            let restart = sample.restart.is_some();
+            if restart {
+                predictor.restart();
+            }
+            score.measured(sample.index, &sample.values, restart);
+            if let Some(d) = domain.as_mut() {
+                d.push(&sample.values, restart);
+            }
+            if !predictor.push_into(&sample.values[..dofs.len()], &mut p)? {
+                continue;
+            }
+            if !all_finite(&p) {
+                return Err(not_finite(stream.source(), sample.index, dofs, &p));
+            }
+            score.predicted(sample.index, &p.position);
+            if rows == 0 {
+                line.push_header();
+            }
+            rows += 1;
+            line.push(round_time(sample.time + ahead, decimals), &p);
+            if line.is_full() {
+                line.write_to(out).map_err(io)?;
             }
         }
-        score.predicted(sample.index, &p.position);
-        if rows == 0 {
-            out.write_all(&line.header_bytes()).map_err(io)?;
-        }
-        rows += 1;
-        out.write_all(line.row(round_time(sample.time + ahead, decimals), &p))
-            .map_err(io)?;
-    }
+        Ok(())
+    })();
+    // The rows made before an error reach the output, as they did when
+    // each was written on its own.
+    let written = line.write_to(out);
+    streamed?;
+    written.map_err(io)?;
     out.flush().map_err(io)?;
     drop(predictor);
     let score = score.score(stream.working_range());
@@ -439,11 +439,47 @@ pub fn run_stream_as<R: std::io::Read>(
     })
 }
 
+/// Whether every predicted value of `p` is finite (one test for all of
+/// them: `v * 0` is 0 for a finite `v`, NaN otherwise).
+#[inline(always)]
+fn all_finite(p: &Prediction) -> bool {
+    let n = p.dofs;
+    let zero = |a: &[f64; 6]| a[..n].iter().fold(0.0, |s, &v| s + v * 0.0);
+    zero(&p.position) + zero(&p.velocity) + zero(&p.acceleration) == 0.0
+}
+
+/// The error for a prediction of sample `index` with a value that is not
+/// finite: the first such, quantity by quantity.
+#[cold]
+fn not_finite(source: &str, index: usize, dofs: DofSet, p: &Prediction) -> crate::Error {
+    for q in Quantity::ALL {
+        if let Some(i) = p.get(q).iter().position(|v| !v.is_finite()) {
+            return crate::Error::invalid(
+                source,
+                format!("row {}", index + 2),
+                format!(
+                    "the predicted {} of {} is {}: the measurements are too large for double precision at this period",
+                    q.name(),
+                    dofs.as_slice()[i].name(),
+                    p.get(q)[i]
+                ),
+            );
+        }
+    }
+    unreachable!("not_finite is called on a prediction with a value that is not finite")
+}
+
+/// How many bytes of rows [`RowWriter`] gathers before it writes them
+/// out: 64 KiB, less the longest row.
+const ROWS_BUFFER: usize = 64 << 10;
+const LONGEST_ROW: usize = 1 << 10;
+
 /// Formats prediction rows as the CSV writer does (`t`, positions,
-/// velocities, accelerations; `f64` `Display`, `\n`-terminated) into one
-/// reused buffer: no allocation per row. The numbers are written by
-/// [`crate::motion::number::write_f64`], `Display`'s text byte for byte at
-/// several times its speed.
+/// velocities, accelerations; `f64` `Display`, `\n`-terminated), or as
+/// binary records, into one reused buffer of [`ROWS_BUFFER`] bytes that
+/// is written out when full: no allocation and no write call per row. The
+/// numbers are written by [`crate::motion::number::write_f64`],
+/// `Display`'s text byte for byte at several times its speed.
 pub struct RowWriter {
     dofs: usize,
     names: DofSet,
@@ -457,7 +493,7 @@ impl RowWriter {
         RowWriter {
             dofs: dofs.len(),
             names: dofs,
-            buffer: Vec::with_capacity(512),
+            buffer: Vec::with_capacity(ROWS_BUFFER),
             format,
         }
     }
@@ -480,27 +516,52 @@ impl RowWriter {
         h
     }
 
-    /// The line (or binary record) of the prediction `p` for the instant `t`.
-    pub fn row(&mut self, t: f64, p: &Prediction) -> &[u8] {
+    /// Appends [`RowWriter::header_bytes`] to the rows to write.
+    pub fn push_header(&mut self) {
+        let h = self.header_bytes();
+        self.buffer.extend_from_slice(&h);
+    }
+
+    /// Appends the line (or binary record) of the prediction `p` for the
+    /// instant `t` to the rows to write.
+    #[inline]
+    pub fn push(&mut self, t: f64, p: &Prediction) {
         use crate::motion::number::write_f64;
-        self.buffer.clear();
+        let n = self.dofs;
+        let mut record = [0.0; 19];
+        record[0] = t;
+        record[1..1 + n].copy_from_slice(&p.position[..n]);
+        record[1 + n..1 + 2 * n].copy_from_slice(&p.velocity[..n]);
+        record[1 + 2 * n..1 + 3 * n].copy_from_slice(&p.acceleration[..n]);
+        let record = &record[..1 + 3 * n];
         if self.format == StreamFormat::Binary {
-            self.buffer.extend_from_slice(&t.to_le_bytes());
-            for q in Quantity::ALL {
-                for &v in &p.get(q)[..self.dofs] {
-                    self.buffer.extend_from_slice(&v.to_le_bytes());
-                }
+            let mut bytes = [0u8; 8 * 19];
+            for (b, v) in bytes.chunks_exact_mut(8).zip(record) {
+                b.copy_from_slice(&v.to_le_bytes());
             }
-            return &self.buffer;
+            self.buffer.extend_from_slice(&bytes[..8 * record.len()]);
+            return;
         }
         write_f64(&mut self.buffer, t);
-        for q in Quantity::ALL {
-            for &v in &p.get(q)[..self.dofs] {
-                self.buffer.push(b',');
-                write_f64(&mut self.buffer, v);
-            }
+        for &v in &record[1..] {
+            self.buffer.push(b',');
+            write_f64(&mut self.buffer, v);
         }
         self.buffer.push(b'\n');
-        &self.buffer
+    }
+
+    /// Whether the rows gathered should be written out before the next.
+    #[inline]
+    pub fn is_full(&self) -> bool {
+        self.buffer.len() > ROWS_BUFFER - LONGEST_ROW
+    }
+
+    /// Writes the rows gathered to `out` and empties the buffer.
+    pub fn write_to(&mut self, out: &mut dyn Write) -> std::io::Result<()> {
+        if !self.buffer.is_empty() {
+            out.write_all(&self.buffer)?;
+            self.buffer.clear();
+        }
+        Ok(())
     }
 }

@@ -78,6 +78,17 @@ fn refuse(source: &str, field: impl Into<String>, message: impl Into<String>) ->
     Error::invalid(source, field, message)
 }
 
+/// One `read` of `input` into `buf`, again when interrupted: the bytes
+/// read, 0 at the end.
+fn read_some(input: &mut impl Read, buf: &mut [u8]) -> std::io::Result<usize> {
+    loop {
+        match input.read(buf) {
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            done => return done,
+        }
+    }
+}
+
 impl<R: Read> BinaryRecords<R> {
     /// Reads and checks the header of `input` (`source` names it in
     /// errors); returns the reader and the column names.
@@ -89,13 +100,7 @@ impl<R: Read> BinaryRecords<R> {
         // Read until both header lines are in, or the cap, or the end.
         let newlines = |b: &[u8]| b.iter().filter(|&&c| c == b'\n').count();
         while newlines(&buf[..end.min(MAX_HEADER)]) < 2 && end < MAX_HEADER && !eof {
-            let n = loop {
-                match input.read(&mut buf[end..]) {
-                    Ok(n) => break n,
-                    Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
-                    Err(e) => return Err(io(e)),
-                }
-            };
+            let n = read_some(&mut input, &mut buf[end..]).map_err(io)?;
             if n == 0 {
                 eof = true;
             }
@@ -199,13 +204,8 @@ impl<R: Read> BinaryRecords<R> {
         self.pos = 0;
         self.end = rest;
         while self.end < width && !self.eof {
-            let n = loop {
-                match self.input.read(&mut self.buf[self.end..]) {
-                    Ok(n) => break n,
-                    Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
-                    Err(e) => return Err(refuse(&self.source, "file", e.to_string())),
-                }
-            };
+            let n = read_some(&mut self.input, &mut self.buf[self.end..])
+                .map_err(|e| refuse(&self.source, "file", e.to_string()))?;
             if n == 0 {
                 self.eof = true;
             }

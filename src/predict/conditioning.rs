@@ -54,24 +54,31 @@ impl Quantity {
         }
     }
 
-    /// The un-normalised inputs of the module, latest first.
-    pub fn precondition(self, p: &[f64; 6]) -> [f64; 3] {
+    /// The latest un-normalised input of the module for the history `p`
+    /// (latest first): `p0 - p1`, `p0 - 2 p1 + p2` or
+    /// `p0 - 3 p1 + 3 p2 - p3`. The module's other two inputs are the same
+    /// of `p[1..]` and `p[2..]`: those of the previous sample.
+    #[inline(always)]
+    pub fn latest_input(self, p: &[f64]) -> f64 {
         match self {
-            Quantity::Position => [p[0] - p[1], p[1] - p[2], p[2] - p[3]],
-            Quantity::Velocity => [
-                p[0] - 2.0 * p[1] + p[2],
-                p[1] - 2.0 * p[2] + p[3],
-                p[2] - 2.0 * p[3] + p[4],
-            ],
-            Quantity::Acceleration => [
-                p[0] - 3.0 * p[1] + 3.0 * p[2] - p[3],
-                p[1] - 3.0 * p[2] + 3.0 * p[3] - p[4],
-                p[2] - 3.0 * p[3] + 3.0 * p[4] - p[5],
-            ],
+            Quantity::Position => p[0] - p[1],
+            Quantity::Velocity => p[0] - 2.0 * p[1] + p[2],
+            Quantity::Acceleration => p[0] - 3.0 * p[1] + 3.0 * p[2] - p[3],
         }
     }
 
+    /// The un-normalised inputs of the module, latest first.
+    #[inline(always)]
+    pub fn precondition(self, p: &[f64; 6]) -> [f64; 3] {
+        [
+            self.latest_input(&p[0..]),
+            self.latest_input(&p[1..]),
+            self.latest_input(&p[2..]),
+        ]
+    }
+
     /// The prediction at `t0 + T` from the un-normalised map output `next`.
+    #[inline(always)]
     pub fn postcondition(self, p: &[f64; 6], next: f64, period: f64) -> f64 {
         match self {
             Quantity::Position => p[0] + next,
@@ -80,12 +87,35 @@ impl Quantity {
         }
     }
 
-    /// One whole module: precondition, normalise by `rho`, map, de-normalise,
-    /// postcondition.
-    pub fn run(self, p: &[f64; 6], rho: f64, period: f64, map: &impl DisplacementMap) -> f64 {
+    /// The first half of a module: the inputs of the map, preconditioned
+    /// and normalised by `rho`.
+    #[inline(always)]
+    pub fn map_inputs(self, p: &[f64; 6], rho: f64) -> [f64; 3] {
         let [a, b, c] = self.precondition(p);
-        let out = map.displacement([a / rho, b / rho, c / rho]) * rho;
-        self.postcondition(p, out, period)
+        [a / rho, b / rho, c / rho]
+    }
+
+    /// [`Quantity::map_inputs`] one sample on: `previous` are the inputs of
+    /// the history before `p[0]` came in, so only the latest is computed
+    /// (the others move down unchanged, the same bits).
+    #[inline(always)]
+    pub fn shift_map_inputs(self, p: &[f64; 6], rho: f64, previous: [f64; 3]) -> [f64; 3] {
+        [self.latest_input(p) / rho, previous[0], previous[1]]
+    }
+
+    /// The second half of a module: the map's normalised output `next`
+    /// de-normalised by `rho` and postconditioned.
+    #[inline(always)]
+    pub fn from_map_output(self, p: &[f64; 6], next: f64, rho: f64, period: f64) -> f64 {
+        self.postcondition(p, next * rho, period)
+    }
+
+    /// One whole module: precondition, normalise by `rho`, map, de-normalise,
+    /// postcondition ([`Quantity::map_inputs`], the map,
+    /// [`Quantity::from_map_output`]).
+    pub fn run(self, p: &[f64; 6], rho: f64, period: f64, map: &impl DisplacementMap) -> f64 {
+        let next = map.displacement(self.map_inputs(p, rho));
+        self.from_map_output(p, next, rho, period)
     }
 }
 

@@ -161,9 +161,28 @@ pub trait OnlinePredictor {
     /// Forgets every sample and state: the next sample starts a segment.
     fn restart(&mut self);
     /// Takes the next sample (in [`OnlinePredictor::dofs`] order, angles as
-    /// measured); gives the prediction `horizon` periods ahead from the
-    /// sixth sample of a segment on.
-    fn push(&mut self, values: &[f64]) -> Result<Option<Prediction>>;
+    /// measured); writes the prediction `horizon` periods ahead into `out`
+    /// and returns `true` from the sixth sample of a segment on (`false`
+    /// before, `out` untouched).
+    fn push_into(&mut self, values: &[f64], out: &mut Prediction) -> Result<bool>;
+
+    /// [`OnlinePredictor::push_into`] into a new [`Prediction`]: the
+    /// prediction, from the sixth sample of a segment on.
+    fn push(&mut self, values: &[f64]) -> Result<Option<Prediction>> {
+        let mut out = Prediction::new(values.len());
+        Ok(self.push_into(values, &mut out)?.then_some(out))
+    }
+}
+
+/// A prediction made as a new value, written into `out`.
+fn into_place(made: Option<Prediction>, out: &mut Prediction) -> bool {
+    match made {
+        Some(p) => {
+            *out = p;
+            true
+        }
+        None => false,
+    }
 }
 
 /// What every predictor is built from.
@@ -201,8 +220,8 @@ impl<M: DisplacementMap> OnlinePredictor for Paper<M> {
     fn restart(&mut self) {
         self.stream.restart();
     }
-    fn push(&mut self, values: &[f64]) -> Result<Option<Prediction>> {
-        self.stream.push(values)
+    fn push_into(&mut self, values: &[f64], out: &mut Prediction) -> Result<bool> {
+        self.stream.push_into(values, out)
     }
 }
 
@@ -223,8 +242,8 @@ impl OnlinePredictor for LeastSquares {
     fn restart(&mut self) {
         LeastSquares::restart(self)
     }
-    fn push(&mut self, values: &[f64]) -> Result<Option<Prediction>> {
-        LeastSquares::push(self, values)
+    fn push_into(&mut self, values: &[f64], out: &mut Prediction) -> Result<bool> {
+        Ok(into_place(LeastSquares::push(self, values)?, out))
     }
 }
 
@@ -249,8 +268,8 @@ macro_rules! tracker {
             fn restart(&mut self) {
                 self.inner.restart()
             }
-            fn push(&mut self, values: &[f64]) -> Result<Option<Prediction>> {
-                self.inner.push(values)
+            fn push_into(&mut self, values: &[f64], out: &mut Prediction) -> Result<bool> {
+                Ok(into_place(self.inner.push(values)?, out))
             }
         }
     };

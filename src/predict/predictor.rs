@@ -87,9 +87,9 @@ impl<M: DisplacementMap> FloatPredictor<M> {
         self.period
     }
 
-    /// Runs every module on a full window; positions are given on the
-    /// unwrapped branch of the window.
-    fn predict_unwrapped(&self, window: &Window, out: &mut Prediction) -> Result<()> {
+    /// Checks that every module of `window` can run: the window is full
+    /// and there is a factor for every DOF.
+    fn check(&self, window: &Window) -> Result<()> {
         let dofs = window.dofs().len();
         if !window.is_full() {
             return Err(Error::invalid(
@@ -104,32 +104,6 @@ impl<M: DisplacementMap> FloatPredictor<M> {
                 "rho",
                 format!("{} entries for {dofs} DOFs", self.rho.0.len()),
             ));
-        }
-        out.dofs = dofs;
-        // Every module of the instant, as `Quantity::run` computes it, with
-        // the map evaluated for all of them at once (side by side where
-        // the map can): precondition and normalise, map, de-normalise and
-        // postcondition.
-        let mut inputs = [[0.0; 3]; 18];
-        let mut next = [0.0; 18];
-        for i in 0..dofs {
-            let p = window.history(i);
-            let rho = &self.rho.0[i];
-            for (k, q) in Quantity::ALL.into_iter().enumerate() {
-                let r = rho.get(q);
-                let [a, b, c] = q.precondition(p);
-                inputs[3 * i + k] = [a / r, b / r, c / r];
-            }
-        }
-        self.map
-            .displacements(&inputs[..3 * dofs], &mut next[..3 * dofs]);
-        for i in 0..dofs {
-            let p = window.history(i);
-            let rho = &self.rho.0[i];
-            for (k, q) in Quantity::ALL.into_iter().enumerate() {
-                let r = rho.get(q);
-                out.get_mut(q)[i] = q.postcondition(p, next[3 * i + k] * r, self.period);
-            }
         }
         Ok(())
     }
@@ -147,6 +121,22 @@ impl<M: DisplacementMap> FloatPredictor<M> {
         horizon: usize,
         out: &mut Prediction,
     ) -> Result<()> {
+        self.predict_conditioned(window, &mut [[[0.0; 3]; 3]; 6], false, horizon, out)
+    }
+
+    /// [`FloatPredictor::predict_ahead`] with the map inputs of `window`'s
+    /// modules kept in `inputs` (`[dof][quantity]`, normalised) for the
+    /// next call: `shift`: `inputs` holds those of the window one sample
+    /// earlier (the window was full then and one sample came in since), so
+    /// only each module's latest input is computed. The same bits either way.
+    fn predict_conditioned(
+        &self,
+        window: &Window,
+        inputs: &mut Inputs,
+        shift: bool,
+        horizon: usize,
+        out: &mut Prediction,
+    ) -> Result<()> {
         if horizon == 0 {
             return Err(Error::invalid(
                 "predictor",
@@ -154,27 +144,99 @@ impl<M: DisplacementMap> FloatPredictor<M> {
                 "0 periods: must be at least 1",
             ));
         }
-        self.predict_unwrapped(window, out)?;
-        if horizon > 1 {
-            let mut w = window.clone();
-            for _ in 1..horizon {
-                w.push_unwrapped(&out.position[..out.dofs]);
-                self.predict_unwrapped(&w, out)?;
-            }
-        }
-        for i in 0..out.dofs {
-            out.position[i] += window.branch_offset(i);
+        self.check(window)?;
+        // A DOF set holds three or six DOFs: a fixed count lets every loop
+        // unroll and the divisions pair up.
+        if window.dofs().len() == 3 {
+            self.ahead::<3>(window, inputs, shift, horizon, out);
+        } else {
+            self.ahead::<6>(window, inputs, shift, horizon, out);
         }
         Ok(())
     }
+
+    /// [`FloatPredictor::predict_conditioned`] for `N` DOFs.
+    #[inline(always)]
+    fn ahead<const N: usize>(
+        &self,
+        window: &Window,
+        inputs: &mut Inputs,
+        shift: bool,
+        horizon: usize,
+        out: &mut Prediction,
+    ) {
+        out.dofs = N;
+        self.condition::<N>(window, inputs, shift);
+        self.modules::<N>(window, inputs, out);
+        if horizon > 1 {
+            let mut w = window.clone();
+            let mut x = *inputs;
+            for _ in 1..horizon {
+                w.push_unwrapped(&out.position[..N]);
+                self.condition::<N>(&w, &mut x, true);
+                self.modules::<N>(&w, &x, out);
+            }
+        }
+        for i in 0..N {
+            out.position[i] += window.branch_offset(i);
+        }
+    }
+
+    /// The first half of every module of `window` ([`Quantity::map_inputs`],
+    /// or [`Quantity::shift_map_inputs`] when `shift`) into `inputs`.
+    #[inline(always)]
+    fn condition<const N: usize>(&self, window: &Window, inputs: &mut Inputs, shift: bool) {
+        let rho: &[super::Rho; N] = self.rho.0[..N].try_into().expect("N factors");
+        for (i, x) in inputs[..N].iter_mut().enumerate() {
+            let p = window.history(i);
+            for (k, q) in Q.into_iter().enumerate() {
+                x[k] = if shift {
+                    q.shift_map_inputs(p, rho[i].get(q), x[k])
+                } else {
+                    q.map_inputs(p, rho[i].get(q))
+                };
+            }
+        }
+    }
+
+    /// The map over every module's `inputs` at once (side by side where
+    /// the map can), then the second half of every module
+    /// ([`Quantity::from_map_output`]): with [`FloatPredictor::condition`],
+    /// [`Quantity::run`] of each module. Positions on the unwrapped branch.
+    #[inline(always)]
+    fn modules<const N: usize>(&self, window: &Window, inputs: &Inputs, out: &mut Prediction) {
+        let rho: &[super::Rho; N] = self.rho.0[..N].try_into().expect("N factors");
+        let mut next = [[0.0; 3]; N];
+        self.map
+            .displacements(inputs[..N].as_flattened(), next.as_flattened_mut());
+        for (i, y) in next.iter().enumerate() {
+            let p = window.history(i);
+            out.position[i] = Q[0].from_map_output(p, y[0], rho[i].position, self.period);
+            out.velocity[i] = Q[1].from_map_output(p, y[1], rho[i].velocity, self.period);
+            out.acceleration[i] = Q[2].from_map_output(p, y[2], rho[i].acceleration, self.period);
+        }
+    }
 }
 
-/// A predictor fed one sample at a time: it predicts once six samples are in.
+/// The normalised map inputs of every module of a window, `[dof][quantity]`.
+type Inputs = [[[f64; 3]; 3]; 6];
+
+/// The quantities, in module order.
+const Q: [Quantity; 3] = Quantity::ALL;
+
+/// A predictor fed one sample at a time: it predicts once six samples are
+/// in. It keeps the map inputs of its modules from one sample to the next,
+/// so that each sample computes only the newest input of each module.
 #[derive(Clone, Debug)]
 pub struct StreamingPredictor<M> {
     predictor: FloatPredictor<M>,
     window: Window,
     horizon: usize,
+    /// The normalised map inputs of the latest prediction's window.
+    inputs: Inputs,
+    /// Whether `inputs` are those of the window one sample ago (it was
+    /// full and predicted from, and no restart since).
+    primed: bool,
 }
 
 impl<M: DisplacementMap> StreamingPredictor<M> {
@@ -190,12 +252,15 @@ impl<M: DisplacementMap> StreamingPredictor<M> {
             predictor,
             window: Window::with_dofs(dofs),
             horizon,
+            inputs: [[[0.0; 3]; 3]; 6],
+            primed: false,
         }
     }
 
     /// Forgets every sample: the window refills from the next one.
     pub fn restart(&mut self) {
         self.window.clear();
+        self.primed = false;
     }
 
     /// How many periods ahead it predicts.
@@ -208,16 +273,31 @@ impl<M: DisplacementMap> StreamingPredictor<M> {
         &self.predictor
     }
 
-    /// Pushes one sample; returns the prediction once the window is full.
+    /// Pushes one sample; returns the prediction once the window is full
+    /// ([`StreamingPredictor::push_into`] into a new [`Prediction`]).
     pub fn push(&mut self, values: &[f64]) -> Result<Option<Prediction>> {
+        let mut out = Prediction::new(values.len());
+        Ok(self.push_into(values, &mut out)?.then_some(out))
+    }
+
+    /// Pushes one sample; once the window is full, writes the prediction
+    /// into `out` and returns `true` (`false`, `out` untouched, before).
+    #[inline]
+    pub fn push_into(&mut self, values: &[f64], out: &mut Prediction) -> Result<bool> {
+        let shift = std::mem::replace(&mut self.primed, false);
         self.window.push(values)?;
         if !self.window.is_full() {
-            return Ok(None);
+            return Ok(false);
         }
-        let mut out = Prediction::new(values.len());
-        self.predictor
-            .predict_ahead(&self.window, self.horizon, &mut out)?;
-        Ok(Some(out))
+        self.predictor.predict_conditioned(
+            &self.window,
+            &mut self.inputs,
+            shift,
+            self.horizon,
+            out,
+        )?;
+        self.primed = true;
+        Ok(true)
     }
 
     /// The window as it stands.

@@ -338,14 +338,13 @@ impl Window {
                 ));
             }
             let h = &mut self.history[i];
-            h.copy_within(0..WINDOW_LEN - 1, 1);
             let value = if dof.is_angle() && self.filled > 0 {
-                let previous = h[1];
+                let previous = h[0];
                 previous + wrap_degrees(raw - previous)
             } else {
                 raw
             };
-            h[0] = value;
+            *h = shifted(h, value);
             self.branch[i] = raw - value;
         }
         self.filled = (self.filled + 1).min(WINDOW_LEN);
@@ -357,8 +356,7 @@ impl Window {
     pub(crate) fn push_unwrapped(&mut self, values: &[f64]) {
         for (i, &v) in values.iter().enumerate().take(self.dofs.len()) {
             let h = &mut self.history[i];
-            h.copy_within(0..WINDOW_LEN - 1, 1);
-            h[0] = v;
+            *h = shifted(h, v);
         }
         self.filled = (self.filled + 1).min(WINDOW_LEN);
     }
@@ -389,9 +387,35 @@ impl Window {
     }
 }
 
+/// The history `h` one period on: `latest` first, the oldest dropped
+/// (register moves, where `copy_within` calls `memmove`).
+#[inline(always)]
+fn shifted(h: &[f64; WINDOW_LEN], latest: f64) -> [f64; WINDOW_LEN] {
+    std::array::from_fn(|k| if k == 0 { latest } else { h[k - 1] })
+}
+
 /// `x` moved by a multiple of 360 into `[-180, 180)`.
+#[inline]
 pub fn wrap_degrees(x: f64) -> f64 {
-    x - 360.0 * ((x + 180.0) / 360.0).floor()
+    x - 360.0 * floor((x + 180.0) / 360.0)
+}
+
+/// [`f64::floor`], to the bit (signed zeros, infinities and NaN
+/// included), without the call to the C library that `f64::floor` is on
+/// the baseline x86-64 target (no SSE4.1 `roundsd`).
+#[inline(always)]
+fn floor(x: f64) -> f64 {
+    // From 2^52 on every double is an integer; infinities and NaN too
+    // come back as they are.
+    if x.is_nan() || x.abs() >= 4_503_599_627_370_496.0 {
+        return x;
+    }
+    // Truncation toward zero is exact below 2^52; one less for a negative
+    // value with a fraction.
+    let t = x as i64 as f64;
+    let f = if t > x { t - 1.0 } else { t };
+    // The zero of `[0, 1)` is +0, that of -0 is -0.
+    if f == 0.0 { 0.0f64.copysign(x) } else { f }
 }
 
 #[cfg(test)]
@@ -406,6 +430,45 @@ mod tests {
         }
         assert_eq!(&w.history(2)[..4], &[194.0, 186.0, 178.0, 170.0]);
         assert_eq!(w.branch_offset(2), -360.0);
+    }
+
+    #[test]
+    fn floor_is_the_bits_of_f64_floor() {
+        let mut values = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            1.0 - f64::EPSILON / 2.0,
+            -(1.0 - f64::EPSILON / 2.0),
+            4_503_599_627_370_495.5,
+            -4_503_599_627_370_495.5,
+            4_503_599_627_370_496.0,
+            -4_503_599_627_370_497.0,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+            5e-324,
+            -5e-324,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        // A spread of magnitudes, both signs, with and without fractions.
+        let mut x = 0.123_456_789_f64;
+        for k in 0..4000 {
+            x = (x * 1.618_033_988_749_895 + 0.377).fract();
+            let v = x * 2f64.powi(k % 70 - 10);
+            values.extend([v, -v, v.round(), -v.round(), v.round() + 0.5]);
+        }
+        for v in values {
+            assert_eq!(floor(v).to_bits(), v.floor().to_bits(), "floor({v:e})");
+        }
+        // The broken case: rounding toward zero is not the floor.
+        assert_ne!((-0.5f64).trunc().to_bits(), floor(-0.5).to_bits());
     }
 
     #[test]
