@@ -469,6 +469,20 @@ fn not_finite(source: &str, index: usize, dofs: DofSet, p: &Prediction) -> crate
     unreachable!("not_finite is called on a prediction with a value that is not finite")
 }
 
+/// The row of `p` at `t` for `N` DOFs: `t`, the positions, velocities and
+/// accelerations (the first `1 + 3 N` of the array).
+#[inline(always)]
+fn record<const N: usize>(t: f64, p: &Prediction) -> [f64; 19] {
+    let mut r = [0.0; 19];
+    r[0] = t;
+    for i in 0..N {
+        r[1 + i] = p.position[i];
+        r[1 + N + i] = p.velocity[i];
+        r[1 + 2 * N + i] = p.acceleration[i];
+    }
+    r
+}
+
 /// How many bytes of rows [`RowWriter`] gathers before it writes them
 /// out: 64 KiB, less the longest row.
 const ROWS_BUFFER: usize = 64 << 10;
@@ -528,20 +542,26 @@ impl RowWriter {
     pub fn push(&mut self, t: f64, p: &Prediction) {
         use crate::motion::number::write_f64;
         let n = self.dofs;
-        let mut record = [0.0; 19];
-        record[0] = t;
-        record[1..1 + n].copy_from_slice(&p.position[..n]);
-        record[1 + n..1 + 2 * n].copy_from_slice(&p.velocity[..n]);
-        record[1 + 2 * n..1 + 3 * n].copy_from_slice(&p.acceleration[..n]);
-        let record = &record[..1 + 3 * n];
+        // Fixed sizes for a DOF set's three or six DOFs, so that every copy
+        // below is a few register moves, not a call to `memcpy`.
+        let record = if n == 3 {
+            record::<3>(t, p)
+        } else {
+            record::<6>(t, p)
+        };
         if self.format == StreamFormat::Binary {
             let mut bytes = [0u8; 8 * 19];
-            for (b, v) in bytes.chunks_exact_mut(8).zip(record) {
+            for (b, v) in bytes.chunks_exact_mut(8).zip(&record) {
                 b.copy_from_slice(&v.to_le_bytes());
             }
-            self.buffer.extend_from_slice(&bytes[..8 * record.len()]);
+            let (three, more) = bytes.split_at(8 * 10);
+            self.buffer.extend_from_slice(three);
+            if n == 6 {
+                self.buffer.extend_from_slice(more);
+            }
             return;
         }
+        let record = &record[..1 + 3 * n];
         write_f64(&mut self.buffer, t);
         for &v in &record[1..] {
             self.buffer.push(b',');
