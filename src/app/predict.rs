@@ -13,8 +13,8 @@ use crate::Result;
 use crate::motion::Measurements;
 pub use crate::motion::binary::StreamFormat;
 use crate::motion::measurements::{
-    DomainCounter, DomainShare, MeasurementStream, ScoreCounter, prediction_header_for, round_time,
-    time_decimals,
+    DomainCounter, DomainShare, MeasurementStream, ScoreCounter, StreamSample,
+    prediction_header_for, round_time, time_decimals,
 };
 use crate::net::Network;
 use crate::predict::DofSet;
@@ -357,8 +357,8 @@ pub fn run_stream_as<R: std::io::Read>(
     let io = |e: std::io::Error| crate::Error::Unsupported(format!("writing predictions: {e}"));
     let mut p = Prediction::new(dofs.len());
     let streamed = (|| -> Result<()> {
-        for sample in stream.by_ref() {
-            let sample = sample?;
+        let mut sample = StreamSample::default();
+        while stream.read_into(&mut sample)? {
             let restart = sample.restart.is_some();
             if restart {
                 predictor.restart();

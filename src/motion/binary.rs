@@ -194,6 +194,29 @@ impl<R: Read> BinaryRecords<R> {
         Ok(true)
     }
 
+    /// [`Self::next_record`] with the first column into `first` and the
+    /// others into `rest[..columns - 1]`: a record decoded straight into
+    /// its time and values.
+    #[inline]
+    pub fn next_record_split(&mut self, first: &mut f64, rest: &mut [f64]) -> Result<bool> {
+        let width = 8 * self.columns;
+        if self.end - self.pos < width && !self.refill(width)? {
+            return Ok(false);
+        }
+        let bytes = &self.buf[self.pos..self.pos + width];
+        let (head, tail) = bytes.split_at(8);
+        *first = f64::from_le_bytes(head.try_into().expect("8 bytes"));
+        for (v, b) in rest[..self.columns - 1]
+            .iter_mut()
+            .zip(tail.chunks_exact(8))
+        {
+            *v = f64::from_le_bytes(b.try_into().expect("8 bytes"));
+        }
+        self.pos += width;
+        self.record += 1;
+        Ok(true)
+    }
+
     /// Moves the rest to the front and reads until a whole record of
     /// `width` bytes is in; `false` at a clean end.
     #[cold]

@@ -800,44 +800,53 @@ impl<R: std::io::Read> RowReader<R> {
     /// The next row: its time and its DOF values (the first
     /// `dofs.len()` of the array), or `None` at the end of the input.
     pub fn next_row(&mut self) -> Result<Option<(f64, [f64; 6])>> {
+        let mut t = 0.0;
+        let mut values = [0.0; 6];
+        Ok(self.read_row(&mut t, &mut values)?.then_some((t, values)))
+    }
+
+    /// [`Self::next_row`] written in place: the time into `time`, the DOF
+    /// values into `values[..dofs.len()]` (the rest untouched); `false` at
+    /// the end of the input. A binary record is decoded straight into them.
+    #[inline]
+    pub fn read_row(&mut self, time: &mut f64, values: &mut [f64; 6]) -> Result<bool> {
         let records = match &mut self.input {
             Rows::Csv(records) => records,
             Rows::Binary(binary) => {
-                let mut record = [0.0; 7];
-                if !binary.next_record(&mut record)? {
-                    return Ok(None);
+                if !binary.next_record_split(time, &mut values[..])? {
+                    return Ok(false);
                 }
                 self.rows += 1;
-                let mut values = [0.0; 6];
-                values.copy_from_slice(&record[1..]);
-                return Ok(Some((record[0], values)));
+                return Ok(true);
             }
         };
         if !records
             .next_record()
             .map_err(|e| record_error(&self.source, e))?
         {
-            return Ok(None);
+            return Ok(false);
         }
         self.rows += 1;
         let row = self.rows + 1;
         if !records.as_slice().is_ascii() {
-            return text_row(&self.source, records, &self.headers, row).map(Some);
+            let (t, v) = text_row(&self.source, records, &self.headers, row)?;
+            *time = t;
+            let n = self.dofs.len();
+            values[..n].copy_from_slice(&v[..n]);
+            return Ok(true);
         }
-        let mut t = 0.0;
-        let mut values = [0.0; 6];
         for (c, (field, name)) in records.iter().zip(&self.headers).enumerate() {
             let field = field.trim_ascii();
             let v = super::number::parse_f64(field).ok_or_else(|| {
                 not_a_number(&self.source, row, name, &String::from_utf8_lossy(field))
             })?;
             if c == 0 {
-                t = v;
+                *time = v;
             } else {
                 values[c - 1] = v;
             }
         }
-        Ok(Some((t, values)))
+        Ok(true)
     }
 }
 
@@ -925,7 +934,7 @@ fn utf8_error<R: std::io::Read>(
 pub const LEAD_ROWS: usize = 4096;
 
 /// One sample from [`MeasurementStream`].
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StreamSample {
     /// Index of the sample (0 for the first row after the header).
     pub index: usize,
@@ -980,7 +989,19 @@ fn step_break(step: f64, period: f64, tolerance: f64) -> Option<BreakKind> {
     }
 }
 
+/// `Ok` when the time and every value of row `k` are finite, else the
+/// error naming the first column that is not.
+#[inline]
 fn check_finite(source: &str, dofs: DofSet, k: usize, t: f64, s: &[f64]) -> Result<()> {
+    if t.is_finite() && s.iter().all(|v| v.is_finite()) {
+        return Ok(());
+    }
+    first_not_finite(source, dofs, k, t, s)
+}
+
+#[cold]
+#[inline(never)]
+fn first_not_finite(source: &str, dofs: DofSet, k: usize, t: f64, s: &[f64]) -> Result<()> {
     let row = k + 2;
     if !t.is_finite() {
         return Err(Error::invalid(
@@ -1254,75 +1275,22 @@ impl<R: std::io::Read> MeasurementStream<R> {
         )
     }
 
-    fn advance(&mut self) -> Result<Option<StreamSample>> {
-        let k = self.next;
-        let (time, values) = if self.lead_pos < self.lead.len() {
-            self.lead_pos += 1;
-            self.lead[self.lead_pos - 1]
-        } else {
-            match self.rows.next_row()? {
-                Some((t, v)) => {
-                    check_finite(self.source(), self.dofs(), k, t, &v[..self.dofs().len()])?;
-                    (t, v)
-                }
-                None => return Ok(None),
-            }
-        };
-        let mut restart = None;
-        if k > 0 {
-            let step = time - self.previous;
-            match step_break(step, self.period, self.tolerance) {
-                Some(kind) => {
-                    let b = Break {
-                        index: k,
-                        row: k + 2,
-                        time,
-                        step,
-                        kind,
-                    };
-                    if self.listed.len() < LISTED_BREAKS {
-                        self.listed.push(b);
-                    }
-                    self.restarts += 1;
-                    if kind == BreakKind::Gap {
-                        self.gaps += 1;
-                    }
-                    self.segment = 0;
-                    restart = Some(b);
-                }
-                None => self.max_jitter = self.max_jitter.max((step - self.period).abs()),
-            }
-        }
-        self.segment += 1;
-        self.longest = self.longest.max(self.segment);
-        let n = self.dofs().len();
-        for ((low, high), v) in self.low.iter_mut().zip(&mut self.high).zip(&values[..n]) {
-            *low = low.min(*v);
-            *high = high.max(*v);
-        }
-        self.previous = time;
-        self.next += 1;
-        Ok(Some(StreamSample {
-            index: k,
-            time,
-            values,
-            restart,
-        }))
-    }
-}
-
-impl<R: std::io::Read> Iterator for MeasurementStream<R> {
-    type Item = Result<StreamSample>;
-
-    fn next(&mut self) -> Option<Self::Item> {
+    /// The next sample written into `sample` (its values past `dofs.len()`
+    /// untouched): `Ok(false)` at the end of a stream that had a run to
+    /// predict, the error the iterator would give otherwise. What
+    /// [`Iterator::next`] does, without a sample moved per row; after
+    /// `false` or an error `sample` is partly overwritten and the stream
+    /// gives nothing more.
+    #[inline]
+    pub fn read_into(&mut self, sample: &mut StreamSample) -> Result<bool> {
         if self.ended {
-            return None;
+            return Ok(false);
         }
-        match self.advance() {
-            Ok(Some(s)) => Some(Ok(s)),
-            Ok(None) => {
+        match self.advance(sample) {
+            Ok(true) => Ok(true),
+            Ok(false) => {
                 self.ended = true;
-                (self.longest < WINDOW_LEN).then(|| {
+                if self.longest < WINDOW_LEN {
                     Err(no_run_error(
                         self.source(),
                         &self.listed,
@@ -1331,12 +1299,96 @@ impl<R: std::io::Read> Iterator for MeasurementStream<R> {
                         self.period,
                         self.tolerance,
                     ))
-                })
+                } else {
+                    Ok(false)
+                }
             }
             Err(e) => {
                 self.ended = true;
-                Some(Err(e))
+                Err(e)
             }
+        }
+    }
+
+    #[inline]
+    fn advance(&mut self, sample: &mut StreamSample) -> Result<bool> {
+        let k = self.next;
+        let n = self.rows.dofs.len();
+        if self.lead_pos < self.lead.len() {
+            let (t, v) = &self.lead[self.lead_pos];
+            self.lead_pos += 1;
+            sample.time = *t;
+            sample.values[..n].copy_from_slice(&v[..n]);
+        } else {
+            if !self.rows.read_row(&mut sample.time, &mut sample.values)? {
+                return Ok(false);
+            }
+            check_finite(
+                &self.rows.source,
+                self.rows.dofs,
+                k,
+                sample.time,
+                &sample.values[..n],
+            )?;
+        }
+        let time = sample.time;
+        sample.index = k;
+        sample.restart = None;
+        if k > 0 {
+            let step = time - self.previous;
+            match step_break(step, self.period, self.tolerance) {
+                Some(kind) => self.record_break(sample, step, kind),
+                None => self.max_jitter = self.max_jitter.max((step - self.period).abs()),
+            }
+        }
+        self.segment += 1;
+        self.longest = self.longest.max(self.segment);
+        for ((low, high), v) in self.low[..n]
+            .iter_mut()
+            .zip(&mut self.high[..n])
+            .zip(&sample.values[..n])
+        {
+            *low = low.min(*v);
+            *high = high.max(*v);
+        }
+        self.previous = time;
+        self.next += 1;
+        Ok(true)
+    }
+
+    /// Counts the break of `kind` before `sample` (`step` after the one
+    /// before) and marks the sample as a restart.
+    #[cold]
+    fn record_break(&mut self, sample: &mut StreamSample, step: f64, kind: BreakKind) {
+        let k = sample.index;
+        let b = Break {
+            index: k,
+            row: k + 2,
+            time: sample.time,
+            step,
+            kind,
+        };
+        if self.listed.len() < LISTED_BREAKS {
+            self.listed.push(b);
+        }
+        self.restarts += 1;
+        if kind == BreakKind::Gap {
+            self.gaps += 1;
+        }
+        self.segment = 0;
+        sample.restart = Some(b);
+    }
+}
+
+impl<R: std::io::Read> Iterator for MeasurementStream<R> {
+    type Item = Result<StreamSample>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        let mut sample = StreamSample::default();
+        match self.read_into(&mut sample) {
+            Ok(true) => Some(Ok(sample)),
+            Ok(false) => None,
+            Err(e) => Some(Err(e)),
         }
     }
 }
@@ -1554,6 +1606,9 @@ impl DomainCounter {
 #[derive(Clone, Debug)]
 pub struct ScoreCounter {
     dofs: DofSet,
+    /// Whether each DOF (in column order) is an angle, so a row is scored
+    /// in one pass over its DOFs; each sum still takes its DOFs in order.
+    angle: [bool; 6],
     horizon: usize,
     pending: std::collections::VecDeque<(usize, [f64; 6])>,
     steps: usize,
@@ -1566,8 +1621,13 @@ pub struct ScoreCounter {
 impl ScoreCounter {
     /// A counter for predictions `horizon` periods ahead.
     pub fn new(dofs: DofSet, horizon: usize) -> Self {
+        let mut angle = [false; 6];
+        for i in dofs.angles() {
+            angle[i] = true;
+        }
         ScoreCounter {
             dofs,
+            angle,
             horizon,
             pending: std::collections::VecDeque::with_capacity(horizon.min(1 << 16) + 1),
             steps: 0,
@@ -1580,30 +1640,34 @@ impl ScoreCounter {
 
     /// Takes the measurement of sample `index` (call before [`Self::predicted`]
     /// for the same sample); `restart`: a new segment starts with it.
+    #[inline]
     pub fn measured(&mut self, index: usize, values: &[f64; 6], restart: bool) {
         if restart {
             self.pending.clear();
         }
+        let n = self.dofs.len();
         while let Some(&(k, p)) = self.pending.front() {
             if k + self.horizon != index {
                 break;
             }
             self.pending.pop_front();
             self.steps += 1;
-            for i in self.dofs.linear() {
-                let d = p[i] - values[i];
-                self.sq += d * d;
-                self.max = self.max.max(d.abs());
-            }
-            for i in self.dofs.angles() {
-                let d = crate::predict::window::wrap_degrees(p[i] - values[i]);
-                self.asq += d * d;
-                self.an += 1;
+            for ((p, v), &angle) in p[..n].iter().zip(&values[..n]).zip(&self.angle[..n]) {
+                if angle {
+                    let d = crate::predict::window::wrap_degrees(p - v);
+                    self.asq += d * d;
+                    self.an += 1;
+                } else {
+                    let d = p - v;
+                    self.sq += d * d;
+                    self.max = self.max.max(d.abs());
+                }
             }
         }
     }
 
     /// Takes the predicted position made at sample `index`.
+    #[inline]
     pub fn predicted(&mut self, index: usize, position: &[f64; 6]) {
         self.pending.push_back((index, *position));
     }

@@ -397,7 +397,14 @@ fn shifted(h: &[f64; WINDOW_LEN], latest: f64) -> [f64; WINDOW_LEN] {
 /// `x` moved by a multiple of 360 into `[-180, 180)`.
 #[inline]
 pub fn wrap_degrees(x: f64) -> f64 {
-    x - 360.0 * floor((x + 180.0) / 360.0)
+    // Inside `[-180, 180)` (after the sum's rounding) the quotient is in
+    // `[0, 1)`, its floor +0 and `x - 0.0` is `x` to the bit (-0 too): no
+    // division for an angle already in range.
+    let a = x + 180.0;
+    if (0.0..360.0).contains(&a) {
+        return x;
+    }
+    x - 360.0 * floor(a / 360.0)
 }
 
 /// [`f64::floor`], to the bit (signed zeros, infinities and NaN
@@ -430,6 +437,52 @@ mod tests {
         }
         assert_eq!(&w.history(2)[..4], &[194.0, 186.0, 178.0, 170.0]);
         assert_eq!(w.branch_offset(2), -360.0);
+    }
+
+    #[test]
+    fn wrap_degrees_is_the_bits_of_the_formula() {
+        // The formula with the standard library's floor, written out.
+        let formula = |x: f64| x - 360.0 * ((x + 180.0) / 360.0).floor();
+        let mut values = vec![
+            0.0,
+            -0.0,
+            -180.0,
+            180.0,
+            -180.0 - 1e-13,
+            179.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            540.0,
+            -540.0,
+            1e300,
+        ];
+        // Each side of both ends of the shortcut, a few ulps out.
+        for edge in [-180.0f64, 180.0, -179.99999999999997] {
+            let mut up = edge;
+            let mut down = edge;
+            for _ in 0..8 {
+                up = f64::from_bits(up.to_bits() + 1);
+                down = f64::from_bits(down.to_bits() - 1);
+                values.extend([up, down]);
+            }
+        }
+        // 180 - 2^-45: the sum rounds to 360, which is out of the shortcut.
+        values.push(180.0 - 2f64.powi(-45));
+        let mut x = -1000.0;
+        while x < 1000.0 {
+            values.push(x);
+            x += 0.37;
+        }
+        for v in values {
+            assert_eq!(
+                wrap_degrees(v).to_bits(),
+                formula(v).to_bits(),
+                "wrap({v:e})"
+            );
+        }
+        // The broken case: returning every value below 180 as it is.
+        assert_ne!(formula(-200.0).to_bits(), (-200.0f64).to_bits());
     }
 
     #[test]
