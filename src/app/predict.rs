@@ -439,13 +439,19 @@ pub fn run_stream_as<R: std::io::Read>(
     })
 }
 
-/// Whether every predicted value of `p` is finite (one test for all of
-/// them: `v * 0` is 0 for a finite `v`, NaN otherwise).
+/// Whether every predicted value of `p` is finite.
 #[inline(always)]
 fn all_finite(p: &Prediction) -> bool {
-    let n = p.dofs;
-    let zero = |a: &[f64; 6]| a[..n].iter().fold(0.0, |s, &v| s + v * 0.0);
-    zero(&p.position) + zero(&p.velocity) + zero(&p.acceleration) == 0.0
+    // For three or six DOFs, every value tested at once (no chain of sums).
+    fn each<const N: usize>(p: &Prediction) -> bool {
+        let finite = |a: &[f64; 6]| a[..N].iter().fold(true, |ok, v| ok & v.is_finite());
+        finite(&p.position) & finite(&p.velocity) & finite(&p.acceleration)
+    }
+    if p.dofs == 3 {
+        each::<3>(p)
+    } else {
+        each::<6>(p)
+    }
 }
 
 /// The error for a prediction of sample `index` with a value that is not

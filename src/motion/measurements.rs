@@ -712,7 +712,7 @@ pub fn time_decimals(times: &[f64]) -> usize {
 /// out as `0.24000000000000002`; written at the input's precision it is `0.24`).
 pub fn round_time(t: f64, decimals: usize) -> f64 {
     let f = 10f64.powi(decimals as i32);
-    let r = (t * f).round() / f;
+    let r = crate::predict::window::round(t * f) / f;
     if r.is_finite() { r } else { t }
 }
 

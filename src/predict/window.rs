@@ -407,6 +407,27 @@ pub fn wrap_degrees(x: f64) -> f64 {
     x - 360.0 * floor(a / 360.0)
 }
 
+/// [`f64::round`] (half away from zero), to the bit (signed zeros,
+/// infinities and NaN included), without the C library call it is on the
+/// baseline x86-64 target.
+#[inline(always)]
+pub(crate) fn round(x: f64) -> f64 {
+    if x.is_nan() || x.abs() >= 4_503_599_627_370_496.0 {
+        return x;
+    }
+    // Below 2^52 the truncation and the fraction `x - t` are exact.
+    let t = x as i64 as f64;
+    let d = x - t;
+    let r = if d >= 0.5 {
+        t + 1.0
+    } else if d <= -0.5 {
+        t - 1.0
+    } else {
+        t
+    };
+    if r == 0.0 { 0.0f64.copysign(x) } else { r }
+}
+
 /// [`f64::floor`], to the bit (signed zeros, infinities and NaN
 /// included), without the call to the C library that `f64::floor` is on
 /// the baseline x86-64 target (no SSE4.1 `roundsd`).
@@ -496,6 +517,13 @@ mod tests {
             -1.0,
             1.0 - f64::EPSILON / 2.0,
             -(1.0 - f64::EPSILON / 2.0),
+            0.5 - f64::EPSILON / 4.0,
+            -(0.5 - f64::EPSILON / 4.0),
+            1.5,
+            -1.5,
+            2.5,
+            -2.5,
+            -0.3,
             4_503_599_627_370_495.5,
             -4_503_599_627_370_495.5,
             4_503_599_627_370_496.0,
@@ -519,9 +547,12 @@ mod tests {
         }
         for v in values {
             assert_eq!(floor(v).to_bits(), v.floor().to_bits(), "floor({v:e})");
+            assert_eq!(round(v).to_bits(), v.round().to_bits(), "round({v:e})");
         }
         // The broken case: rounding toward zero is not the floor.
         assert_ne!((-0.5f64).trunc().to_bits(), floor(-0.5).to_bits());
+        // Nor is half to even rounding half away from zero.
+        assert_ne!(2.5f64.round_ties_even().to_bits(), round(2.5).to_bits());
     }
 
     #[test]
