@@ -13,8 +13,8 @@ use crate::Result;
 use crate::motion::Measurements;
 pub use crate::motion::binary::StreamFormat;
 use crate::motion::measurements::{
-    DomainCounter, DomainShare, MeasurementStream, ScoreCounter, StreamSample,
-    prediction_header_for, round_time, time_decimals,
+    DomainCounter, DomainShare, MeasurementStream, ScoreCounter, StreamSample, decimal_scale,
+    prediction_header_for, round_time, round_time_by, time_decimals,
 };
 use crate::net::Network;
 use crate::predict::DofSet;
@@ -348,7 +348,8 @@ pub fn run_stream_as<R: std::io::Read>(
         network: net,
     };
     let mut predictor = crate::predict::online::build(job.method, &config)?;
-    let decimals = stream.time_decimals();
+    // The times' rounding scale, once for the stream.
+    let scale = decimal_scale(stream.time_decimals());
     let ahead = job.horizon as f64 * period;
     let mut domain = (job.method == Method::Network).then(|| DomainCounter::new(dofs, &rho));
     let mut score = ScoreCounter::new(dofs, job.horizon);
@@ -378,7 +379,7 @@ pub fn run_stream_as<R: std::io::Read>(
                 line.push_header();
             }
             rows += 1;
-            line.push(round_time(sample.time + ahead, decimals), &p);
+            line.push(round_time_by(sample.time + ahead, scale), &p);
             if line.is_full() {
                 line.write_to(out).map_err(io)?;
             }

@@ -181,17 +181,10 @@ impl<R: Read> BinaryRecords<R> {
     /// Reads the next record into `out[..columns]`; `false` at the end of
     /// the input (at a record boundary).
     pub fn next_record(&mut self, out: &mut [f64]) -> Result<bool> {
-        let width = 8 * self.columns;
-        if self.end - self.pos < width && !self.refill(width)? {
-            return Ok(false);
-        }
-        let bytes = &self.buf[self.pos..self.pos + width];
-        for (v, b) in out[..self.columns].iter_mut().zip(bytes.chunks_exact(8)) {
-            *v = f64::from_le_bytes(b.try_into().expect("8 bytes"));
-        }
-        self.pos += width;
-        self.record += 1;
-        Ok(true)
+        let (first, rest) = out[..self.columns]
+            .split_first_mut()
+            .expect("a header has at least the t column");
+        self.next_record_split(first, rest)
     }
 
     /// [`Self::next_record`] with the first column into `first` and the

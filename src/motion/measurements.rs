@@ -711,8 +711,19 @@ pub fn time_decimals(times: &[f64]) -> usize {
 /// `t` rounded to `decimals` decimals (a predicted instant `t0 + K T` comes
 /// out as `0.24000000000000002`; written at the input's precision it is `0.24`).
 pub fn round_time(t: f64, decimals: usize) -> f64 {
-    let f = 10f64.powi(decimals as i32);
-    let r = crate::predict::window::round(t * f) / f;
+    round_time_by(t, decimal_scale(decimals))
+}
+
+/// `10^decimals`, the scale of [`round_time_by`]: computed once per stream
+/// rather than once per row.
+pub fn decimal_scale(decimals: usize) -> f64 {
+    10f64.powi(decimals as i32)
+}
+
+/// [`round_time`] with its scale `10^decimals` given ([`decimal_scale`]).
+#[inline]
+pub fn round_time_by(t: f64, scale: f64) -> f64 {
+    let r = crate::predict::window::round(t * scale) / scale;
     if r.is_finite() { r } else { t }
 }
 
