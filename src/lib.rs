@@ -41,6 +41,7 @@ pub mod harness;
 pub mod io;
 pub mod motion;
 pub mod net;
+pub mod placement;
 pub mod plot;
 pub mod predict;
 pub mod render;

@@ -702,8 +702,10 @@ fn analog_drift_estimates_its_work_before_it_starts() {
     // Evaluations, counted from the study's definition: each age; then the
     // interval search: fresh, the quarter-decade grid from one hour to 100
     // years (log10(100 x 8766) = 5.94, so 24 steps and 25 points) and 16
-    // bisections; then per rate scale: fresh, the grid, 12 bisections per
-    // budget.
+    // bisections; then the interval curve, searched once in drift-factor
+    // space for every rate scale: fresh, the grid widened by the scales'
+    // spread (ceil(4 log10(largest / smallest)) more points; none for one
+    // scale), 12 bisections per budget.
     let evaluations = 2 + (1 + 25 + 16) + (1 + 25 + 12 * 2);
     let args = [
         "analog",
@@ -728,7 +730,9 @@ fn analog_drift_estimates_its_work_before_it_starts() {
     // 0.25,0.5,1,2,4 and budgets 1,2,3,5: refused at once, counted as above.
     let ages = vec!["0"; 50_000].join(",");
     let e = refused(&["analog", "drift", "--ages", &ages]);
-    let evaluations = 50_000 + (1 + 25 + 16) + 5 * (1 + 25 + 12 * 4);
+    // The scales span 4 / 0.25 = 16: ceil(4 log10 16) = ceil(4.82) = 5
+    // more grid points; the number of scales no longer multiplies.
+    let evaluations = 50_000 + (1 + 25 + 16) + (1 + 25 + 5 + 12 * 4);
     assert!(
         e.contains(&format!("{evaluations} evaluations x 20 instances")),
         "{e}"

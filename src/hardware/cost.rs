@@ -2,16 +2,86 @@
 //! out of range on the way (counters per stage).
 
 use std::collections::BTreeMap;
+use std::fmt;
+use std::ops::Deref;
+use std::sync::Arc;
 
-use serde::Serialize;
+use serde::{Serialize, Serializer};
+
+/// The name of a stage or unit: shared text, so that a model that pushes
+/// the same stages at every step clones a pointer, not a string.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Label(Arc<str>);
+
+impl Label {
+    /// The text.
+    pub fn as_str(&self) -> &str {
+        &self.0
+    }
+}
+
+impl Deref for Label {
+    type Target = str;
+    fn deref(&self) -> &str {
+        &self.0
+    }
+}
+
+impl fmt::Display for Label {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl From<&str> for Label {
+    fn from(s: &str) -> Self {
+        Label(Arc::from(s))
+    }
+}
+
+impl From<String> for Label {
+    fn from(s: String) -> Self {
+        Label(Arc::from(s))
+    }
+}
+
+impl From<&String> for Label {
+    fn from(s: &String) -> Self {
+        Label(Arc::from(s.as_str()))
+    }
+}
+
+impl PartialEq<str> for Label {
+    fn eq(&self, other: &str) -> bool {
+        &*self.0 == other
+    }
+}
+
+impl PartialEq<&str> for Label {
+    fn eq(&self, other: &&str) -> bool {
+        &*self.0 == *other
+    }
+}
+
+impl PartialEq<String> for Label {
+    fn eq(&self, other: &String) -> bool {
+        *self.0 == **other
+    }
+}
+
+impl Serialize for Label {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(&self.0)
+    }
+}
 
 /// One stage of a prediction step, run on one unit.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Stage {
     /// What is done (`precondition`, `layer 1`, `dac`, `adc`, `postcondition`).
-    pub name: String,
+    pub name: Label,
     /// Which unit does it (`host`, `dsp`, `etann`, `cnu`).
-    pub unit: String,
+    pub unit: Label,
     /// Cycles of that unit's clock (on the slowest of parallel units).
     pub cycles: u64,
     /// Seconds those cycles take.
@@ -21,8 +91,8 @@ pub struct Stage {
 impl Stage {
     /// A stage of `cycles` at `clock_hz`.
     pub fn from_cycles(
-        name: impl Into<String>,
-        unit: impl Into<String>,
+        name: impl Into<Label>,
+        unit: impl Into<Label>,
         cycles: u64,
         clock_hz: f64,
     ) -> Self {
@@ -37,8 +107,8 @@ impl Stage {
     /// A stage given in seconds (an analog settle, a conversion) with the
     /// cycles of a reference clock, if any (0 otherwise).
     pub fn from_seconds(
-        name: impl Into<String>,
-        unit: impl Into<String>,
+        name: impl Into<Label>,
+        unit: impl Into<Label>,
         seconds: f64,
         cycles: u64,
     ) -> Self {
@@ -119,6 +189,19 @@ impl Counters {
             self.stages.insert(stage.to_string(), CounterSet::default());
         }
         self.stages.get_mut(stage).expect("just inserted")
+    }
+
+    /// Makes `self` equal to `other`, reusing its entries when both have
+    /// the same stages (a model's counters after every step): no
+    /// allocation then.
+    pub fn copy_from(&mut self, other: &Counters) {
+        if self.stages.len() == other.stages.len() && self.stages.keys().eq(other.stages.keys()) {
+            for (mine, theirs) in self.stages.values_mut().zip(other.stages.values()) {
+                *mine = *theirs;
+            }
+        } else {
+            self.stages.clone_from(&other.stages);
+        }
     }
 
     /// Sum over every stage.

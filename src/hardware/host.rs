@@ -8,7 +8,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::check;
-use super::cost::{Counters, Stage, StepCost};
+use super::cost::{Counters, Label, Stage, StepCost};
 use super::implementation::{Implementation, ImplementationInfo};
 use crate::predict::{ObjectKind, Prediction, Quantity, RhoTable, Window};
 use crate::{Error, Result};
@@ -176,6 +176,9 @@ pub struct Hosted<A> {
     inputs: Vec<[f64; 3]>,
     outputs: Vec<f64>,
     counters: Counters,
+    /// `precondition`, `postcondition` and `host`, made once: every step
+    /// pushes them.
+    labels: [Label; 3],
 }
 
 impl<A: NeuralAccelerator> Hosted<A> {
@@ -216,6 +219,7 @@ impl<A: NeuralAccelerator> Hosted<A> {
             inputs: vec![[0.0; 3]; modules],
             outputs: vec![0.0; modules],
             counters: Counters::default(),
+            labels: ["precondition".into(), "postcondition".into(), "host".into()],
         })
     }
 
@@ -258,9 +262,10 @@ impl<A: NeuralAccelerator> Implementation for Hosted<A> {
             }
         }
         let mut cost = StepCost::default();
+        let [pre, post, host] = &self.labels;
         cost.push(Stage::from_cycles(
-            "precondition",
-            "host",
+            pre.clone(),
+            host.clone(),
             self.host.cycles(pre_ops),
             self.host.clock_hz,
         ));
@@ -279,12 +284,12 @@ impl<A: NeuralAccelerator> Implementation for Hosted<A> {
             }
         }
         cost.push(Stage::from_cycles(
-            "postcondition",
-            "host",
+            post.clone(),
+            host.clone(),
             self.host.cycles(post_ops),
             self.host.clock_hz,
         ));
-        self.counters = self.accelerator.counters().clone();
+        self.counters.copy_from(self.accelerator.counters());
         Ok(cost)
     }
 

@@ -667,6 +667,7 @@ pub(crate) fn run_sources(
     let runs: Vec<Result<track::TrackRun>> = triples
         .par_iter()
         .map(|&(i, k, j)| {
+            crate::placement::task_started();
             let seed = instance_seed(common.seed, k);
             let observe = common.profile && k == 0 && sources[i].chip().is_some();
             run_one(&sources[i], &tracks[j], common, seed, observe)
@@ -891,7 +892,7 @@ fn latency_of(costs: &[&StepCost]) -> Latency {
         for s in &c.stages {
             match stages
                 .iter_mut()
-                .find(|x| x.name == s.name && x.unit == s.unit)
+                .find(|x| s.name == x.name && s.unit == x.unit)
             {
                 Some(x) => {
                     x.cycles += s.cycles as f64;
@@ -899,8 +900,8 @@ fn latency_of(costs: &[&StepCost]) -> Latency {
                     x.worst_seconds = x.worst_seconds.max(s.seconds);
                 }
                 None => stages.push(StageSummary {
-                    name: s.name.clone(),
-                    unit: s.unit.clone(),
+                    name: s.name.to_string(),
+                    unit: s.unit.to_string(),
                     cycles: s.cycles as f64,
                     seconds: s.seconds,
                     worst_seconds: s.seconds,

@@ -50,6 +50,29 @@ impl SplitMix64 {
     }
 }
 
+/// The generator as a `rand` source, so that `rand_distr`'s samplers
+/// (the analog model's ziggurat normal) draw from the same documented
+/// stream: a `u64` is one [`SplitMix64::next_u64`], a `u32` its high half.
+impl rand::rand_core::TryRng for SplitMix64 {
+    type Error = std::convert::Infallible;
+
+    fn try_next_u32(&mut self) -> Result<u32, Self::Error> {
+        Ok((SplitMix64::next_u64(self) >> 32) as u32)
+    }
+
+    fn try_next_u64(&mut self) -> Result<u64, Self::Error> {
+        Ok(SplitMix64::next_u64(self))
+    }
+
+    fn try_fill_bytes(&mut self, dst: &mut [u8]) -> Result<(), Self::Error> {
+        for chunk in dst.chunks_mut(8) {
+            let bytes = SplitMix64::next_u64(self).to_le_bytes();
+            chunk.copy_from_slice(&bytes[..chunk.len()]);
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

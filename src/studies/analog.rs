@@ -22,6 +22,7 @@ use serde::Serialize;
 
 use crate::hardware::Deployment;
 use crate::hardware::analog::AnalogArraySpec;
+use crate::hardware::analog::circuit::{age_for_drift_factor, drift_age_factor};
 use crate::hardware::analog::instances::{
     BareInstance, BoardInstance, ChipInLoop, DriftCondition, drift_model, effects_alone,
 };
@@ -218,6 +219,7 @@ pub fn monte_carlo(
     let instances = instance_seeds(deployment.seed, chips_sampled)
         .into_par_iter()
         .map(|seed| {
+            crate::placement::task_started();
             let mut board = BoardInstance::new(spec, chip, deployment, seed)?;
             measure(&mut board, &path, seed)
         })
@@ -277,18 +279,38 @@ pub(super) fn check_study_work(
     crate::work::check(what, &all)
 }
 
+/// Quarter-decade grid points from one hour to 100 years, ends included.
+fn age_grid_points() -> u64 {
+    let hour = 1.0 / (365.25 * 24.0);
+    ((100.0f64 / hour).log10() * 4.0).ceil() as u64 + 1
+}
+
 /// How many times a drift study measures every instance, at most: each of
 /// `ages` ages, then the interval search (fresh, a grid of quarter decades
-/// from one hour to 100 years, 16 bisections), then for each of
-/// `rate_scales` scales the interval curve (fresh, the grid, 12 bisections
-/// per budget of `budgets`).
-pub fn drift_evaluations(ages: usize, rate_scales: usize, budgets: usize) -> u64 {
-    let hour = 1.0 / (365.25 * 24.0);
-    let grid = ((100.0f64 / hour).log10() * 4.0).ceil() as u64 + 1;
-    let curve = (1 + grid).saturating_add(12u64.saturating_mul(budgets as u64));
-    (ages as u64)
-        .saturating_add(1 + grid + 16)
-        .saturating_add((rate_scales as u64).saturating_mul(curve))
+/// from one hour to 100 years, 16 bisections), then, when there are
+/// `rate_scales`, the interval curve, searched once in drift-factor space
+/// for every scale (fresh, a quarter-decade grid over the factors from one
+/// hour at the smallest scale to 100 years at the largest, 12 bisections
+/// per budget of `budgets`). The grid is bounded by the Linear law's span,
+/// the widest of the three laws.
+pub fn drift_evaluations(ages: usize, rate_scales: &[f64], budgets: usize) -> u64 {
+    let grid = age_grid_points();
+    let study = (ages as u64).saturating_add(1 + grid + 16);
+    if rate_scales.is_empty() {
+        return study;
+    }
+    let (lo, hi) = rate_scales
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &r| {
+            (lo.min(r), hi.max(r))
+        });
+    let spread = if lo > 0.0 && hi.is_finite() {
+        ((hi / lo).log10() * 4.0).ceil().clamp(0.0, 1e6) as u64
+    } else {
+        0
+    };
+    let curve = (1 + grid + spread).saturating_add(12u64.saturating_mul(budgets as u64));
+    study.saturating_add(curve)
 }
 
 /// Accuracy loss at one age.
@@ -334,17 +356,19 @@ pub struct IntervalPoint {
     pub interval_years: Option<f64>,
 }
 
-/// The first age at which `worst_at(age)` exceeds each of `budgets`: a
-/// log grid of quarter decades from one hour to 100 years (evaluated once
-/// and shared by the budgets), then 12 geometric bisections.
+/// The first value of the drift variable `x` (an age, or a drift factor)
+/// at which `worst_at(x)` exceeds each of `budgets`: `x = 0` first, then a
+/// log grid of quarter decades from `lo` to `hi` (evaluated once and shared
+/// by the budgets), then 12 geometric bisections; `Some(0.0)` when over at
+/// 0, `None` when not over by `hi`.
 fn intervals(
     budgets: &[f64],
+    (lo, hi): (f64, f64),
     worst_at: &mut dyn FnMut(f64) -> Result<f64>,
 ) -> Result<Vec<Option<f64>>> {
-    let hour = 1.0 / (365.25 * 24.0);
     let mut grid: Vec<(f64, f64)> = vec![(0.0, worst_at(0.0)?)];
-    for k in 0..=((100.0f64 / hour).log10() * 4.0).ceil() as i32 {
-        let a = (hour * 10f64.powf(k as f64 / 4.0)).min(100.0);
+    for k in 0..=((hi / lo).log10() * 4.0).ceil() as i32 {
+        let a = (lo * 10f64.powf(k as f64 / 4.0)).min(hi);
         grid.push((a, worst_at(a)?));
     }
     let mut out = Vec::new();
@@ -416,46 +440,76 @@ pub fn drift_family(
         &[
             (
                 "evaluations",
-                drift_evaluations(ages_years.len(), rate_scales.len(), budgets.len()),
+                drift_evaluations(ages_years.len(), rate_scales, budgets.len()),
             ),
             ("instances", chips_sampled as u64),
         ],
         deployment,
         samples,
     )?;
-    let mut report = drift_study(
-        chip,
+    check_drift_args(ages_years, budget_pct, chips_sampled)?;
+    check_study_work(
+        "drift study",
+        &[
+            ("evaluations", drift_evaluations(ages_years.len(), &[], 0)),
+            ("instances", chips_sampled as u64),
+        ],
         deployment,
         samples,
-        working_range,
+    )?;
+    let spec = analog_spec(chip)?;
+    let path = ReferencePath::new(deployment, samples, working_range)?;
+    let mut boards = drift_boards(chip, deployment, chips_sampled)?;
+    let mut report = drift_on(
+        chip,
+        &mut boards,
+        &path,
         ages_years,
         budget_pct,
         chips_sampled,
     )?;
-    let spec = analog_spec(chip)?;
-    let path = ReferencePath::new(deployment, samples, working_range)?;
-    let mut boards = instance_seeds(deployment.seed, chips_sampled)
-        .into_iter()
-        .map(|s| BoardInstance::new(analog_spec(chip)?, chip, deployment, s))
-        .collect::<Result<Vec<_>>>()?;
+    if rate_scales.is_empty() {
+        return Ok(report);
+    }
+    // The weights depend on the age and the rate scale only through the
+    // drift factor f = age_factor(age) x scale (see `drifted_weight`), so
+    // the worst loss is one function of f for every scale: it is searched
+    // once over the factors every scale's one hour to 100 years spans, and
+    // each scale's interval is the age whose factor reaches the crossing.
+    let temperature = spec.drift.operating_temperature_c;
+    let factor = |age: f64, scale: f64| drift_age_factor(&spec.drift, age, temperature) * scale;
+    let age_at = |f: f64| age_for_drift_factor(&spec.drift, f, temperature);
+    let (smallest, largest) = rate_scales
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &r| {
+            (lo.min(r), hi.max(r))
+        });
+    let hour = 1.0 / (365.25 * 24.0);
+    let span = (factor(hour, smallest), factor(100.0, largest));
+    let mut worst_at_factor = |f: f64| -> Result<f64> {
+        let age_years = age_at(f);
+        let l: Vec<f64> = boards
+            .par_iter_mut()
+            .map(|b| {
+                crate::placement::task_started();
+                b.set_drift(DriftCondition {
+                    age_years,
+                    ..DriftCondition::fresh(spec)
+                });
+                b.reset_noise();
+                let seed = b.seed();
+                measure(b, &path, seed).map(|a| a.position_rms_pct)
+            })
+            .collect::<Result<_>>()?;
+        Ok(Spread::of(&l).worst)
+    };
+    let crossings = intervals(budgets, span, &mut worst_at_factor)?;
     for &scale in rate_scales {
-        let mut worst_at = |age: f64| -> Result<f64> {
-            let l: Vec<f64> = boards
-                .par_iter_mut()
-                .map(|b| {
-                    b.set_drift(DriftCondition {
-                        age_years: age,
-                        rate_scale: scale,
-                        ..DriftCondition::fresh(spec)
-                    });
-                    b.reset_noise();
-                    let seed = b.seed();
-                    measure(b, &path, seed).map(|a| a.position_rms_pct)
-                })
-                .collect::<Result<_>>()?;
-            Ok(Spread::of(&l).worst)
-        };
-        for (&b, interval) in budgets.iter().zip(intervals(budgets, &mut worst_at)?) {
+        for (&b, crossing) in budgets.iter().zip(&crossings) {
+            let interval = match *crossing {
+                Some(f) if f > 0.0 => Some(age_at(f / scale)).filter(|&a| a <= 100.0),
+                other => other,
+            };
             report.interval_curve.push(IntervalPoint {
                 drift_rate_scale: scale,
                 budget_pct: b,
@@ -470,6 +524,7 @@ fn losses_at(boards: &mut [BoardInstance], path: &ReferencePath, age: f64) -> Re
     boards
         .par_iter_mut()
         .map(|b| {
+            crate::placement::task_started();
             b.set_age(age);
             b.reset_noise();
             let seed = b.seed();
@@ -492,6 +547,30 @@ pub fn drift_study(
     budget_pct: f64,
     chips_sampled: usize,
 ) -> Result<DriftReport> {
+    check_drift_args(ages_years, budget_pct, chips_sampled)?;
+    check_study_work(
+        "drift study",
+        &[
+            ("evaluations", drift_evaluations(ages_years.len(), &[], 0)),
+            ("instances", chips_sampled as u64),
+        ],
+        deployment,
+        samples,
+    )?;
+    let path = ReferencePath::new(deployment, samples, working_range)?;
+    let mut boards = drift_boards(chip, deployment, chips_sampled)?;
+    drift_on(
+        chip,
+        &mut boards,
+        &path,
+        ages_years,
+        budget_pct,
+        chips_sampled,
+    )
+}
+
+/// The checks [`drift_study`] and [`drift_family`] share.
+fn check_drift_args(ages_years: &[f64], budget_pct: f64, chips_sampled: usize) -> Result<()> {
     if chips_sampled == 0 || chips_sampled > MAX_INSTANCES {
         return Err(Error::option(
             "drift study",
@@ -513,31 +592,47 @@ pub fn drift_study(
             format!("{a} years is not an age"),
         ));
     }
-    check_study_work(
-        "drift study",
-        &[
-            ("evaluations", drift_evaluations(ages_years.len(), 0, 0)),
-            ("instances", chips_sampled as u64),
-        ],
-        deployment,
-        samples,
-    )?;
+    Ok(())
+}
+
+/// The instances of a drift study, built in parallel (each from its own
+/// seed, collected in seed order).
+fn drift_boards(
+    chip: &ChipFile,
+    deployment: &Deployment,
+    chips_sampled: usize,
+) -> Result<Vec<BoardInstance>> {
     let spec = analog_spec(chip)?;
-    let path = ReferencePath::new(deployment, samples, working_range)?;
-    let mut boards = instance_seeds(deployment.seed, chips_sampled)
-        .into_iter()
-        .map(|s| BoardInstance::new(analog_spec(chip)?, chip, deployment, s))
-        .collect::<Result<Vec<_>>>()?;
+    instance_seeds(deployment.seed, chips_sampled)
+        .into_par_iter()
+        .map(|s| {
+            crate::placement::task_started();
+            BoardInstance::new(spec, chip, deployment, s)
+        })
+        .collect()
+}
+
+/// [`drift_study`] on instances already built (fresh or not: each
+/// measurement sets its own age).
+fn drift_on(
+    chip: &ChipFile,
+    boards: &mut [BoardInstance],
+    path: &ReferencePath,
+    ages_years: &[f64],
+    budget_pct: f64,
+    chips_sampled: usize,
+) -> Result<DriftReport> {
+    let spec = analog_spec(chip)?;
     let mut points = Vec::new();
     for &age in ages_years {
-        let l = losses_at(&mut boards, &path, age)?;
+        let l = losses_at(boards, path, age)?;
         points.push(DriftPoint {
             age_years: age,
             position_rms_pct: Spread::of(&l),
         });
     }
     let mut worst_at =
-        |age: f64| -> Result<f64> { Ok(Spread::of(&losses_at(&mut boards, &path, age)?).worst) };
+        |age: f64| -> Result<f64> { Ok(Spread::of(&losses_at(boards, path, age)?).worst) };
     let interval = if worst_at(0.0)? > budget_pct {
         Some(0.0)
     } else {

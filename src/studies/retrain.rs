@@ -116,6 +116,7 @@ fn held_out(
     let (path_loss, train): (Vec<f64>, Vec<f64>) = seeds
         .par_iter()
         .map(|&seed| {
+            crate::placement::task_started();
             let mut board = BoardInstance::new(analog_spec(chip)?, chip, deployment, seed)?;
             board.program(network)?;
             let loss = measure(&mut board, path, seed)?.position_rms_pct;

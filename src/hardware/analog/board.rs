@@ -269,7 +269,7 @@ impl NeuralAccelerator for EtannBoard {
         for s in &self.stages {
             cost.push(s.clone());
         }
-        self.counters = self.instance.counters();
+        self.instance.tally.write_counters(&mut self.counters);
         Ok(())
     }
 

@@ -50,8 +50,9 @@ mod physics;
 pub use curve::Curve;
 use physics::*;
 pub use physics::{
-    BOLTZMANN_EV_PER_K, DriftCondition, FixedPattern, PROGRAM_HEADROOM_SIGMAS, arrhenius_factor,
-    drift_age_factor, drifted_weight, gaussian, program_headroom, quantise_symmetric,
+    BOLTZMANN_EV_PER_K, DriftCondition, FixedPattern, PROGRAM_HEADROOM_SIGMAS,
+    age_for_drift_factor, arrhenius_factor, drift_age_factor, drifted_weight, gaussian,
+    program_headroom, quantise_symmetric,
 };
 
 /// (target plus programming error, clamped) and its drift draws.
@@ -112,6 +113,10 @@ struct CircuitLayer {
     bias_z: Vec<Vec<Draws>>,
     /// Effective weights at the current drift, by unit (`[i * inputs + j]`).
     weights: Vec<f64>,
+    /// The same by input (`[j * outputs + i]`): the summing loop runs over
+    /// the units of one input, which the compiler vectorises while each
+    /// unit's sum keeps its order (bias, then input 0, 1, ...).
+    weights_by_input: Vec<f64>,
     /// `sum_r B_ir m(bias_input)` at the current drift.
     bias: Vec<f64>,
     /// `gain (1 + e_i)` of every unit's neuron.
@@ -129,17 +134,33 @@ pub(crate) struct Tally {
     pub adc_clipped: u64,
     pub adc_conversions: u64,
     pub layer_saturations: Vec<u64>,
+    /// `layer 1`, `layer 2`, ...: the counters' stage names, made once.
+    pub layer_names: Vec<String>,
 }
 
 impl Tally {
+    fn new(layers: usize) -> Self {
+        Tally {
+            layer_saturations: vec![0; layers],
+            layer_names: (1..=layers).map(|l| format!("layer {l}")).collect(),
+            ..Tally::default()
+        }
+    }
+
     pub(crate) fn counters(&self) -> Counters {
         let mut c = Counters::default();
+        self.write_counters(&mut c);
+        c
+    }
+
+    /// Writes the counters into `c` in place (no allocation once `c` has
+    /// the stages).
+    pub(crate) fn write_counters(&self, c: &mut Counters) {
         c.stage("dac").clipped = self.dac_clipped;
         c.stage("adc").clipped = self.adc_clipped;
-        for (l, &s) in self.layer_saturations.iter().enumerate() {
-            c.stage(&format!("layer {}", l + 1)).saturations = s;
+        for (name, &s) in self.layer_names.iter().zip(&self.layer_saturations) {
+            c.stage(name).saturations = s;
         }
-        c
     }
 
     fn reset_run(&mut self) {
@@ -188,10 +209,35 @@ pub struct ChipInstance {
     modules: Vec<Vec<CircuitLayer>>,
     pub(crate) tally: Tally,
     clips: ProgrammingClips,
-    /// Scratch: chip-side values of the current layer's inputs and outputs.
+    /// Scratch: chip-side values of the current layer's inputs and outputs,
+    /// and the multiplier outputs of its inputs.
     scratch_in: Vec<f64>,
     scratch_out: Vec<f64>,
     scratch_m: Vec<f64>,
+}
+
+/// The sums of units `i0..i0 + B` of a layer of `n` units: `bias_i +
+/// sum_j w_ji m_j` with `w` by input (`[j * n + i]`), each unit's sum in
+/// the order bias, input 0, 1, ...; `B` accumulators stay in registers
+/// over the inputs.
+#[inline(always)]
+fn sum_block<const B: usize>(
+    i0: usize,
+    n: usize,
+    bias: &[f64],
+    w: &[f64],
+    m: &[f64],
+    out: &mut [f64],
+) {
+    let mut acc = [0.0f64; B];
+    acc.copy_from_slice(&bias[i0..i0 + B]);
+    for (row, &mj) in w.chunks_exact(n).zip(m) {
+        let row: &[f64; B] = row[i0..i0 + B].try_into().expect("B units from i0");
+        for k in 0..B {
+            acc[k] += row[k] * mj;
+        }
+    }
+    out[i0..i0 + B].copy_from_slice(&acc);
 }
 
 /// The mean of every layer's inputs over the paper's 333 training inputs
@@ -388,6 +434,7 @@ impl ChipInstance {
                     signal_z,
                     bias_z,
                     weights: Vec::new(),
+                    weights_by_input: Vec::new(),
                     bias: Vec::new(),
                     gain,
                     offset,
@@ -404,14 +451,11 @@ impl ChipInstance {
             drift: DriftCondition::fresh(spec),
             layer1_volts: spec.input_range,
             modules,
-            tally: Tally {
-                layer_saturations: vec![0; shape.len() - 1],
-                ..Tally::default()
-            },
+            tally: Tally::new(shape.len() - 1),
             clips: ProgrammingClips::default(),
             scratch_in: vec![0.0; network.max_width()],
             scratch_out: vec![0.0; network.max_width()],
-            scratch_m: vec![0.0; network.max_width()],
+            scratch_m: Vec::with_capacity(network.max_width()),
         };
         instance.program(network)?;
         Ok(instance)
@@ -582,6 +626,11 @@ impl ChipInstance {
                     saturated += s as u64;
                     cl.weights.push(w);
                 }
+                cl.weights_by_input.clear();
+                for j in 0..cl.inputs {
+                    cl.weights_by_input
+                        .extend((0..cl.outputs).map(|i| cl.weights[i * cl.inputs + j]));
+                }
                 cl.bias.clear();
                 for cells in &cl.bias_cells {
                     let mut b = 0.0;
@@ -668,18 +717,23 @@ impl ChipInstance {
     /// for chip-side inputs `v`, into `out`.
     pub fn summed_inputs(&mut self, module: usize, layer: usize, v: &[f64], out: &mut [f64]) {
         let mut m = std::mem::take(&mut self.scratch_m);
-        m.resize(v.len(), 0.0);
-        for (mj, &vj) in m.iter_mut().zip(v) {
-            *mj = self.multiplier(vj);
-        }
+        m.clear();
+        m.extend(v.iter().map(|&vj| self.multiplier(vj)));
         let cl = &self.modules[module][layer];
-        for (i, o) in out.iter_mut().enumerate().take(cl.outputs) {
-            let w = &cl.weights[i * cl.inputs..(i + 1) * cl.inputs];
-            let mut s = cl.bias[i];
-            for (wij, mj) in w.iter().zip(&m) {
-                s += wij * mj;
-            }
-            *o = s;
+        let (n, w) = (cl.outputs, &cl.weights_by_input[..]);
+        let (bias, out) = (&cl.bias[..n], &mut out[..n]);
+        let mut i = 0;
+        while i + 8 <= n {
+            sum_block::<8>(i, n, bias, w, &m, out);
+            i += 8;
+        }
+        if i + 4 <= n {
+            sum_block::<4>(i, n, bias, w, &m, out);
+            i += 4;
+        }
+        while i < n {
+            sum_block::<1>(i, n, bias, w, &m, out);
+            i += 1;
         }
         self.scratch_m = m;
     }
@@ -691,14 +745,24 @@ impl ChipInstance {
         self.summed_inputs(module, layer, v, out);
         let (lo, hi) = (self.spec.output_low, self.spec.output_high);
         let noise = self.spec.read_noise_sigma_swing;
-        let n = self.modules[module][layer].outputs;
+        let cl = &self.modules[module][layer];
+        let n = cl.outputs;
+        let (out, gain, offset) = (&mut out[..n], &cl.gain[..n], &cl.offset[..n]);
+        // In passes, so that each loop is one kind of work: the curve's
+        // evaluations are independent of each other and of the noise
+        // stream's chain.
+        for ((o, &g), &off) in out.iter_mut().zip(gain).zip(offset) {
+            *o = self.curve.eval(g * (*o + off));
+        }
+        let rng = &mut self.noise;
         let mut saturated = 0;
-        for (i, o) in out.iter_mut().enumerate().take(n) {
-            let cl = &self.modules[module][layer];
-            let x = cl.gain[i] * (*o + cl.offset[i]);
-            let frac = self.curve.eval(x);
-            let z = self.draw(noise);
-            let u = lo + (hi - lo) * (frac + z);
+        for o in out.iter_mut() {
+            let z = if noise > 0.0 {
+                noise * gaussian(rng)
+            } else {
+                0.0
+            };
+            let u = lo + (hi - lo) * (*o + z);
             *o = if u > hi {
                 saturated += 1;
                 hi
@@ -871,76 +935,4 @@ impl ChipInstance {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn quantiser_rounds_and_clips() {
-        assert_eq!(
-            quantise_symmetric(0.26, 0.1, 3.0),
-            (0.30000000000000004, false)
-        );
-        assert!(quantise_symmetric(-0.9, 0.1, 3.0).1);
-        assert_eq!(quantise_symmetric(0.35, 0.1, 3.0).0, 0.30000000000000004);
-    }
-
-    #[test]
-    fn gaussian_draws_have_unit_variance() {
-        let mut r = SplitMix64::new(7);
-        let n = 20_000;
-        let xs: Vec<f64> = (0..n).map(|_| gaussian(&mut r)).collect();
-        let mean = xs.iter().sum::<f64>() / n as f64;
-        let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64;
-        assert!(mean.abs() < 0.03, "{mean}");
-        assert!((var - 1.0).abs() < 0.04, "{var}");
-    }
-
-    #[test]
-    fn fixed_pattern_depends_only_on_seed_and_site() {
-        let s = Synapse {
-            chip: 1,
-            array: ArrayKind::Feedback,
-            row: 3,
-            column: 9,
-        };
-        let a = FixedPattern::new(5);
-        assert_eq!(
-            a.programming_error(s),
-            FixedPattern::new(5).programming_error(s)
-        );
-        assert_ne!(
-            a.programming_error(s),
-            FixedPattern::new(6).programming_error(s)
-        );
-        assert_ne!(a.programming_error(s), a.drift_direction(s));
-    }
-
-    #[test]
-    fn a_straight_table_interpolates_to_a_straight_line() {
-        // u = 0.5 + x / 8 sampled on -2..2: the cubic Hermite with secant
-        // slopes reproduces a line exactly; beyond the table, the ends.
-        let c = Curve::new(&TransferCurve::Table {
-            x_max: 2.0,
-            u: vec![0.25, 0.375, 0.5, 0.625, 0.75],
-        });
-        for k in 0..=40 {
-            let x = -2.0 + 0.1 * k as f64;
-            assert!((c.eval(x) - (0.5 + x / 8.0)).abs() < 1e-15, "{x}");
-        }
-        assert_eq!(c.eval(-5.0), 0.25);
-        assert_eq!(c.eval(5.0), 0.75);
-        assert_eq!(c.eval(f64::NAN), 0.25);
-    }
-
-    #[test]
-    fn a_flat_step_stays_flat_between_its_points() {
-        let c = Curve::new(&TransferCurve::Table {
-            x_max: 2.0,
-            u: vec![0.0, 0.5, 0.5, 0.5, 1.0],
-        });
-        for k in 0..=10 {
-            let x = -1.0 + 0.2 * k as f64;
-            assert!((c.eval(x) - 0.5).abs() < 1e-15, "{x}: {}", c.eval(x));
-        }
-    }
-}
+mod tests;

@@ -8,12 +8,17 @@ pub struct Curve {
     table: Option<CurveTable>,
 }
 
+/// The interpolant as one cubic per interval in the local coordinate
+/// `s` in [0, 1): `u(s) = c[0] + s (c[1] + s (c[2] + s c[3]))`, the Hermite
+/// form expanded once at build time so that an evaluation is an index and
+/// a Horner step.
 #[derive(Clone, Debug, PartialEq)]
 pub(super) struct CurveTable {
     x0: f64,
-    h: f64,
-    u: Vec<f64>,
-    m: Vec<f64>,
+    inv_h: f64,
+    first: f64,
+    last: f64,
+    cubics: Vec<[f64; 4]>,
 }
 
 impl Curve {
@@ -39,12 +44,27 @@ impl Curve {
                         2.0 * a * b / (a + b)
                     };
                 }
+                // Hermite basis h00 = 2s^3 - 3s^2 + 1, h10 = s^3 - 2s^2 + s,
+                // h01 = -2s^3 + 3s^2, h11 = s^3 - s^2, collected by power.
+                let cubics = (0..n - 1)
+                    .map(|k| {
+                        let (u0, u1) = (u[k], u[k + 1]);
+                        let (d0, d1) = (h * m[k], h * m[k + 1]);
+                        [
+                            u0,
+                            d0,
+                            -3.0 * u0 - 2.0 * d0 + 3.0 * u1 - d1,
+                            2.0 * u0 + d0 - 2.0 * u1 + d1,
+                        ]
+                    })
+                    .collect();
                 Curve {
                     table: Some(CurveTable {
                         x0: -x_max,
-                        h,
-                        u: u.clone(),
-                        m,
+                        inv_h: 1.0 / h,
+                        first: u[0],
+                        last: u[n - 1],
+                        cubics,
                     }),
                 }
             }
@@ -52,26 +72,25 @@ impl Curve {
     }
 
     /// The output fraction of the swing at `x`.
+    #[inline]
     pub fn eval(&self, x: f64) -> f64 {
         match &self.table {
             None => 1.0 / (1.0 + (-x).exp()),
             Some(t) => {
-                let n = t.u.len();
-                let p = (x - t.x0) / t.h;
+                let p = (x - t.x0) * t.inv_h;
                 if p.is_nan() || p <= 0.0 {
-                    return t.u[0];
+                    return t.first; // below the table, or NaN
                 }
-                if p >= (n - 1) as f64 {
-                    return t.u[n - 1];
+                if p >= t.cubics.len() as f64 {
+                    return t.last;
                 }
-                let k = p.floor() as usize;
-                let s = p - k as f64;
-                let (s2, s3) = (s * s, s * s * s);
-                let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
-                let h10 = s3 - 2.0 * s2 + s;
-                let h01 = -2.0 * s3 + 3.0 * s2;
-                let h11 = s3 - s2;
-                h00 * t.u[k] + h10 * t.h * t.m[k] + h01 * t.u[k + 1] + h11 * t.h * t.m[k + 1]
+                // 0 < p < intervals (at most a few thousand): the i32
+                // truncation is the floor, one instruction each way where
+                // a u64 conversion takes a dozen on x86-64.
+                let k = p as i32;
+                let s = p - f64::from(k);
+                let c = &t.cubics[k as usize];
+                c[0] + s * (c[1] + s * (c[2] + s * c[3]))
             }
         }
     }

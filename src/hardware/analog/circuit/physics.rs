@@ -13,11 +13,17 @@ pub const PROGRAM_HEADROOM_SIGMAS: f64 = 5.0;
 /// Boltzmann's constant, eV per kelvin.
 pub const BOLTZMANN_EV_PER_K: f64 = 8.617_333_262e-5;
 
-/// A standard normal from a seeded generator (Box-Muller, cosine branch).
+/// A standard normal from a seeded generator: `rand_distr`'s
+/// `StandardNormal`, the 256-layer ziggurat of Marsaglia and Tsang (2000)
+/// with Doornik's (2005) tail. About 99 % of draws take one `next_u64` and
+/// no libm call, where the Box-Muller draw it replaced took two and a
+/// `cos`, a `ln` and a `sqrt` (a quarter of an analog step's time). The
+/// draws are value-stable within `rand_distr` 0.6 (the rand project's
+/// policy); `Cargo.lock` pins the version.
+#[inline]
 pub fn gaussian(rng: &mut SplitMix64) -> f64 {
-    let u1 = 1.0 - rng.next_unit(); // (0, 1]: ln never sees 0
-    let u2 = rng.next_unit();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    use rand_distr::Distribution;
+    rand_distr::StandardNormal.sample(rng)
 }
 
 /// A 64-bit hash of `words` (SplitMix64's finaliser, chained).
@@ -158,6 +164,27 @@ pub fn drift_age_factor(drift: &DriftSpec, age_years: f64, temperature_c: f64) -
             (t / tau).ln_1p() / (1.0 / tau).ln_1p()
         }
     }
+}
+
+/// The age (years) at which the drift law reaches the factor `f` at
+/// `temperature_c`: the inverse of [`drift_age_factor`] (0 for `f <= 0`).
+pub fn age_for_drift_factor(drift: &DriftSpec, f: f64, temperature_c: f64) -> f64 {
+    if f.is_nan() || f <= 0.0 {
+        return 0.0;
+    }
+    let t = match drift.law {
+        DriftLaw::Linear => f,
+        DriftLaw::SquareRoot => f * f,
+        DriftLaw::LogTime => {
+            let tau = drift.log_time_constant_years;
+            tau * (f * (1.0 / tau).ln_1p()).exp_m1()
+        }
+    };
+    t / arrhenius_factor(
+        drift.activation_energy_ev,
+        drift.reference_temperature_c,
+        temperature_c,
+    )
 }
 
 /// The state the weights have drifted to: an age, the temperature they aged
