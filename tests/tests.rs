@@ -32,3 +32,4 @@ mod profile;
 mod real_data;
 mod report_out;
 mod room_sizes;
+mod vectors_spec;

@@ -9,7 +9,7 @@
 //! [`registry`] and its chip file.
 //!
 //! Imports run one way: the kind-independent modules ([`part`], [`check`],
-//! [`host`], [`cost`], [`overflow`], [`vectors`]) name no kind; the kinds
+//! [`host`], [`cost`], [`overflow`], [`vectors`], [`c_header`]) name no kind; the kinds
 //! ([`analog`], [`digital`], [`dsp`]) import only those; [`registry`]
 //! lists the kinds; [`chip_file`], [`planner`] and [`golden`] reach them
 //! through it.
@@ -19,6 +19,7 @@
 //! chip file gives.
 
 pub mod analog;
+pub mod c_header;
 pub mod check;
 pub mod chip_file;
 pub mod cost;

@@ -18,6 +18,8 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+pub use super::c_header::Define;
+use super::c_header::header_text;
 use crate::net::Network;
 use crate::predict::{ObjectKind, RhoTable};
 use crate::{Error, Result};
@@ -63,7 +65,8 @@ pub enum CType {
 }
 
 impl CType {
-    fn name(self) -> &'static str {
+    /// The C type's name (`int16_t`).
+    pub fn name(self) -> &'static str {
         match self {
             CType::Int16 => "int16_t",
             CType::Int32 => "int32_t",
@@ -134,6 +137,12 @@ pub trait VectorModel {
     /// that differs is named.
     fn compare_image(&self, path: &str, file: &str, expected: &str) -> Result<()> {
         first_line_difference(path, file, expected)
+    }
+    /// The modes and constants the tables do not hold (the DSP's overflow,
+    /// rounding and division), written as `#define`s into `vectors.h`
+    /// ([`crate::hardware::c_header`]) and checked with it by `verify`.
+    fn defines(&self) -> Result<Vec<Define>> {
+        Ok(Vec::new())
     }
     /// The manifest's `io` block, if the model has one.
     fn io(&self) -> Result<Option<serde_json::Value>> {
@@ -330,7 +339,10 @@ pub fn render(model: &dyn VectorModel, kind: &str, config: serde_json::Value) ->
         files.push((t.file(), csv_text(t)));
         values += t.rows.len() * t.columns.len();
     }
-    files.push((HEADER.to_string(), header_text(&model.name(), &tables)));
+    files.push((
+        HEADER.to_string(),
+        header_text(&model.name(), &model.defines()?, &tables),
+    ));
     let manifest = Manifest {
         format: FORMAT.into(),
         version: 1,
@@ -376,44 +388,6 @@ fn csv_text(t: &Table) -> String {
         }
         s.push('\n');
     }
-    s
-}
-
-fn header_text(name: &str, tables: &[Table]) -> String {
-    let mut s = String::new();
-    s.push_str(&format!(
-        "/* Golden vectors of {name}, written by anticipator. Each array is its CSV\n   table row-major (columns as in the CSV header). Do not edit: regenerate. */\n"
-    ));
-    s.push_str(
-        "#ifndef ANTICIPATOR_VECTORS_H\n#define ANTICIPATOR_VECTORS_H\n#include <stdint.h>\n\n",
-    );
-    for t in tables {
-        let upper = t.name.to_uppercase();
-        s.push_str(&format!("/* {}: {} */\n", t.name, t.columns.join(", ")));
-        s.push_str(&format!("#define {upper}_ROWS {}\n", t.rows.len()));
-        s.push_str(&format!("#define {upper}_COLS {}\n", t.columns.len()));
-        s.push_str(&format!(
-            "static const {} {}[{}] = {{\n",
-            t.c_type.name(),
-            t.name,
-            (t.rows.len() * t.columns.len()).max(1)
-        ));
-        for row in &t.rows {
-            s.push_str("    ");
-            for (c, v) in row.iter().enumerate() {
-                if c > 0 {
-                    s.push_str(", ");
-                }
-                let _ = write!(s, "{v}");
-            }
-            s.push_str(",\n");
-        }
-        if t.rows.is_empty() {
-            s.push_str("    0\n");
-        }
-        s.push_str("};\n\n");
-    }
-    s.push_str("#endif\n");
     s
 }
 
@@ -747,7 +721,7 @@ pub fn verify_in(
         ));
     }
     let values = compare_tables(files, &manifest_name, &manifest.tables, &fresh, &parsed)?;
-    compare_header(files, &manifest, &fresh)?;
+    compare_header(files, &manifest, &model.defines()?, &fresh)?;
     compare_block(&manifest_name, "io", &manifest.io, &model.io()?)?;
     for (name, expected) in model.images()? {
         let text = files.read("images", &name, crate::io::MAX_TABLE_FILE, "vectors image")?;
@@ -819,14 +793,19 @@ fn compare_tables(
 
 /// The C header against the one the recomputed tables give, naming the
 /// first line that differs.
-fn compare_header(files: &dyn VectorFiles, manifest: &Manifest, fresh: &[Table]) -> Result<()> {
+fn compare_header(
+    files: &dyn VectorFiles,
+    manifest: &Manifest,
+    defines: &[Define],
+    fresh: &[Table],
+) -> Result<()> {
     let text = files.read(
         "header",
         &manifest.header,
         crate::io::MAX_TABLE_FILE,
         "vectors header",
     )?;
-    let expected = header_text(&manifest.name, fresh);
+    let expected = header_text(&manifest.name, defines, fresh);
     if text != expected {
         let line = text
             .lines()
@@ -845,23 +824,83 @@ fn compare_header(files: &dyn VectorFiles, manifest: &Manifest, fresh: &[Table])
 }
 
 /// A manifest block the model also computes (`io`, `tflite`): equal, or an
-/// error naming the field with both values.
+/// error naming the first field that differs (`io.stages.marks[3].address`)
+/// with both values.
 fn compare_block(
     manifest_name: &str,
     field: &str,
     listed: &Option<serde_json::Value>,
     computed: &Option<serde_json::Value>,
 ) -> Result<()> {
-    if listed != computed {
-        let text =
-            |v: &Option<serde_json::Value>| v.as_ref().map_or("none".into(), |v| v.to_string());
-        return Err(Error::invalid(
+    let text = |v: Option<&serde_json::Value>| v.map_or("none".into(), |v| v.to_string());
+    match (listed, computed) {
+        (Some(a), Some(b)) => match first_json_difference(a, b, field) {
+            None => Ok(()),
+            Some((path, a, b)) => Err(Error::invalid(
+                manifest_name,
+                path,
+                format!("{}, the model computes {}", text(a), text(b)),
+            )),
+        },
+        (None, None) => Ok(()),
+        (a, b) => Err(Error::invalid(
             manifest_name,
             field,
-            format!("{}, the model computes {}", text(listed), text(computed)),
-        ));
+            format!(
+                "{}, the model computes {}",
+                text(a.as_ref()),
+                text(b.as_ref())
+            ),
+        )),
     }
-    Ok(())
+}
+
+/// The path of the first place where `a` and `b` differ (objects key by
+/// key in `b`'s order, then keys only `a` has; arrays element by element),
+/// with the two values there (`None` where one side has nothing).
+fn first_json_difference<'a>(
+    a: &'a serde_json::Value,
+    b: &'a serde_json::Value,
+    path: &str,
+) -> Option<(
+    String,
+    Option<&'a serde_json::Value>,
+    Option<&'a serde_json::Value>,
+)> {
+    use serde_json::Value;
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            for (k, vb) in y {
+                let p = format!("{path}.{k}");
+                match x.get(k) {
+                    Some(va) => {
+                        if let Some(d) = first_json_difference(va, vb, &p) {
+                            return Some(d);
+                        }
+                    }
+                    None => return Some((p, None, Some(vb))),
+                }
+            }
+            x.iter()
+                .find(|(k, _)| !y.contains_key(*k))
+                .map(|(k, va)| (format!("{path}.{k}"), Some(va), None))
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            for k in 0..x.len().max(y.len()) {
+                let p = format!("{path}[{k}]");
+                match (x.get(k), y.get(k)) {
+                    (Some(va), Some(vb)) => {
+                        if let Some(d) = first_json_difference(va, vb, &p) {
+                            return Some(d);
+                        }
+                    }
+                    (va, vb) => return Some((p, va, vb)),
+                }
+            }
+            None
+        }
+        _ => (a != b).then(|| (path.to_string(), Some(a), Some(b))),
+    }
 }
 
 /// The model's binary files (an MCU's `model.tflite`) byte for byte,
@@ -895,77 +934,5 @@ fn compare_binaries(files: &dyn VectorFiles, model: &dyn VectorModel) -> Result<
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A model of another kind: squares of its inputs (as the CNU model would plug in).
-    struct Squares(Vec<i64>);
-
-    impl VectorModel for Squares {
-        fn name(&self) -> String {
-            "squares".into()
-        }
-        fn tables(&self) -> Result<Vec<Table>> {
-            let mut t = Table::new("squares", CType::Int32, &["x", "square"]);
-            for &x in &self.0 {
-                t.push(vec![x, x * x]);
-            }
-            Ok(vec![t])
-        }
-    }
-
-    fn rebuild_squares(m: &Manifest) -> Result<Box<dyn VectorModel>> {
-        let v: Vec<i64> = serde_json::from_value(m.config.clone())
-            .map_err(|e| Error::Unsupported(e.to_string()))?;
-        Ok(Box::new(Squares(v)))
-    }
-
-    #[test]
-    fn any_model_kind_writes_and_verifies() {
-        let dir = std::env::temp_dir().join(format!("anticipator-vectors-{}", std::process::id()));
-        let s = write(
-            &Squares(vec![3, -4, 500]),
-            "squares",
-            serde_json::json!([3, -4, 500]),
-            &dir,
-        )
-        .unwrap();
-        assert_eq!((s.tables, s.values), (1, 6));
-        let h = std::fs::read_to_string(dir.join(HEADER)).unwrap();
-        assert!(h.contains("static const int32_t squares[6]"), "{h}");
-        verify_with(&dir, rebuild_squares).unwrap();
-        std::fs::write(
-            dir.join("squares.csv"),
-            "x,square\n3,9\n-4,16\n500,250001\n",
-        )
-        .unwrap();
-        let e = verify_with(&dir, rebuild_squares).unwrap_err().to_string();
-        assert!(
-            e.contains("squares.csv") && e.contains("row 3, column square"),
-            "{e}"
-        );
-        assert!(e.contains("the file has 250001, recomputed 250000"), "{e}");
-        std::fs::remove_dir_all(&dir).unwrap();
-    }
-
-    #[test]
-    fn values_too_wide_for_their_c_type_are_refused() {
-        struct Wide;
-        impl VectorModel for Wide {
-            fn name(&self) -> String {
-                "wide".into()
-            }
-            fn tables(&self) -> Result<Vec<Table>> {
-                let mut t = Table::new("w", CType::Int16, &["v"]);
-                t.push(vec![40000]);
-                Ok(vec![t])
-            }
-        }
-        let dir = std::env::temp_dir().join(format!("anticipator-wide-{}", std::process::id()));
-        let e = write(&Wide, "wide", serde_json::Value::Null, &dir)
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("40000") && e.contains("int16_t"), "{e}");
-        let _ = std::fs::remove_dir_all(&dir);
-    }
-}
+#[path = "vectors_tests.rs"]
+mod tests;

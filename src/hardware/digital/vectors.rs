@@ -17,7 +17,7 @@ use crate::hardware::cost::Counters;
 use crate::hardware::host::{Hosted, NeuralAccelerator};
 use crate::hardware::implementation::Implementation;
 use crate::hardware::part::{Deployment, Header};
-use crate::hardware::vectors::{CType, Table, VectorModel, VectorPath};
+use crate::hardware::vectors::{CType, Define, Table, VectorModel, VectorPath};
 use crate::predict::{Prediction, Window};
 use crate::{Error, Result};
 
@@ -46,6 +46,69 @@ fn table(name: &str, c_type: CType, columns: &[String]) -> Table {
 impl VectorModel for CnuVectors {
     fn name(&self) -> String {
         self.chip.name.clone()
+    }
+
+    /// The accumulator's overflow and rounding modes and the widths the
+    /// tables do not state (docs/cnu.md, "The arithmetic").
+    fn defines(&self) -> Result<Vec<Define>> {
+        let s = &self.spec;
+        let mut d = Define::mode(
+            "overflow",
+            &["Saturate", "Wrap"],
+            &Define::spelling(&s.overflow)?,
+            "digital.overflow: an accumulator add that leaves ACCUMULATOR_BITS saturates or keeps the low bits",
+        )?;
+        d.extend(Define::mode(
+            "rounding",
+            &["Truncate", "RoundHalfUp", "RoundHalfEven"],
+            &Define::spelling(&s.rounding)?,
+            "digital.rounding of the accumulator's shift down to the table index",
+        )?);
+        d.extend(Define::mode(
+            "accumulation",
+            &["BitSerial", "WordParallel"],
+            &Define::spelling(&s.timing.accumulation)?,
+            "digital.timing.accumulation: changes cycles.csv only",
+        )?);
+        let a = &s.activation;
+        for (name, v, what) in [
+            ("INPUT_BITS", s.input_bits, "an input word"),
+            ("WEIGHT_BITS", s.weight_bits, "a weight"),
+            ("BIAS_BITS", s.bias_bits, "the bias register"),
+            (
+                "ACCUMULATOR_BITS",
+                s.accumulator_bits,
+                "a node's accumulator",
+            ),
+            (
+                "ACTIVATION_INDEX_BITS",
+                a.index_bits,
+                "the table index (signed)",
+            ),
+            (
+                "ACTIVATION_OUTPUT_BITS",
+                a.output_bits,
+                "a table entry, a node's output word",
+            ),
+            (
+                "ACTIVATION_SPAN_LOG2",
+                a.span_log2,
+                "log2 of the span: the table covers pre-activations in +-2^ACTIVATION_SPAN_LOG2",
+            ),
+            (
+                "SATURATE_WEIGHTS",
+                u32::from(s.saturate_weights),
+                "1: weights past their word were clipped (and counted); 0: refused",
+            ),
+        ] {
+            let comment = if name.ends_with("_BITS") {
+                format!("width of {what}, two's complement bits")
+            } else {
+                what.to_string()
+            };
+            d.push(Define::value(name, v, &comment));
+        }
+        Ok(d)
     }
 
     fn tables(&self) -> Result<Vec<Table>> {

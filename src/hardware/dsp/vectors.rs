@@ -11,7 +11,7 @@ use super::model::{Emulator, window_samples};
 use super::plan::{FixedPlan, stage_names};
 use crate::hardware::cost::CounterSet;
 use crate::hardware::part::Header;
-use crate::hardware::vectors::{CType, Table, VectorModel, VectorPath};
+use crate::hardware::vectors::{CType, Define, Table, VectorModel, VectorPath};
 use crate::net::PAPER_RHO;
 use crate::predict::{Rho, RhoTable, Window};
 use crate::{Error, Result};
@@ -56,6 +56,17 @@ pub fn default_path(steps: usize) -> (Vec<Vec<f64>>, f64, RhoTable) {
 
 /// How the io block says a 32-bit quantity is laid out in words.
 const WORD_ORDER: &str = "high word first: a 32-bit value takes two consecutive words, bits 31-16 at the lower address, bits 15-0 at the next; each CSV value is the 16-bit word as a signed int16";
+
+/// How the io block says a step's cycles split by stage.
+const STAGE_RULE: &str = "each executed instruction's cycles go to the stage of the last mark executed before it: a mark is reached when the instruction at its address executes (a mark takes no word); the step starts at entry, on a mark of stage 0; columns[stage] is the stage's column of cycles.csv (and its row of counters.csv); subroutines without marks of their own count to the stage that called them";
+
+/// The stages' `cycles.csv` columns, in stage order.
+fn stage_columns(layers: usize) -> Vec<String> {
+    stage_names(layers)
+        .iter()
+        .map(|s| s.replace(' ', "_"))
+        .collect()
+}
 
 fn image_name(k: usize, units: usize) -> String {
     if units == 1 {
@@ -142,6 +153,60 @@ impl VectorModel for DspVectors {
         }
     }
 
+    /// The modes (`overflow`, `rounding`, `division`) and what `division`
+    /// makes `modules.csv`'s `recip` mean, the samples' format and each
+    /// image's entry: what a firmware test needs beyond the tables.
+    fn defines(&self) -> Result<Vec<Define>> {
+        let s = &self.spec;
+        let mut d = Define::mode(
+            "overflow",
+            &["Saturate", "Wrap"],
+            &Define::spelling(&s.overflow)?,
+            "dsp.overflow: every accumulator add saturates (OVM = 1) or wraps (OVM = 0)",
+        )?;
+        d.extend(Define::mode(
+            "rounding",
+            &["Truncate", "RoundHalfUp"],
+            &Define::spelling(&s.rounding)?,
+            "dsp.rounding of every narrowing store",
+        )?);
+        let division = Define::spelling(&s.division)?;
+        d.extend(Define::mode(
+            "division",
+            &["Reciprocal", "Subc"],
+            &division,
+            "dsp.division: Reciprocal, modules.csv recip = round_even((2^recip_frac) / tau); Subc, recip = the divisor round_even(tau * (2^recip_frac))",
+        )?);
+        d.push(Define::value(
+            "MODULES_RECIP_IS_DIVISOR",
+            u8::from(division == "Subc"),
+            "1: modules.csv recip holds the SUBC divisor; 0: the reciprocal",
+        ));
+        d.push(Define::value(
+            "SAMPLE_FRAC_BITS",
+            s.formats.sample_frac_bits,
+            "samples.csv and image_inputs.csv hold round(p * 2^SAMPLE_FRAC_BITS)",
+        ));
+        let emu = self.emulator()?;
+        let n = emu.units.len();
+        for (k, unit) in emu.units.iter().enumerate() {
+            let name = if n == 1 {
+                "IMAGE_ENTRY".to_string()
+            } else {
+                format!("IMAGE_{k}_ENTRY")
+            };
+            d.push(Define::value(
+                &name,
+                unit.program.layout.entry,
+                &format!(
+                    "{}: the step's program address (manifest io.entry)",
+                    image_name(k, n)
+                ),
+            ));
+        }
+        Ok(d)
+    }
+
     /// The loader protocol of each image (docs/dsp.md): an object with one
     /// DSP, a list with several.
     fn io(&self) -> Result<Option<serde_json::Value>> {
@@ -186,6 +251,12 @@ impl VectorModel for DspVectors {
                     })
                 })
                 .collect();
+            let marks: Vec<serde_json::Value> = unit
+                .program
+                .stage_marks()
+                .into_iter()
+                .map(|(address, stage)| serde_json::json!({"address": address, "stage": stage}))
+                .collect();
             blocks.push(serde_json::json!({
                 "image": image_name(k, n),
                 "reset": 0,
@@ -194,6 +265,11 @@ impl VectorModel for DspVectors {
                 "stop": "idle",
                 "inputs": inputs,
                 "outputs": outputs,
+                "stages": {
+                    "rule": STAGE_RULE,
+                    "columns": stage_columns(plan.layers.len()),
+                    "marks": marks,
+                },
             }));
         }
         Ok(Some(if blocks.len() == 1 {
@@ -370,7 +446,7 @@ impl<'s> StepTables<'s> {
             .collect();
         let out_t = Table::new("outputs", CType::Int32, &["step", "module", "value"]);
         let mut cyc_cols = vec!["step".to_string()];
-        cyc_cols.extend(stages.iter().map(|s| s.replace(' ', "_")));
+        cyc_cols.extend(stage_columns(plan.layers.len()));
         cyc_cols.push("total".into());
         let cyc_cols: Vec<&str> = cyc_cols.iter().map(String::as_str).collect();
         let cyc_t = Table::new("cycles", CType::Int32, &cyc_cols);

@@ -19,7 +19,7 @@ use super::int8_net::Int8Network;
 use super::model::McuModel;
 use crate::hardware::implementation::Implementation;
 use crate::hardware::part::{Deployment, Header};
-use crate::hardware::vectors::{CType, Table, VectorModel, VectorPath};
+use crate::hardware::vectors::{CType, Define, Table, VectorModel, VectorPath};
 use crate::predict::{Prediction, Window};
 use crate::{Error, Result};
 
@@ -97,6 +97,40 @@ impl McuVectors {
 impl VectorModel for McuVectors {
     fn name(&self) -> String {
         self.chip.name.clone()
+    }
+
+    /// The modes the tables do not state: the conditioning's float
+    /// precision (it rounds the int8 inputs), the requantisation's rounding
+    /// (TFLite-Micro's default double rounding: a firmware build must not
+    /// set TFLITE_SINGLE_ROUNDING), the weights' placement and the core
+    /// (cycles only).
+    fn defines(&self) -> Result<Vec<Define>> {
+        let s = &self.spec;
+        let mut d = Define::mode(
+            "conditioning",
+            &["F32", "F64"],
+            &Define::spelling(&s.conditioning)?,
+            "mcu.conditioning: the differences, the normalisation by 1/rho, the de-normalisation and the division by T or T^2 run in binary32 or binary64",
+        )?;
+        d.extend(Define::mode(
+            "requantisation",
+            &["DoubleRounding", "SingleRounding"],
+            "DoubleRounding",
+            "MultiplyByQuantizedMultiplier as TFLite-Micro's default build: the doubling high multiply, then the rounding divide by 2^-shift; TFLITE_SINGLE_ROUNDING is not what the tables hold",
+        )?);
+        d.extend(Define::mode(
+            "weights",
+            &["Flash", "Ram"],
+            &Define::spelling(&s.memory.weights)?,
+            "mcu.memory.weights: changes cycles.csv only",
+        )?);
+        d.extend(Define::mode(
+            "core",
+            &["CortexM4", "CortexM7"],
+            &Define::spelling(&s.core)?,
+            "mcu.core: changes cycles.csv only",
+        )?);
+        Ok(d)
     }
 
     fn tables(&self) -> Result<Vec<Table>> {

@@ -110,6 +110,20 @@ impl Image {
     /// Decodes the code reachable from the reset vector (program address 0)
     /// and from `entry`, and loads the words into a memory with `costs`.
     pub fn load(&self, entry: u16, costs: CycleTable) -> Result<Loaded> {
+        self.load_marked(entry, costs, &[])
+    }
+
+    /// [`Image::load`] with the stage marks `marks` (`(address, stage)`, the
+    /// manifest's `io.stages.marks`): a mark goes before the instruction at
+    /// its address, so the core splits a step's cycles and counters by
+    /// stage as `cycles.csv` does. A mark at an address where no reached
+    /// instruction starts is refused naming it.
+    pub fn load_marked(
+        &self,
+        entry: u16,
+        costs: CycleTable,
+        marks: &[(u16, u8)],
+    ) -> Result<Loaded> {
         // Follow the control flow: every reached address is decoded once.
         let mut decoded: BTreeMap<u16, (Instr, u16)> = BTreeMap::new();
         let mut work = vec![0u16, entry];
@@ -138,8 +152,20 @@ impl Image {
         }
         // Lay the instructions out in address order; an instruction must not
         // start inside another one.
+        let mut at_address: BTreeMap<u16, Vec<u8>> = BTreeMap::new();
+        for &(a, stage) in marks {
+            if !decoded.contains_key(&a) {
+                return Err(Error::invalid(
+                    "stage marks",
+                    format!("p {a:04X}"),
+                    "no instruction the control flow reaches starts at this address",
+                ));
+            }
+            at_address.entry(a).or_default().push(stage);
+        }
         let mut index = BTreeMap::new();
         let mut last_end = 0u32;
+        let mut slot = 0u16;
         for (k, (&a, &(_, n))) in decoded.iter().enumerate() {
             if (a as u32) < last_end && k > 0 {
                 return Err(Error::invalid(
@@ -149,7 +175,9 @@ impl Image {
                 ));
             }
             last_end = a as u32 + n as u32;
-            index.insert(a, k as u16);
+            // A branch to a marked address goes through its marks.
+            index.insert(a, slot);
+            slot += 1 + at_address.get(&a).map_or(0, Vec::len) as u16;
         }
         let target = |t: u16, at: u16| {
             index.get(&t).copied().ok_or_else(|| {
@@ -165,6 +193,10 @@ impl Image {
         for (&a, &(instr, n)) in &decoded {
             // Fall-through must reach the next instruction of the list.
             let op = to_core(&instr, a, &target)?;
+            for &stage in at_address.get(&a).into_iter().flatten() {
+                ops.push(Op::Mark(stage));
+                addresses.push(a);
+            }
             if falls_through(&op) {
                 let next = a.wrapping_add(n);
                 if decoded.range(a.wrapping_add(1)..).next().map(|(&b, _)| b) != Some(next) {

@@ -101,6 +101,25 @@ impl Program {
     }
 }
 
+impl Program {
+    /// The stage marks as program addresses, in address order: `(address,
+    /// stage)` for every `Mark` of the code, the address being that of the
+    /// instruction after it (a mark takes no word). An instruction's cycles
+    /// go to the stage of the last mark executed before it (the manifest's
+    /// `io.stages`, docs/dsp.md).
+    pub fn stage_marks(&self) -> Vec<(u16, u8)> {
+        let mut at = self.layout.code_origin as u32;
+        let mut marks = Vec::new();
+        for op in &self.ops {
+            if let Op::Mark(k) = op {
+                marks.push((at as u16, *k));
+            }
+            at += op.words();
+        }
+        marks
+    }
+}
+
 /// Where things are in data memory.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Layout {
