@@ -426,3 +426,132 @@ fn outputs_that_are_not_regular_files_are_written_in_place() {
         stderr(&o)
     );
 }
+
+/// The commands issue 29's first list did not name: each one's standard
+/// output on a full disk, and each file it writes (an output directory's
+/// page or file made a symlink to `/dev/full`, which the writer follows and
+/// writes in place) ends in exit 1 naming the output and the OS error.
+#[test]
+fn a_full_disk_fails_vectors_verify_compare_sweep_figures_and_train_too() {
+    let Some(_) = dev_full() else { return };
+    let dir = temp_dir();
+    let v = dir.path().join("v");
+    let v = v.to_str().unwrap();
+    let o = command(&["vectors", "--chip", C25, "--samples", "8", "--out", v])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let sweep = [
+        "sweep",
+        "--chip",
+        C25,
+        "--param",
+        "cycle_ns=50..100:50",
+        "--scenario",
+        "straight-line",
+    ];
+    let compare = ["compare", "--chips", C25, "--scenario", "straight-line"];
+    let vectors = ["vectors", "--chip", C25, "--samples", "8", "--out", v];
+    let to_stdout: &[&[&str]] = &[
+        &vectors,
+        &["verify", v],
+        &compare,
+        &sweep,
+        &["analog", "error-budget", "--format", "json"],
+    ];
+    for args in to_stdout {
+        let o = command(args).stdout(dev_full().unwrap()).output().unwrap();
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {e}");
+        assert!(
+            e.contains("writing standard output") && e.contains("No space left"),
+            "{args:?}: {e}"
+        );
+    }
+    // `--out /dev/full` is not a directory: refused naming it and the OS error.
+    let o = command(&[
+        "vectors",
+        "--chip",
+        C25,
+        "--samples",
+        "8",
+        "--out",
+        "/dev/full",
+    ])
+    .output()
+    .unwrap();
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(e.contains("/dev/full") && e.contains("os error"), "{e}");
+    // One file of each output directory on the full disk.
+    let link = |dir: &Path, name: &str| {
+        std::fs::create_dir_all(dir).unwrap();
+        let p = dir.join(name);
+        std::os::unix::fs::symlink("/dev/full", &p).unwrap();
+        p
+    };
+    let out = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let cases: Vec<(Vec<String>, &str, &str)> = vec![
+        (
+            vectors[..6]
+                .iter()
+                .map(|s| s.to_string())
+                .chain([out("v2")])
+                .collect(),
+            "v2",
+            "vectors.h",
+        ),
+        (
+            sweep
+                .iter()
+                .map(|s| s.to_string())
+                .chain(["--out".into(), out("s")])
+                .collect(),
+            "s",
+            "sweep-cycle_ns.json",
+        ),
+        (
+            compare
+                .iter()
+                .map(|s| s.to_string())
+                .chain(["--out".into(), out("c")])
+                .collect(),
+            "c",
+            "compare.csv",
+        ),
+        (
+            ["figures", "--out"]
+                .iter()
+                .map(|s| s.to_string())
+                .chain([out("f")])
+                .collect(),
+            "f",
+            "fig5_packaging_outlines.png",
+        ),
+        (
+            ["train", "--max-epochs", "1", "--out"]
+                .iter()
+                .map(|s| s.to_string())
+                .chain([out("t/model.json")])
+                .collect(),
+            "t",
+            "model.json",
+        ),
+    ];
+    for (args, sub, file) in &cases {
+        let target = link(&dir.path().join(sub), file);
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = command(&args).output().unwrap();
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {e}");
+        assert!(
+            e.contains("No space left")
+                && (e.contains("writing /dev/full") || e.contains(target.to_str().unwrap())),
+            "{args:?}: {e}"
+        );
+    }
+    // The vectors directory whose header failed has no manifest: a reader
+    // never takes it for a complete one.
+    assert!(!dir.path().join("v2/manifest.json").exists());
+    dev_full();
+}
