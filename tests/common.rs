@@ -120,3 +120,78 @@ pub fn run_limited(
     watchdog.join().unwrap();
     (status.code(), err, elapsed)
 }
+
+// The quotes a model doc makes of the binary's output (issue 29: docs that
+// quote the binary are checked by it): tests/dsp_docs.rs, tests/model_docs.rs.
+
+/// One quote: every occurrence of `prefix` in the page (white space
+/// collapsed) must be followed by the next of `values`, in order, and
+/// there must be exactly as many occurrences as values.
+pub struct Quote {
+    pub prefix: String,
+    pub values: Vec<String>,
+}
+
+pub fn quote(prefix: &str, values: &[String]) -> Quote {
+    Quote {
+        prefix: prefix.to_string(),
+        values: values.to_vec(),
+    }
+}
+
+/// `s` with every run of white space (line breaks too) as one space.
+pub fn collapse(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        if c.is_whitespace() {
+            if !out.ends_with(' ') {
+                out.push(' ');
+            }
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// Checks `doc` against `quotes`; the first stale or missing quote as an error.
+pub fn check_quotes(doc: &str, quotes: &[Quote]) -> Result<(), String> {
+    let doc = collapse(doc);
+    for q in quotes {
+        let prefix = collapse(&q.prefix);
+        let found: Vec<usize> = doc.match_indices(&prefix).map(|(i, _)| i).collect();
+        if found.len() != q.values.len() {
+            return Err(format!(
+                "`{prefix}` occurs {} times, the test expects {} ({:?})",
+                found.len(),
+                q.values.len(),
+                q.values
+            ));
+        }
+        for (at, want) in found.iter().zip(&q.values) {
+            let rest = &doc[at + prefix.len()..];
+            let want = collapse(want);
+            if !rest.starts_with(&want) {
+                let got: String = rest.chars().take(want.chars().count().max(12)).collect();
+                return Err(format!(
+                    "after `{prefix}` the page says `{got}`, the binary gives `{want}`"
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A number as the page writes it: groups of three digits apart from 10 000 on
+/// (and 1 000 to 9 999 too, as the page does).
+pub fn n(v: u64) -> String {
+    let s = v.to_string();
+    let mut out = String::new();
+    for (i, c) in s.chars().enumerate() {
+        if i > 0 && (s.len() - i).is_multiple_of(3) {
+            out.push(' ');
+        }
+        out.push(c);
+    }
+    out
+}

@@ -3,81 +3,9 @@
 //! `anticipator vectors` runs, so the page fails this test when it goes
 //! stale (issue 29: "docs that quote the binary are checked by it").
 
-use crate::common::{chip_text, run_cli, stderr, temp_dir};
+use crate::common::{Quote, check_quotes, chip_text, n, quote, run_cli, stderr, temp_dir};
 use serde_json::Value;
 use std::path::Path;
-
-/// One quote: every occurrence of `prefix` in the page (white space
-/// collapsed) must be followed by the next of `values`, in order, and
-/// there must be exactly as many occurrences as values.
-struct Quote {
-    prefix: String,
-    values: Vec<String>,
-}
-
-fn quote(prefix: &str, values: &[String]) -> Quote {
-    Quote {
-        prefix: prefix.to_string(),
-        values: values.to_vec(),
-    }
-}
-
-/// `s` with every run of white space (line breaks too) as one space.
-fn collapse(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        if c.is_whitespace() {
-            if !out.ends_with(' ') {
-                out.push(' ');
-            }
-        } else {
-            out.push(c);
-        }
-    }
-    out
-}
-
-/// Checks `doc` against `quotes`; the first stale or missing quote as an error.
-fn check_quotes(doc: &str, quotes: &[Quote]) -> Result<(), String> {
-    let doc = collapse(doc);
-    for q in quotes {
-        let prefix = collapse(&q.prefix);
-        let found: Vec<usize> = doc.match_indices(&prefix).map(|(i, _)| i).collect();
-        if found.len() != q.values.len() {
-            return Err(format!(
-                "`{prefix}` occurs {} times, the test expects {} ({:?})",
-                found.len(),
-                q.values.len(),
-                q.values
-            ));
-        }
-        for (at, want) in found.iter().zip(&q.values) {
-            let rest = &doc[at + prefix.len()..];
-            let want = collapse(want);
-            if !rest.starts_with(&want) {
-                let got: String = rest.chars().take(want.chars().count().max(12)).collect();
-                return Err(format!(
-                    "after `{prefix}` the page says `{got}`, the binary gives `{want}`"
-                ));
-            }
-        }
-    }
-    Ok(())
-}
-
-/// A number as the page writes it: groups of three digits apart from 10 000 on
-/// (and 1 000 to 9 999 too, as the page does).
-fn n(v: u64) -> String {
-    let s = v.to_string();
-    let mut out = String::new();
-    for (i, c) in s.chars().enumerate() {
-        if i > 0 && (s.len() - i).is_multiple_of(3) {
-            out.push(' ');
-        }
-        out.push(c);
-    }
-    out
-}
 
 fn read(dir: &Path, name: &str) -> String {
     std::fs::read_to_string(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
@@ -193,6 +121,21 @@ fn quotes_from_the_binary() -> Vec<Quote> {
     let per =
         |stage: &str, count: u64| (cycles_of(&cyc, stage) as f64 / count as f64).round() as u64;
     let js = |v: &Value| v.to_string();
+    let marks: Vec<(u64, u64)> = io["stages"]["marks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| (m["address"].as_u64().unwrap(), m["stage"].as_u64().unwrap()))
+        .collect();
+    let mark = |k: usize| marks[k];
+    let header = read(d, "vectors.h");
+    let define = |name: &str| -> String {
+        header
+            .lines()
+            .find_map(|l| l.strip_prefix(&format!("#define {name} ")))
+            .unwrap_or_else(|| panic!("vectors.h has no {name}"))
+            .to_string()
+    };
 
     // The same part with 400 data words: the table stays in program memory.
     let small = vectors(&c25.replace("data_words: 544", "data_words: 400"));
@@ -243,7 +186,47 @@ fn quotes_from_the_binary() -> Vec<Quote> {
         quote("\"name\": ", &[js(&in0["name"]), js(&out0["name"])]),
         quote(
             "\"address\": ",
-            &[samples_at.to_string(), outputs_at.to_string()],
+            &[
+                samples_at.to_string(),
+                outputs_at.to_string(),
+                mark(0).0.to_string(),
+                mark(1).0.to_string(),
+            ],
+        ),
+        quote(
+            "\"stage\": ",
+            &[mark(0).1.to_string(), mark(1).1.to_string()],
+        ),
+        quote(
+            "The default C25 has ",
+            &[format!(
+                "{} marks: the first at `entry` ({}, stage {}), the postcondition's right after the first module's `CALL` ({}, stage {})",
+                marks.len(),
+                mark(0).0,
+                mark(0).1,
+                mark(1).0,
+                mark(1).1
+            )],
+        ),
+        quote(
+            "names an edited mark (`manifest.json: io.stages.marks[2].address: ",
+            &[format!(
+                "{}, the model computes {}`)",
+                mark(2).0 + 1,
+                mark(2).0
+            )],
+        ),
+        quote(
+            "`#define MODE_OVERFLOW ",
+            &[format!("{}`", define("MODE_OVERFLOW"))],
+        ),
+        quote(
+            "`#define MODE_ROUNDING ",
+            &[format!("{}`", define("MODE_ROUNDING"))],
+        ),
+        quote(
+            "`#define MODE_DIVISION ",
+            &[format!("{}`", define("MODE_DIVISION"))],
         ),
         quote(
             "\"words\": ",

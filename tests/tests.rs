@@ -26,6 +26,7 @@ mod io;
 mod knobs;
 mod mcu;
 mod mcu_anchor;
+mod model_docs;
 mod network;
 mod predictor;
 mod profile;
