@@ -4,6 +4,26 @@
 #define ANTICIPATOR_VECTORS_H
 #include <stdint.h>
 
+/* The modes and constants no table holds (also in manifest.json, config.chip). */
+#define MODE_OVERFLOW_SATURATE 0
+#define MODE_OVERFLOW_WRAP 1
+/* overflow: Saturate (dsp.overflow: every accumulator add saturates (OVM = 1) or wraps (OVM = 0)) */
+#define MODE_OVERFLOW MODE_OVERFLOW_SATURATE
+#define MODE_ROUNDING_TRUNCATE 0
+#define MODE_ROUNDING_ROUND_HALF_UP 1
+/* rounding: RoundHalfUp (dsp.rounding of every narrowing store) */
+#define MODE_ROUNDING MODE_ROUNDING_ROUND_HALF_UP
+#define MODE_DIVISION_RECIPROCAL 0
+#define MODE_DIVISION_SUBC 1
+/* division: Reciprocal (dsp.division: Reciprocal, modules.csv recip = round_even((2^recip_frac) / tau); Subc, recip = the divisor round_even(tau * (2^recip_frac))) */
+#define MODE_DIVISION MODE_DIVISION_RECIPROCAL
+/* 1: modules.csv recip holds the SUBC divisor; 0: the reciprocal */
+#define MODULES_RECIP_IS_DIVISOR 0
+/* samples.csv and image_inputs.csv hold round(p * 2^SAMPLE_FRAC_BITS) */
+#define SAMPLE_FRAC_BITS 12
+/* program.img: the step's program address (manifest io.entry) */
+#define IMAGE_ENTRY 314
+
 /* formats: layer, inputs, outputs, input_frac, weight_frac, product_shift, bias_shift, acc_frac, index_shift */
 #define FORMATS_ROWS 3
 #define FORMATS_COLS 9

@@ -4,6 +4,37 @@
 #define ANTICIPATOR_VECTORS_H
 #include <stdint.h>
 
+/* The modes and constants no table holds (also in manifest.json, config.chip). */
+#define MODE_OVERFLOW_SATURATE 0
+#define MODE_OVERFLOW_WRAP 1
+/* overflow: Saturate (digital.overflow: an accumulator add that leaves ACCUMULATOR_BITS saturates or keeps the low bits) */
+#define MODE_OVERFLOW MODE_OVERFLOW_SATURATE
+#define MODE_ROUNDING_TRUNCATE 0
+#define MODE_ROUNDING_ROUND_HALF_UP 1
+#define MODE_ROUNDING_ROUND_HALF_EVEN 2
+/* rounding: RoundHalfUp (digital.rounding of the accumulator's shift down to the table index) */
+#define MODE_ROUNDING MODE_ROUNDING_ROUND_HALF_UP
+#define MODE_ACCUMULATION_BIT_SERIAL 0
+#define MODE_ACCUMULATION_WORD_PARALLEL 1
+/* accumulation: BitSerial (digital.timing.accumulation: changes cycles.csv only) */
+#define MODE_ACCUMULATION MODE_ACCUMULATION_BIT_SERIAL
+/* width of an input word, two's complement bits */
+#define INPUT_BITS 8
+/* width of a weight, two's complement bits */
+#define WEIGHT_BITS 8
+/* width of the bias register, two's complement bits */
+#define BIAS_BITS 24
+/* width of a node's accumulator, two's complement bits */
+#define ACCUMULATOR_BITS 24
+/* width of the table index (signed), two's complement bits */
+#define ACTIVATION_INDEX_BITS 8
+/* width of a table entry, a node's output word, two's complement bits */
+#define ACTIVATION_OUTPUT_BITS 8
+/* log2 of the span: the table covers pre-activations in +-2^ACTIVATION_SPAN_LOG2 */
+#define ACTIVATION_SPAN_LOG2 3
+/* 1: weights past their word were clipped (and counted); 0: refused */
+#define SATURATE_WEIGHTS 1
+
 /* formats: layer, inputs, nodes, input_frac, weight_frac, index_shift, worst_case_bits, units, chains, longest_chain, layer_cycles, bus_cycles */
 #define FORMATS_ROWS 3
 #define FORMATS_COLS 12
