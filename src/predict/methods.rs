@@ -1,4 +1,5 @@
-//! The nine predictors the registry lists ([`super::registry`]), one type
+//! The nine predictors the registry lists ([`super::registry`], which alone
+//! imports this module), one type
 //! each: its name and title, its host operation count and its constructor
 //! over the algorithm's own module (the paper's modules in
 //! [`super::predictor`], [`super::least_squares`], [`super::abg`],
@@ -20,8 +21,7 @@
 
 use super::abg::AlphaBetaGamma;
 use super::least_squares::{FitDegree, LeastSquares};
-use super::online::{HostOperations, OnlineConfig, OnlinePredictor};
-use super::registry::{Method, Predictor};
+use super::method::{HostOperations, OnlineConfig, OnlinePredictor, Predictor};
 use super::{
     DisplacementMap, DofSet, FloatPredictor, PaperCubic, Prediction, StreamingPredictor, kalman,
 };
@@ -76,13 +76,13 @@ fn kalman_ops(n: usize) -> HostOperations {
 
 /// The paper's modules with a displacement map, behind the trait.
 struct Paper<M> {
-    method: Method,
+    name: &'static str,
     stream: StreamingPredictor<M>,
 }
 
 impl<M: DisplacementMap> Paper<M> {
     fn boxed<'a>(
-        method: Method,
+        name: &'static str,
         map: M,
         c: &OnlineConfig<'a>,
     ) -> Result<Box<dyn OnlinePredictor + 'a>>
@@ -90,7 +90,7 @@ impl<M: DisplacementMap> Paper<M> {
         M: 'a,
     {
         Ok(Box::new(Paper {
-            method,
+            name,
             stream: StreamingPredictor::with_dofs(
                 FloatPredictor::new(map, c.rho.clone(), c.period)?,
                 c.dofs,
@@ -101,8 +101,8 @@ impl<M: DisplacementMap> Paper<M> {
 }
 
 impl<M: DisplacementMap> OnlinePredictor for Paper<M> {
-    fn method(&self) -> Method {
-        self.method
+    fn name(&self) -> &'static str {
+        self.name
     }
     fn dofs(&self) -> DofSet {
         self.stream.window().dofs()
@@ -150,24 +150,20 @@ step!(
 
 /// A classical predictor behind the trait.
 struct Classical<T> {
-    method: Method,
+    name: &'static str,
     dofs: DofSet,
     inner: T,
 }
 
 impl<T: Step + 'static> Classical<T> {
-    fn boxed<'a>(method: Method, dofs: DofSet, inner: T) -> Box<dyn OnlinePredictor + 'a> {
-        Box::new(Classical {
-            method,
-            dofs,
-            inner,
-        })
+    fn boxed<'a>(name: &'static str, dofs: DofSet, inner: T) -> Box<dyn OnlinePredictor + 'a> {
+        Box::new(Classical { name, dofs, inner })
     }
 }
 
 impl<T: Step> OnlinePredictor for Classical<T> {
-    fn method(&self) -> Method {
-        self.method
+    fn name(&self) -> &'static str {
+        self.name
     }
     fn dofs(&self) -> DofSet {
         self.dofs
@@ -204,7 +200,7 @@ impl Predictor for Network {
         let net = c.network.ok_or_else(|| {
             Error::invalid("predictor", "network", "the network method needs a model")
         })?;
-        Paper::boxed(Method::Network, net, c)
+        Paper::boxed(Network::NAME, net, c)
     }
 }
 
@@ -219,7 +215,7 @@ impl Predictor for Cubic {
         module_with(ops(1, 5, 2))
     }
     fn build<'a>(c: &OnlineConfig<'a>) -> Result<Box<dyn OnlinePredictor + 'a>> {
-        Paper::boxed(Method::Cubic, PaperCubic, c)
+        Paper::boxed(Cubic::NAME, PaperCubic, c)
     }
 }
 
@@ -234,18 +230,18 @@ impl Predictor for ExactCubic {
         module_with(ops(2, 2, 0))
     }
     fn build<'a>(c: &OnlineConfig<'a>) -> Result<Box<dyn OnlinePredictor + 'a>> {
-        Paper::boxed(Method::ExactCubic, super::ExactCubic, c)
+        Paper::boxed(ExactCubic::NAME, super::ExactCubic, c)
     }
 }
 
 /// A least-squares fit of `degree` behind the trait.
 fn least_squares<'a>(
-    method: Method,
+    name: &'static str,
     degree: FitDegree,
     c: &OnlineConfig<'a>,
 ) -> Result<Box<dyn OnlinePredictor + 'a>> {
     let fit = LeastSquares::new(degree, c.dofs, c.period, c.horizon)?;
-    Ok(Classical::boxed(method, c.dofs, fit))
+    Ok(Classical::boxed(name, c.dofs, fit))
 }
 
 /// Least-squares line through the six-sample window.
@@ -258,7 +254,7 @@ impl Predictor for LsLine {
         ops(6, 5, 0).scaled(2)
     }
     fn build<'a>(c: &OnlineConfig<'a>) -> Result<Box<dyn OnlinePredictor + 'a>> {
-        least_squares(Method::LsLine, FitDegree::Line, c)
+        least_squares(LsLine::NAME, FitDegree::Line, c)
     }
 }
 
@@ -272,7 +268,7 @@ impl Predictor for LsQuadratic {
         ops(6, 5, 0).scaled(3)
     }
     fn build<'a>(c: &OnlineConfig<'a>) -> Result<Box<dyn OnlinePredictor + 'a>> {
-        least_squares(Method::LsQuadratic, FitDegree::Quadratic, c)
+        least_squares(LsQuadratic::NAME, FitDegree::Quadratic, c)
     }
 }
 
@@ -286,7 +282,7 @@ impl Predictor for LsCubic {
         ops(6, 5, 0).scaled(3)
     }
     fn build<'a>(c: &OnlineConfig<'a>) -> Result<Box<dyn OnlinePredictor + 'a>> {
-        least_squares(Method::LsCubic, FitDegree::Cubic, c)
+        least_squares(LsCubic::NAME, FitDegree::Cubic, c)
     }
 }
 
@@ -306,7 +302,7 @@ impl Predictor for Abg {
     }
     fn build<'a>(c: &OnlineConfig<'a>) -> Result<Box<dyn OnlinePredictor + 'a>> {
         let tracker = AlphaBetaGamma::new(c.classical.abg_theta, c.dofs, c.period, c.horizon)?;
-        Ok(Classical::boxed(Method::Abg, c.dofs, tracker))
+        Ok(Classical::boxed(Abg::NAME, c.dofs, tracker))
     }
 }
 
@@ -322,7 +318,7 @@ impl Predictor for KalmanCv {
     }
     fn build<'a>(c: &OnlineConfig<'a>) -> Result<Box<dyn OnlinePredictor + 'a>> {
         let filter = kalman::KalmanCv::new(c.classical.kalman_cv, c.dofs, c.period, c.horizon)?;
-        Ok(Classical::boxed(Method::KalmanCv, c.dofs, filter))
+        Ok(Classical::boxed(KalmanCv::NAME, c.dofs, filter))
     }
 }
 
@@ -338,7 +334,7 @@ impl Predictor for KalmanCa {
     }
     fn build<'a>(c: &OnlineConfig<'a>) -> Result<Box<dyn OnlinePredictor + 'a>> {
         let filter = kalman::KalmanCa::new(c.classical.kalman_ca, c.dofs, c.period, c.horizon)?;
-        Ok(Classical::boxed(Method::KalmanCa, c.dofs, filter))
+        Ok(Classical::boxed(KalmanCa::NAME, c.dofs, filter))
     }
 }
 
@@ -362,7 +358,7 @@ mod tests {
             (40, 40, 11)
         );
         // Per DOF, three evaluations beside the modules' own 14, 24, 11.
-        let per_dof = Method::Network.host_operations(&[3, 20, 20, 1], 1);
+        let per_dof = Network::host_operations(&[3, 20, 20, 1]);
         assert_eq!(
             per_dof,
             ops(14 + 1440, 24 + 1440, 11).plus(HostOperations {
@@ -371,6 +367,6 @@ mod tests {
             })
         );
         // Broken case: a smaller network is not counted as the paper's.
-        assert_ne!(Method::Network.host_operations(&[3, 10, 1], 1), per_dof);
+        assert_ne!(Network::host_operations(&[3, 10, 1]), per_dof);
     }
 }

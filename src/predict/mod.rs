@@ -15,6 +15,7 @@ pub mod conditioning;
 pub mod cubic;
 pub mod kalman;
 pub mod least_squares;
+pub mod method;
 pub mod methods;
 pub mod online;
 pub mod predictor;

@@ -1,123 +1,14 @@
 //! Every predictor the tool runs behind one object-safe trait fed one sample
-//! at a time ([`OnlinePredictor`]), what each is built from
-//! ([`OnlineConfig`]) and its operation count on the host
-//! ([`HostOperations`]); which predictors there are ([`Method`]: the paper's
-//! network and cubic, the exact cubic, the least-squares window fits, the
-//! alpha-beta-gamma tracker and the Kalman filters) is the registry's
-//! ([`super::registry`]).
-//!
-//! All of them give position, velocity and acceleration of every DOF
-//! `horizon` periods ahead, from the sixth sample of a segment on, and forget
-//! everything on [`OnlinePredictor::restart`] (a gap in the measurements).
-//! The window predictors (network, cubic, exact cubic, least squares) see the
-//! six latest samples only; the filters carry a state along the segment.
+//! at a time: [`build`] makes the one a [`Method`] names, through the
+//! registry ([`super::registry`]: the paper's network and cubic, the exact
+//! cubic, the least-squares window fits, the alpha-beta-gamma tracker and the
+//! Kalman filters). What a predictor is ([`OnlinePredictor`],
+//! [`OnlineConfig`], [`HostOperations`], [`ClassicalParams`]) is
+//! [`super::method`]'s, below the list.
 
-use std::fmt;
-use std::str::FromStr;
-
-use serde::{Deserialize, Serialize};
-
-use super::kalman::KalmanParams;
+pub use super::method::{ClassicalParams, HostOperations, OnlineConfig, OnlinePredictor};
 pub use super::registry::Method;
-use super::{DisplacementMap, DofSet, Prediction, RhoTable};
 use crate::{Error, Result};
-
-impl fmt::Display for Method {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.pad(self.name())
-    }
-}
-
-impl FromStr for Method {
-    type Err = Error;
-    fn from_str(s: &str) -> Result<Self> {
-        Method::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| {
-                let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
-                Error::invalid(
-                    "method",
-                    format!("{s:?}"),
-                    format!("expected one of {}", names.join(", ")),
-                )
-            })
-    }
-}
-
-/// The parameters of the classical predictors.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ClassicalParams {
-    /// Damping parameter `theta` of the critically damped g-h-k tracker
-    /// (0 <= theta <= 1; larger is smoother and slower).
-    pub abg_theta: f64,
-    /// The constant-velocity Kalman filter.
-    pub kalman_cv: KalmanParams,
-    /// The constant-acceleration Kalman filter.
-    pub kalman_ca: KalmanParams,
-}
-
-impl Default for ClassicalParams {
-    /// Defaults for positions in millimetres measured to a few millimetres
-    /// (the Hawk-Eye file): theta 0.5; R from a 5 mm measurement sigma; the
-    /// CV filter's white acceleration of 10 m/s^2 (about g, which it does not
-    /// model); the CA filter's change of acceleration of 1 m/s^2 per period.
-    fn default() -> Self {
-        ClassicalParams {
-            abg_theta: 0.5,
-            kalman_cv: KalmanParams {
-                measurement_sigma: 5.0,
-                process_sigma: 10_000.0,
-            },
-            kalman_ca: KalmanParams {
-                measurement_sigma: 5.0,
-                process_sigma: 1_000.0,
-            },
-        }
-    }
-}
-
-/// A predictor fed one sample of every DOF at a time.
-pub trait OnlinePredictor {
-    /// Which predictor it is.
-    fn method(&self) -> Method;
-    /// The DOFs it predicts, in column order.
-    fn dofs(&self) -> DofSet;
-    /// How many periods ahead it predicts.
-    fn horizon(&self) -> usize;
-    /// Forgets every sample and state: the next sample starts a segment.
-    fn restart(&mut self);
-    /// Takes the next sample (in [`OnlinePredictor::dofs`] order, angles as
-    /// measured); writes the prediction `horizon` periods ahead into `out`
-    /// and returns `true` from the sixth sample of a segment on (`false`
-    /// before, `out` untouched).
-    fn push_into(&mut self, values: &[f64], out: &mut Prediction) -> Result<bool>;
-
-    /// [`OnlinePredictor::push_into`] into a new [`Prediction`]: the
-    /// prediction, from the sixth sample of a segment on.
-    fn push(&mut self, values: &[f64]) -> Result<Option<Prediction>> {
-        let mut out = Prediction::new(values.len());
-        Ok(self.push_into(values, &mut out)?.then_some(out))
-    }
-}
-
-/// What every predictor is built from.
-#[derive(Clone, Copy)]
-pub struct OnlineConfig<'a> {
-    /// The DOFs of the input.
-    pub dofs: DofSet,
-    /// The sampling period, seconds.
-    pub period: f64,
-    /// Periods ahead (1 = the next sample).
-    pub horizon: usize,
-    /// Normalisation factors of the paper's modules, one per DOF.
-    pub rho: &'a RhoTable,
-    /// Parameters of the classical predictors.
-    pub classical: ClassicalParams,
-    /// The trained network, for [`Method::Network`].
-    pub network: Option<&'a dyn DisplacementMap>,
-}
 
 /// Builds the predictor `method` for `config` (through the registry,
 /// [`super::registry`]).
@@ -133,46 +24,4 @@ pub fn build<'a>(
         ));
     }
     method.construct(config)
-}
-
-/// Arithmetic operations of one prediction step on the host, counted from
-/// the formulas the predictor evaluates (f64, one step ahead, every DOF of
-/// the object): a count of operations, not a timing.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
-pub struct HostOperations {
-    /// Multiplications.
-    pub multiplies: usize,
-    /// Additions and subtractions.
-    pub additions: usize,
-    /// Divisions.
-    pub divisions: usize,
-    /// Bipolar sigmoids (the network only).
-    pub activations: usize,
-}
-
-impl HostOperations {
-    /// `n` times these operations (`n` DOFs, `n` evaluations).
-    pub(super) fn scaled(self, n: usize) -> Self {
-        HostOperations {
-            multiplies: self.multiplies * n,
-            additions: self.additions * n,
-            divisions: self.divisions * n,
-            activations: self.activations * n,
-        }
-    }
-
-    /// These operations and `o`'s.
-    pub(super) fn plus(self, o: Self) -> Self {
-        HostOperations {
-            multiplies: self.multiplies + o.multiplies,
-            additions: self.additions + o.additions,
-            divisions: self.divisions + o.divisions,
-            activations: self.activations + o.activations,
-        }
-    }
-
-    /// Every operation (a sigmoid counted as one).
-    pub fn total(&self) -> usize {
-        self.multiplies + self.additions + self.divisions + self.activations
-    }
 }

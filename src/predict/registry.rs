@@ -11,32 +11,14 @@
 //! [`Predictor`], and one line here (docs/architecture.md, "How to add a
 //! predictor").
 
+use std::fmt;
+use std::str::FromStr;
+
 use serde::{Deserialize, Serialize};
 
-use super::online::{HostOperations, OnlineConfig, OnlinePredictor};
-use crate::Result;
-
-/// One predictor: what the registry knows of it.
-pub trait Predictor {
-    /// The name `--method` takes and the reports print (`ls-line`): the
-    /// variant's name in kebab case (a test holds them together).
-    const NAME: &'static str;
-    /// How a report names its row (`least-squares line`).
-    const TITLE: &'static str;
-    /// Whether it carries a state along a segment (a filter) rather than
-    /// seeing the six-sample window only.
-    const FILTER: bool = false;
-    /// Whether it runs the paper's conditioning modules with a displacement
-    /// map (and so takes the normalisation factors rho).
-    const PAPER_MODULE: bool = false;
-    /// Whether it needs the trained network.
-    const NEEDS_NETWORK: bool = false;
-    /// Operations of one step ahead for one DOF on the host, the network of
-    /// `network_shape` (`[3, 20, 20, 1]`) where it runs one.
-    fn host_operations(network_shape: &[usize]) -> HostOperations;
-    /// The predictor for `config` (its horizon already checked).
-    fn build<'a>(config: &OnlineConfig<'a>) -> Result<Box<dyn OnlinePredictor + 'a>>;
-}
+pub use super::method::Predictor;
+use super::method::{HostOperations, OnlineConfig, OnlinePredictor};
+use crate::{Error, Result};
 
 /// What a [`Predictor`] says of itself, as values (one per method).
 struct Entry {
@@ -181,6 +163,29 @@ impl Method {
         config: &OnlineConfig<'a>,
     ) -> Result<Box<dyn OnlinePredictor + 'a>> {
         (self.entry().build)(config)
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.pad(self.name())
+    }
+}
+
+impl FromStr for Method {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        Method::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| {
+                let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
+                Error::invalid(
+                    "method",
+                    format!("{s:?}"),
+                    format!("expected one of {}", names.join(", ")),
+                )
+            })
     }
 }
 

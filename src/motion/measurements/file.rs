@@ -175,7 +175,7 @@ impl MeasurementFile {
                 format!(
                     "the file holds {}, the {} predictor was built for {}",
                     self.dofs,
-                    predictor.method(),
+                    predictor.name(),
                     predictor.dofs()
                 ),
             ));
