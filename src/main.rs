@@ -1,5 +1,5 @@
 //! The `anticipator` command line: flags ([`cli`]) -> one [`app::Job`] ->
-//! [`app::run`] -> [`render::render`] in the asked format. Progress bars and
+//! [`app::run`] -> its page -> [`render::render`] in the asked format. Progress bars and
 //! the flag names in error messages ([`cli::flag`]) are the only things it
 //! adds.
 //!
@@ -90,7 +90,7 @@ fn run() -> anyhow::Result<bool> {
     for note in &outcome.notes {
         eprintln!("{note}");
     }
-    let text = render::render(&outcome.output, format)?;
+    let text = render::render(&outcome.page, format)?;
     anticipator::io::output::write_stdout(text.as_bytes())?;
     for line in &outcome.diagnostics {
         eprintln!("{line}");

@@ -27,6 +27,7 @@ mod knobs;
 mod mcu;
 mod mcu_anchor;
 mod network;
+mod page_writers;
 mod predictor;
 mod profile;
 mod real_data;

@@ -1,7 +1,7 @@
 //! [`Job`], the choice of one command ([`super::commands`]), and [`run`],
 //! its dispatch: the binary parses flags into a `Job`, shows progress
-//! through [`Progress`] and turns the [`Outcome`] into text with
-//! [`crate::render`].
+//! through [`Progress`] and writes the [`Outcome`]'s page with
+//! [`crate::render::render`].
 
 use super::commands::{self, Command};
 use super::shared::{Outcome, Progress};

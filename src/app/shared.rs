@@ -1,10 +1,10 @@
 //! What the commands ([`super::commands`]) share: the [`Outcome`] (the
-//! typed result, the lines for standard error and whether the command
+//! result's page, the lines for standard error and whether the command
 //! failed), [`Progress`], the harness options ([`RunSpec`]) and the harness
 //! run with its work check. The choice of a command and its dispatch are
 //! [`super::dispatch`], above the commands.
 
-pub use crate::render::Output;
+pub use crate::render::Page;
 use std::path::PathBuf;
 
 use crate::hardware::chip_file::ChipFile;
@@ -173,8 +173,8 @@ pub fn scenarios_for(names: &[String], object: Option<ObjectKind>) -> Result<Vec
 /// What a job produced.
 #[derive(Clone, Debug)]
 pub struct Outcome {
-    /// The result.
-    pub output: Output,
+    /// The result: the page the binary writes in the format asked for.
+    pub page: Page,
     /// Lines for standard error before the result (files written).
     pub notes: Vec<String>,
     /// Lines for standard error after the result (failed chip files, missed budgets).
@@ -185,9 +185,9 @@ pub struct Outcome {
 
 impl Outcome {
     /// A result with nothing for standard error.
-    pub(crate) fn ok(output: Output) -> Self {
+    pub(crate) fn ok(page: Page) -> Self {
         Outcome {
-            output,
+            page,
             notes: vec![],
             diagnostics: vec![],
             failed: false,

@@ -7,33 +7,13 @@ use anticipator::app::{AnalogStudy, Job, commands};
 use anticipator::experiments::table1::Table1Config;
 use anticipator::net::TrainConfig;
 use anticipator::plot::FigureFormat;
-use anticipator::render::Format;
 use anticipator::studies::RetrainSettings;
 
 use super::*;
 
-impl FormatArg {
-    fn format(self) -> Format {
-        match self {
-            FormatArg::Md => Format::Markdown,
-            FormatArg::Json => Format::Json,
-            FormatArg::Csv => Format::Csv,
-        }
-    }
-}
-
-impl TextFormatArg {
-    fn format(self) -> Format {
-        match self {
-            TextFormatArg::Md => Format::Markdown,
-            TextFormatArg::Json => Format::Json,
-        }
-    }
-}
-
 impl AnalogArgs {
     fn job(self, study: AnalogStudy) -> (Job, Format) {
-        let format = self.format.format();
+        let format = self.format;
         let job = Job::Analog(commands::analog::Analog {
             chip: self.chip,
             model: self.model,
@@ -70,7 +50,7 @@ impl Command {
                     profile: a.profile,
                     requirements: a.requirements.options(),
                 });
-                (job, a.format.format())
+                (job, a.format)
             }
             Command::Budget(a) => {
                 let job = Job::Budget(commands::budget::Budget {
@@ -82,7 +62,7 @@ impl Command {
                     out: a.out,
                     requirements: a.requirements.options(),
                 });
-                (job, a.format.format())
+                (job, a.format)
             }
             Command::Sweep(a) => {
                 let job = Job::Sweep(commands::sweep::Sweep {
@@ -94,7 +74,7 @@ impl Command {
                     vision_latency: a.vision_latency,
                     out: a.out,
                 });
-                (job, a.format.format())
+                (job, a.format)
             }
             Command::Compare(a) => {
                 let job = Job::Compare(commands::compare::Compare {
@@ -105,7 +85,7 @@ impl Command {
                     out: a.out,
                     requirements: a.requirements.options(),
                 });
-                (job, a.format.format())
+                (job, a.format)
             }
             Command::Experiment(ExperimentCommand::Table1(a)) => {
                 let config = Table1Config {
@@ -116,12 +96,7 @@ impl Command {
                     seed: a.seed,
                     runs: a.runs,
                 };
-                let format = match a.format {
-                    Table1FormatArg::Md => Format::Markdown,
-                    Table1FormatArg::Json => Format::Json,
-                    Table1FormatArg::Csv => Format::Csv,
-                };
-                (Job::Table1(commands::experiment::Table1(config)), format)
+                (Job::Table1(commands::experiment::Table1(config)), a.format)
             }
             Command::Experiment(ExperimentCommand::Docs(a)) => (
                 Job::Docs(commands::experiment::Docs { dir: a.dir }),

@@ -9,6 +9,7 @@ use anticipator::CommandOption;
 use anticipator::app::RunSpec;
 use anticipator::motion::NoiseDistribution;
 use anticipator::predict::{Method, ObjectKind};
+use anticipator::render::Format;
 
 mod job;
 
@@ -58,7 +59,7 @@ pub fn flag(option: CommandOption) -> &'static str {
 }
 
 /// The job the command line asks for and the format to print its outcome in.
-pub fn parse() -> (anticipator::app::Job, anticipator::render::Format) {
+pub fn parse() -> (anticipator::app::Job, Format) {
     let cli = Cli::parse();
     if let Some(limit) = cli.max_work {
         anticipator::work::set_limit(limit);
@@ -163,8 +164,8 @@ struct AnalogArgs {
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Output format.
-    #[arg(long, value_enum, default_value = "md")]
-    format: TextFormatArg,
+    #[arg(long, value_parser = formats(TEXT), default_value = "md")]
+    format: Format,
 }
 
 #[derive(Subcommand, Debug)]
@@ -264,8 +265,8 @@ struct Table1Args {
     #[arg(long, default_value_t = 200)]
     runs: usize,
     /// Output format: md, json or csv.
-    #[arg(long, value_enum, ignore_case = true, default_value = "md")]
-    format: Table1FormatArg,
+    #[arg(long, value_parser = formats(TABLE1), ignore_case = true, default_value = "md")]
+    format: Format,
 }
 
 #[derive(clap::Args, Debug)]
@@ -405,8 +406,8 @@ struct CompareArgs {
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Output format of the table.
-    #[arg(long, value_enum, default_value = "md")]
-    format: FormatArg,
+    #[arg(long, value_parser = formats(TABLES), default_value = "md")]
+    format: Format,
     /// Sampling period in seconds (default: each scenario's own, 0.04 s for the built-ins).
     #[arg(long)]
     period: Option<f64>,
@@ -431,8 +432,8 @@ struct BudgetArgs {
     #[arg(long)]
     vision_latency: f64,
     /// Output format.
-    #[arg(long, value_enum, default_value = "md")]
-    format: TextFormatArg,
+    #[arg(long, value_parser = formats(TEXT), default_value = "md")]
+    format: Format,
     /// Exit non-zero when a budget is not met (for CI).
     #[arg(long)]
     strict: bool,
@@ -459,8 +460,8 @@ struct SweepArgs {
     #[arg(long)]
     budget: Option<f64>,
     /// Output format.
-    #[arg(long, value_enum, default_value = "md")]
-    format: FormatArg,
+    #[arg(long, value_parser = formats(TABLES), default_value = "md")]
+    format: Format,
     /// Sampling period in seconds (default: each scenario's own).
     #[arg(long)]
     period: Option<f64>,
@@ -475,18 +476,48 @@ enum ObjectArg {
     Spatial,
 }
 
-#[derive(Clone, Copy, Debug, ValueEnum)]
-enum FormatArg {
-    Md,
-    Json,
-    Csv,
-}
+/// `--format` of a command whose page has tables for CSV: the writers'
+/// names ([`Format::name`]) that standard output takes.
+const TABLES: &[FormatValue] = &[
+    FormatValue(Format::Markdown, &[]),
+    FormatValue(Format::Json, &[]),
+    FormatValue(Format::Csv, &[]),
+];
 
-/// Formats of reports that have no single table to put in CSV.
-#[derive(Clone, Copy, Debug, ValueEnum)]
-enum TextFormatArg {
-    Md,
-    Json,
+/// `--format` of a command with no single table to put in CSV.
+const TEXT: &[FormatValue] = &[
+    FormatValue(Format::Markdown, &[]),
+    FormatValue(Format::Json, &[]),
+];
+
+/// `--format` of `experiment table1` (`markdown` another name of `md`).
+const TABLE1: &[FormatValue] = &[
+    FormatValue(Format::Markdown, &["markdown"]),
+    FormatValue(Format::Json, &[]),
+    FormatValue(Format::Csv, &[]),
+];
+
+/// A value of `--format`: a writer of the library's and other names it
+/// takes.
+struct FormatValue(Format, &'static [&'static str]);
+
+/// The parser of `--format` offering `values`, in their order.
+fn formats(values: &'static [FormatValue]) -> impl clap::builder::TypedValueParser<Value = Format> {
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    PossibleValuesParser::new(
+        values
+            .iter()
+            .map(|v| PossibleValue::new(v.0.name()).aliases(v.1.iter().copied())),
+    )
+    // The parser has taken only these names (in any case where the
+    // argument ignores case), so one of them matches.
+    .map(move |name: String| {
+        let is = |n: &str| n.eq_ignore_ascii_case(&name);
+        values
+            .iter()
+            .find(|v| is(v.0.name()) || v.1.iter().any(|a| is(a)))
+            .map_or(Format::Markdown, |v| v.0)
+    })
 }
 
 #[derive(clap::Args, Debug)]
@@ -505,8 +536,8 @@ struct ReportArgs {
     #[arg(long, default_value_t = 0.02)]
     vision_latency: f64,
     /// Output format.
-    #[arg(long, value_enum, default_value = "md")]
-    format: FormatArg,
+    #[arg(long, value_parser = formats(TABLES), default_value = "md")]
+    format: Format,
     /// Leave out the paper's cubic and exact cubic reference rows.
     #[arg(long)]
     no_cubic: bool,
@@ -552,14 +583,6 @@ enum DistributionArg {
     Uniform,
     #[value(alias = "normal")]
     Gaussian,
-}
-
-#[derive(Clone, Copy, Debug, ValueEnum)]
-enum Table1FormatArg {
-    #[value(alias = "markdown")]
-    Md,
-    Json,
-    Csv,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]

@@ -744,35 +744,57 @@ impl Table1 {
 
     /// CSV: one line per row, quantity and axis.
     pub fn to_csv(&self) -> String {
-        let mut out = String::from(
-            "trajectory,noise_position_pct,noise_orientation_pct,quantity,axis,\
-             cp_mean,cp_variance,nn_mean,nn_variance,exact_cubic_mean,exact_cubic_variance,\
-             nn_cp_variance_ratio,cp_variance_theory\n",
-        );
+        let (header, rows) = self.csv_records();
+        let mut out = header.join(",") + "\n";
+        for r in rows {
+            out += &r.join(",");
+            out += "\n";
+        }
+        out
+    }
+
+    /// The CSV's column names and its records: one per row, quantity and
+    /// axis, numbers as Rust prints them.
+    pub fn csv_records(&self) -> (&'static [&'static str], Vec<Vec<String>>) {
+        const HEADER: [&str; 13] = [
+            "trajectory",
+            "noise_position_pct",
+            "noise_orientation_pct",
+            "quantity",
+            "axis",
+            "cp_mean",
+            "cp_variance",
+            "nn_mean",
+            "nn_variance",
+            "exact_cubic_mean",
+            "exact_cubic_variance",
+            "nn_cp_variance_ratio",
+            "cp_variance_theory",
+        ];
+        let mut rows = vec![];
         for r in &self.rows {
             for q in Quantity::ALL {
                 let a = r.axes(q);
                 for (d, name) in AXES.iter().enumerate() {
                     let s = axis_of(&a, d);
-                    out += &format!(
-                        "{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                        r.trajectory,
-                        r.noise_position_pct,
-                        r.noise_orientation_pct,
-                        q.name(),
-                        name,
-                        s.cp.mean,
-                        s.cp.variance,
-                        s.nn.mean,
-                        s.nn.variance,
-                        s.exact_cubic.mean,
-                        s.exact_cubic.variance,
-                        s.nn_cp_variance_ratio,
-                        s.cp_variance_theory
-                    );
+                    rows.push(vec![
+                        r.trajectory.to_string(),
+                        r.noise_position_pct.to_string(),
+                        r.noise_orientation_pct.to_string(),
+                        q.name().to_string(),
+                        name.to_string(),
+                        s.cp.mean.to_string(),
+                        s.cp.variance.to_string(),
+                        s.nn.mean.to_string(),
+                        s.nn.variance.to_string(),
+                        s.exact_cubic.mean.to_string(),
+                        s.exact_cubic.variance.to_string(),
+                        s.nn_cp_variance_ratio.to_string(),
+                        s.cp_variance_theory.to_string(),
+                    ]);
                 }
             }
         }
-        out
+        (&HEADER, rows)
     }
 }

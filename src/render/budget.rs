@@ -1,10 +1,12 @@
 //! The latency budget (`anticipator budget`) as Markdown for a design
-//! review: one table per implementation, stage by stage, and the verdict.
+//! review: one table per implementation, stage by stage, and the verdict;
+//! the page `budget` prints ([`page`]).
 
 use std::fmt::Write as _;
 
 use serde::Serialize;
 
+use super::page::{Block, Data, Page};
 use crate::harness::budget::LatencyBudget;
 use crate::studies::decision::{Candidate, Decision};
 
@@ -21,16 +23,19 @@ pub struct BudgetPage {
     pub candidates: Vec<Candidate>,
 }
 
-/// The page as Markdown: the decision first, then [`to_markdown`].
-pub fn page_markdown(page: &BudgetPage) -> String {
-    let decision =
-        super::table::blocks_markdown(&super::decision::blocks(&page.decision, &page.candidates));
-    format!(
-        "{}
-{}",
-        decision.trim_start(),
-        to_markdown(&page.budgets)
-    )
+/// What `budget` prints: the decision first, then [`to_markdown`]; its
+/// JSON stays the array of budgets scripts read (the saved page's adds the
+/// decision, [`super::pages::write_budget`]).
+pub fn page(page: &BudgetPage) -> Page {
+    let mut blocks = super::decision::blocks(&page.decision, &page.candidates);
+    blocks.push(Block::Text(to_markdown(&page.budgets)));
+    blocks.push(Block::Data(Data::pretty(page.budgets.clone())));
+    Page::of(blocks)
+}
+
+/// The page as Markdown ([`page`]).
+pub fn page_markdown(p: &BudgetPage) -> String {
+    super::write::markdown::page_text(&page(p))
 }
 
 fn fmt_time(s: f64) -> String {

@@ -1,90 +1,88 @@
-//! The comparison (`anticipator compare`) as a Markdown table, as CSV and
-//! as figures (drawn by [`super::compare_figure`]).
+//! The comparison (`anticipator compare`) as a page (its table, JSON and
+//! CSV records) and as figures (drawn by [`super::compare_figure`]).
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use serde::{Serialize, Serializer};
-
+use super::page::{Block, Data, Page, Records};
 use super::table::{Align, Table, column};
+use crate::Result;
 use crate::plot::FigureFormat;
 use crate::studies::compare::Comparison;
-use crate::{Error, Result};
 
-/// The comparison as a Markdown table (one number format per column, a
-/// reference's latency `none`), with the plots written.
-pub fn markdown(comparison: &Comparison) -> String {
-    let verdict = comparison.decision.as_ref().map_or(String::new(), |d| {
-        let text =
-            super::table::blocks_markdown(&super::decision::blocks(d, &comparison.candidates));
-        format!("{}\n", text.trim_start())
+/// What `compare` prints: the decision, the table (one number format per
+/// column, a reference's latency `none`), the error at use, the plots
+/// written; its JSON and its CSV records ([`records`]).
+pub fn page(comparison: &Comparison) -> Page {
+    let mut blocks = comparison.decision.as_ref().map_or(vec![], |d| {
+        super::decision::blocks(d, &comparison.candidates)
     });
-    let mut s = format!(
-        "# Comparison\n\n{verdict}Scenarios: {}. Accuracy loss: position RMS difference from the f64 network predictor; error: from the clean path; both in % of the working range.\n\n{}",
-        comparison.scenarios.join(", "),
-        compare_table(comparison).markdown()
-    );
-    s.push_str(&super::table::blocks_markdown(
-        &super::latency_figure::compare_blocks(comparison),
-    ));
+    blocks.push(Block::Paragraph(format!(
+        "Scenarios: {}. Accuracy loss: position RMS difference from the f64 network predictor; error: from the clean path; both in % of the working range.",
+        comparison.scenarios.join(", ")
+    )));
+    blocks.push(Block::Table(compare_table(comparison)));
+    blocks.extend(super::latency_figure::compare_blocks(comparison));
     for f in &comparison.figures {
-        let _ = writeln!(s, "\nPlot: `{}`", f.display());
+        blocks.push(Block::Paragraph(format!("Plot: `{}`", f.display())));
     }
-    s
-}
-
-/// One CSV row: the fields of [`crate::studies::compare::CompareRow`], numbers
-/// as Rust prints them, absent values as empty fields.
-#[derive(Serialize)]
-struct CsvRow<'a> {
-    name: &'a str,
-    chip_file: String,
-    parts: usize,
-    #[serde(serialize_with = "as_display")]
-    accuracy_loss_pct: f64,
-    #[serde(serialize_with = "as_display")]
-    error_vs_truth_pct: f64,
-    #[serde(serialize_with = "option_as_display")]
-    latency_seconds: Option<f64>,
-    pareto: bool,
-    fits: Option<bool>,
-}
-
-fn as_display<S: Serializer>(v: &f64, s: S) -> std::result::Result<S::Ok, S::Error> {
-    s.collect_str(v)
-}
-
-fn option_as_display<S: Serializer>(v: &Option<f64>, s: S) -> std::result::Result<S::Ok, S::Error> {
-    match v {
-        Some(v) => s.collect_str(v),
-        None => s.serialize_none(),
+    blocks.push(Block::Data(Data::pretty(comparison.clone())));
+    blocks.push(Block::Records(records(comparison)));
+    Page {
+        title: Some("Comparison".into()),
+        header: vec![],
+        blocks,
     }
 }
 
-/// The comparison as CSV: a header line, then one line per row.
+/// The comparison as Markdown ([`page`]).
+pub fn markdown(comparison: &Comparison) -> String {
+    super::write::markdown::page_text(&page(comparison))
+}
+
+/// The comparison as CSV ([`records`]).
 pub fn csv(comparison: &Comparison) -> Result<String> {
-    let mut w = csv::Writer::from_writer(vec![]);
-    for r in &comparison.rows {
-        w.serialize(CsvRow {
-            name: &r.name,
-            chip_file: r
-                .chip_file
-                .as_ref()
-                .map(|p| p.display().to_string())
-                .unwrap_or_default(),
-            parts: r.parts,
-            accuracy_loss_pct: r.accuracy_loss_pct,
-            error_vs_truth_pct: r.error_vs_truth_pct,
-            latency_seconds: r.latency_seconds,
-            pareto: r.pareto,
-            fits: r.fits,
-        })
-        .map_err(|e| Error::Unsupported(format!("compare CSV: {e}")))?;
+    super::write::csv::text(&records(comparison))
+}
+
+/// The comparison's CSV records: the fields of
+/// [`crate::studies::compare::CompareRow`], numbers as Rust prints them,
+/// absent values as empty fields; no header line when there is no row.
+pub fn records(comparison: &Comparison) -> Records {
+    let o = |v: Option<String>| v.unwrap_or_default();
+    Records {
+        header: if comparison.rows.is_empty() {
+            vec![]
+        } else {
+            [
+                "name",
+                "chip_file",
+                "parts",
+                "accuracy_loss_pct",
+                "error_vs_truth_pct",
+                "latency_seconds",
+                "pareto",
+                "fits",
+            ]
+            .map(String::from)
+            .to_vec()
+        },
+        rows: comparison
+            .rows
+            .iter()
+            .map(|r| {
+                vec![
+                    r.name.clone(),
+                    o(r.chip_file.as_ref().map(|p| p.display().to_string())),
+                    r.parts.to_string(),
+                    r.accuracy_loss_pct.to_string(),
+                    r.error_vs_truth_pct.to_string(),
+                    o(r.latency_seconds.map(|l| l.to_string())),
+                    r.pareto.to_string(),
+                    o(r.fits.map(|f| f.to_string())),
+                ]
+            })
+            .collect(),
     }
-    let bytes = w
-        .into_inner()
-        .map_err(|e| Error::Unsupported(format!("compare CSV: {e}")))?;
-    String::from_utf8(bytes).map_err(|e| Error::Unsupported(format!("compare CSV: {e}")))
 }
 
 impl Comparison {

@@ -1,22 +1,26 @@
 //! The saved pages of `compare --out`, `sweep --out` and `budget --out`:
 //! each the metadata header ([`super::metadata`]) and the command's tables
-//! and plots, as `NAME.md`, a self-contained `NAME.html`, `NAME.json`
-//! (`"metadata"` then the command's own JSON fields) and `NAME.csv`.
+//! and plots, their JSON (`"metadata"` and the command's own fields) and
+//! CSV records: one page each, which [`write_page`] writes in every format
+//! (`NAME.md`, a self-contained `NAME.html`, `NAME.json`, `NAME.csv`). And
+//! the page `sweep` prints.
 
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
 use super::metadata::Metadata;
-use super::report::write_page;
-use super::table::{Align, Block, Page, Table, column};
+use super::page::{Block, Data, Page, Records};
+use super::table::{Align, Table, column};
+use super::write::write_page;
 use crate::harness::budget::LatencyBudget;
 use crate::studies::compare::Comparison;
 use crate::studies::sweep::Sweep;
 use crate::{Error, Result};
 
-/// `{"metadata": ..., ...value's fields}` as pretty JSON.
-pub fn with_metadata<T: Serialize>(metadata: &Metadata, value: &T) -> Result<String> {
+/// `{"metadata": ..., ...value's fields}`: a saved page's JSON (its keys
+/// in the order of a `serde_json` map).
+pub fn with_metadata<T: Serialize>(metadata: &Metadata, value: &T) -> Result<serde_json::Value> {
     let err = |e: serde_json::Error| Error::Unsupported(e.to_string());
     let mut doc = serde_json::Map::new();
     doc.insert(
@@ -29,9 +33,7 @@ pub fn with_metadata<T: Serialize>(metadata: &Metadata, value: &T) -> Result<Str
             doc.insert("result".into(), other);
         }
     }
-    serde_json::to_string_pretty(&serde_json::Value::Object(doc))
-        .map(|s| s + "\n")
-        .map_err(err)
+    Ok(serde_json::Value::Object(doc))
 }
 
 fn svg_block(path: &Path, title: &str) -> Result<Block> {
@@ -72,18 +74,14 @@ pub fn write_compare(dir: &Path, metadata: &Metadata, c: &Comparison) -> Result<
             "Accuracy loss against latency per step; the Pareto front marked",
         )?);
     }
+    blocks.push(Block::Data(Data::pretty(with_metadata(metadata, c)?)));
+    blocks.push(Block::Records(super::compare::records(c)));
     let page = Page {
-        title: "anticipator compare".into(),
+        title: Some("anticipator compare".into()),
         header: metadata.header(),
         blocks,
     };
-    write_page(
-        dir,
-        "compare",
-        &page,
-        &with_metadata(metadata, c)?,
-        &super::compare::csv(c)?,
-    )
+    write_page(dir, "compare", &page)
 }
 
 /// The sweep as a table: one number format per column, the parameter named
@@ -191,26 +189,31 @@ fn sweep_budget_line(s: &Sweep) -> Option<String> {
     ))
 }
 
-/// The sweep as Markdown (what `sweep` prints).
-pub fn sweep_markdown(s: &Sweep) -> String {
-    let mut out = format!(
-        "# Sweep of {} over `{}`\n\n{}",
-        s.chip,
-        s.parameter,
-        sweep_table(s).markdown()
-    );
+/// What `sweep` prints: the table and the budget sentence, the sweep's
+/// JSON and its CSV ([`sweep_records`]).
+pub fn sweep_page(s: &Sweep) -> Page {
+    let mut page = Page::titled(
+        format!("Sweep of {} over `{}`", s.chip, s.parameter),
+        vec![],
+    )
+    .with(Block::Table(sweep_table(s)));
     if let Some(b) = sweep_budget_line(s) {
-        out.push_str(&format!("\n{b}\n"));
+        page.blocks.push(Block::Paragraph(b));
     }
-    out
+    page.with(Block::Data(Data::pretty(s.clone())))
+        .with(Block::Records(sweep_records(s)))
 }
 
-/// The sweep as CSV with the parameter's name as the first column's
-/// heading; a failed value's numbers are empty and `error` says why.
-pub fn sweep_csv(s: &Sweep) -> Result<String> {
-    let mut w = csv::Writer::from_writer(vec![]);
-    let err = |e: csv::Error| Error::Unsupported(format!("sweep CSV: {e}"));
-    w.write_record([
+/// The sweep as Markdown (what `sweep` prints).
+pub fn sweep_markdown(s: &Sweep) -> String {
+    super::write::markdown::page_text(&sweep_page(s))
+}
+
+/// The sweep's CSV records with the parameter's name as the first
+/// column's heading; a failed value's numbers are empty and `error` says
+/// why.
+pub fn sweep_records(s: &Sweep) -> Records {
+    let mut out = Records::new([
         s.parameter.as_str(),
         "position_rms_pct",
         "position_max_pct",
@@ -222,8 +225,7 @@ pub fn sweep_csv(s: &Sweep) -> Result<String> {
         "clipped",
         "fits",
         "error",
-    ])
-    .map_err(err)?;
+    ]);
     for p in &s.points {
         let f = |v: f64| {
             if p.error.is_some() {
@@ -232,7 +234,7 @@ pub fn sweep_csv(s: &Sweep) -> Result<String> {
                 v.to_string()
             }
         };
-        w.write_record([
+        out.rows.push(vec![
             p.value.to_string(),
             f(p.position_rms_pct),
             f(p.position_max_pct),
@@ -248,13 +250,9 @@ pub fn sweep_csv(s: &Sweep) -> Result<String> {
                 p.fits.to_string()
             },
             p.error.clone().unwrap_or_default(),
-        ])
-        .map_err(err)?;
+        ]);
     }
-    let bytes = w
-        .into_inner()
-        .map_err(|e| Error::Unsupported(e.to_string()))?;
-    String::from_utf8(bytes).map_err(|e| Error::Unsupported(e.to_string()))
+    out
 }
 
 /// Writes the sweep's page (`sweep-PARAM.md`, `.html`, `.json`, `.csv`)
@@ -278,18 +276,14 @@ pub fn write_sweep(
             "Accuracy loss and latency against the parameter",
         )?);
     }
+    blocks.push(Block::Data(Data::pretty(with_metadata(metadata, s)?)));
+    blocks.push(Block::Records(sweep_records(s)));
     let page = Page {
-        title: format!("anticipator sweep of {}", s.parameter),
+        title: Some(format!("anticipator sweep of {}", s.parameter)),
         header: metadata.header(),
         blocks,
     };
-    write_page(
-        dir,
-        &sweep_stem(s),
-        &page,
-        &with_metadata(metadata, s)?,
-        &sweep_csv(s)?,
-    )
+    write_page(dir, &sweep_stem(s), &page)
 }
 
 /// `sweep-` and the swept field's leaf name (`sweep-weight_frac_bits`):
@@ -373,11 +367,9 @@ pub fn budget_tables(budgets: &[LatencyBudget]) -> Vec<Block> {
     blocks
 }
 
-/// The budget lines as CSV: one line per stage of each implementation.
-pub fn budget_csv(budgets: &[LatencyBudget]) -> Result<String> {
-    let mut w = csv::Writer::from_writer(vec![]);
-    let err = |e: csv::Error| Error::Unsupported(format!("budget CSV: {e}"));
-    w.write_record([
+/// The budget's CSV records: one per stage of each implementation.
+pub fn budget_records(budgets: &[LatencyBudget]) -> Records {
+    let mut out = Records::new([
         "implementation",
         "stage",
         "unit",
@@ -385,11 +377,10 @@ pub fn budget_csv(budgets: &[LatencyBudget]) -> Result<String> {
         "worst_seconds",
         "deadline",
         "fits",
-    ])
-    .map_err(err)?;
+    ]);
     for b in budgets {
         for l in &b.lines {
-            w.write_record([
+            out.rows.push(vec![
                 b.implementation.clone(),
                 l.stage.clone(),
                 l.unit.clone(),
@@ -397,14 +388,10 @@ pub fn budget_csv(budgets: &[LatencyBudget]) -> Result<String> {
                 l.worst_seconds.to_string(),
                 b.deadline.to_string(),
                 b.fits.to_string(),
-            ])
-            .map_err(err)?;
+            ]);
         }
     }
-    let bytes = w
-        .into_inner()
-        .map_err(|e| Error::Unsupported(e.to_string()))?;
-    String::from_utf8(bytes).map_err(|e| Error::Unsupported(e.to_string()))
+    out
 }
 
 /// Writes the budget's page (`budget.md`, `.html`, `.json`, `.csv`) into
@@ -416,16 +403,12 @@ pub fn write_budget(
 ) -> Result<Vec<PathBuf>> {
     let mut blocks = super::decision::blocks(&page.decision, &page.candidates);
     blocks.extend(budget_tables(&page.budgets));
+    blocks.push(Block::Data(Data::pretty(with_metadata(metadata, page)?)));
+    blocks.push(Block::Records(budget_records(&page.budgets)));
     let doc = Page {
-        title: "anticipator budget".into(),
+        title: Some("anticipator budget".into()),
         header: metadata.header(),
         blocks,
     };
-    write_page(
-        dir,
-        "budget",
-        &doc,
-        &with_metadata(metadata, page)?,
-        &budget_csv(&page.budgets)?,
-    )
+    write_page(dir, "budget", &doc)
 }

@@ -3,15 +3,17 @@
 //! the decision columns, per-implementation stage tables and counters, the
 //! arithmetic of each row, the compare plot and a generated verdict. As
 //! Markdown, JSON (the metadata block, then the harness report's fields),
-//! CSV and, with `--out`, a self-contained HTML file.
+//! CSV and, with `--out`, a self-contained HTML file: one page
+//! ([`ReportDocument::page`]) that every writer writes.
 
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use super::Format;
 use super::metadata::Metadata;
-use super::table::{Align, Block, Page, Table, column};
+use super::page::{Block, Data, Page, Records};
+use super::table::{Align, Table, column};
+use super::write::write_page;
 use crate::hardware::chip_file::{ChipFile, SourceKind};
 use crate::hardware::implementation::{MemoryRole, MemoryUnit, MemoryUse};
 use crate::harness::{ImplementationReport, Report};
@@ -233,8 +235,9 @@ impl ReportDocument {
     }
 
     /// The page: header, summary, decisions, verdict, plots, stages,
-    /// counters, arithmetic.
-    pub fn page(&self) -> Page {
+    /// counters, arithmetic; its JSON ([`Self::json_value`]) and its CSV
+    /// records ([`records`]).
+    pub fn page(&self) -> Result<Page> {
         let mut blocks = super::decision::blocks(&self.decision, &self.candidates);
         blocks.extend([
             Block::Heading(2, "Verdict".into()),
@@ -342,18 +345,20 @@ impl ReportDocument {
                     .collect(),
             ));
         }
-        Page {
-            title: "anticipator report".into(),
+        blocks.push(Block::Data(Data::pretty(self.json_value()?)));
+        blocks.push(Block::Records(records(self)));
+        Ok(Page {
+            title: Some("anticipator report".into()),
             header: self.metadata.header(),
             blocks,
-        }
+        })
     }
 
     /// The JSON: `metadata`, the harness report's fields (a reference
     /// row's latency `seconds` and budget `fits` are `null`: it has no
     /// latency model), `decision` (the pick: `studies::decision`),
     /// `decisions`, `steps` and `verdict`.
-    pub fn json(&self) -> Result<String> {
+    pub fn json_value(&self) -> Result<serde_json::Value> {
         let err = |e: serde_json::Error| Error::Unsupported(e.to_string());
         let mut report = serde_json::to_value(&self.report).map_err(err)?;
         if let Some(rows) = report["implementations"].as_array_mut() {
@@ -392,9 +397,7 @@ impl ReportDocument {
             "verdict".into(),
             serde_json::to_value(&self.verdict).map_err(err)?,
         );
-        serde_json::to_string_pretty(&serde_json::Value::Object(doc))
-            .map(|s| s + "\n")
-            .map_err(err)
+        Ok(serde_json::Value::Object(doc))
     }
 
     /// Writes `report.md`, `report.html`, `report.json`, `report.csv` and
@@ -428,46 +431,8 @@ impl ReportDocument {
             ));
         }
         files.extend(latency);
-        files.extend(write_page(
-            dir,
-            "report",
-            &self.page(),
-            &self.json()?,
-            &csv(self)?,
-        )?);
+        files.extend(write_page(dir, "report", &self.page()?)?);
         Ok(files)
-    }
-}
-
-/// Writes `NAME.md`, `NAME.html`, `NAME.json` and `NAME.csv` into `dir`.
-pub fn write_page(
-    dir: &Path,
-    name: &str,
-    page: &Page,
-    json: &str,
-    csv: &str,
-) -> Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    let mut out = vec![];
-    for (ext, text) in [
-        ("md", page.markdown()),
-        ("html", page.html()),
-        ("json", json.to_string()),
-        ("csv", csv.to_string()),
-    ] {
-        let p = dir.join(format!("{name}.{ext}"));
-        crate::io::output::write_file(&p, text)?;
-        out.push(p);
-    }
-    Ok(out)
-}
-
-/// Renders the report.
-pub fn render(doc: &ReportDocument, format: Format) -> Result<String> {
-    match format {
-        Format::Markdown => Ok(doc.page().markdown()),
-        Format::Json => doc.json(),
-        Format::Csv => csv(doc),
     }
 }
 
@@ -857,12 +822,15 @@ pub fn verdict(report: &Report, ds: &[Decision]) -> Vec<String> {
     v
 }
 
-/// The report as CSV: one line per implementation; a reference's latency
-/// fields are empty (no latency model), its `fits` too.
+/// The report as CSV (the records of its page, [`records`]).
 pub fn csv(doc: &ReportDocument) -> Result<String> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let err = |e: csv::Error| Error::Unsupported(e.to_string());
-    w.write_record([
+    super::write::csv::text(&records(doc))
+}
+
+/// The report's CSV records: one per implementation; a reference's
+/// latency fields are empty (no latency model), its `fits` too.
+pub fn records(doc: &ReportDocument) -> Records {
+    let mut out = Records::new([
         "name",
         "chip_file",
         "parts",
@@ -889,14 +857,13 @@ pub fn csv(doc: &ReportDocument) -> Result<String> {
         "overflows",
         "clipped",
         "steps",
-    ])
-    .map_err(err)?;
+    ]);
     let o = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
     for (r, d) in doc.report.implementations.iter().zip(&doc.decisions) {
         let t = r.counters.total();
         let m = r.latency.modelled;
         let instances = r.instances.as_ref().map_or(1, |i| i.count) as u64;
-        w.write_record([
+        out.rows.push(vec![
             r.name.clone(),
             r.chip_file
                 .as_ref()
@@ -930,14 +897,9 @@ pub fn csv(doc: &ReportDocument) -> Result<String> {
             t.overflows().to_string(),
             t.clipped.to_string(),
             (doc.steps * instances).to_string(),
-        ])
-        .map_err(err)?;
+        ]);
     }
-    String::from_utf8(
-        w.into_inner()
-            .map_err(|e| Error::Unsupported(e.to_string()))?,
-    )
-    .map_err(|e| Error::Unsupported(e.to_string()))
+    out
 }
 
 #[cfg(test)]

@@ -1,10 +1,11 @@
-//! The building blocks of every one-page report: a [`Table`] whose numeric
-//! columns share one number format ([`column`]: three significant figures,
-//! one notation per column), and a [`Page`] of headings, paragraphs,
-//! tables, lists and inline SVG plots, written as Markdown or as one
-//! self-contained HTML file (inline CSS and SVG, no external reference).
+//! Tables for people: a [`Table`] of formatted cells whose numeric columns
+//! share one number format ([`column`]: three significant figures, one
+//! notation per column), and the text helpers the writers share
+//! ([`escape`], [`inline_svg`]). The page the tables go in is
+//! [`super::page`]; the writers are [`super::write`].
 
-use std::fmt::Write as _;
+pub use super::page::{Block, Page};
+use crate::{Error, Result};
 
 /// Significant figures of every number in a table.
 pub const SIGNIFICANT: i32 = 3;
@@ -85,88 +86,31 @@ impl Table {
         }
     }
 
-    /// The table in Markdown.
+    /// The table in Markdown ([`super::write::markdown::table`]).
     pub fn markdown(&self) -> String {
-        let cell = |s: &str| s.replace('|', "\\|").replace('\n', " ");
-        let mut s = format!(
-            "| {} |\n|{}|\n",
-            self.header
-                .iter()
-                .map(|h| cell(h))
-                .collect::<Vec<_>>()
-                .join(" | "),
-            self.align
-                .iter()
-                .map(|a| match a {
-                    Align::Left => "---",
-                    Align::Right => "---:",
-                })
-                .collect::<Vec<_>>()
-                .join("|")
-        );
-        for r in &self.rows {
-            let _ = writeln!(
-                s,
-                "| {} |",
-                r.iter().map(|c| cell(c)).collect::<Vec<_>>().join(" | ")
-            );
-        }
-        s
+        super::write::markdown::table(self)
     }
 
-    fn html(&self, s: &mut String) {
-        s.push_str("<table>\n<thead><tr>");
-        for h in &self.header {
-            let _ = write!(s, "<th>{}</th>", escape(h));
+    /// Whether the table is well formed: one alignment per column and every
+    /// row as long as the header; the error names the first row that is not.
+    pub fn check(&self) -> Result<()> {
+        let width = self.header.len();
+        if self.align.len() != width {
+            return Err(Error::Unsupported(format!(
+                "table: {} alignments for {width} columns",
+                self.align.len()
+            )));
         }
-        s.push_str("</tr></thead>\n<tbody>\n");
-        for r in &self.rows {
-            s.push_str("<tr>");
-            for (i, c) in r.iter().enumerate() {
-                let class = match self.align.get(i) {
-                    Some(Align::Right) => " class=\"num\"",
-                    _ => "",
-                };
-                let _ = write!(s, "<td{class}>{}</td>", escape(c));
-            }
-            s.push_str("</tr>\n");
+        match self.rows.iter().position(|r| r.len() != width) {
+            Some(i) => Err(Error::Unsupported(format!(
+                "table: row {} has {} cells, the header {width} ({})",
+                i + 1,
+                self.rows[i].len(),
+                self.header.join(", ")
+            ))),
+            None => Ok(()),
         }
-        s.push_str("</tbody>\n</table>\n");
     }
-}
-
-/// One block of a page.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Block {
-    /// A heading of level 2 or 3.
-    Heading(u8, String),
-    /// A paragraph.
-    Paragraph(String),
-    /// A bulleted list.
-    List(Vec<String>),
-    /// A table.
-    Table(Table),
-    /// A plot: its title, the SVG text (inlined in HTML) and the file the
-    /// Markdown links to.
-    Svg {
-        /// Caption.
-        title: String,
-        /// The SVG document.
-        svg: String,
-        /// File name of the plot beside the page.
-        file: String,
-    },
-}
-
-/// A page: a title, `key: value` metadata lines and blocks.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Page {
-    /// Title.
-    pub title: String,
-    /// The metadata header, in order.
-    pub header: Vec<(String, String)>,
-    /// The body.
-    pub blocks: Vec<Block>,
 }
 
 /// `s` with `&`, `<`, `>` and `"` escaped for HTML text and attributes.
@@ -196,92 +140,8 @@ pub fn inline_svg(svg: &str) -> String {
     format!("{head}{}", rest.trim_end())
 }
 
-const CSS: &str = "body{font-family:sans-serif;max-width:80em;margin:1em auto;padding:0 1em;color:#222}\
-table{border-collapse:collapse;margin:0.5em 0 1em 0;font-size:0.9em}\
-th,td{border:1px solid #bbb;padding:2px 6px;vertical-align:top}\
-th{background:#eee;text-align:left}td.num{text-align:right;font-variant-numeric:tabular-nums}\
-dl.meta{display:grid;grid-template-columns:max-content auto;gap:0 1em;font-size:0.9em}\
-dl.meta dt{font-weight:bold}dl.meta dd{margin:0;word-break:break-all}\
-figure{margin:1em 0}figure svg{max-width:100%;height:auto}\
-@media print{body{max-width:none}}";
-
-impl Page {
-    /// The page in Markdown (plots as links to their files).
-    pub fn markdown(&self) -> String {
-        let mut s = format!("# {}\n\n", self.title);
-        for (k, v) in &self.header {
-            let _ = writeln!(s, "- **{k}**: {v}");
-        }
-        s + &blocks_markdown(&self.blocks)
-    }
-
-    /// The page as one HTML file: inline CSS, inline SVG, no external
-    /// reference (it opens from disk). Written as well-formed XML (every
-    /// element closed, attributes quoted) so an XML parser reads it too.
-    pub fn html(&self) -> String {
-        let mut s = format!(
-            "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>{}</title>\n<style>{CSS}</style>\n</head>\n<body>\n<h1>{}</h1>\n<dl class=\"meta\">\n",
-            escape(&self.title),
-            escape(&self.title)
-        );
-        for (k, v) in &self.header {
-            let _ = writeln!(s, "<dt>{}</dt><dd>{}</dd>", escape(k), escape(v));
-        }
-        s.push_str("</dl>\n");
-        for b in &self.blocks {
-            match b {
-                Block::Heading(level, t) => {
-                    let l = (*level).clamp(2, 4);
-                    let _ = writeln!(s, "<h{l}>{}</h{l}>", escape(t));
-                }
-                Block::Paragraph(t) => {
-                    let _ = writeln!(s, "<p>{}</p>", escape(t));
-                }
-                Block::List(items) => {
-                    s.push_str("<ul>\n");
-                    for i in items {
-                        let _ = writeln!(s, "<li>{}</li>", escape(i));
-                    }
-                    s.push_str("</ul>\n");
-                }
-                Block::Table(t) => t.html(&mut s),
-                Block::Svg { title, svg, .. } => {
-                    let _ = writeln!(
-                        s,
-                        "<figure>\n{}\n<figcaption>{}</figcaption>\n</figure>",
-                        inline_svg(svg),
-                        escape(title)
-                    );
-                }
-            }
-        }
-        s.push_str("</body>\n</html>\n");
-        s
-    }
-}
-
-/// Blocks in Markdown, for a section inside another page (no title).
+/// Blocks in Markdown, each after a blank line, for a section inside
+/// another page ([`super::write::markdown::blocks`]).
 pub fn blocks_markdown(blocks: &[Block]) -> String {
-    let mut s = String::new();
-    for b in blocks {
-        s.push('\n');
-        match b {
-            Block::Heading(level, t) => {
-                let _ = writeln!(s, "{} {t}", "#".repeat(usize::from(*level).max(2)));
-            }
-            Block::Paragraph(t) => {
-                let _ = writeln!(s, "{t}");
-            }
-            Block::List(items) => {
-                for i in items {
-                    let _ = writeln!(s, "- {i}");
-                }
-            }
-            Block::Table(t) => s.push_str(&t.markdown()),
-            Block::Svg { title, file, .. } => {
-                let _ = writeln!(s, "![{title}]({file})");
-            }
-        }
-    }
-    s
+    super::write::markdown::blocks(blocks)
 }

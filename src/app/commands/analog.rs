@@ -7,9 +7,10 @@ use std::path::PathBuf;
 use super::Command;
 use crate::Result;
 use crate::app::analog::AnalogSetup;
-use crate::app::{Outcome, Output, Progress};
+use crate::app::{Outcome, Progress};
 use crate::harness;
 use crate::net::ModelFile;
+use crate::render::output::study as page;
 use crate::studies::RetrainSettings;
 
 /// One analog-array study.
@@ -91,9 +92,10 @@ impl Analog {
         };
         use crate::app::analog as study;
         Ok(match self.study {
-            AnalogStudy::MonteCarlo { chips_sampled } => Outcome::ok(Output::MonteCarlo(Box::new(
-                study::monte_carlo(&setup, chips_sampled)?,
-            ))),
+            AnalogStudy::MonteCarlo { chips_sampled } => {
+                let r = study::monte_carlo(&setup, chips_sampled)?;
+                Outcome::ok(page(r.to_markdown(), r))
+            }
             AnalogStudy::Drift {
                 ages,
                 budget,
@@ -112,7 +114,7 @@ impl Analog {
                     }
                     None => vec![],
                 };
-                let mut outcome = Outcome::ok(Output::Drift(Box::new(r)));
+                let mut outcome = Outcome::ok(page(r.to_markdown(), r));
                 for p in written {
                     outcome.notes.push(format!("wrote {}", p.display()));
                 }
@@ -120,7 +122,7 @@ impl Analog {
             }
             AnalogStudy::Retrain { settings, out } => {
                 let (r, net) = study::retrain(&setup, &settings)?;
-                let mut outcome = Outcome::ok(Output::Retrain(Box::new(r)));
+                let mut outcome = Outcome::ok(page(r.to_markdown(), r));
                 if let Some(path) = &out {
                     ModelFile::new(&net, crate::net::PAPER_RHO, None).save(path)?;
                     outcome
@@ -130,18 +132,17 @@ impl Analog {
                 outcome
             }
             AnalogStudy::ErrorBudget => {
-                Outcome::ok(Output::ErrorBudget(Box::new(study::error_budget(&setup)?)))
+                let r = study::error_budget(&setup)?;
+                Outcome::ok(page(r.to_markdown(), r))
             }
             AnalogStudy::Enob {
                 chips_sampled,
                 effects,
                 sensitivity,
-            } => Outcome::ok(Output::Enob(Box::new(study::enob(
-                &setup,
-                chips_sampled,
-                effects,
-                sensitivity,
-            )?))),
+            } => {
+                let r = study::enob(&setup, chips_sampled, effects, sensitivity)?;
+                Outcome::ok(page(r.to_markdown(), r))
+            }
         })
     }
 }

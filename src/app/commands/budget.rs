@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use super::Command;
 use crate::Result;
 use crate::app::shared::{check_work, failures, harness_run, with_period_hint};
-use crate::app::{Outcome, Output, Progress, RunSpec};
+use crate::app::{Outcome, Progress, RunSpec};
 use crate::harness::{self, ChipSet};
 use crate::render::budget::BudgetPage;
 use crate::studies::decision::RequirementOptions;
@@ -89,7 +89,7 @@ impl Command for Budget {
             notes.extend(files.iter().map(|f| format!("wrote {}", f.display())));
         }
         Ok(Outcome {
-            output: Output::Budgets(Box::new(page)),
+            page: crate::render::budget::page(&page),
             notes,
             diagnostics,
             failed,

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use super::Command;
 use crate::Result;
 use crate::app::shared::{check_work, failures, harness_run, with_period_hint};
-use crate::app::{Outcome, Output, Progress, RunSpec};
+use crate::app::{Outcome, Progress, RunSpec};
 use crate::harness::{self, ChipSet};
 use crate::studies::decision::RequirementOptions;
 
@@ -69,7 +69,7 @@ impl Command for Compare {
             failed: !diagnostics.is_empty(),
             diagnostics,
             notes,
-            output: Output::Comparison(Box::new(comparison)),
+            page: crate::render::compare::page(&comparison),
         })
     }
 }

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use super::Command;
 use crate::Result;
-use crate::app::{Outcome, Output, Progress};
+use crate::app::{Outcome, Progress};
 use crate::experiments::table1::Table1Config;
 use crate::plot::FigureFormat;
 
@@ -18,7 +18,7 @@ impl Command for Table1 {
         progress.begin("table 1", None);
         let table = crate::experiments::table1::table1(&self.0);
         progress.end();
-        Ok(Outcome::ok(Output::Table1(Box::new(table?))))
+        Ok(Outcome::ok(crate::render::output::table1(table?)))
     }
 }
 
@@ -34,7 +34,9 @@ impl Command for Docs {
         progress.begin("regenerating docs", None);
         let done = crate::experiments::docs::regenerate(&self.dir);
         progress.end();
-        Ok(Outcome::ok(Output::Docs(done?.summary(&self.dir))))
+        Ok(Outcome::ok(crate::render::output::text(
+            done?.summary(&self.dir),
+        )))
     }
 }
 
@@ -53,6 +55,6 @@ impl Command for Figures {
         // Last: the list of what this run wrote (crate::io::output); the
         // output stays the figures, one a line, as scripts read it.
         crate::io::output::write_listing(&self.out, &figures)?;
-        Ok(Outcome::ok(Output::Figures(figures)))
+        Ok(Outcome::ok(crate::render::output::files(&figures)))
     }
 }

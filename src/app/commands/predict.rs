@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use super::Command;
 use crate::Result;
 use crate::app::predict::{Formats, Method, PredictJob, RhoChoice};
-use crate::app::{Outcome, Output, Progress};
+use crate::app::{Outcome, Page, Progress};
 use crate::predict::Rho;
 
 /// `predict`: the command's options as given.
@@ -70,7 +70,7 @@ impl Command for Predict {
             ));
         }
         Ok(Outcome {
-            output: Output::Nothing,
+            page: Page::default(),
             notes: done.notes,
             failed: !diagnostics.is_empty(),
             diagnostics,

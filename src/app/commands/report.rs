@@ -8,7 +8,7 @@ use crate::Result;
 use crate::app::shared::{
     check_work, failures, harness_run, measured_run, steps_of, with_period_hint,
 };
-use crate::app::{MeasuredInput, Outcome, Output, Progress, RunSpec};
+use crate::app::{MeasuredInput, Outcome, Progress, RunSpec};
 use crate::harness::{self, ChipSet};
 use crate::render::metadata::{Metadata, RunFacts, chip_hashes};
 use crate::render::report::ReportDocument;
@@ -113,7 +113,7 @@ impl Command for Report {
             failed: !diagnostics.is_empty(),
             diagnostics,
             notes,
-            output: Output::Report(Box::new(doc)),
+            page: doc.page()?,
         })
     }
 }

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use super::Command;
-use crate::app::{Outcome, Output, Progress, RunSpec};
+use crate::app::{Outcome, Progress, RunSpec};
 use crate::hardware::chip_file::ChipFile;
 use crate::plot::FigureFormat;
 use crate::studies::sweep::{self, SweepRange};
@@ -89,7 +89,7 @@ impl Command for Sweep {
             vec![]
         };
         Ok(Outcome {
-            output: Output::Sweep(Box::new(result)),
+            page: crate::render::pages::sweep_page(&result),
             notes,
             diagnostics,
             failed,

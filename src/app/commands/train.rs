@@ -4,7 +4,7 @@
 use super::Command;
 use crate::Result;
 use crate::app::train::TrainJob;
-use crate::app::{Outcome, Output, Progress};
+use crate::app::{Outcome, Progress};
 
 /// `train`: the training configuration and where to write.
 #[derive(Clone, Debug)]
@@ -23,9 +23,9 @@ impl Command for Train {
             }
         });
         progress.end();
-        Ok(Outcome::ok(Output::Trained {
-            summary: Box::new(summary?),
-            target_error: job.config.target_error,
-        }))
+        Ok(Outcome::ok(crate::render::output::trained(
+            summary?,
+            job.config.target_error,
+        )))
     }
 }

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use super::Command;
 use crate::Result;
 use crate::app::vectors::VectorsJob;
-use crate::app::{Outcome, Output, Progress};
+use crate::app::{Outcome, Progress};
 use crate::motion::Scenario;
 
 /// `vectors`: the command's options; the network is the model's.
@@ -34,9 +34,9 @@ impl Command for Vectors {
             samples: self.samples,
             out: self.out,
         };
-        Ok(Outcome::ok(Output::Vectors(crate::app::vectors::write(
-            &job,
-        )?)))
+        Ok(Outcome::ok(crate::render::output::data(
+            crate::app::vectors::write(&job)?,
+        )))
     }
 }
 
@@ -49,8 +49,8 @@ pub struct Verify {
 
 impl Command for Verify {
     fn run(self, _: &dyn Progress) -> Result<Outcome> {
-        Ok(Outcome::ok(Output::Verified(crate::app::vectors::verify(
-            &self.dir,
-        )?)))
+        Ok(Outcome::ok(crate::render::output::data(
+            crate::app::vectors::verify(&self.dir)?,
+        )))
     }
 }

@@ -1,0 +1,101 @@
+//! The HTML writer: one self-contained file (inline CSS and SVG, no
+//! external reference, it opens from disk), written as well-formed XML
+//! (every element closed, attributes quoted) so an XML parser reads it too.
+//! The header is a definition list, preformatted text a `pre`; data and
+//! records blocks are for programs and are not written.
+
+use std::fmt::Write as _;
+
+use super::Writer;
+use crate::Result;
+use crate::render::page::{Block, Page};
+use crate::render::table::{Align, Table, escape, inline_svg};
+
+/// The HTML writer.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Html;
+
+impl Writer for Html {
+    fn write(&self, page: &Page) -> Result<String> {
+        Ok(page_text(page))
+    }
+}
+
+const CSS: &str = "body{font-family:sans-serif;max-width:80em;margin:1em auto;padding:0 1em;color:#222}\
+table{border-collapse:collapse;margin:0.5em 0 1em 0;font-size:0.9em}\
+th,td{border:1px solid #bbb;padding:2px 6px;vertical-align:top}\
+th{background:#eee;text-align:left}td.num{text-align:right;font-variant-numeric:tabular-nums}\
+dl.meta{display:grid;grid-template-columns:max-content auto;gap:0 1em;font-size:0.9em}\
+dl.meta dt{font-weight:bold}dl.meta dd{margin:0;word-break:break-all}\
+figure{margin:1em 0}figure svg{max-width:100%;height:auto}\
+@media print{body{max-width:none}}";
+
+/// The page as one HTML file.
+pub fn page_text(page: &Page) -> String {
+    let title = escape(page.title.as_deref().unwrap_or_default());
+    let mut s = format!(
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>{title}</title>\n<style>{CSS}</style>\n</head>\n<body>\n<h1>{title}</h1>\n<dl class=\"meta\">\n"
+    );
+    for (k, v) in &page.header {
+        let _ = writeln!(s, "<dt>{}</dt><dd>{}</dd>", escape(k), escape(v));
+    }
+    s.push_str("</dl>\n");
+    for b in &page.blocks {
+        block(b, &mut s);
+    }
+    s.push_str("</body>\n</html>\n");
+    s
+}
+
+fn block(b: &Block, s: &mut String) {
+    match b {
+        Block::Heading(level, t) => {
+            let l = (*level).clamp(2, 4);
+            let _ = writeln!(s, "<h{l}>{}</h{l}>", escape(t));
+        }
+        Block::Paragraph(t) => {
+            let _ = writeln!(s, "<p>{}</p>", escape(t));
+        }
+        Block::List(items) => {
+            s.push_str("<ul>\n");
+            for i in items {
+                let _ = writeln!(s, "<li>{}</li>", escape(i));
+            }
+            s.push_str("</ul>\n");
+        }
+        Block::Table(t) => table(t, s),
+        Block::Svg { title, svg, .. } => {
+            let _ = writeln!(
+                s,
+                "<figure>\n{}\n<figcaption>{}</figcaption>\n</figure>",
+                inline_svg(svg),
+                escape(title)
+            );
+        }
+        Block::Text(t) => {
+            let _ = writeln!(s, "<pre>{}</pre>", escape(t.trim_end()));
+        }
+        Block::Data(_) | Block::Records(_) => {}
+    }
+}
+
+/// A table: a header row and a body, right-aligned cells of class `num`.
+fn table(t: &Table, s: &mut String) {
+    s.push_str("<table>\n<thead><tr>");
+    for h in &t.header {
+        let _ = write!(s, "<th>{}</th>", escape(h));
+    }
+    s.push_str("</tr></thead>\n<tbody>\n");
+    for r in &t.rows {
+        s.push_str("<tr>");
+        for (i, c) in r.iter().enumerate() {
+            let class = match t.align.get(i) {
+                Some(Align::Right) => " class=\"num\"",
+                _ => "",
+            };
+            let _ = write!(s, "<td{class}>{}</td>", escape(c));
+        }
+        s.push_str("</tr>\n");
+    }
+    s.push_str("</tbody>\n</table>\n");
+}
