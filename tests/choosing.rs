@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use crate::common::{run_cli, stderr, stdout};
 
 use anticipator::render::decision::blocks;
-use anticipator::render::table::blocks_markdown;
+use anticipator::render::write::markdown::blocks as blocks_markdown;
 use anticipator::studies::decision::{
     Candidate, Prefer, Requirements, RowKind, RowPower, checks, decide, decide_by, nearest_order,
     preference_order,

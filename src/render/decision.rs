@@ -4,7 +4,8 @@
 //! the candidates that fail and why) and the table of candidates, every
 //! error in its own unit (position in mm, angle in degrees).
 
-use super::table::{Align, Block, Table, column};
+use super::page::Block;
+use super::table::{Align, Table, column};
 use crate::studies::decision::{Candidate, Check, Choice, Decision, Prefer, figure};
 
 /// The blocks of the decision, first on a page.

@@ -11,7 +11,9 @@
 
 use std::path::{Path, PathBuf};
 
-use super::table::{Align, Block, Table, blocks_markdown, column};
+use super::page::Block;
+use super::table::{Align, Table, column};
+use super::write::markdown::blocks as blocks_markdown;
 use crate::Result;
 use crate::harness::{ErrorAtUse, ImplementationReport, Report};
 use crate::plot::{Figure, FigureFormat, LineStyle, Panel, Series, colors};

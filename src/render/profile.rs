@@ -10,7 +10,8 @@
 use crate::hardware::profile::{ImplementationProfile, Profile, Unprofiled};
 use crate::harness::Report;
 
-use super::table::{Align, Block, Table, column};
+use super::page::Block;
+use super::table::{Align, Table, column};
 
 /// The profile of a run that has none (a measured file's run, `report
 /// --input`): every row without one, saying why.

@@ -1,10 +1,10 @@
 //! Tables for people: a [`Table`] of formatted cells whose numeric columns
 //! share one number format ([`column`]: three significant figures, one
 //! notation per column), and the text helpers the writers share
-//! ([`escape`], [`inline_svg`]). The page the tables go in is
-//! [`super::page`]; the writers are [`super::write`].
+//! ([`escape`], [`inline_svg`]). It imports nothing of the page the tables
+//! go in ([`super::page`]) or of the writers ([`super::write`]), which
+//! import it.
 
-pub use super::page::{Block, Page};
 use crate::{Error, Result};
 
 /// Significant figures of every number in a table.
@@ -86,11 +86,6 @@ impl Table {
         }
     }
 
-    /// The table in Markdown ([`super::write::markdown::table`]).
-    pub fn markdown(&self) -> String {
-        super::write::markdown::table(self)
-    }
-
     /// Whether the table is well formed: one alignment per column and every
     /// row as long as the header; the error names the first row that is not.
     pub fn check(&self) -> Result<()> {
@@ -138,10 +133,4 @@ pub fn inline_svg(svg: &str) -> String {
         }
     }
     format!("{head}{}", rest.trim_end())
-}
-
-/// Blocks in Markdown, each after a blank line, for a section inside
-/// another page ([`super::write::markdown::blocks`]).
-pub fn blocks_markdown(blocks: &[Block]) -> String {
-    super::write::markdown::blocks(blocks)
 }
