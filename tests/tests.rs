@@ -28,6 +28,7 @@ mod mcu;
 mod mcu_anchor;
 mod model_docs;
 mod network;
+mod page_writers;
 mod parallelism;
 mod predictor;
 mod profile;
