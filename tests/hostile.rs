@@ -699,14 +699,15 @@ fn analog_monte_carlo_estimates_its_work_before_it_starts() {
 
 #[test]
 fn analog_drift_estimates_its_work_before_it_starts() {
-    // Evaluations, counted from the study's definition: each age; then the
-    // interval search: fresh, the quarter-decade grid from one hour to 100
-    // years (log10(100 x 8766) = 5.94, so 24 steps and 25 points) and 16
-    // bisections; then the interval curve, searched once in drift-factor
-    // space for every rate scale: fresh, the grid widened by the scales'
-    // spread (ceil(4 log10(largest / smallest)) more points; none for one
-    // scale), 12 bisections per budget.
-    let evaluations = 2 + (1 + 25 + 16) + (1 + 25 + 12 * 2);
+    // Evaluations, counted from the study's definition: each age; then one
+    // search in drift-factor space that gives the interval and every rate
+    // scale's curve: fresh, the quarter-decade grid from one hour to 100
+    // years (log10(100 x 8766) = 5.94, so 24 steps and 25 points) widened
+    // by the scales' spread, 1 included (ceil(4 log10(largest / smallest))
+    // more points; none for the scale 1 alone), and 12 bisections per
+    // budget plus one for the interval's budget (counted even when it is
+    // among the budgets: the estimate is a bound).
+    let evaluations = 2 + (1 + 25 + 12 * (2 + 1));
     let args = [
         "analog",
         "drift",
@@ -731,8 +732,8 @@ fn analog_drift_estimates_its_work_before_it_starts() {
     let ages = vec!["0"; 50_000].join(",");
     let e = refused(&["analog", "drift", "--ages", &ages]);
     // The scales span 4 / 0.25 = 16: ceil(4 log10 16) = ceil(4.82) = 5
-    // more grid points; the number of scales no longer multiplies.
-    let evaluations = 50_000 + (1 + 25 + 16) + (1 + 25 + 5 + 12 * 4);
+    // more grid points; the number of scales does not multiply.
+    let evaluations = 50_000 + (1 + 25 + 5 + 12 * (4 + 1));
     assert!(
         e.contains(&format!("{evaluations} evaluations x 20 instances")),
         "{e}"

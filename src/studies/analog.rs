@@ -286,31 +286,29 @@ fn age_grid_points() -> u64 {
 }
 
 /// How many times a drift study measures every instance, at most: each of
-/// `ages` ages, then the interval search (fresh, a grid of quarter decades
-/// from one hour to 100 years, 16 bisections), then, when there are
-/// `rate_scales`, the interval curve, searched once in drift-factor space
-/// for every scale (fresh, a quarter-decade grid over the factors from one
-/// hour at the smallest scale to 100 years at the largest, 12 bisections
-/// per budget of `budgets`). The grid is bounded by the Linear law's span,
-/// the widest of the three laws.
+/// `ages` ages; then, with no `rate_scales`, the interval search (fresh, a
+/// grid of quarter decades from one hour to 100 years, 16 bisections);
+/// with them, one search in drift-factor space that gives every scale's
+/// curve and the interval (fresh, a quarter-decade grid over the factors
+/// from one hour at the smallest scale to 100 years at the largest, 1
+/// included, 12 bisections per budget of `budgets` and one for the
+/// interval's budget). The grid is bounded by the Linear law's span, the
+/// widest of the three laws.
 pub fn drift_evaluations(ages: usize, rate_scales: &[f64], budgets: usize) -> u64 {
     let grid = age_grid_points();
-    let study = (ages as u64).saturating_add(1 + grid + 16);
     if rate_scales.is_empty() {
-        return study;
+        return (ages as u64).saturating_add(1 + grid + 16);
     }
     let (lo, hi) = rate_scales
         .iter()
-        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &r| {
-            (lo.min(r), hi.max(r))
-        });
+        .fold((1.0f64, 1.0f64), |(lo, hi), &r| (lo.min(r), hi.max(r)));
     let spread = if lo > 0.0 && hi.is_finite() {
         ((hi / lo).log10() * 4.0).ceil().clamp(0.0, 1e6) as u64
     } else {
         0
     };
-    let curve = (1 + grid + spread).saturating_add(12u64.saturating_mul(budgets as u64));
-    study.saturating_add(curve)
+    let curve = (1 + grid + spread).saturating_add(12u64.saturating_mul(budgets as u64 + 1));
+    (ages as u64).saturating_add(curve)
 }
 
 /// Accuracy loss at one age.
@@ -467,6 +465,7 @@ pub fn drift_family(
         ages_years,
         budget_pct,
         chips_sampled,
+        rate_scales.is_empty(),
     )?;
     if rate_scales.is_empty() {
         return Ok(report);
@@ -476,14 +475,14 @@ pub fn drift_family(
     // the worst loss is one function of f for every scale: it is searched
     // once over the factors every scale's one hour to 100 years spans, and
     // each scale's interval is the age whose factor reaches the crossing.
+    // The reprogramming interval at `budget_pct` is the same search at
+    // scale 1, so 1 is in the span and `budget_pct` among the budgets.
     let temperature = spec.drift.operating_temperature_c;
     let factor = |age: f64, scale: f64| drift_age_factor(&spec.drift, age, temperature) * scale;
     let age_at = |f: f64| age_for_drift_factor(&spec.drift, f, temperature);
     let (smallest, largest) = rate_scales
         .iter()
-        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &r| {
-            (lo.min(r), hi.max(r))
-        });
+        .fold((1.0f64, 1.0f64), |(lo, hi), &r| (lo.min(r), hi.max(r)));
     let hour = 1.0 / (365.25 * 24.0);
     let span = (factor(hour, smallest), factor(100.0, largest));
     let mut worst_at_factor = |f: f64| -> Result<f64> {
@@ -503,17 +502,23 @@ pub fn drift_family(
             .collect::<Result<_>>()?;
         Ok(Spread::of(&l).worst)
     };
-    let crossings = intervals(budgets, span, &mut worst_at_factor)?;
+    let mut searched = budgets.to_vec();
+    if !searched.contains(&budget_pct) {
+        searched.push(budget_pct);
+    }
+    let crossings = intervals(&searched, span, &mut worst_at_factor)?;
+    let interval_at = |crossing: Option<f64>, scale: f64| match crossing {
+        Some(f) if f > 0.0 => Some(age_at(f / scale)).filter(|&a| a <= 100.0),
+        other => other,
+    };
+    let main = searched.iter().position(|&b| b == budget_pct);
+    report.reprogramming_interval_years = main.and_then(|i| interval_at(crossings[i], 1.0));
     for &scale in rate_scales {
-        for (&b, crossing) in budgets.iter().zip(&crossings) {
-            let interval = match *crossing {
-                Some(f) if f > 0.0 => Some(age_at(f / scale)).filter(|&a| a <= 100.0),
-                other => other,
-            };
+        for (&b, &crossing) in budgets.iter().zip(&crossings) {
             report.interval_curve.push(IntervalPoint {
                 drift_rate_scale: scale,
                 budget_pct: b,
-                interval_years: interval,
+                interval_years: interval_at(crossing, scale),
             });
         }
     }
@@ -566,6 +571,7 @@ pub fn drift_study(
         ages_years,
         budget_pct,
         chips_sampled,
+        true,
     )
 }
 
@@ -621,6 +627,7 @@ fn drift_on(
     ages_years: &[f64],
     budget_pct: f64,
     chips_sampled: usize,
+    search_interval: bool,
 ) -> Result<DriftReport> {
     let spec = analog_spec(chip)?;
     let mut points = Vec::new();
@@ -633,7 +640,9 @@ fn drift_on(
     }
     let mut worst_at =
         |age: f64| -> Result<f64> { Ok(Spread::of(&losses_at(boards, path, age)?).worst) };
-    let interval = if worst_at(0.0)? > budget_pct {
+    let interval = if !search_interval {
+        None
+    } else if worst_at(0.0)? > budget_pct {
         Some(0.0)
     } else {
         let hour = 1.0 / (365.25 * 24.0);
