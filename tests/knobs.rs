@@ -218,15 +218,18 @@ fn every_option_at_its_largest_value_is_refused_or_runs_within_the_budget() {
 
 #[test]
 fn the_runner_catches_a_run_past_its_deadline() {
-    // A broken case: with the budget raised out of the way, the drift
-    // study's defaults (about a minute of work) run past a 3 s deadline,
-    // and the runner reports no exit code.
+    // A broken case: with the budget raised out of the way, a drift study
+    // of 400 instances (20 times the default's work, about a minute on two
+    // threads since issue 28; the default alone is near 3 s now) runs past
+    // a 3 s deadline, and the runner reports no exit code.
     let dir = tempfile::tempdir().unwrap();
     let args: Vec<String> = [
         "analog",
         "drift",
         "--chip",
         &repo("chips/intel-80170nx.ron"),
+        "--chips-sampled",
+        "400",
         "--max-work",
         "1000000000000000",
     ]
