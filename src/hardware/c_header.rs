@@ -6,7 +6,7 @@
 
 use std::fmt::Write as _;
 
-use super::vectors::Table;
+use super::vector_table::Table;
 use crate::{Error, Result};
 
 /// One `#define NAME VALUE` of the header, with a comment above it.

@@ -9,7 +9,8 @@
 //! [`registry`] and its chip file.
 //!
 //! Imports run one way: the kind-independent modules ([`part`], [`check`],
-//! [`host`], [`cost`], [`overflow`], [`vectors`], [`c_header`]) name no kind; the kinds
+//! [`host`], [`cost`], [`overflow`], [`vectors`], [`vector_table`],
+//! [`c_header`]) name no kind; the kinds
 //! ([`analog`], [`digital`], [`dsp`]) import only those; [`registry`]
 //! lists the kinds; [`chip_file`], [`planner`] and [`golden`] reach them
 //! through it.
@@ -36,6 +37,7 @@ pub mod planner;
 pub mod profile;
 pub mod reference;
 pub mod registry;
+pub mod vector_table;
 pub mod vectors;
 
 pub use chip_file::{ChipFile, Part};

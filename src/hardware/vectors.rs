@@ -20,6 +20,7 @@ use serde::{Deserialize, Serialize};
 
 pub use super::c_header::Define;
 use super::c_header::header_text;
+pub use super::vector_table::{CType, Table};
 use crate::net::Network;
 use crate::predict::{ObjectKind, RhoTable};
 use crate::{Error, Result};
@@ -51,68 +52,6 @@ impl VectorPath {
                 format!("{n:?} values per sample: 3 (planar) or 6 (spatial) are needed"),
             )),
         }
-    }
-}
-
-/// The C type of a table's values.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum CType {
-    /// `int16_t`.
-    Int16,
-    /// `int32_t`.
-    Int32,
-}
-
-impl CType {
-    /// The C type's name (`int16_t`).
-    pub fn name(self) -> &'static str {
-        match self {
-            CType::Int16 => "int16_t",
-            CType::Int32 => "int32_t",
-        }
-    }
-
-    fn holds(self, v: i64) -> bool {
-        match self {
-            CType::Int16 => i16::try_from(v).is_ok(),
-            CType::Int32 => i32::try_from(v).is_ok(),
-        }
-    }
-}
-
-/// One named integer table.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Table {
-    /// Name: a C identifier, also the CSV file's stem.
-    pub name: String,
-    /// The C type of every value.
-    pub c_type: CType,
-    /// Column names.
-    pub columns: Vec<String>,
-    /// Rows, each as wide as `columns`.
-    pub rows: Vec<Vec<i64>>,
-}
-
-impl Table {
-    /// An empty table.
-    pub fn new(name: &str, c_type: CType, columns: &[&str]) -> Self {
-        Table {
-            name: name.to_string(),
-            c_type,
-            columns: columns.iter().map(|c| c.to_string()).collect(),
-            rows: Vec::new(),
-        }
-    }
-
-    /// Appends a row (must be as wide as the columns).
-    pub fn push(&mut self, row: Vec<i64>) {
-        debug_assert_eq!(row.len(), self.columns.len());
-        self.rows.push(row);
-    }
-
-    fn file(&self) -> String {
-        format!("{}.csv", self.name)
     }
 }
 
