@@ -18,6 +18,7 @@ mod dsp;
 mod dsp_docs;
 mod dsp_fir;
 mod dsp_memory_maps;
+mod etann_docs;
 mod experiments;
 mod float_dsp;
 mod fuzz_regressions;
