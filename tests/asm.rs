@@ -763,21 +763,7 @@ fn the_image_holds_the_reset_vector_tables_code_and_data() {
 
 // ---- The loader protocol: program.img run from the manifest's io block ----
 
-/// A vectors CSV as `(columns, rows)`.
-fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<i64>>) {
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
-    let cols = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
-        .collect();
-    (cols, rows)
-}
+use crate::common::read_vectors_csv as read_csv;
 
 /// The words of each step: `(step, words)` per row.
 type StepWords = Vec<(i64, Vec<u16>)>;

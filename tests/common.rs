@@ -1,6 +1,6 @@
 //! Helpers shared by the integration tests.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 /// A fresh temporary directory.
@@ -194,4 +194,35 @@ pub fn n(v: u64) -> String {
         out.push(c);
     }
     out
+}
+
+/// Runs `vectors` on the chip file text `chip` with `extra` flags into
+/// `v/` of a fresh directory, which it returns; the run must succeed.
+pub fn run_vectors(chip: &str, extra: &[&str]) -> tempfile::TempDir {
+    let dir = temp_dir();
+    let file = dir.path().join("chip.ron");
+    std::fs::write(&file, chip).unwrap();
+    let out = dir.path().join("v");
+    let mut args = vec!["vectors", "--chip", file.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    args.extend(["--out", out.to_str().unwrap()]);
+    let o = run_cli(&args);
+    assert!(o.status.success(), "vectors: {}", stderr(&o));
+    dir
+}
+
+/// A vectors CSV as `(columns, rows)`.
+pub fn read_vectors_csv(path: &Path) -> (Vec<String>, Vec<Vec<i64>>) {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines();
+    let cols = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    (cols, rows)
 }

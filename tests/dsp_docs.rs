@@ -13,19 +13,7 @@ fn read(dir: &Path, name: &str) -> String {
 
 /// Runs `vectors` on `chip` (a chip file's text) into a fresh directory.
 fn vectors(chip: &str) -> tempfile::TempDir {
-    let dir = temp_dir();
-    let file = dir.path().join("chip.ron");
-    std::fs::write(&file, chip).unwrap();
-    let out = dir.path().join("v");
-    let o = run_cli(&[
-        "vectors",
-        "--chip",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "vectors: {}", stderr(&o));
-    dir
+    crate::common::run_vectors(chip, &[])
 }
 
 /// The first row of `cycles.csv` as (column, value).

@@ -491,49 +491,35 @@ fn a_full_disk_fails_vectors_verify_compare_sweep_figures_and_train_too() {
         p
     };
     let out = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    // A command's words followed by `extra`.
+    let argv = |base: &[&str], extra: &[String]| -> Vec<String> {
+        base.iter()
+            .map(|s| s.to_string())
+            .chain(extra.iter().cloned())
+            .collect()
+    };
     let cases: Vec<(Vec<String>, &str, &str)> = vec![
+        (argv(&vectors[..6], &[out("v2")]), "v2", "vectors.h"),
         (
-            vectors[..6]
-                .iter()
-                .map(|s| s.to_string())
-                .chain([out("v2")])
-                .collect(),
-            "v2",
-            "vectors.h",
-        ),
-        (
-            sweep
-                .iter()
-                .map(|s| s.to_string())
-                .chain(["--out".into(), out("s")])
-                .collect(),
+            argv(&sweep, &["--out".into(), out("s")]),
             "s",
             "sweep-cycle_ns.json",
         ),
         (
-            compare
-                .iter()
-                .map(|s| s.to_string())
-                .chain(["--out".into(), out("c")])
-                .collect(),
+            argv(&compare, &["--out".into(), out("c")]),
             "c",
             "compare.csv",
         ),
         (
-            ["figures", "--out"]
-                .iter()
-                .map(|s| s.to_string())
-                .chain([out("f")])
-                .collect(),
+            argv(&["figures", "--out"], &[out("f")]),
             "f",
             "fig5_packaging_outlines.png",
         ),
         (
-            ["train", "--max-epochs", "1", "--out"]
-                .iter()
-                .map(|s| s.to_string())
-                .chain([out("t/model.json")])
-                .collect(),
+            argv(
+                &["train", "--max-epochs", "1", "--out"],
+                &[out("t/model.json")],
+            ),
             "t",
             "model.json",
         ),

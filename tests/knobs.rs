@@ -219,9 +219,9 @@ fn every_option_at_its_largest_value_is_refused_or_runs_within_the_budget() {
 #[test]
 fn the_runner_catches_a_run_past_its_deadline() {
     // A broken case: with the budget raised out of the way, a drift study
-    // of 400 instances (20 times the default's work, about a minute on two
-    // threads since issue 28; the default alone is near 3 s now) runs past
-    // a 3 s deadline, and the runner reports no exit code.
+    // of 400 instances (20 times the work of the default, which itself
+    // measured 3.5-4.2 s on two threads after issue 28) runs past a 3 s
+    // deadline, and the runner reports no exit code.
     let dir = tempfile::tempdir().unwrap();
     let args: Vec<String> = [
         "analog",

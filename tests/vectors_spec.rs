@@ -19,21 +19,7 @@ use crate::common::{chip_text, run_cli, stderr, temp_dir};
 
 /// Runs `vectors` on the chip file text `chip`; the directory holding `v/`.
 fn vectors(chip: &str, samples: &str) -> tempfile::TempDir {
-    let dir = temp_dir();
-    let file = dir.path().join("chip.ron");
-    std::fs::write(&file, chip).unwrap();
-    let out = dir.path().join("v");
-    let o = run_cli(&[
-        "vectors",
-        "--chip",
-        file.to_str().unwrap(),
-        "--samples",
-        samples,
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "vectors: {}", stderr(&o));
-    dir
+    crate::common::run_vectors(chip, &["--samples", samples])
 }
 
 fn read(dir: &Path, name: &str) -> String {
@@ -210,18 +196,7 @@ fn every_kind_with_modes_writes_them_into_vectors_h_as_the_manifest_has_them() {
 
 /// A CSV file: its columns and rows.
 fn csv(dir: &Path, name: &str) -> (Vec<String>, Vec<Vec<i64>>) {
-    let text = read(dir, name);
-    let mut lines = text.lines();
-    let cols = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .map(str::to_string)
-        .collect();
-    let rows = lines
-        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
-        .collect();
-    (cols, rows)
+    crate::common::read_vectors_csv(&dir.join(name))
 }
 
 /// The io blocks of a manifest (one object with one DSP, a list with several).

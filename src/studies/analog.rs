@@ -285,6 +285,14 @@ fn age_grid_points() -> u64 {
     ((100.0f64 / hour).log10() * 4.0).ceil() as u64 + 1
 }
 
+/// The smallest and largest of `rate_scales` and 1 (the interval's own
+/// scale): the scales the factor-space search spans.
+fn scale_span(rate_scales: &[f64]) -> (f64, f64) {
+    rate_scales
+        .iter()
+        .fold((1.0f64, 1.0f64), |(lo, hi), &r| (lo.min(r), hi.max(r)))
+}
+
 /// How many times a drift study measures every instance, at most: each of
 /// `ages` ages; then, with no `rate_scales`, the interval search (fresh, a
 /// grid of quarter decades from one hour to 100 years, 16 bisections);
@@ -299,9 +307,7 @@ pub fn drift_evaluations(ages: usize, rate_scales: &[f64], budgets: usize) -> u6
     if rate_scales.is_empty() {
         return (ages as u64).saturating_add(1 + grid + 16);
     }
-    let (lo, hi) = rate_scales
-        .iter()
-        .fold((1.0f64, 1.0f64), |(lo, hi), &r| (lo.min(r), hi.max(r)));
+    let (lo, hi) = scale_span(rate_scales);
     let spread = if lo > 0.0 && hi.is_finite() {
         ((hi / lo).log10() * 4.0).ceil().clamp(0.0, 1e6) as u64
     } else {
@@ -426,13 +432,7 @@ pub fn drift_family(
             format!("{b} % is not a positive budget"),
         ));
     }
-    if chips_sampled == 0 || chips_sampled > MAX_INSTANCES {
-        return Err(Error::option(
-            "drift study",
-            crate::CommandOption::ChipsSampled,
-            format!("{chips_sampled} instances: between 1 and {MAX_INSTANCES}"),
-        ));
-    }
+    check_drift_args(ages_years, budget_pct, chips_sampled)?;
     check_study_work(
         "drift study",
         &[
@@ -440,16 +440,6 @@ pub fn drift_family(
                 "evaluations",
                 drift_evaluations(ages_years.len(), rate_scales, budgets.len()),
             ),
-            ("instances", chips_sampled as u64),
-        ],
-        deployment,
-        samples,
-    )?;
-    check_drift_args(ages_years, budget_pct, chips_sampled)?;
-    check_study_work(
-        "drift study",
-        &[
-            ("evaluations", drift_evaluations(ages_years.len(), &[], 0)),
             ("instances", chips_sampled as u64),
         ],
         deployment,
@@ -480,9 +470,7 @@ pub fn drift_family(
     let temperature = spec.drift.operating_temperature_c;
     let factor = |age: f64, scale: f64| drift_age_factor(&spec.drift, age, temperature) * scale;
     let age_at = |f: f64| age_for_drift_factor(&spec.drift, f, temperature);
-    let (smallest, largest) = rate_scales
-        .iter()
-        .fold((1.0f64, 1.0f64), |(lo, hi), &r| (lo.min(r), hi.max(r)));
+    let (smallest, largest) = scale_span(rate_scales);
     let hour = 1.0 / (365.25 * 24.0);
     let span = (factor(hour, smallest), factor(100.0, largest));
     let mut worst_at_factor = |f: f64| -> Result<f64> {
