@@ -106,6 +106,8 @@ fn job(method: Method) -> PredictJob {
         rho: RhoChoice::Fixed(Rho::uniform(22.5)),
         horizon: 1,
         jitter_tolerance: 0.01,
+        time_unit: None,
+        strict: false,
     }
 }
 

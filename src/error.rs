@@ -236,6 +236,10 @@ pub enum CommandOption {
     Input,
     /// The accepted sampling jitter, a fraction of the period.
     JitterTolerance,
+    /// The unit of a measured file's time column.
+    TimeUnit,
+    /// Refuse a measured file's dropout rows instead of skipping them.
+    Strict,
 }
 
 /// How the front end names an option in the library's advice (the CLI: its
@@ -290,6 +294,8 @@ impl CommandOption {
             CommandOption::RhoFactors => "rho factors",
             CommandOption::Input => "input",
             CommandOption::JitterTolerance => "jitter_tolerance",
+            CommandOption::TimeUnit => "time_unit",
+            CommandOption::Strict => "strict",
         }
     }
 }

@@ -103,15 +103,25 @@ fn predict_with_the_cubic_and_a_horizon() {
 }
 
 fn refused(csv: &str, expect: &[&str]) {
+    refused_with(csv, &[], expect)
+}
+
+/// [`refused`] with more flags for `predict`.
+fn refused_with(csv: &str, flags: &[&str], expect: &[&str]) {
     let dir = temp_dir();
     let input = write(&dir, "bad.csv", csv);
-    let o = run_cli(&[
-        "predict",
-        "--input",
-        input.to_str().unwrap(),
-        "--method",
-        "cubic",
-    ]);
+    let args = [
+        &[
+            "predict",
+            "--input",
+            input.to_str().unwrap(),
+            "--method",
+            "cubic",
+        ][..],
+        flags,
+    ]
+    .concat();
+    let o = run_cli(&args);
     assert!(!o.status.success(), "should fail: {csv}");
     let e = stderr(&o);
     assert!(e.contains("bad.csv"), "names the file: {e}");
@@ -130,8 +140,10 @@ fn predict_refuses_bad_measurements_naming_row_column_and_value() {
         l[k] = text.to_string();
         l.join("\n") + "\n"
     };
-    refused(
+    // A NaN is a dropout unless --strict (tests/input.rs has the dropout).
+    refused_with(
         &with_line(3, "0.08,1.0,NaN,2.4"),
+        &["--strict"],
         &["row 4", "column y", "NaN"],
     );
     refused(
@@ -147,7 +159,7 @@ fn predict_refuses_bad_measurements_naming_row_column_and_value() {
         &["row 5", "does not increase"],
     );
     refused(&with_line(4, "0.17,1.0,2.0,2.4"), &["row 5", "uniform"]);
-    refused(&with_line(0, "t,x,y,phi"), &["header", "phi"]);
+    refused(&with_line(0, "t,x,y,rho"), &["header", "rho"]);
     refused(&with_line(0, "t,x,y"), &["header"]);
     refused(&with_line(0, "x,y,theta,t"), &["header", "first column"]);
     lines.truncate(5);
@@ -508,7 +520,7 @@ fn predict_runs_every_method_on_the_hawkeye_file_with_clean_times() {
         assert_eq!(lines.count() + 1, 2969 - 5, "{method}");
         let e = stderr(&o);
         assert!(
-            e.contains("2969 samples") && e.contains("0 gap(s), 0 restart(s)"),
+            e.contains("2969 samples") && e.contains("0 gap(s), 0 dropout(s), 0 restart(s)"),
             "{method}: {e}"
         );
         assert!(e.contains("position RMS"), "{method}: {e}");
@@ -536,7 +548,7 @@ fn a_gap_restarts_the_window_and_is_counted() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let e = stderr(&o);
-    assert!(e.contains("1 gap(s), 1 restart(s)"), "{e}");
+    assert!(e.contains("1 gap(s), 0 dropout(s), 1 restart(s)"), "{e}");
     assert!(
         e.contains("restart at row 12") && e.contains("gap of"),
         "{e}"

@@ -688,6 +688,8 @@ fn report_input_shows_the_fir_rows_beside_the_f64_fits() {
     let config = MeasuredConfig {
         input: input.clone(),
         jitter_tolerance: 0.01,
+        time_unit: None,
+        strict: false,
         rho: RhoSpec::Auto(Rho::uniform(r)),
         chips: vec![
             root().join("chips/ti-tms320c25.ron"),

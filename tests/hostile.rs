@@ -430,6 +430,8 @@ fn streaming_predict_writes_the_bytes_and_notes_of_the_whole_file_path() {
                     rho,
                     horizon,
                     jitter_tolerance: 0.01,
+                    time_unit: None,
+                    strict: false,
                 };
                 let mut got = Vec::new();
                 let done = run(&job, &mut got).unwrap();
@@ -500,6 +502,8 @@ fn predict_warns_when_the_zero_input_bias_is_the_prediction() {
         rho: RhoChoice::Fixed(Rho::uniform(22.5)),
         horizon: 1,
         jitter_tolerance: 0.01,
+        time_unit: None,
+        strict: false,
     };
     let mut out = Vec::new();
     let done = run(&job(slide), &mut out).unwrap();

@@ -270,15 +270,21 @@ mod measurements_as_they_come {
         );
         let e = read_measurements(&path, 0.01).unwrap_err().to_string();
         assert!(e.contains("2 samples") && e.contains('6'), "{e}");
-        let path = write(&dir, "phi.csv", "t,x,y,phi\n0,1,2,3\n");
+        let path = write(&dir, "phi.csv", "t,x,y,rho\n0,1,2,3\n");
         let e = read_measurements(&path, 0.01).unwrap_err().to_string();
-        assert!(e.contains("header") && e.contains("t,x,y,z"), "{e}");
+        assert!(e.contains("header") && e.contains("\"rho\""), "{e}");
         let path = write(
             &dir,
             "nan.csv",
             &("t,x,y,z\n0,1,NaN,3\n".to_string() + &"1,1,1,1\n".repeat(6)),
         );
-        let e = read_measurements(&path, 0.01).unwrap_err().to_string();
+        let strict = anticipator::motion::ReadOptions {
+            strict: true,
+            ..anticipator::motion::ReadOptions::new(0.01)
+        };
+        let e = anticipator::motion::read_measurements_with(&path, &strict)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("row 2") && e.contains("column y"), "{e}");
     }
 
@@ -376,8 +382,16 @@ mod measurements_as_they_come {
     }
 
     #[test]
-    fn dof_sets_are_three_or_six_distinct_dofs() {
-        assert!(DofSet::new(&[Dof::X, Dof::Y]).is_err());
+    fn dof_sets_are_one_to_six_distinct_dofs() {
+        assert!(DofSet::new(&[]).is_err());
+        assert_eq!(
+            DofSet::new(&[Dof::X, Dof::Y])
+                .unwrap()
+                .layout()
+                .dofs()
+                .len(),
+            3
+        );
         assert!(DofSet::new(&[Dof::X, Dof::X, Dof::Z]).is_err());
         let s = DofSet::new(&[Dof::Z, Dof::X, Dof::Psi]).unwrap();
         assert_eq!(s.name(), "z,x,psi");
@@ -390,7 +404,13 @@ mod measurements_as_they_come {
             serde_json::from_str::<DofSet>(&json).unwrap(),
             DofSet::POINT
         );
-        assert!(serde_json::from_str::<DofSet>(r#"["x","y"]"#).is_err());
+        assert!(serde_json::from_str::<DofSet>(r#"["x","x"]"#).is_err());
+        assert_eq!(
+            serde_json::from_str::<DofSet>(r#"["x","y"]"#)
+                .unwrap()
+                .name(),
+            "x,y"
+        );
         assert_eq!(DofSet::SPATIAL.len(), 6);
     }
 }
@@ -533,6 +553,8 @@ mod binary_stream {
             rho: RhoChoice::Auto(Rho::uniform(22.5)),
             horizon: 2,
             jitter_tolerance: 0.01,
+            time_unit: None,
+            strict: false,
         }
     }
 
@@ -702,10 +724,24 @@ mod binary_stream {
             e.contains("record 12") && e.contains("byte offset 422") && e.contains("5 bytes into"),
             "{e}"
         );
-        // A NaN in record 7 (row 9, as a CSV counts it).
+        // A NaN in record 7 (row 9, as a CSV counts it), refused with
+        // `strict` (else a dropout).
         let mut rows = good_rows(20);
         rows[7][2] = f64::NAN;
-        let e = refused(&binary("t,x,y,theta", &rows));
+        let tmp = temp_dir();
+        let path = tmp.path().join("bad.bin");
+        std::fs::write(&path, binary("t,x,y,theta", &rows)).unwrap();
+        let strict = PredictJob {
+            strict: true,
+            ..job(&path, Method::Cubic)
+        };
+        let e = run_formats(
+            &strict,
+            &mut Vec::new(),
+            formats(StreamFormat::Binary, StreamFormat::Binary),
+        )
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("row 9, column y") && e.contains("NaN"), "{e}");
         // Too few records.
         assert!(refused(&binary("t,x,y,theta", &good_rows(4))).contains("4 samples"));

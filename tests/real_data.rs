@@ -38,6 +38,8 @@ fn measured(input: &Path, rho: RhoSpec, chips: Vec<PathBuf>, vision: f64) -> Mea
     MeasuredConfig {
         input: input.to_path_buf(),
         jitter_tolerance: 0.01,
+        time_unit: None,
+        strict: false,
         rho,
         chips,
         loaded_chips: vec![],
@@ -597,7 +599,12 @@ fn the_measured_files_header_comes_from_the_file() {
     let o = run_cli(&[&args[..], &["--format", "json"]].concat());
     assert!(o.status.success(), "{}", stderr(&o));
     let j: Value = serde_json::from_str(&stdout(&o)).unwrap();
-    assert_eq!(j["input"]["object"], "a tracked point", "x, y, z is a ball");
+    assert_eq!(j["input"]["object"], "point in space", "x, y, z is a ball");
+    assert_eq!(
+        j["object"], "point in space",
+        "not the planar layout it runs on"
+    );
+    assert_eq!(j["layout"], "planar");
     assert_eq!(j["input"]["dofs"], "x,y,z");
     assert_eq!(j["input"]["sha256"].as_str(), Some(sha.as_str()));
     assert_eq!(
@@ -605,7 +612,7 @@ fn the_measured_files_header_comes_from_the_file() {
         Some(sha.as_str())
     );
     assert_eq!(j["metadata"]["input"]["rows"].as_u64(), Some(rows as u64));
-    assert_eq!(j["metadata"]["object"], "a tracked point");
+    assert_eq!(j["metadata"]["object"], "point in space");
     let period = j["input"]["period"].as_f64().unwrap();
     assert!((period - 0.019999).abs() < 5e-7, "{period}");
     assert_eq!(j["metadata"]["period"].as_f64(), Some(period));

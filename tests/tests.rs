@@ -23,6 +23,7 @@ mod experiments;
 mod float_dsp;
 mod fuzz_regressions;
 mod hostile;
+mod input;
 mod io;
 mod knobs;
 mod mcu;

@@ -14,8 +14,8 @@ use crate::Result;
 use crate::motion::Measurements;
 pub use crate::motion::binary::StreamFormat;
 use crate::motion::measurements::{
-    DomainCounter, DomainShare, MeasurementStream, ScoreCounter, StreamSample, decimal_scale,
-    prediction_header_for, round_time, round_time_by, time_decimals,
+    DomainCounter, DomainShare, MeasurementStream, ReadOptions, ScoreCounter, StreamSample,
+    TimeUnit, decimal_scale, prediction_header_for, round_time, round_time_by, time_decimals,
 };
 use crate::net::Network;
 use crate::predict::DofSet;
@@ -132,6 +132,22 @@ pub struct PredictJob {
     pub horizon: usize,
     /// Accepted sampling jitter, as a fraction of the period.
     pub jitter_tolerance: f64,
+    /// The unit of `t` when it was given (`None`: seconds, and a period
+    /// outside 0.1 ms to 10 s is refused naming the option).
+    pub time_unit: Option<TimeUnit>,
+    /// Refuse a dropout row (an empty or NaN value) instead of skipping it.
+    pub strict: bool,
+}
+
+impl PredictJob {
+    /// How the job reads its input.
+    pub fn read_options(&self) -> ReadOptions {
+        ReadOptions {
+            tolerance: self.jitter_tolerance,
+            time_unit: self.time_unit,
+            strict: self.strict,
+        }
+    }
 }
 
 /// What `predict` made of the file (the predictions went to the writer).
@@ -305,16 +321,16 @@ pub fn run_formats(
     check_horizon(job.horizon)?;
     match formats.input {
         StreamFormat::Csv => {
-            let stream = MeasurementStream::open(&job.input, job.jitter_tolerance)?;
+            let stream = MeasurementStream::open_with(&job.input, &job.read_options())?;
             run_stream_as(job, stream, out, formats.output)
         }
         StreamFormat::Binary => {
             let path = &job.input;
             let file = std::fs::File::open(path).map_err(|e| crate::Error::io(path, e))?;
-            let stream = MeasurementStream::with_format(
+            let stream = MeasurementStream::with_options(
                 file,
                 &path.display().to_string(),
-                job.jitter_tolerance,
+                &job.read_options(),
                 StreamFormat::Binary,
             )?;
             run_stream_as(job, stream, out, formats.output)
@@ -405,7 +421,7 @@ pub fn run_stream_as<R: std::io::Read>(
                 continue;
             }
             if !all_finite(&p) {
-                return Err(not_finite(stream.source(), sample.index, dofs, &p));
+                return Err(not_finite(stream.source(), sample.row, dofs, &p));
             }
             score.predicted(sample.index, &p.position);
             // Angles come out on the branch of the latest input (179.9 can
@@ -482,27 +498,30 @@ pub fn run_stream_as<R: std::io::Read>(
 /// Whether every predicted value of `p` is finite.
 #[inline(always)]
 fn all_finite(p: &Prediction) -> bool {
-    // For three or six DOFs, every value tested at once (no chain of sums).
+    // For a fixed count, every value tested at once (no chain of sums).
     fn each<const N: usize>(p: &Prediction) -> bool {
         let finite = |a: &[f64; 6]| a[..N].iter().fold(true, |ok, v| ok & v.is_finite());
         finite(&p.position) & finite(&p.velocity) & finite(&p.acceleration)
     }
-    if p.dofs == 3 {
-        each::<3>(p)
-    } else {
-        each::<6>(p)
+    match p.dofs {
+        1 => each::<1>(p),
+        2 => each::<2>(p),
+        3 => each::<3>(p),
+        4 => each::<4>(p),
+        5 => each::<5>(p),
+        _ => each::<6>(p),
     }
 }
 
-/// The error for a prediction of sample `index` with a value that is not
+/// The error for a prediction made at row `row` with a value that is not
 /// finite: the first such, quantity by quantity.
 #[cold]
-fn not_finite(source: &str, index: usize, dofs: DofSet, p: &Prediction) -> crate::Error {
+fn not_finite(source: &str, row: usize, dofs: DofSet, p: &Prediction) -> crate::Error {
     for q in Quantity::ALL {
         if let Some(i) = p.get(q).iter().position(|v| !v.is_finite()) {
             return crate::Error::invalid(
                 source,
-                format!("row {}", index + 2),
+                format!("row {row}"),
                 format!(
                     "the predicted {} of {} is {}: the measurements are too large for double precision at this period",
                     q.name(),
@@ -588,23 +607,22 @@ impl RowWriter {
     pub fn push(&mut self, t: f64, p: &Prediction) {
         use crate::motion::number::write_f64;
         let n = self.dofs;
-        // Fixed sizes for a DOF set's three or six DOFs, so that every copy
-        // below is a few register moves, not a call to `memcpy`.
-        let record = if n == 3 {
-            record::<3>(t, p)
-        } else {
-            record::<6>(t, p)
+        // Fixed sizes for each count of DOFs, so that every copy below is a
+        // few register moves, not a call to `memcpy`.
+        let record = match n {
+            1 => record::<1>(t, p),
+            2 => record::<2>(t, p),
+            3 => record::<3>(t, p),
+            4 => record::<4>(t, p),
+            5 => record::<5>(t, p),
+            _ => record::<6>(t, p),
         };
         if self.format == StreamFormat::Binary {
             let mut bytes = [0u8; 8 * 19];
             for (b, v) in bytes.chunks_exact_mut(8).zip(&record) {
                 b.copy_from_slice(&v.to_le_bytes());
             }
-            let (three, more) = bytes.split_at(8 * 10);
-            self.buffer.extend_from_slice(three);
-            if n == 6 {
-                self.buffer.extend_from_slice(more);
-            }
+            self.buffer.extend_from_slice(&bytes[..8 * (1 + 3 * n)]);
             return;
         }
         let record = &record[..1 + 3 * n];

@@ -128,6 +128,10 @@ pub struct MeasuredInput {
     pub rho: MeasuredRho,
     /// Accepted sampling jitter, as a fraction of the period.
     pub jitter_tolerance: f64,
+    /// The unit of `t` when given (`None`: seconds).
+    pub time_unit: Option<crate::motion::TimeUnit>,
+    /// Refuse dropout rows instead of skipping them.
+    pub strict: bool,
 }
 
 /// `--rho` of `report --input`.
@@ -289,6 +293,8 @@ pub(crate) fn measured_run(
     let config = harness::measured::MeasuredConfig {
         input: m.input,
         jitter_tolerance: m.jitter_tolerance,
+        time_unit: m.time_unit,
+        strict: m.strict,
         rho,
         chips: chips.paths(),
         loaded_chips: vec![],

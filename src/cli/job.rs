@@ -45,6 +45,8 @@ impl Command {
                             None => anticipator::app::MeasuredRho::Model,
                         },
                         jitter_tolerance: a.jitter_tolerance,
+                        time_unit: a.time_unit.map(TimeUnitArg::unit),
+                        strict: a.strict,
                     }),
                     out: a.out,
                     profile: a.profile,
@@ -180,6 +182,8 @@ impl PredictArgs {
             ],
             rho_auto: auto,
             jitter_tolerance: a.jitter_tolerance,
+            time_unit: a.time_unit.map(TimeUnitArg::unit),
+            strict: a.strict,
             output: a.output,
             formats: anticipator::app::predict::Formats {
                 input: a.input_format.format(),

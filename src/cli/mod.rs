@@ -55,6 +55,8 @@ pub fn flag(option: CommandOption) -> &'static str {
         CommandOption::RhoFactors => "--rho-*",
         CommandOption::Input => "--input",
         CommandOption::JitterTolerance => "--jitter-tolerance",
+        CommandOption::TimeUnit => "--time-unit",
+        CommandOption::Strict => "--strict",
     }
 }
 
@@ -541,8 +543,9 @@ struct ReportArgs {
     /// Leave out the paper's cubic and exact cubic reference rows.
     #[arg(long)]
     no_cubic: bool,
-    /// A measurement CSV (t,x,y,theta, t,x,y,z,theta,phi,psi or t,x,y,z) to
-    /// run every implementation and predictor on instead of the scenarios.
+    /// A measurement CSV (t and one to six of x,y,z,theta,phi,psi, in any
+    /// order) to run every implementation and predictor on instead of the
+    /// scenarios.
     #[arg(long)]
     input: Option<PathBuf>,
     /// With --input: `auto` (each DOF's rho from the first 100 samples) or
@@ -552,6 +555,14 @@ struct ReportArgs {
     /// With --input: accepted sampling jitter, as a fraction of the period.
     #[arg(long, default_value_t = 0.01)]
     jitter_tolerance: f64,
+    /// With --input: the unit of the t column (converted to seconds); without
+    /// it t is in seconds and a period outside 0.1 ms to 10 s is refused.
+    #[arg(long, value_enum, requires = "input")]
+    time_unit: Option<TimeUnitArg>,
+    /// With --input: refuse a row with an empty or NaN value instead of
+    /// skipping it as a dropout (and restarting after it).
+    #[arg(long, requires = "input")]
+    strict: bool,
     /// Write the one-page report here: report.md, report.html (self-contained),
     /// report.json, report.csv and the compare plot.
     #[arg(long, value_name = "DIR")]
@@ -668,7 +679,7 @@ struct PredictArgs {
     /// The trained model (.ron or .json); the built-in default model if omitted.
     #[arg(long)]
     model: Option<PathBuf>,
-    /// Measurement CSV: t,x,y,theta, t,x,y,z,theta,phi,psi or t,x,y,z.
+    /// Measurement CSV: t and one to six of x,y,z,theta,phi,psi, in any order.
     #[arg(long)]
     input: PathBuf,
     /// Write predictions here instead of standard output.
@@ -681,6 +692,15 @@ struct PredictArgs {
     /// irregularity, a gap or time going backwards restarts the window.
     #[arg(long, default_value_t = 0.01)]
     jitter_tolerance: f64,
+    /// The unit of the t column (converted to seconds; the predictions' t
+    /// is in seconds); without it t is in seconds and a period outside
+    /// 0.1 ms to 10 s is refused.
+    #[arg(long, value_enum)]
+    time_unit: Option<TimeUnitArg>,
+    /// Refuse a row with an empty or NaN value instead of skipping it as a
+    /// dropout (and restarting after it).
+    #[arg(long)]
+    strict: bool,
     /// `auto`: each DOF's rho from the first 100 samples (their largest
     /// module input maps to 0.8, the training domain); or one rho for every
     /// module (the --rho-* flags override it).
@@ -704,6 +724,27 @@ struct PredictArgs {
     /// Format of the predictions: csv, or binary (docs/streaming.md).
     #[arg(long, value_enum, default_value = "csv")]
     output_format: StreamFormatArg,
+}
+
+/// `--time-unit` of a measured file's t column.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum TimeUnitArg {
+    S,
+    Ms,
+    Us,
+    Ns,
+}
+
+impl TimeUnitArg {
+    fn unit(self) -> anticipator::motion::TimeUnit {
+        use anticipator::motion::TimeUnit;
+        match self {
+            TimeUnitArg::S => TimeUnit::Seconds,
+            TimeUnitArg::Ms => TimeUnit::Milliseconds,
+            TimeUnitArg::Us => TimeUnit::Microseconds,
+            TimeUnitArg::Ns => TimeUnit::Nanoseconds,
+        }
+    }
 }
 
 /// `--input-format`, `--output-format` of `predict`.

@@ -15,8 +15,8 @@ use std::sync::Arc;
 use super::loaded::ChipSet;
 use super::{CLASSICAL_ROWS, Common, Report, Source, run_sources, track};
 use crate::hardware::chip_file::LoadedChip;
+use crate::motion::MeasurementFile;
 use crate::motion::measurements::DomainShare;
-use crate::motion::{MeasurementFile, read_measurements};
 use crate::net::Network;
 use crate::predict::{ClassicalParams, Rho, RhoTable};
 use crate::{Error, Result};
@@ -54,6 +54,10 @@ pub struct MeasuredConfig {
     pub chips_sampled: usize,
     /// Parameters of the classical predictors.
     pub classical: ClassicalParams,
+    /// The unit of `t` when given (`None`: seconds, range-checked).
+    pub time_unit: Option<crate::motion::TimeUnit>,
+    /// Refuse dropout rows (an empty or NaN value) instead of skipping them.
+    pub strict: bool,
 }
 
 /// What a report says of the measured file it ran on.
@@ -72,9 +76,20 @@ pub struct InputSummary {
     pub period: f64,
     /// The DOFs of the header (`x,y,z`).
     pub dofs: String,
-    /// What the DOFs describe: `a tracked point` (positions only), `planar`
-    /// (x, y, theta) or `spatial` (x, y, z and three angles).
+    /// What the DOFs describe ([`crate::predict::DofSet::object`]: `point
+    /// in a plane`, `point in space`, `planar`, `spatial`, `orientation
+    /// only`, `partial pose`).
     pub object: &'static str,
+    /// The chips' module layout the DOFs run on (`planar`: 9 modules,
+    /// `spatial`: 18), padded with constant columns when the DOFs are
+    /// neither three nor six.
+    pub layout: crate::predict::ObjectKind,
+    /// Dropout rows (an empty or NaN value), skipped, each a restart after it.
+    pub dropouts: usize,
+    /// Warnings for standard error about the sampling (restarts at
+    /// irregular steps that left rows unpredicted).
+    #[serde(skip)]
+    pub warnings: Vec<String>,
     /// SHA-256 of the file's bytes, hashed as it was read.
     pub sha256: Option<String>,
     /// The working range: the largest extent of a linear DOF (mm).
@@ -88,16 +103,9 @@ pub struct InputSummary {
     pub out_of_domain: Vec<DomainShare>,
 }
 
-/// What a file's DOFs describe, for its header: positions alone are a
-/// tracked point (a ball), x, y, theta a planar object, six DOFs a spatial
-/// one.
+/// What a file's DOFs describe, for its header: [`crate::predict::DofSet::object`].
 pub fn object_of(dofs: &crate::predict::DofSet) -> &'static str {
-    let angles = dofs.as_slice().iter().filter(|d| d.is_angle()).count();
-    match (angles, dofs.len()) {
-        (0, _) => "a tracked point",
-        (_, 6) => "spatial",
-        _ => "planar",
-    }
+    dofs.object()
 }
 
 /// Runs every implementation over the file of `config`, reading its chip
@@ -126,7 +134,12 @@ pub fn run_loaded(config: &MeasuredConfig, chips: &ChipSet) -> Result<Report> {
             ),
         ));
     }
-    let file = read_measurements(&config.input, config.jitter_tolerance)?;
+    let options = crate::motion::ReadOptions {
+        tolerance: config.jitter_tolerance,
+        time_unit: config.time_unit,
+        strict: config.strict,
+    };
+    let file = crate::motion::read_measurements_with(&config.input, &options)?;
     run_file_loaded(&file, config, chips)
 }
 
@@ -204,7 +217,8 @@ pub fn run_file_loaded(
     let (implementations, _) = run_sources(&sources, &tracks, &common, &mut failures)?;
     failures.sort_by(|a, b| a.chip_file.cmp(&b.chip_file));
     Ok(Report {
-        object: file.dofs.layout(),
+        object: object_of(&file.dofs).to_string(),
+        layout: Some(file.dofs.layout()),
         scenarios: vec![file.source.clone()],
         vision_latency: config.vision_latency,
         implementations,
@@ -217,6 +231,9 @@ pub fn run_file_loaded(
             period: file.period,
             dofs: file.dofs.name(),
             object: object_of(&file.dofs),
+            layout: file.dofs.layout(),
+            dropouts: file.dropouts(),
+            warnings: file.tally().jitter_warning().into_iter().collect(),
             sha256: file.sha256.clone(),
             working_range: working,
             rho_choice: choice.to_string(),

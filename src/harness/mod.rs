@@ -379,8 +379,13 @@ pub struct Failure {
 /// The whole report.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Report {
-    /// Object kind.
-    pub object: ObjectKind,
+    /// What the object is: a scenario's kind (`planar`, `spatial`), or on a
+    /// measured file what its DOFs describe (`point in space`, ...:
+    /// [`crate::predict::DofSet::object`]).
+    pub object: String,
+    /// On a measured file, the chips' module layout its DOFs run on.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub layout: Option<ObjectKind>,
     /// Scenario names.
     pub scenarios: Vec<String>,
     /// Vision latency used for every budget.
@@ -622,7 +627,8 @@ pub fn run_loaded(config: &HarnessConfig, chips: &ChipSet, profile: bool) -> Res
     }
     failures.sort_by(|a, b| a.chip_file.cmp(&b.chip_file));
     Ok(Report {
-        object,
+        object: object.name().to_string(),
+        layout: None,
         scenarios: scenarios.iter().map(|s| s.name.clone()).collect(),
         vision_latency: config.vision_latency,
         implementations,

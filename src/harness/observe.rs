@@ -80,13 +80,21 @@ impl ProfileObserver {
     }
 }
 
-/// The deployment of the network on `track` with instance seed `seed`.
+/// The deployment of the network on `track` with instance seed `seed`: on
+/// the smallest module layout that holds the track's DOFs, the factors of a
+/// padded column (always zero, never scored: see [`crate::predict::window`])
+/// those of the first DOF.
 pub(crate) fn deployment_of(track: &track::Track, common: &Common, seed: u64) -> Deployment {
+    let kind = track.dofs.layout();
+    let mut rho = track.rho.clone();
+    if let Some(&first) = rho.0.first() {
+        rho.0.resize(rho.0.len().max(kind.dofs().len()), first);
+    }
     Deployment {
         network: common.network.clone(),
-        kind: track.dofs.layout(),
+        kind,
         period: track.period,
-        rho: track.rho.clone(),
+        rho,
         seed,
     }
 }

@@ -422,6 +422,9 @@ fn window_pass(
                     })?;
                 }
             }
+            // A set padded to its layout: the chip's padded columns are
+            // dropped here, never scored (see [`crate::predict::window`]).
+            out.dofs = n;
             non_finite(&imp.info().name, k, &out)?;
             if let Some(kept) = kept.as_deref_mut() {
                 kept.push(window.clone());

@@ -10,8 +10,9 @@ pub mod number;
 pub mod scenario;
 
 pub use measurements::{
-    Break, BreakKind, ErrorVsMeasured, MeasurementFile, Measurements, PredictedRow, read_csv,
-    read_measurements, write_predictions_csv, write_predictions_csv_for,
+    Break, BreakKind, ErrorVsMeasured, MeasurementFile, Measurements, PredictedRow, ReadOptions,
+    TimeUnit, read_csv, read_measurements, read_measurements_with, write_predictions_csv,
+    write_predictions_csv_for,
 };
 pub use noise::{NoiseDistribution, NoiseSource};
 pub use scenario::{NoiseLevel, Sampled, Scenario, Trajectory};

@@ -9,7 +9,7 @@ use crate::{Error, Result};
 /// `t0 + K T` when iterated), in [`super::ObjectKind::dofs`] order.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Prediction {
-    /// Number of DOFs in use (3 or 6).
+    /// Number of DOFs in use (1 to 6).
     pub dofs: usize,
     /// Positions and orientations (angles on the branch of the latest input).
     pub position: [f64; 6],
@@ -145,12 +145,16 @@ impl<M: DisplacementMap> FloatPredictor<M> {
             ));
         }
         self.check(window)?;
-        // A DOF set holds three or six DOFs: a fixed count lets every loop
-        // unroll and the divisions pair up.
-        if window.dofs().len() == 3 {
-            self.ahead::<3>(window, inputs, shift, horizon, out);
-        } else {
-            self.ahead::<6>(window, inputs, shift, horizon, out);
+        // A fixed count lets every loop unroll and the divisions pair up; a
+        // set runs its own modules only (they are independent of each
+        // other: no padded column, see [`super::window`]).
+        match window.dofs().len() {
+            1 => self.ahead::<1>(window, inputs, shift, horizon, out),
+            2 => self.ahead::<2>(window, inputs, shift, horizon, out),
+            3 => self.ahead::<3>(window, inputs, shift, horizon, out),
+            4 => self.ahead::<4>(window, inputs, shift, horizon, out),
+            5 => self.ahead::<5>(window, inputs, shift, horizon, out),
+            _ => self.ahead::<6>(window, inputs, shift, horizon, out),
         }
         Ok(())
     }

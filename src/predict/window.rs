@@ -1,6 +1,17 @@
 //! The six latest samples of every degree of freedom (DOF), latest first,
 //! with angles unwrapped across +-180 degrees so that differences stay small;
-//! and the sets of DOFs a measurement file may hold ([`DofSet`]).
+//! and the sets of DOFs a measurement file may hold ([`DofSet`]: any one to
+//! six distinct DOFs, in any order).
+//!
+//! The chips run a fixed module layout: 3 DOFs (planar, 9 modules) or 6
+//! (spatial, 18 modules). A set of another size runs on the smallest layout
+//! that holds it ([`DofSet::layout`]): the window's columns past the set's
+//! own hold a constant zero (a DOF that never moves: every module input
+//! there is zero), which a chip computes and nobody reads. That padding is
+//! never reported, scored or written: scores, predictions and pages go over
+//! the set's own DOFs. The host's f64 predictors run the set's own modules
+//! only (their modules are independent of each other, so a padded column
+//! would change none of the others' numbers).
 
 use serde::{Deserialize, Serialize};
 
@@ -89,16 +100,15 @@ impl ObjectKind {
     }
 }
 
-/// The named DOFs an input holds, in column order: the planar set
-/// `x,y,theta`, the spatial set `x,y,z,theta,phi,psi`, or any other set of
-/// three or six distinct DOFs (`x,y,z` for a tracked point without
-/// orientation).
+/// The named DOFs an input holds, in column order: any one to six distinct
+/// DOFs (`x,y,theta` planar, `x,y,z,theta,phi,psi` spatial, `x,y,z` a point
+/// in space, `x,y` a point in a plane, `theta` an orientation alone...).
 ///
 /// Only the angle DOFs (`theta`, `phi`, `psi`) are unwrapped; the linear ones
-/// are taken as measured. A set runs on the module layout of the object kind
-/// with as many DOFs ([`DofSet::layout`]): three DOFs on the planar layout
-/// (9 modules), six on the spatial one (18 modules), so every implementation
-/// built for a kind runs any set of its size.
+/// are taken as measured. A set runs on the module layout of the smallest
+/// object kind that holds it ([`DofSet::layout`]): up to three DOFs on the
+/// planar layout (9 modules), four to six on the spatial one (18 modules),
+/// the columns past the set's own padded with zeros (see the module doc).
 #[derive(Clone, Copy, Debug, Eq, Serialize, Deserialize)]
 #[serde(try_from = "Vec<Dof>", into = "Vec<Dof>")]
 pub struct DofSet {
@@ -125,19 +135,9 @@ impl DofSet {
     /// The sets a measurement file may name in its header, in that order.
     pub const NAMED: [DofSet; 3] = [DofSet::PLANAR, DofSet::SPATIAL, DofSet::POINT];
 
-    /// The DOFs in `dofs`, in that order: three or six distinct ones.
+    /// The DOFs in `dofs`, in that order: one to six distinct ones.
     pub fn new(dofs: &[Dof]) -> Result<Self> {
         let names = || dofs.iter().map(|d| d.name()).collect::<Vec<_>>().join(",");
-        if dofs.len() != 3 && dofs.len() != 6 {
-            return Err(Error::invalid(
-                "dofs",
-                names(),
-                format!(
-                    "{} DOFs: the predictor runs on 3 (planar layout, 9 modules) or 6 (spatial layout, 18 modules); add a constant column for a DOF that does not move",
-                    dofs.len()
-                ),
-            ));
-        }
         for (i, d) in dofs.iter().enumerate() {
             if dofs[..i].contains(d) {
                 return Err(Error::invalid(
@@ -146,6 +146,13 @@ impl DofSet {
                     format!("{} appears twice", d.name()),
                 ));
             }
+        }
+        if dofs.is_empty() {
+            return Err(Error::invalid(
+                "dofs",
+                names(),
+                "no DOF: name at least one of x, y, z, theta, phi, psi",
+            ));
         }
         let mut all = [Dof::X; 6];
         all[..dofs.len()].copy_from_slice(dofs);
@@ -181,23 +188,54 @@ impl DofSet {
         &self.dofs[..self.len as usize]
     }
 
-    /// How many DOFs (3 or 6).
+    /// How many DOFs (1 to 6).
     pub fn len(&self) -> usize {
         self.len as usize
     }
 
-    /// Always false: a set holds three or six DOFs.
+    /// Always false: a set holds at least one DOF.
     pub fn is_empty(&self) -> bool {
         self.len == 0
     }
 
-    /// The object kind whose module layout runs this set: planar for three
-    /// DOFs, spatial for six.
+    /// The object kind whose module layout runs this set: the smallest that
+    /// holds it, planar for up to three DOFs, spatial for four to six (the
+    /// columns past the set's own padded with zeros, see the module doc).
     pub fn layout(&self) -> ObjectKind {
-        if self.len() == 3 {
+        if self.len() <= 3 {
             ObjectKind::Planar
         } else {
             ObjectKind::Spatial
+        }
+    }
+
+    /// Whether the set runs on its layout with padded columns (it has
+    /// neither three nor six DOFs).
+    pub fn is_padded(&self) -> bool {
+        self.len() != self.layout().dofs().len()
+    }
+
+    /// What the DOFs describe, whatever their order: `planar` (x, y,
+    /// theta), `spatial` (all six), `orientation only` (angles alone),
+    /// `point in a plane` (positions without z: x, y, or one of them),
+    /// `point in space` (positions with z), and for any other mixture of
+    /// positions and angles `partial pose`.
+    pub fn object(&self) -> &'static str {
+        let has = |d: Dof| self.as_slice().contains(&d);
+        let angles = self.angles().count();
+        let linear = self.len() - angles;
+        if self.len() == 6 {
+            "spatial"
+        } else if self.len() == 3 && has(Dof::X) && has(Dof::Y) && has(Dof::Theta) {
+            "planar"
+        } else if linear == 0 {
+            "orientation only"
+        } else if angles == 0 && has(Dof::Z) {
+            "point in space"
+        } else if angles == 0 {
+            "point in a plane"
+        } else {
+            "partial pose"
         }
     }
 
@@ -242,7 +280,7 @@ impl std::hash::Hash for DofSet {
 
 impl From<ObjectKind> for DofSet {
     fn from(kind: ObjectKind) -> Self {
-        DofSet::new(kind.dofs()).expect("an object kind has 3 or 6 distinct DOFs")
+        DofSet::new(kind.dofs()).expect("an object kind has distinct DOFs")
     }
 }
 

@@ -142,14 +142,16 @@ pub fn blocks(report: &Report) -> Vec<Block> {
     if let Some(i) = &report.input {
         out.push(Block::Heading(2, "Measured input".into()));
         out.push(Block::Paragraph(format!(
-            "`{}`: {} samples of {}, period {:.6} s, {} gap(s), {} restart(s); working range {:.1}. \
+            "`{}`: {} samples of {} ({}), period {:.6} s, {} gap(s), {} dropout row(s) skipped, {} restart(s); working range {:.1}. \
              Rho {} (position {:.3}, velocity {:.3}, acceleration {:.3} for the first DOF). \
              Conditioned inputs outside the network's training domain: {}.",
             i.file,
             i.samples,
             i.dofs,
+            i.object,
             i.period,
             i.gaps,
+            i.dropouts,
             i.restarts,
             i.working_range,
             i.rho_choice,

@@ -81,7 +81,7 @@ pub struct InputMeta {
     pub file: String,
     /// SHA-256 of its bytes (hashed as it was read).
     pub sha256: Option<String>,
-    /// What its DOFs describe (`a tracked point`, `planar`, `spatial`).
+    /// What its DOFs describe (`point in space`, `planar`, `spatial`, ...).
     pub object: String,
     /// Its DOFs (`x,y,z`).
     pub dofs: String,
@@ -91,8 +91,10 @@ pub struct InputMeta {
     pub rows: usize,
     /// Gaps (steps over 1.5 periods).
     pub gaps: usize,
-    /// Restarts of every predictor (gaps and irregular steps).
+    /// Restarts of every predictor (gaps, irregular steps, dropouts).
     pub restarts: usize,
+    /// Dropout rows (an empty or NaN value), skipped.
+    pub dropouts: usize,
 }
 
 /// What a command knows of its run, for [`Metadata::new`].
@@ -199,6 +201,7 @@ impl Metadata {
             rows: input.samples,
             gaps: input.gaps,
             restarts: input.restarts,
+            dropouts: input.dropouts,
         });
         self
     }
@@ -306,12 +309,13 @@ impl Metadata {
                 Some(i) => (
                     "input".into(),
                     format!(
-                        "{} (SHA-256 {}; DOFs {}; {} rows, {} gaps, {} restarts)",
+                        "{} (SHA-256 {}; DOFs {}; {} rows, {} gaps, {} dropouts, {} restarts)",
                         i.file,
                         i.sha256.as_deref().unwrap_or("not hashed"),
                         i.dofs,
                         i.rows,
                         i.gaps,
+                        i.dropouts,
                         i.restarts
                     ),
                 ),

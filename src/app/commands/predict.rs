@@ -27,6 +27,10 @@ pub struct Predict {
     pub rho_auto: bool,
     /// Accepted sampling jitter, as a fraction of the period.
     pub jitter_tolerance: f64,
+    /// The unit of `t` (`None`: seconds, not given).
+    pub time_unit: Option<crate::motion::TimeUnit>,
+    /// Refuse dropout rows instead of skipping them.
+    pub strict: bool,
     /// Write the predictions here instead of to standard output.
     pub output: Option<PathBuf>,
     /// The formats of the input and the predictions (CSV unless asked).
@@ -53,6 +57,8 @@ impl Command for Predict {
             },
             horizon: self.horizon,
             jitter_tolerance: self.jitter_tolerance,
+            time_unit: self.time_unit,
+            strict: self.strict,
         };
         // Streams: the predictions go to `output` or standard output as
         // they are made (src/app/predict.rs).

@@ -58,6 +58,7 @@ impl Command for Report {
         // profile and the decision columns.
         let chips = ChipSet::load(&paths);
         let mut profiled = None;
+        let mut warnings = vec![];
         let (report, metadata, steps) = match measured {
             Some(m) => {
                 let report = measured_run(&run, &chips, vision_latency, m, progress)?;
@@ -85,6 +86,9 @@ impl Command for Report {
                     None => metadata,
                 };
                 let steps = report.input.as_ref().map_or(0, |i| i.samples as u64);
+                if let Some(input) = &report.input {
+                    warnings.extend(input.warnings.iter().cloned());
+                }
                 (report, metadata, steps)
             }
             None => {
@@ -102,7 +106,7 @@ impl Command for Report {
         let diagnostics = failures(&report);
         let mut doc = ReportDocument::new(metadata, report, steps, requirements);
         doc.profile = profiled;
-        let mut notes = vec![];
+        let mut notes = warnings;
         if let Some(dir) = &out {
             let mut files = doc.write(dir)?;
             // Last: the list of what this run wrote (crate::io::output).

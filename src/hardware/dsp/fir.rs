@@ -730,14 +730,15 @@ impl Implementation for FirDsp {
 
     fn predict(&mut self, window: &Window, out: &mut Prediction) -> Result<StepCost> {
         let dofs = self.rho.0.len();
-        if !window.is_full() || window.dofs().len() != dofs {
+        // The window's layout (a set padded to it: crate::predict::window).
+        let layout = window.kind().dofs().len();
+        if !window.is_full() || layout != dofs {
             return Err(Error::invalid(
                 "window",
                 "samples",
                 format!(
-                    "{} samples of {} DOFs: a full window of {dofs} DOFs is needed",
+                    "{} samples of {layout} DOFs: a full window of {dofs} DOFs is needed",
                     window.len(),
-                    window.dofs().len()
                 ),
             ));
         }

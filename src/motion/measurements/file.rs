@@ -8,8 +8,8 @@ use std::path::Path;
 
 use super::rows::RowReader;
 use super::sampling::{
-    AUTO_RHO_SAMPLES, Break, SamplingTally, check_finite, check_tolerance, lead_rho, period_of,
-    round_time, time_decimals, window_in,
+    AUTO_RHO_SAMPLES, Break, BreakKind, ReadOptions, SamplingTally, check_finite, check_period,
+    check_row, check_tolerance, lead_rho, period_of, round_time, time_decimals, window_in,
 };
 use crate::predict::{
     ClassicalParams, DisplacementMap, DofSet, Method, OnlineConfig, OnlinePredictor, Prediction,
@@ -44,6 +44,22 @@ pub struct MeasurementFile {
     pub sha256: Option<String>,
     /// The statistics of the sampling, counted once as the file was read.
     tally: SamplingTally,
+    /// The dropout rows, in order.
+    dropout_rows: Vec<usize>,
+}
+
+/// The row (1 is the header) of sample `k` of rows from which the rows
+/// `dropouts` (in order) were left out.
+fn row_with_dropouts(dropouts: &[usize], k: usize) -> usize {
+    let mut row = k + 2;
+    for &d in dropouts {
+        if d <= row {
+            row += 1;
+        } else {
+            break;
+        }
+    }
+    row
 }
 
 /// A prediction made at one sample.
@@ -69,39 +85,85 @@ impl MeasurementFile {
         tolerance: f64,
         source: &str,
     ) -> Result<Self> {
+        MeasurementFile::with_options(dofs, times, samples, &ReadOptions::new(tolerance), source)
+    }
+
+    /// [`MeasurementFile::new`] by `options`: unless `options.strict`, a
+    /// row with a NaN value is a dropout, left out and counted, and the
+    /// next sample starts a new segment. `times` are in seconds already
+    /// (`options.time_unit` names the unit they were read in, for the
+    /// period's check).
+    pub fn with_options(
+        dofs: DofSet,
+        mut times: Vec<f64>,
+        mut samples: Vec<Vec<f64>>,
+        options: &ReadOptions,
+        source: &str,
+    ) -> Result<Self> {
+        let tolerance = options.tolerance;
         check_tolerance(source, tolerance)?;
+        let mut dropout_rows = Vec::new();
+        if times.len() == samples.len() {
+            for (k, (t, s)) in times.iter().zip(&samples).enumerate() {
+                if s.len() == dofs.len() && check_row(source, dofs, k + 2, (*t, s), options.strict)?
+                {
+                    dropout_rows.push(k + 2);
+                }
+            }
+        }
+        if !dropout_rows.is_empty() {
+            let keep = |k: usize| dropout_rows.binary_search(&(k + 2)).is_err();
+            let mut k = 0;
+            times.retain(|_| (keep(k), k += 1).0);
+            k = 0;
+            samples.retain(|_| (keep(k), k += 1).0);
+        }
+        let row_of = |k: usize| row_with_dropouts(&dropout_rows, k);
         if times.len() < WINDOW_LEN || times.len() != samples.len() {
             return Err(Error::invalid(
                 source,
                 "rows",
                 format!(
-                    "{} samples: at least {WINDOW_LEN} are needed to predict",
-                    times.len().min(samples.len())
+                    "{} samples{}: at least {WINDOW_LEN} are needed to predict",
+                    times.len().min(samples.len()),
+                    match dropout_rows.len() {
+                        0 => String::new(),
+                        d => format!(" ({d} dropout row(s) skipped)"),
+                    }
                 ),
             ));
         }
         for (k, (t, s)) in times.iter().zip(&samples).enumerate() {
             if s.len() != dofs.len() {
                 if !t.is_finite() {
-                    check_finite(source, dofs, k, *t, &[])?;
+                    check_finite(source, dofs, row_of(k), *t, &[])?;
                 }
                 return Err(Error::invalid(
                     source,
-                    format!("row {}", k + 2),
+                    format!("row {}", row_of(k)),
                     format!("{} values, expected {}", s.len(), dofs.len()),
                 ));
             }
-            check_finite(source, dofs, k, *t, s)?;
+            check_finite(source, dofs, row_of(k), *t, s)?;
         }
         let period = period_of(source, &times)?;
+        check_period(source, period, options.time_unit)?;
         let mut tally = SamplingTally::new(period, tolerance, time_decimals(&times), usize::MAX);
         let mut segments = Vec::new();
         let mut start = 0;
+        let mut dropouts = dropout_rows.iter().peekable();
         for (k, (t, s)) in times.iter().zip(&samples).enumerate() {
+            // The dropout rows before this sample's row, counted in order.
+            while dropouts.next_if(|&&r| r <= tally.next_row()).is_some() {
+                tally.dropout();
+            }
             if tally.take(*t, s).is_some() {
                 segments.push(start..k);
                 start = k;
             }
+        }
+        for _ in dropouts {
+            tally.dropout();
         }
         segments.push(start..times.len());
         if tally.longest() < WINDOW_LEN {
@@ -118,7 +180,23 @@ impl MeasurementFile {
             breaks: tally.listed_breaks().to_vec(),
             sha256: None,
             tally,
+            dropout_rows,
         })
+    }
+
+    /// The rows (1 is the header) that were dropouts, skipped.
+    pub fn dropout_rows(&self) -> &[usize] {
+        &self.dropout_rows
+    }
+
+    /// Dropout rows (an empty or NaN value), skipped.
+    pub fn dropouts(&self) -> usize {
+        self.dropout_rows.len()
+    }
+
+    /// The row in the input (1 is the header) of sample `k`.
+    pub fn row_of(&self, k: usize) -> usize {
+        row_with_dropouts(&self.dropout_rows, k)
     }
 
     /// The statistics of the sampling (gaps, restarts, jitter, working
@@ -193,7 +271,7 @@ impl MeasurementFile {
                     if let Some(i) = p.get(q).iter().position(|v| !v.is_finite()) {
                         return Err(Error::invalid(
                             &self.source,
-                            format!("row {}", k + 2),
+                            format!("row {}", self.row_of(k)),
                             format!(
                                 "the predicted {} of {} is {}: the measurements are too large for double precision at this period",
                                 q.name(),
@@ -260,12 +338,17 @@ impl MeasurementFile {
     /// domain; pooled, 1.2 %). A quantity whose inputs are all zero there
     /// keeps `fallback`.
     pub fn auto_rho(&self, fallback: Rho) -> RhoTable {
+        let after_dropout = |k: usize| {
+            self.breaks
+                .binary_search_by_key(&k, |b| b.index)
+                .is_ok_and(|i| self.breaks[i].kind == BreakKind::Dropout)
+        };
         lead_rho(
             self.dofs,
             self.len().min(AUTO_RHO_SAMPLES),
             (self.period, self.tolerance),
             fallback,
-            |k| self.times[k],
+            (|k| self.times[k], after_dropout),
             |k, i| self.samples[k][i],
         )
     }
@@ -288,9 +371,15 @@ impl MeasurementFile {
 /// ([`RowReader`]); the period, the segments and the checks are
 /// [`MeasurementFile::new`]'s, over the whole file.
 pub fn read_measurements(path: &Path, tolerance: f64) -> Result<MeasurementFile> {
+    read_measurements_with(path, &ReadOptions::new(tolerance))
+}
+
+/// [`read_measurements`] by `options` (the unit of `t`, dropouts skipped
+/// or refused).
+pub fn read_measurements_with(path: &Path, options: &ReadOptions) -> Result<MeasurementFile> {
     let source = path.display().to_string();
     let mut input = crate::io::Hashing::new(crate::io::LineCapped::open(path)?);
-    let mut file = parse_measurements(&mut input, &source, tolerance)?;
+    let mut file = parse_measurements_with(&mut input, &source, options)?;
     file.sha256 = Some(input.hex());
     Ok(file)
 }
@@ -303,8 +392,18 @@ pub fn parse_measurements(
     source: &str,
     tolerance: f64,
 ) -> Result<MeasurementFile> {
+    parse_measurements_with(input, source, &ReadOptions::new(tolerance))
+}
+
+/// [`parse_measurements`] by `options`.
+pub fn parse_measurements_with(
+    input: impl std::io::Read,
+    source: &str,
+    options: &ReadOptions,
+) -> Result<MeasurementFile> {
     let source = source.to_string();
     let mut rows = RowReader::new(input, &source)?;
+    rows.configure(options);
     let mut times = Vec::new();
     let mut samples = Vec::new();
     while let Some((t, v)) = rows.next_row()? {
@@ -312,5 +411,5 @@ pub fn parse_measurements(
         samples.push(v[..rows.dofs.len()].to_vec());
     }
     let dofs = rows.dofs;
-    MeasurementFile::new(dofs, times, samples, tolerance, &source)
+    MeasurementFile::with_options(dofs, times, samples, options, &source)
 }

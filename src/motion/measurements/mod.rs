@@ -1,6 +1,8 @@
 //! Sampled poses of one object from a CSV file whose header names the DOFs
-//! present: `t,x,y,theta` (planar), `t,x,y,z,theta,phi,psi` (spatial) or
-//! `t,x,y,z` (a tracked point, no angles).
+//! present: `t` and one to six distinct names of `x,y,z,theta,phi,psi` in
+//! any order (`t,x,y,theta` planar, `t,x,y,z,theta,phi,psi` spatial,
+//! `t,x,y,z` a point in space, `t,x,y` a point in a plane, `t,theta` an
+//! orientation alone: [`crate::predict::DofSet::object`]).
 //!
 //! Two readers:
 //! - [`read_csv`] / [`Measurements`]: planar or spatial files sampled
@@ -14,7 +16,13 @@
 //!   counted and reported ([`Break`]); every predictor restarts its window
 //!   (and its state) at the first row after a break, so nothing is ever
 //!   predicted from samples on both sides of one, and a prediction is scored
-//!   only against a measurement of its own segment.
+//!   only against a measurement of its own segment. A row with an empty or
+//!   NaN value (a tracker's dropout) is skipped and counted, and the next
+//!   row starts a new segment ([`BreakKind::Dropout`]), unless
+//!   [`ReadOptions::strict`] refuses it. The `t` column is converted to
+//!   seconds from its unit ([`TimeUnit`]); a period outside
+//!   [`PERIOD_MIN`]..[`PERIOD_MAX`] (0.1 ms to 10 s) is refused, naming the
+//!   time-unit option.
 //!
 //! The seams: [`uniform`] owns the uniform reader; [`rows`] the row parser
 //! every non-uniform reader shares; [`sampling`] the sampling rules (period,
@@ -32,14 +40,18 @@ pub mod score;
 pub mod stream;
 pub mod uniform;
 
-pub use file::{MeasurementFile, PredictedRow, parse_measurements, read_measurements};
+pub use file::{
+    MeasurementFile, PredictedRow, parse_measurements, parse_measurements_with, read_measurements,
+    read_measurements_with,
+};
 pub use predictions::{
     prediction_header, prediction_header_for, write_predictions_csv, write_predictions_csv_for,
 };
 pub use rows::RowReader;
 pub use sampling::{
-    AUTO_RHO_SAMPLES, Break, BreakKind, DEFAULT_JITTER_TOLERANCE, GAP_PERIODS, TRAINING_DOMAIN,
-    decimal_scale, round_time, round_time_by, time_decimals,
+    AUTO_RHO_SAMPLES, Break, BreakKind, DEFAULT_JITTER_TOLERANCE, GAP_PERIODS, PERIOD_MAX,
+    PERIOD_MIN, ReadOptions, TRAINING_DOMAIN, TimeUnit, decimal_scale, round_time, round_time_by,
+    time_decimals,
 };
 pub use score::{
     DomainCounter, DomainShare, ErrorAtUse, ErrorVsMeasured, ScoreCounter, periods_at_use,

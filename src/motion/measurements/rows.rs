@@ -2,6 +2,7 @@
 //! against the named DOF sets, CSV or binary records, one row at a time)
 //! and the header and field errors of every reader.
 
+use super::sampling::{ReadOptions, TimeUnit};
 use crate::motion::binary::{BinaryRecords, StreamFormat};
 use crate::motion::csv_rows::{RecordError, Records, trimmed_text};
 use crate::predict::{Dof, DofSet};
@@ -18,6 +19,10 @@ pub struct RowReader<R: std::io::Read> {
     input: Rows<R>,
     headers: Vec<String>,
     rows: usize,
+    /// Refuse an empty DOF field (else read as NaN: a dropout).
+    strict: bool,
+    /// The unit of `t`.
+    unit: TimeUnit,
 }
 
 /// Where a [`RowReader`]'s rows come from.
@@ -42,6 +47,8 @@ impl<R: std::io::Read> RowReader<R> {
             input: Rows::Csv(records),
             headers,
             rows: 0,
+            strict: true,
+            unit: TimeUnit::Seconds,
         })
     }
 
@@ -60,7 +67,18 @@ impl<R: std::io::Read> RowReader<R> {
             input: Rows::Binary(binary),
             headers,
             rows: 0,
+            strict: true,
+            unit: TimeUnit::Seconds,
         })
+    }
+
+    /// Reads the rows by `options`: `t` in its unit, converted to seconds;
+    /// unless `strict`, an empty DOF field read as NaN (a dropout, which
+    /// the reader skips). A new reader takes `t` in seconds and refuses an
+    /// empty field.
+    pub fn configure(&mut self, options: &ReadOptions) {
+        self.strict = options.strict;
+        self.unit = options.unit();
     }
 
     /// The next row: its time and its DOF values (the first
@@ -82,20 +100,22 @@ impl<R: std::io::Read> RowReader<R> {
                 if !binary.next_record_split(time, &mut values[..])? {
                     return Ok(false);
                 }
+                *time = self.unit.to_seconds(*time);
                 self.rows += 1;
                 return Ok(true);
             }
         };
         if !records
             .next_record()
-            .map_err(|e| record_error(&self.source, e))?
+            .map_err(|e| row_error(&self.source, records, &self.headers, e))?
         {
             return Ok(false);
         }
         self.rows += 1;
         let row = self.rows + 1;
+        let rules = (self.strict, self.unit);
         if !records.as_slice().is_ascii() {
-            let (t, v) = text_row(&self.source, records, &self.headers, row)?;
+            let (t, v) = text_row(&self.source, records, &self.headers, row, rules)?;
             *time = t;
             let n = self.dofs.len();
             values[..n].copy_from_slice(&v[..n]);
@@ -103,7 +123,7 @@ impl<R: std::io::Read> RowReader<R> {
         }
         for (c, (field, name)) in records.iter().zip(&self.headers).enumerate() {
             let field = field.trim_ascii();
-            let v = crate::motion::number::parse_f64(field).ok_or_else(|| {
+            let v = field_value(field, c, rules).ok_or_else(|| {
                 not_a_number(&self.source, row, name, &String::from_utf8_lossy(field))
             })?;
             if c == 0 {
@@ -125,14 +145,14 @@ fn text_row<R: std::io::Read>(
     records: &Records<R>,
     headers: &[String],
     row: usize,
+    rules: (bool, TimeUnit),
 ) -> Result<(f64, [f64; 6])> {
     let fields = text_fields(source, records)?;
     let mut t = 0.0;
     let mut values = [0.0; 6];
     for (c, (field, name)) in fields.iter().zip(headers).enumerate() {
-        let v: f64 = field
-            .parse()
-            .map_err(|_| not_a_number(source, row, name, field))?;
+        let v: f64 = field_text_value(field, c, rules)
+            .ok_or_else(|| not_a_number(source, row, name, field))?;
         if c == 0 {
             t = v;
         } else {
@@ -142,24 +162,98 @@ fn text_row<R: std::io::Read>(
     Ok((t, values))
 }
 
-/// The named DOF set whose columns follow `t` in `headers`.
+/// The value of the (trimmed) ASCII field `field` of column `c` (0 is
+/// `t`) under `(strict, unit)`: `t` converted from `unit` to seconds in its
+/// text ([`scaled_time`]), an empty DOF field NaN unless `strict` (a
+/// dropout); `None` where the text is not a number.
+#[inline]
+fn field_value(field: &[u8], c: usize, (strict, unit): (bool, TimeUnit)) -> Option<f64> {
+    if c == 0 && unit != TimeUnit::Seconds {
+        return scaled_time(std::str::from_utf8(field).ok()?, unit);
+    }
+    if c > 0 && field.is_empty() && !strict {
+        return Some(f64::NAN);
+    }
+    crate::motion::number::parse_f64(field)
+}
+
+/// [`field_value`] of a field read as text (`str::parse`).
+fn field_text_value(field: &str, c: usize, (strict, unit): (bool, TimeUnit)) -> Option<f64> {
+    if c == 0 && unit != TimeUnit::Seconds {
+        return scaled_time(field, unit);
+    }
+    if c > 0 && field.is_empty() && !strict {
+        return Some(f64::NAN);
+    }
+    field.parse().ok()
+}
+
+/// The time `text` (in `unit`) in seconds: the decimal text with its
+/// exponent lowered by the unit's (`20.079` ms read as `20.079e-3`), so the
+/// value is the double nearest the exact time in seconds, the one the same
+/// time written in seconds reads as. `None` where `text` is not a number.
+fn scaled_time(text: &str, unit: TimeUnit) -> Option<f64> {
+    let v: f64 = text.parse().ok()?;
+    if !v.is_finite() {
+        return Some(v);
+    }
+    let (mantissa, exponent) = match text.find(['e', 'E']) {
+        Some(i) => (&text[..i], text[i + 1..].parse::<i64>().ok()?),
+        None => (text, 0),
+    };
+    format!("{mantissa}e{}", exponent - i64::from(unit.exponent()))
+        .parse()
+        .ok()
+}
+
+/// The DOF set whose columns follow `t` in `headers`: one to six distinct
+/// names of x, y, z, theta, phi, psi, in any order; an unknown, repeated
+/// or empty name is refused, naming the column.
 fn named_dofs(source: &str, headers: &[String]) -> Result<DofSet> {
-    let names: Vec<&str> = headers[1..].iter().map(String::as_str).collect();
-    DofSet::NAMED
-        .into_iter()
-        .find(|set| {
-            set.as_slice()
-                .iter()
-                .map(|d| d.name())
-                .eq(names.iter().copied())
-        })
-        .ok_or_else(|| {
-            header_error(
-                source,
-                headers,
-                "t,x,y,theta (planar), t,x,y,z,theta,phi,psi (spatial) or t,x,y,z (a point)",
-            )
-        })
+    const KNOWN: &str = "the columns after t are one to six distinct names of x, y, z, theta, phi, psi, in any order";
+    let refuse = |what: String| {
+        Error::invalid(
+            source,
+            "header",
+            format!("{}: {what}; {KNOWN}", headers.join(",")),
+        )
+    };
+    let mut dofs = Vec::with_capacity(headers.len());
+    for (c, name) in headers.iter().enumerate().skip(1) {
+        if name.is_empty() {
+            return Err(refuse(if c + 1 == headers.len() {
+                format!(
+                    "the header ends with a comma: an empty {} field",
+                    ordinal(c + 1)
+                )
+            } else {
+                format!("the {} column has no name", ordinal(c + 1))
+            }));
+        }
+        let Some(d) = Dof::ALL.into_iter().find(|d| d.name() == name) else {
+            return Err(refuse(format!("unknown column {name:?}")));
+        };
+        if dofs.contains(&d) {
+            return Err(refuse(format!("column {name:?} appears twice")));
+        }
+        dofs.push(d);
+    }
+    if dofs.is_empty() {
+        return Err(refuse("no DOF column".to_string()));
+    }
+    DofSet::new(&dofs)
+}
+
+/// `1st`, `2nd`, `3rd`, `4th`, ... `11th`, `12th`, `13th`, `21st`.
+pub(super) fn ordinal(n: usize) -> String {
+    let suffix = match (n % 10, n % 100) {
+        (_, 11..=13) => "th",
+        (1, _) => "st",
+        (2, _) => "nd",
+        (3, _) => "rd",
+        _ => "th",
+    };
+    format!("{n}{suffix}")
 }
 
 /// The fields of the current record as the `csv` crate's trimming text
@@ -223,7 +317,10 @@ pub(super) fn read_columns<T>(
     let mut times = Vec::new();
     let mut samples = Vec::new();
     let mut k = 0;
-    while records.next_record().map_err(|e| record_error(source, e))? {
+    while records
+        .next_record()
+        .map_err(|e| row_error(source, &records, &headers, e))?
+    {
         let row = k + 2;
         k += 1;
         let fields = text_fields(source, &records)?;
@@ -287,4 +384,34 @@ fn not_a_number(source: &str, row: usize, name: &str, field: &str) -> Error {
 
 fn record_error(source: &str, e: RecordError) -> Error {
     Error::invalid(source, e.location(), e.to_string())
+}
+
+/// The error of a data row `records` could not read: a row with more or
+/// fewer fields than the header says in our words (`line 7 ends with a
+/// comma: an empty 5th field`, `line 7 has 3 fields, the header names 4
+/// (t,x,y,theta)`), any other as [`record_error`].
+#[cold]
+fn row_error<R: std::io::Read>(
+    source: &str,
+    records: &Records<R>,
+    headers: &[String],
+    e: RecordError,
+) -> Error {
+    let RecordError::UnequalLengths { pos, expected, len } = e else {
+        return record_error(source, e);
+    };
+    let line = pos.line;
+    let message = if len == expected + 1 && records.field(len - 1).trim_ascii().is_empty() {
+        format!(
+            "line {line} ends with a comma: an empty {} field (the header names {expected}: {})",
+            ordinal(len),
+            headers.join(",")
+        )
+    } else {
+        format!(
+            "line {line} has {len} fields, the header names {expected} ({})",
+            headers.join(",")
+        )
+    };
+    Error::invalid(source, format!("row {line}"), message)
 }

@@ -17,6 +17,175 @@ pub const DEFAULT_JITTER_TOLERANCE: f64 = 0.01;
 /// A step longer than this many periods is a gap.
 pub const GAP_PERIODS: f64 = 1.5;
 
+/// The shortest period a measured file may have, seconds (0.1 ms).
+pub const PERIOD_MIN: f64 = 1e-4;
+
+/// The longest period a measured file may have, seconds.
+pub const PERIOD_MAX: f64 = 10.0;
+
+/// The unit of a measured file's `t` column (`--time-unit`): the reader
+/// converts it to seconds as it reads each row. A CSV time is converted
+/// in its text (`20.079` ms is read as the text `20.079e-3`), so it is the
+/// same double as the same time written in seconds; a binary record's by
+/// one division by the unit's power of ten.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum TimeUnit {
+    /// Seconds.
+    #[default]
+    Seconds,
+    /// Milliseconds.
+    Milliseconds,
+    /// Microseconds.
+    Microseconds,
+    /// Nanoseconds.
+    Nanoseconds,
+}
+
+impl TimeUnit {
+    /// Every unit, largest first.
+    pub const ALL: [TimeUnit; 4] = [
+        TimeUnit::Seconds,
+        TimeUnit::Milliseconds,
+        TimeUnit::Microseconds,
+        TimeUnit::Nanoseconds,
+    ];
+
+    /// `s`, `ms`, `us` or `ns`.
+    pub fn name(self) -> &'static str {
+        match self {
+            TimeUnit::Seconds => "s",
+            TimeUnit::Milliseconds => "ms",
+            TimeUnit::Microseconds => "us",
+            TimeUnit::Nanoseconds => "ns",
+        }
+    }
+
+    /// `seconds`, `milliseconds`, ...
+    pub fn words(self) -> &'static str {
+        match self {
+            TimeUnit::Seconds => "seconds",
+            TimeUnit::Milliseconds => "milliseconds",
+            TimeUnit::Microseconds => "microseconds",
+            TimeUnit::Nanoseconds => "nanoseconds",
+        }
+    }
+
+    /// The unit named `name` (`s`, `ms`, `us`, `ns`).
+    pub fn from_name(name: &str) -> Option<TimeUnit> {
+        TimeUnit::ALL.into_iter().find(|u| u.name() == name)
+    }
+
+    /// `n` where one unit is `10^-n` s.
+    pub fn exponent(self) -> i32 {
+        match self {
+            TimeUnit::Seconds => 0,
+            TimeUnit::Milliseconds => 3,
+            TimeUnit::Microseconds => 6,
+            TimeUnit::Nanoseconds => 9,
+        }
+    }
+
+    /// `t` (in this unit) in seconds, by one division: a binary record's time.
+    #[inline]
+    pub fn to_seconds(self, t: f64) -> f64 {
+        match self {
+            TimeUnit::Seconds => t,
+            u => t / 10f64.powi(u.exponent()),
+        }
+    }
+}
+
+/// How a measured file is read: the jitter tolerance, the unit of `t`
+/// and whether a dropout (an empty or NaN value) is refused.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReadOptions {
+    /// Accepted jitter, as a fraction of the period.
+    pub tolerance: f64,
+    /// The unit of `t` when it was given (`--time-unit`); `None`: seconds,
+    /// not given, and a period outside [`PERIOD_MIN`]..[`PERIOD_MAX`] is
+    /// refused naming the option.
+    pub time_unit: Option<TimeUnit>,
+    /// Refuse a row with an empty or NaN value (`--strict`) instead of
+    /// skipping it as a dropout and restarting after it.
+    pub strict: bool,
+}
+
+impl ReadOptions {
+    /// Times in seconds (not given), dropouts skipped, jitter `tolerance`.
+    pub fn new(tolerance: f64) -> Self {
+        ReadOptions {
+            tolerance,
+            time_unit: None,
+            strict: false,
+        }
+    }
+
+    /// The unit of `t` (seconds when not given).
+    pub fn unit(&self) -> TimeUnit {
+        self.time_unit.unwrap_or_default()
+    }
+}
+
+/// `x` with three significant digits, trailing zeros dropped (`19.999` ->
+/// `20`, `0.0200079` -> `0.02`, `1.23e-5` -> `0.0000123`).
+fn three_digits(x: f64) -> String {
+    if !(x.is_finite() && x != 0.0) {
+        return format!("{x}");
+    }
+    let decimals = (2 - x.abs().log10().floor() as i32).clamp(0, 20) as usize;
+    let text = format!("{x:.decimals$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
+}
+
+/// Refuses a period outside [`PERIOD_MIN`]..[`PERIOD_MAX`] (the predictors'
+/// range: 0.1 ms to 10 s), naming `--time-unit`, the period read (with the
+/// unit given, in that unit too) and the nearest unit that would bring the
+/// period into range.
+pub(super) fn check_period(source: &str, period: f64, unit: Option<TimeUnit>) -> Result<()> {
+    if (PERIOD_MIN..=PERIOD_MAX).contains(&period) {
+        return Ok(());
+    }
+    let flag = crate::CommandOption::TimeUnit.shown();
+    let read = match unit {
+        Some(u) if u != TimeUnit::Seconds => format!(
+            "period {} s read from t in {} ({} {})",
+            three_digits(period),
+            u.words(),
+            three_digits(period * 10f64.powi(u.exponent())),
+            u.name()
+        ),
+        _ => format!("period {} s read from t", three_digits(period)),
+    };
+    // The nearest unit that brings the period into range, if any.
+    let from = unit.unwrap_or_default().exponent();
+    let hint = TimeUnit::ALL
+        .into_iter()
+        .filter(|u| {
+            let p = period * 10f64.powi(from - u.exponent());
+            u.exponent() != from && (PERIOD_MIN..=PERIOD_MAX).contains(&p)
+        })
+        .min_by_key(|u| (u.exponent() - from).abs())
+        .map(|u| format!("if t is in {}, pass {flag} {}", u.words(), u.name()));
+    let hint = hint.unwrap_or_else(|| match unit {
+        Some(u) => format!(
+            "with {flag} {} that is outside the 0.1 ms to 10 s the predictors are built for",
+            u.name()
+        ),
+        None => format!(
+            "outside the 0.1 ms to 10 s the predictors are built for; {flag} s|ms|us|ns gives the unit of t"
+        ),
+    });
+    Err(Error::invalid(
+        source,
+        "column t",
+        format!("{read}; {hint}"),
+    ))
+}
+
 /// Why the sampling breaks between two rows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -28,6 +197,9 @@ pub enum BreakKind {
     Irregular,
     /// Time does not increase (a repeated or earlier time).
     Backwards,
+    /// One or more rows before this one were dropouts (an empty or NaN
+    /// value: the tracker lost the object) and were skipped.
+    Dropout,
 }
 
 impl BreakKind {
@@ -37,6 +209,7 @@ impl BreakKind {
             BreakKind::Gap => "gap",
             BreakKind::Irregular => "irregular",
             BreakKind::Backwards => "backwards",
+            BreakKind::Dropout => "dropout",
         }
     }
 }
@@ -70,6 +243,10 @@ impl Break {
                 "time {} s does not increase (previous row {} s)",
                 self.time,
                 self.time - self.step
+            ),
+            BreakKind::Dropout => format!(
+                "after a dropout (a row with an empty or NaN value, skipped; {:.2} periods since the last sample)",
+                self.step / period
             ),
         }
     }
@@ -141,20 +318,47 @@ pub(super) fn step_break(step: f64, period: f64, tolerance: f64) -> Option<Break
     }
 }
 
-/// `Ok` when the time and every value of row `k` are finite, else the
-/// error naming the first column that is not.
+/// `Ok` when the time and every value of row `row` (1 is the header) are
+/// finite, else the error naming the first column that is not.
 #[inline]
-pub(super) fn check_finite(source: &str, dofs: DofSet, k: usize, t: f64, s: &[f64]) -> Result<()> {
+pub(super) fn check_finite(
+    source: &str,
+    dofs: DofSet,
+    row: usize,
+    t: f64,
+    s: &[f64],
+) -> Result<()> {
     if t.is_finite() && s.iter().all(|v| v.is_finite()) {
         return Ok(());
     }
-    first_not_finite(source, dofs, k, t, s)
+    first_not_finite(source, dofs, row, t, s)
+}
+
+/// Checks row `row` (time `t`, values `s`) by `options`: `Ok(true)` when it
+/// is a dropout to skip (a NaN value, an empty field read as one, and not
+/// `strict`), `Ok(false)` for a sample, else the error naming the column
+/// ([`check_finite`]: a time that is not finite, an infinite value, or any
+/// of them under `strict`).
+#[inline]
+pub(super) fn check_row(
+    source: &str,
+    dofs: DofSet,
+    row: usize,
+    (t, s): (f64, &[f64]),
+    strict: bool,
+) -> Result<bool> {
+    if t.is_finite() && s.iter().all(|v| v.is_finite()) {
+        return Ok(false);
+    }
+    if !strict && t.is_finite() && s.iter().all(|v| !v.is_infinite()) {
+        return Ok(true);
+    }
+    first_not_finite(source, dofs, row, t, s).map(|()| false)
 }
 
 #[cold]
 #[inline(never)]
-fn first_not_finite(source: &str, dofs: DofSet, k: usize, t: f64, s: &[f64]) -> Result<()> {
-    let row = k + 2;
+fn first_not_finite(source: &str, dofs: DofSet, row: usize, t: f64, s: &[f64]) -> Result<()> {
     if !t.is_finite() {
         return Err(Error::invalid(
             source,
@@ -294,7 +498,7 @@ fn rho_from_windows(
 
 /// `--rho auto` over the first `lead` samples (`time(k)`, `value(k, dof)`),
 /// differences taken inside a segment only (a new one starts at each
-/// break of the sampling rules): the one computation behind
+/// break of the sampling rules and after each dropout, `after_dropout(k)`): the one computation behind
 /// [`super::MeasurementFile::auto_rho`] and
 /// [`super::MeasurementStream::auto_rho`].
 pub(super) fn lead_rho(
@@ -302,13 +506,15 @@ pub(super) fn lead_rho(
     lead: usize,
     (period, tolerance): (f64, f64),
     fallback: Rho,
-    time: impl Fn(usize) -> f64,
+    (time, after_dropout): (impl Fn(usize) -> f64, impl Fn(usize) -> bool),
     value: impl Fn(usize, usize) -> f64,
 ) -> RhoTable {
     let mut starts = Vec::with_capacity(lead);
     let mut start = 0;
     for k in 0..lead {
-        if k > 0 && step_break(time(k) - time(k - 1), period, tolerance).is_some() {
+        if k > 0
+            && (after_dropout(k) || step_break(time(k) - time(k - 1), period, tolerance).is_some())
+        {
             start = k;
         }
         starts.push(start);
@@ -339,6 +545,23 @@ pub struct SamplingTally {
     max_jitter: f64,
     low: [f64; 6],
     high: [f64; 6],
+    dropouts: usize,
+    after_dropout: bool,
+    irregular: Irregular,
+}
+
+/// What the restarts at irregular steps cost: the rows they left
+/// unpredicted (the first [`WINDOW_LEN`] - 1 of each segment they start)
+/// and the largest departure from the period among them.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Irregular {
+    restarts: usize,
+    /// Rows of closed segments that started at one, never predicted.
+    lost: usize,
+    /// Whether the open segment started at one.
+    open: bool,
+    /// The largest |step - period| / period of one.
+    largest: f64,
 }
 
 impl SamplingTally {
@@ -361,7 +584,25 @@ impl SamplingTally {
             max_jitter: 0.0,
             low: [f64::INFINITY; 6],
             high: [f64::NEG_INFINITY; 6],
+            dropouts: 0,
+            after_dropout: false,
+            irregular: Irregular::default(),
         }
+    }
+
+    /// Counts a dropout row (skipped): the next sample starts a new
+    /// segment.
+    #[cold]
+    pub fn dropout(&mut self) {
+        self.dropouts += 1;
+        self.after_dropout = true;
+    }
+
+    /// The row (1 is the header) the next sample comes from: every sample
+    /// and dropout so far counted.
+    #[inline]
+    pub fn next_row(&self) -> usize {
+        self.len + self.dropouts + 2
     }
 
     /// Counts the next sample (time `time`, DOF values `values`); the break
@@ -373,10 +614,17 @@ impl SamplingTally {
         if k > 0 {
             let step = time - self.previous;
             match step_break(step, self.period, self.tolerance) {
+                Some(BreakKind::Backwards) => {
+                    restart = Some(self.record_break(k, time, step, BreakKind::Backwards))
+                }
+                _ if self.after_dropout => {
+                    restart = Some(self.record_break(k, time, step, BreakKind::Dropout))
+                }
                 Some(kind) => restart = Some(self.record_break(k, time, step, kind)),
                 None => self.max_jitter = self.max_jitter.max((step - self.period).abs()),
             }
         }
+        self.after_dropout = false;
         self.segment += 1;
         self.longest = self.longest.max(self.segment);
         for ((low, high), v) in self.low.iter_mut().zip(&mut self.high).zip(values) {
@@ -394,11 +642,20 @@ impl SamplingTally {
     fn record_break(&mut self, k: usize, time: f64, step: f64, kind: BreakKind) -> Break {
         let b = Break {
             index: k,
-            row: k + 2,
+            row: self.next_row(),
             time,
             step,
             kind,
         };
+        let i = &mut self.irregular;
+        if i.open {
+            i.lost += self.segment.min(WINDOW_LEN - 1);
+        }
+        i.open = kind == BreakKind::Irregular;
+        if i.open {
+            i.restarts += 1;
+            i.largest = i.largest.max((step - self.period).abs() / self.period);
+        }
         if self.listed.len() < self.keep_breaks {
             self.listed.push(b);
         }
@@ -445,6 +702,68 @@ impl SamplingTally {
         self.restarts
     }
 
+    /// Dropout rows (an empty or NaN value), skipped.
+    pub fn dropouts(&self) -> usize {
+        self.dropouts
+    }
+
+    /// Rows never predicted because of restarts at irregular steps (a step
+    /// off the period by more than the tolerance, not a gap): the first
+    /// [`WINDOW_LEN`] - 1 rows of every segment such a restart starts.
+    pub fn irregular_lost(&self) -> usize {
+        let i = &self.irregular;
+        i.lost
+            + if i.open {
+                self.segment.min(WINDOW_LEN - 1)
+            } else {
+                0
+            }
+    }
+
+    /// Restarts at irregular steps.
+    pub fn irregular_restarts(&self) -> usize {
+        self.irregular.restarts
+    }
+
+    /// The jitter tolerance that would have accepted every irregular step:
+    /// the largest departure from the period among them, as a fraction of
+    /// it, rounded up to the next 0.1 % (`None` without irregular steps).
+    pub fn tolerance_to_keep(&self) -> Option<f64> {
+        let largest = self.irregular.largest;
+        (self.irregular.restarts > 0).then(|| {
+            let mut v = (largest * 1000.0).ceil() / 1000.0;
+            if v - largest < 1e-9 {
+                v += 0.001;
+            }
+            (v * 1000.0).round() / 1000.0
+        })
+    }
+
+    /// The warning when restarts at irregular steps leave more than 1 % of
+    /// the rows unpredicted: how many rows, how many restarts, and the
+    /// `--jitter-tolerance` that would keep them.
+    pub fn jitter_warning(&self) -> Option<String> {
+        let lost = self.irregular_lost();
+        if lost * 100 <= self.len {
+            return None;
+        }
+        let flag = crate::CommandOption::JitterTolerance.shown();
+        let keep = self.tolerance_to_keep()?;
+        let advice = if keep < 0.5 {
+            format!("{flag} {keep} would keep them")
+        } else {
+            format!("no {flag} keeps them (it must stay below 0.5): these steps are not jitter")
+        };
+        Some(format!(
+            "warning: {lost} of {} rows ({:.1} %) never predicted, lost to {} restart(s) at steps off the period by more than the jitter tolerance {} % (the largest {:.2} % off); {advice}",
+            self.len,
+            100.0 * lost as f64 / self.len as f64,
+            self.irregular.restarts,
+            100.0 * self.tolerance,
+            100.0 * self.irregular.largest
+        ))
+    }
+
     /// The breaks kept (the first `keep_breaks`).
     pub fn listed_breaks(&self) -> &[Break] {
         &self.listed
@@ -475,14 +794,16 @@ impl SamplingTally {
     pub fn sampling_notes(&self, source: &str, dofs: DofSet) -> Vec<String> {
         let period = self.period;
         let mut notes = vec![format!(
-            "{}: {} samples of {}, period {} s, largest jitter accepted {:.3} % (tolerance {} %); {} gap(s), {} restart(s)",
+            "{}: {} samples of {} ({}), period {} s, largest jitter accepted {:.3} % (tolerance {} %); {} gap(s), {} dropout(s), {} restart(s)",
             source,
             self.len,
             dofs,
+            dofs.object(),
             round_time(period, self.decimals),
             100.0 * self.max_jitter / period,
             100.0 * self.tolerance,
             self.gaps,
+            self.dropouts,
             self.restarts
         )];
         for b in self.listed.iter().take(LISTED_BREAKS) {
@@ -496,6 +817,7 @@ impl SamplingTally {
         if self.restarts > LISTED_BREAKS {
             notes.push(format!("  ... and {} more", self.restarts - LISTED_BREAKS));
         }
+        notes.extend(self.jitter_warning());
         notes
     }
 
@@ -504,6 +826,16 @@ impl SamplingTally {
     /// three breaks; `source` names the input.
     pub fn no_run_error(&self, source: &str) -> Error {
         let (period, total) = (self.period, self.restarts);
+        if self.listed.is_empty() {
+            return Error::invalid(
+                source,
+                "rows",
+                format!(
+                    "{} samples ({} dropout row(s) skipped): at least {WINDOW_LEN} are needed to predict",
+                    self.len, self.dropouts
+                ),
+            );
+        }
         let listed: Vec<String> = self
             .listed
             .iter()

@@ -6,8 +6,8 @@ use std::path::Path;
 
 use super::rows::RowReader;
 use super::sampling::{
-    AUTO_RHO_SAMPLES, Break, LISTED_BREAKS, SamplingTally, check_finite, check_tolerance, lead_rho,
-    period_of, time_decimals,
+    AUTO_RHO_SAMPLES, Break, LISTED_BREAKS, ReadOptions, SamplingTally, check_period, check_row,
+    check_tolerance, lead_rho, period_of, time_decimals,
 };
 use crate::motion::binary::StreamFormat;
 use crate::predict::{DofSet, Rho, RhoTable, WINDOW_LEN};
@@ -25,8 +25,11 @@ pub const LEAD_ROWS: usize = 4096;
 /// One sample from [`MeasurementStream`].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StreamSample {
-    /// Index of the sample (0 for the first row after the header).
+    /// Index of the sample (0 for the first row after the header; dropout
+    /// rows are not samples).
     pub index: usize,
+    /// Its row in the input (1 is the header).
+    pub row: usize,
     /// Its time, seconds, as measured.
     pub time: f64,
     /// Its DOF values in column order (the first `dofs.len()` are used).
@@ -49,14 +52,25 @@ pub struct MeasurementStream<R: std::io::Read> {
     lead_pos: usize,
     tally: SamplingTally,
     ended: bool,
+    strict: bool,
 }
 
 impl MeasurementStream<crate::io::LineCapped<std::fs::File>> {
     /// Opens the measurement CSV `path` (each line capped at
     /// [`crate::io::MAX_CSV_LINE`]).
     pub fn open(path: &Path, tolerance: f64) -> Result<Self> {
+        MeasurementStream::open_with(path, &ReadOptions::new(tolerance))
+    }
+
+    /// [`MeasurementStream::open`] read by `options`.
+    pub fn open_with(path: &Path, options: &ReadOptions) -> Result<Self> {
         let source = path.display().to_string();
-        MeasurementStream::new(crate::io::LineCapped::open(path)?, &source, tolerance)
+        MeasurementStream::with_options(
+            crate::io::LineCapped::open(path)?,
+            &source,
+            options,
+            StreamFormat::Csv,
+        )
     }
 }
 
@@ -75,7 +89,22 @@ impl<R: std::io::Read> MeasurementStream<R> {
         tolerance: f64,
         format: StreamFormat,
     ) -> Result<Self> {
+        MeasurementStream::with_options(input, source, &ReadOptions::new(tolerance), format)
+    }
+
+    /// [`MeasurementStream::with_format`] read by `options` (the unit of
+    /// `t`, dropouts skipped or refused). A dropout row (an empty or NaN
+    /// value) is skipped and counted, and the next sample restarts every
+    /// predictor ([`BreakKind::Dropout`](super::BreakKind::Dropout)).
+    pub fn with_options(
+        input: R,
+        source: &str,
+        options: &ReadOptions,
+        format: StreamFormat,
+    ) -> Result<Self> {
         let mut rows = RowReader::with_format(input, source, format)?;
+        rows.configure(options);
+        let tolerance = options.tolerance;
         check_tolerance(source, tolerance)?;
         let mut lead = Vec::new();
         while lead.len() < LEAD_ROWS {
@@ -84,22 +113,28 @@ impl<R: std::io::Read> MeasurementStream<R> {
                 None => break,
             }
         }
-        if lead.len() < WINDOW_LEN {
+        let dofs = rows.dofs;
+        let mut samples = 0;
+        for (k, (t, s)) in lead.iter().enumerate() {
+            let dropout = check_row(source, dofs, k + 2, (*t, &s[..dofs.len()]), options.strict)?;
+            samples += usize::from(!dropout);
+        }
+        if samples < WINDOW_LEN && lead.len() < LEAD_ROWS {
             return Err(Error::invalid(
                 source,
                 "rows",
                 format!(
-                    "{} samples: at least {WINDOW_LEN} are needed to predict",
-                    lead.len()
+                    "{samples} samples{}: at least {WINDOW_LEN} are needed to predict",
+                    match lead.len() - samples {
+                        0 => String::new(),
+                        d => format!(" ({d} dropout row(s) skipped)"),
+                    }
                 ),
             ));
         }
-        let dofs = rows.dofs;
-        for (k, (t, s)) in lead.iter().enumerate() {
-            check_finite(source, dofs, k, *t, &s[..dofs.len()])?;
-        }
         let times: Vec<f64> = lead.iter().map(|r| r.0).collect();
         let period = period_of(source, &times)?;
+        check_period(source, period, options.time_unit)?;
         let decimals = time_decimals(&times);
         Ok(MeasurementStream {
             rows,
@@ -107,6 +142,7 @@ impl<R: std::io::Read> MeasurementStream<R> {
             lead_pos: 0,
             tally: SamplingTally::new(period, tolerance, decimals, LISTED_BREAKS),
             ended: false,
+            strict: options.strict,
         })
     }
 
@@ -153,6 +189,11 @@ impl<R: std::io::Read> MeasurementStream<R> {
         self.tally.is_empty()
     }
 
+    /// Dropout rows skipped, so far.
+    pub fn dropouts(&self) -> usize {
+        self.tally.dropouts()
+    }
+
     /// Breaks that are gaps, so far.
     pub fn gaps(&self) -> usize {
         self.tally.gaps()
@@ -183,13 +224,28 @@ impl<R: std::io::Read> MeasurementStream<R> {
     /// `--rho auto` over the first [`AUTO_RHO_SAMPLES`] samples, as
     /// [`MeasurementFile::auto_rho`](super::MeasurementFile::auto_rho) computes it.
     pub fn auto_rho(&self, fallback: Rho) -> RhoTable {
-        let lead = &self.lead[..self.lead.len().min(AUTO_RHO_SAMPLES)];
+        // The leading samples: dropout rows left out, the sample after one
+        // starting a new segment.
+        let n = self.dofs().len();
+        let mut lead = Vec::with_capacity(AUTO_RHO_SAMPLES);
+        let mut after_dropout = false;
+        for (t, v) in &self.lead {
+            if lead.len() == AUTO_RHO_SAMPLES {
+                break;
+            }
+            if v[..n].iter().any(|x| x.is_nan()) {
+                after_dropout = true;
+                continue;
+            }
+            lead.push((*t, *v, after_dropout));
+            after_dropout = false;
+        }
         lead_rho(
             self.dofs(),
             lead.len(),
             (self.tally.period(), self.tally.tolerance()),
             fallback,
-            |k| lead[k].0,
+            (|k| lead[k].0, |k| lead[k].2),
             |k, i| lead[k].1[i],
         )
     }
@@ -231,28 +287,36 @@ impl<R: std::io::Read> MeasurementStream<R> {
 
     #[inline]
     fn advance(&mut self, sample: &mut StreamSample) -> Result<bool> {
-        let k = self.tally.len();
         let n = self.rows.dofs.len();
-        if self.lead_pos < self.lead.len() {
-            let (t, v) = &self.lead[self.lead_pos];
-            self.lead_pos += 1;
-            sample.time = *t;
-            sample.values[..n].copy_from_slice(&v[..n]);
-        } else {
-            if !self.rows.read_row(&mut sample.time, &mut sample.values)? {
-                return Ok(false);
+        loop {
+            let row = self.tally.next_row();
+            if self.lead_pos < self.lead.len() {
+                // Checked when the lead was read.
+                let (t, v) = &self.lead[self.lead_pos];
+                self.lead_pos += 1;
+                sample.time = *t;
+                sample.values[..n].copy_from_slice(&v[..n]);
+            } else {
+                if !self.rows.read_row(&mut sample.time, &mut sample.values)? {
+                    return Ok(false);
+                }
+                check_row(
+                    self.rows.source(),
+                    self.rows.dofs,
+                    row,
+                    (sample.time, &sample.values[..n]),
+                    self.strict,
+                )?;
             }
-            check_finite(
-                self.rows.source(),
-                self.rows.dofs,
-                k,
-                sample.time,
-                &sample.values[..n],
-            )?;
+            if sample.values[..n].iter().any(|v| v.is_nan()) {
+                self.tally.dropout();
+                continue;
+            }
+            sample.index = self.tally.len();
+            sample.row = row;
+            sample.restart = self.tally.take(sample.time, &sample.values[..n]);
+            return Ok(true);
         }
-        sample.index = k;
-        sample.restart = self.tally.take(sample.time, &sample.values[..n]);
-        Ok(true)
     }
 }
 
