@@ -236,6 +236,12 @@ pub enum CommandOption {
     Input,
     /// The accepted sampling jitter, a fraction of the period.
     JitterTolerance,
+    /// The file the parameters are fitted on.
+    FitOn,
+    /// The share of a file's rows the parameters are fitted on.
+    FitFraction,
+    /// The file of parameters given by hand.
+    Params,
 }
 
 /// How the front end names an option in the library's advice (the CLI: its
@@ -290,6 +296,9 @@ impl CommandOption {
             CommandOption::RhoFactors => "rho factors",
             CommandOption::Input => "input",
             CommandOption::JitterTolerance => "jitter_tolerance",
+            CommandOption::FitOn => "fit_on",
+            CommandOption::FitFraction => "fit_fraction",
+            CommandOption::Params => "params",
         }
     }
 }

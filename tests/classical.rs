@@ -13,8 +13,8 @@ use anticipator::predict::abg::{GhkState, critical_damping_gains};
 use anticipator::predict::kalman::{initialisation, q_discrete_white_noise, transition};
 use anticipator::predict::online::build;
 use anticipator::predict::{
-    AlphaBetaGamma, ClassicalParams, DisplacementMap, DofSet, FirWeights, FitDegree, KalmanCa,
-    KalmanCv, KalmanParams, LeastSquares, Method, OnlineConfig, Rho, RhoTable,
+    AlphaBetaGamma, ClassicalParams, DisplacementMap, DofSet, FirWeights, FitDegree, GroupParams,
+    KalmanCa, KalmanCv, KalmanParams, LeastSquares, Method, OnlineConfig, Rho, RhoTable,
 };
 use serde_json::Value;
 
@@ -516,7 +516,7 @@ fn kalman_parameters_are_checked() {
         .unwrap()
         .to_string();
     assert!(e.contains("measurement_sigma"), "{e}");
-    let ok = ClassicalParams::default().kalman_ca;
+    let ok = ClassicalParams::default().linear.kalman_ca;
     assert!(KalmanCa::new(ok, DofSet::POINT, 0.0, 1).is_err());
     assert!(KalmanCa::new(ok, DofSet::POINT, 0.02, 0).is_err());
 }
@@ -688,7 +688,10 @@ fn hawkeye_errors_ahead_and_the_classical_parameters() {
             0.0 + model.rho,
             1,
             ClassicalParams {
-                abg_theta: theta,
+                linear: GroupParams {
+                    abg_theta: theta,
+                    ..d.linear
+                },
                 ..d
             },
         );
@@ -705,13 +708,25 @@ fn hawkeye_errors_ahead_and_the_classical_parameters() {
             Method::KalmanCv,
             model.rho,
             1,
-            ClassicalParams { kalman_cv: cv, ..d },
+            ClassicalParams {
+                linear: GroupParams {
+                    kalman_cv: cv,
+                    ..d.linear
+                },
+                ..d
+            },
         );
         let (b, _) = hawkeye_rms_with(
             Method::KalmanCa,
             model.rho,
             1,
-            ClassicalParams { kalman_ca: cv, ..d },
+            ClassicalParams {
+                linear: GroupParams {
+                    kalman_ca: cv,
+                    ..d.linear
+                },
+                ..d
+            },
         );
         cv_best = cv_best.min(a);
         println!("  {q:8.0} {a:8.2} {b:8.2}");

@@ -699,7 +699,7 @@ fn report_input_shows_the_fir_rows_beside_the_f64_fits() {
         vision_latency: 0.0,
         seed: 1,
         chips_sampled: 1,
-        classical: Default::default(),
+        fit: anticipator::harness::fit::FitSpec::none(),
     };
     let report = run_measured(&config).unwrap();
     assert!(report.failures.is_empty(), "{:?}", report.failures);

@@ -9,7 +9,7 @@ use anticipator::hardware::chip_file::ChipFile;
 use anticipator::harness::measured::{MeasuredConfig, RhoSpec, run as run_measured};
 use anticipator::harness::{self, HarnessConfig, Report};
 use anticipator::motion::Scenario;
-use anticipator::predict::{ClassicalParams, Rho};
+use anticipator::predict::Rho;
 use serde_json::Value;
 
 use crate::common::{run_cli, stderr, stdout, temp_dir, write};
@@ -45,7 +45,7 @@ fn measured(input: &Path, rho: RhoSpec, chips: Vec<PathBuf>, vision: f64) -> Mea
         vision_latency: vision,
         seed: 1,
         chips_sampled: 1,
-        classical: ClassicalParams::default(),
+        fit: anticipator::harness::fit::FitSpec::none(),
     }
 }
 
@@ -127,9 +127,11 @@ fn report_input_on_the_hawkeye_file_emits_the_keys_for_every_row() {
     );
     for r in rows {
         let e = &r["error_vs_next"];
-        // 300 samples, one segment: predictions from the sixth to the
-        // second last sample are scored.
-        assert_eq!(e["steps"], 300 - 6, "{}", r["name"]);
+        // 300 samples, one segment, fitted on the first 150 and scored on
+        // the other 150: predictions from their sixth to their second last
+        // sample are scored.
+        assert_eq!(e["steps"], 150 - 6, "{}", r["name"]);
+        assert_eq!(input["fit"]["scored_samples"], 150);
         let mm = e["position_rms_mm"].as_f64().unwrap();
         assert!(mm > 0.0 && mm.is_finite(), "{}", r["name"]);
         assert!(e["position_rms_pct"].as_f64().unwrap() > 0.0);
@@ -283,6 +285,8 @@ fn a_gap_is_counted_in_input_gaps_from_the_cli() {
         path.to_str().unwrap(),
         "--chips",
         "chips/ti-tms320c30.ron",
+        // The whole file scored: 19 rows are too few to split.
+        "--no-fit",
         "--format",
         "json",
     ]);

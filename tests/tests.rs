@@ -20,6 +20,7 @@ mod dsp_fir;
 mod dsp_memory_maps;
 mod etann_docs;
 mod experiments;
+mod fit;
 mod float_dsp;
 mod fuzz_regressions;
 mod hostile;

@@ -10,6 +10,8 @@ use crate::Result;
 /// One command and its options, checked by type (the library checks the
 /// rest when it runs): one variant per module of [`super::commands`].
 #[derive(Clone, Debug)]
+// One job per process: its size costs nothing.
+#[allow(clippy::large_enum_variant)]
 pub enum Job {
     /// Train the paper's network.
     Train(commands::train::Train),

@@ -128,13 +128,15 @@ pub struct MeasuredInput {
     pub rho: MeasuredRho,
     /// Accepted sampling jitter, as a fraction of the period.
     pub jitter_tolerance: f64,
+    /// What the parameters are fitted on and which are given.
+    pub fit: harness::fit::FitSpec,
 }
 
 /// `--rho` of `report --input`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum MeasuredRho {
-    /// The model's factor.
-    Model,
+    /// Fitted by the protocol (the model's factor without fitting).
+    Fitted,
     /// One factor for every module.
     Value(f64),
     /// Each DOF's factors from the leading samples.
@@ -278,7 +280,7 @@ pub(crate) fn measured_run(
         acceleration: file.rho,
     };
     let rho = match m.rho {
-        MeasuredRho::Model => harness::measured::RhoSpec::Fixed(model),
+        MeasuredRho::Fitted => harness::measured::RhoSpec::Fitted(model),
         MeasuredRho::Value(v) => harness::measured::RhoSpec::Fixed(crate::predict::Rho {
             position: v,
             velocity: v,
@@ -296,7 +298,7 @@ pub(crate) fn measured_run(
         vision_latency,
         seed: run.seed,
         chips_sampled: run.chips_sampled,
-        classical: crate::predict::ClassicalParams::default(),
+        fit: m.fit,
     };
     check_measured_work(&config, chips)?;
     progress.begin("running implementations on the measured file", None);

@@ -42,9 +42,10 @@ impl Command {
                         rho: match a.rho {
                             Some(RhoArg::Auto) => anticipator::app::MeasuredRho::Auto,
                             Some(RhoArg::Value(v)) => anticipator::app::MeasuredRho::Value(v),
-                            None => anticipator::app::MeasuredRho::Model,
+                            None => anticipator::app::MeasuredRho::Fitted,
                         },
                         jitter_tolerance: a.jitter_tolerance,
+                        fit: a.fit.spec(),
                     }),
                     out: a.out,
                     profile: a.profile,

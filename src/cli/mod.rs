@@ -55,6 +55,9 @@ pub fn flag(option: CommandOption) -> &'static str {
         CommandOption::RhoFactors => "--rho-*",
         CommandOption::Input => "--input",
         CommandOption::JitterTolerance => "--jitter-tolerance",
+        CommandOption::FitOn => "--fit-on",
+        CommandOption::FitFraction => "--fit-fraction",
+        CommandOption::Params => "--params",
     }
 }
 
@@ -545,13 +548,16 @@ struct ReportArgs {
     /// run every implementation and predictor on instead of the scenarios.
     #[arg(long)]
     input: Option<PathBuf>,
-    /// With --input: `auto` (each DOF's rho from the first 100 samples) or
-    /// one rho for every module (default: the model's).
+    /// With --input: `auto` (each DOF's rho from the first 100 samples of
+    /// the fitting data) or one rho for every module (default: fitted, the
+    /// model's with --no-fit).
     #[arg(long, value_parser = parse_rho, requires = "input")]
     rho: Option<RhoArg>,
     /// With --input: accepted sampling jitter, as a fraction of the period.
     #[arg(long, default_value_t = 0.01)]
     jitter_tolerance: f64,
+    #[command(flatten)]
+    fit: FitArgs,
     /// Write the one-page report here: report.md, report.html (self-contained),
     /// report.json, report.csv and the compare plot.
     #[arg(long, value_name = "DIR")]
@@ -644,6 +650,72 @@ impl ValueEnum for MethodArg {
     }
     fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
         Some(clap::builder::PossibleValue::new(self.0.name()))
+    }
+}
+
+/// How `report --input` fits every predictor's parameters (docs/real-data.md).
+#[derive(clap::Args, Debug)]
+struct FitArgs {
+    /// With --input: fit every parameter on this file (the same DOFs) and
+    /// score on the whole --input file (default: a chronological split).
+    #[arg(
+        long,
+        value_name = "FILE",
+        requires = "input",
+        conflicts_with = "no_fit"
+    )]
+    fit_on: Option<PathBuf>,
+    /// With --input: the share of its rows, from the start, the parameters
+    /// are fitted on; the rest is scored.
+    #[arg(long, default_value_t = anticipator::harness::fit::DEFAULT_FIT_FRACTION, requires = "input")]
+    fit_fraction: f64,
+    /// With --input: fit nothing; every parameter as given or its default,
+    /// the whole file scored.
+    #[arg(long, requires = "input")]
+    no_fit: bool,
+    /// With --input: parameters given by hand, a RON file
+    /// (`(abg: (theta_linear: 0.6), kalman_cv: (measurement_sigma_mm: 3.0))`);
+    /// those given are not fitted.
+    #[arg(long, value_name = "FILE", requires = "input")]
+    params: Option<PathBuf>,
+    /// With --input: alpha-beta-gamma's theta for every DOF (not fitted).
+    #[arg(long, requires = "input")]
+    abg_theta: Option<f64>,
+    /// With --input: both Kalman filters' measurement sigma of the linear
+    /// DOFs, mm (their process sigma is then fitted for it).
+    #[arg(long, requires = "input")]
+    measurement_sigma_mm: Option<f64>,
+    /// With --input: both Kalman filters' measurement sigma of the angles,
+    /// degrees.
+    #[arg(long, requires = "input")]
+    measurement_sigma_deg: Option<f64>,
+}
+
+impl FitArgs {
+    /// The spec; `--params` is read when the job runs (its errors then
+    /// name the file).
+    fn spec(&self) -> anticipator::harness::fit::FitSpec {
+        use anticipator::harness::fit::{FitOn, FitSpec};
+        let on = match (&self.fit_on, self.no_fit) {
+            (_, true) => FitOn::Nothing,
+            (Some(path), false) => FitOn::File(path.clone()),
+            (None, false) => FitOn::Split(self.fit_fraction),
+        };
+        let mut spec = FitSpec {
+            on,
+            given: Default::default(),
+            params_file: self.params.clone(),
+        };
+        let g = &mut spec.given;
+        if let Some(t) = self.abg_theta {
+            g.abg.theta_linear = Some(t);
+            g.abg.theta_angles = Some(t);
+        }
+        for k in [&mut g.kalman_cv, &mut g.kalman_ca] {
+            k.measurement_sigma_mm = self.measurement_sigma_mm.or(k.measurement_sigma_mm);
+            k.measurement_sigma_deg = self.measurement_sigma_deg.or(k.measurement_sigma_deg);
+        }
+        spec
     }
 }
 

@@ -12,14 +12,16 @@ use serde::Serialize;
 
 use std::sync::Arc;
 
+use super::fit::{Fit, FitInputs, FitOn, FitSpec, Param};
 use super::loaded::ChipSet;
 use super::{CLASSICAL_ROWS, Common, Report, Source, run_sources, track};
 use crate::hardware::chip_file::LoadedChip;
 use crate::motion::measurements::DomainShare;
 use crate::motion::{MeasurementFile, read_measurements};
 use crate::net::Network;
-use crate::predict::{ClassicalParams, Rho, RhoTable};
+use crate::predict::{Method, Rho, RhoTable};
 use crate::{Error, Result};
+use std::collections::BTreeMap;
 
 /// How the paper's modules are normalised on a measured file.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -29,6 +31,9 @@ pub enum RhoSpec {
     /// `--rho auto` ([`MeasurementFile::auto_rho`]), these factors where a
     /// quantity does not move in the leading samples.
     Auto(Rho),
+    /// Fitted by the protocol ([`super::fit`]); these factors (the model's)
+    /// where nothing is fitted.
+    Fitted(Rho),
 }
 
 /// A validated run over a measured file.
@@ -52,8 +57,9 @@ pub struct MeasuredConfig {
     pub seed: u64,
     /// Emulated instances of each analog part (at least 1).
     pub chips_sampled: usize,
-    /// Parameters of the classical predictors.
-    pub classical: ClassicalParams,
+    /// How every predictor's parameters are chosen (fitted on what, or
+    /// given).
+    pub fit: FitSpec,
 }
 
 /// What a report says of the measured file it ran on.
@@ -86,6 +92,22 @@ pub struct InputSummary {
     /// Per DOF, the share of the network's conditioned inputs outside its
     /// training domain with those factors.
     pub out_of_domain: Vec<DomainShare>,
+    /// What the parameters were fitted on and what was scored.
+    pub fit: FitSummary,
+}
+
+/// What a measured report fitted and scored.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FitSummary {
+    /// The fitting data (`the first 50 % of FILE (rows 2-1486)`, another
+    /// file, or `nothing (--no-fit)`).
+    pub on: String,
+    /// The scored data.
+    pub scored: String,
+    /// Samples scored over.
+    pub scored_samples: usize,
+    /// Every method's parameters: name, value, unit and how each was set.
+    pub params: BTreeMap<&'static str, Vec<Param>>,
 }
 
 /// What a file's DOFs describe, for its header: positions alone are a
@@ -135,26 +157,145 @@ pub fn run_file(file: &MeasurementFile, config: &MeasuredConfig) -> Result<Repor
     run_file_loaded(file, config, &ChipSet::load(&config.chips))
 }
 
-/// [`run_file`] with the chip files already read into `chips`.
+/// [`run_file`] with the chip files already read into `chips`: the
+/// parameters fitted ([`super::fit`]) on the data `config.fit` names, then
+/// every implementation scored on the rest.
 pub fn run_file_loaded(
     file: &MeasurementFile,
     config: &MeasuredConfig,
     chips: &ChipSet,
 ) -> Result<Report> {
-    let (rho, choice) = match config.rho {
-        RhoSpec::Fixed(r) => (RhoTable::uniform(file.dofs.len(), r), "fixed"),
-        RhoSpec::Auto(r) => (file.auto_rho(r), "auto"),
+    let (fitting, scored, on, scored_label) = fitting_and_scored(file, config)?;
+    let (rho_given, model) = match config.rho {
+        RhoSpec::Fixed(r) => (Some(RhoTable::uniform(file.dofs.len(), r)), r),
+        RhoSpec::Auto(r) => (Some(fitting.auto_rho(r)), r),
+        RhoSpec::Fitted(r) => (None, r),
     };
+    let no_fit = config.fit.on == FitOn::Nothing;
+    let fit = super::fit::fit(
+        &fitting,
+        &FitInputs {
+            on,
+            scored: scored_label,
+            network: &config.network,
+            model_rho: model,
+            rho_given,
+            given: config.fit.resolved_given()?,
+            no_fit,
+        },
+    )?;
+    let choice = match config.rho {
+        RhoSpec::Fixed(_) => "fixed",
+        RhoSpec::Auto(_) => "auto",
+        RhoSpec::Fitted(_) if no_fit => "model",
+        RhoSpec::Fitted(_) => "fitted",
+    };
+    let rho = fit.rho.clone();
     rho.validate(&file.source)?;
-    let working = file.working_range();
-    let ranges: Vec<f64> = file
+    let mut report = run_scored(&scored, config, chips, &fit)?;
+    report.input = Some(InputSummary {
+        file: file.source.clone(),
+        samples: file.len(),
+        gaps: file.gaps(),
+        restarts: file.restarts(),
+        period: file.period,
+        dofs: file.dofs.name(),
+        object: object_of(&file.dofs),
+        sha256: file.sha256.clone(),
+        working_range: file.working_range(),
+        rho_choice: choice.to_string(),
+        out_of_domain: scored.out_of_domain(&rho),
+        rho,
+        fit: FitSummary {
+            on: fit.on.clone(),
+            scored: fit.scored.clone(),
+            scored_samples: scored.len(),
+            params: fit.params.clone(),
+        },
+    });
+    Ok(report)
+}
+
+/// The fitting data and the scored data of `file` under `config.fit`, with
+/// how the page names each.
+fn fitting_and_scored(
+    file: &MeasurementFile,
+    config: &MeasuredConfig,
+) -> Result<(MeasurementFile, MeasurementFile, String, String)> {
+    let name = &file.source;
+    match &config.fit.on {
+        FitOn::Nothing => Ok((
+            file.clone(),
+            file.clone(),
+            "nothing (every parameter as given or its default)".to_string(),
+            format!("all of {name}"),
+        )),
+        FitOn::File(path) => {
+            let other = read_measurements(path, config.jitter_tolerance)?;
+            if other.dofs != file.dofs {
+                return Err(Error::option(
+                    &other.source,
+                    crate::CommandOption::FitOn,
+                    format!(
+                        "holds {}, the scored file {name} holds {}: fit on a file of the same DOFs",
+                        other.dofs, file.dofs
+                    ),
+                ));
+            }
+            let on = format!("{} ({} rows)", other.source, other.len());
+            Ok((other, file.clone(), on, format!("all of {name}")))
+        }
+        FitOn::Split(fraction) => {
+            let f = *fraction;
+            if !(f.is_finite() && (0.05..=0.95).contains(&f)) {
+                return Err(Error::option(
+                    "options",
+                    crate::CommandOption::FitFraction,
+                    format!("{f}: between 0.05 and 0.95 of the rows"),
+                ));
+            }
+            let n = file.len();
+            let cut = ((n as f64) * f).round() as usize;
+            // Rows as the file numbers them: the header is line 1.
+            let rows = |a: usize, b: usize| format!("rows {}-{}", a + 2, b + 1);
+            let on = format!("the first {:.0} % of {name} ({})", 100.0 * f, rows(0, cut));
+            let scored = format!("the rest of {name} ({})", rows(cut, n));
+            let part = |r: std::ops::Range<usize>, what: &str| {
+                file.part(r, name).map_err(|e| {
+                    Error::option(
+                        name,
+                        crate::CommandOption::FitFraction,
+                        format!("{f}: the {what} part cannot be predicted over ({e})"),
+                    )
+                })
+            };
+            Ok((
+                part(0..cut, "fitting")?,
+                part(cut..n, "scored")?,
+                on,
+                scored,
+            ))
+        }
+    }
+}
+
+/// Every implementation run over `scored` with the parameters of `fit`,
+/// each row saying how its parameters were set.
+fn run_scored(
+    scored: &MeasurementFile,
+    config: &MeasuredConfig,
+    chips: &ChipSet,
+    fit: &Fit,
+) -> Result<Report> {
+    let working = scored.working_range();
+    let ranges: Vec<f64> = scored
         .dofs
         .as_slice()
         .iter()
         .enumerate()
         .map(|(i, d)| {
             if d.is_angle() {
-                let (lo, hi) = file
+                let (lo, hi) = scored
                     .samples
                     .iter()
                     .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
@@ -167,14 +308,15 @@ pub fn run_file_loaded(
         })
         .collect();
     let tracks = vec![track::Track {
-        name: file.source.clone(),
-        dofs: file.dofs,
-        period: file.period,
-        measured: &file.samples,
-        segments: file.segments.clone(),
+        name: scored.source.clone(),
+        dofs: scored.dofs,
+        period: scored.period,
+        measured: &scored.samples,
+        segments: scored.segments.clone(),
         truth: track::Truth::Measured,
         ranges,
-        rho: rho.clone(),
+        rho: fit.rho.clone(),
+        fir_rho: Some(fit.fir_rho.clone()),
     }];
     let mut sources = vec![
         Source::NetworkReference,
@@ -198,31 +340,23 @@ pub fn run_file_loaded(
         vision_latency: config.vision_latency,
         seed: config.seed,
         chips_sampled: config.chips_sampled,
-        classical: config.classical,
+        classical: fit.classical,
         profile: false,
     };
-    let (implementations, _) = run_sources(&sources, &tracks, &common, &mut failures)?;
+    let (mut implementations, _) = run_sources(&sources, &tracks, &common, &mut failures)?;
+    for r in &mut implementations {
+        let method: Method = r.method.parse().unwrap_or(Method::Network);
+        let fir = r.chip_file.is_some() && method != Method::Network;
+        r.fit = Some(fit.row(method, fir));
+    }
     failures.sort_by(|a, b| a.chip_file.cmp(&b.chip_file));
     Ok(Report {
-        object: file.dofs.layout(),
-        scenarios: vec![file.source.clone()],
+        object: scored.dofs.layout(),
+        scenarios: vec![scored.source.clone()],
         vision_latency: config.vision_latency,
         implementations,
         failures,
-        input: Some(InputSummary {
-            file: file.source.clone(),
-            samples: file.len(),
-            gaps: file.gaps(),
-            restarts: file.restarts(),
-            period: file.period,
-            dofs: file.dofs.name(),
-            object: object_of(&file.dofs),
-            sha256: file.sha256.clone(),
-            working_range: working,
-            rho_choice: choice.to_string(),
-            out_of_domain: file.out_of_domain(&rho),
-            rho,
-        }),
+        input: None,
         profile: None,
     })
 }

@@ -10,7 +10,9 @@
 //! [`position_loss`], which runs any [`Implementation`] over it into the
 //! harness's own [`metrics::Accumulator`].
 
+mod bootstrap;
 pub mod budget;
+pub mod fit;
 pub mod loaded;
 pub mod measured;
 pub mod metrics;
@@ -34,8 +36,8 @@ pub use crate::motion::measurements::ErrorAtUse;
 use crate::motion::{NoiseDistribution, NoiseLevel, Scenario};
 use crate::net::Network;
 use crate::predict::{
-    ClassicalParams, ExactCubic, FloatPredictor, HostOperations, Method, ObjectKind, PaperCubic,
-    Prediction, Window,
+    ClassicalParams, ExactCubic, FloatPredictor, GroupParams, HostOperations, Method, ObjectKind,
+    PaperCubic, Prediction, Window,
 };
 use crate::{Error, Result};
 use observe::{ProfileObserver, deployment_of};
@@ -326,6 +328,9 @@ pub struct ImplementationReport {
     /// A measured file: the error against the next measurement.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub error_vs_next: Option<ErrorVsNext>,
+    /// A measured file: how the row's parameters were set.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fit: Option<fit::RowFit>,
     /// The error at the instant the answer is used (docs/real-data.md): the
     /// prediction `K = ceil((vision + worst latency) / T)` periods ahead
     /// (at least 1) against the truth then; the f64 references and the
@@ -406,8 +411,18 @@ pub struct ErrorVsNext {
     /// RMS over every scored step and every position (linear) DOF of the
     /// prediction minus the next measurement, in the file's unit (mm).
     pub position_rms_mm: f64,
+    /// The 95 % interval of `position_rms_mm` (a block bootstrap over the
+    /// scored steps, [`bootstrap`]); `None` without a linear DOF.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub position_rms_mm_ci95: Option<[f64; 2]>,
     /// The same in % of the working range.
     pub position_rms_pct: f64,
+    /// RMS over the angle DOFs, degrees (differences wrapped).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub orientation_rms_deg: Option<f64>,
+    /// Its 95 % interval.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub orientation_rms_deg_ci95: Option<[f64; 2]>,
     /// Steps scored (a prediction whose next sample lies past a break is not).
     pub steps: usize,
 }
@@ -584,6 +599,7 @@ pub fn run_loaded(config: &HarnessConfig, chips: &ChipSet, profile: bool) -> Res
             truth: track::Truth::Clean(sampled),
             ranges: s.working_range.clone(),
             rho: s.rho_table(),
+            fir_rho: None,
         })
         .collect();
     let mut sources = vec![Source::NetworkReference];
@@ -612,7 +628,8 @@ pub fn run_loaded(config: &HarnessConfig, chips: &ChipSet, profile: bool) -> Res
         vision_latency: config.vision_latency,
         seed: config.seed,
         chips_sampled: config.chips_sampled,
-        classical: ClassicalParams::default(),
+        // The generated scenarios keep one set for every DOF.
+        classical: ClassicalParams::uniform(GroupParams::LINEAR),
         profile,
     };
     let (mut implementations, profile) = run_sources(&sources, &tracks, &common, &mut failures)?;
@@ -698,6 +715,10 @@ pub(crate) fn run_sources(
         let method = source.method();
         let shape = common.network.shape();
         let mut report = summarise(&ok, common.vision_latency, method, &shape);
+        if let Some(e) = &mut report.error_vs_next {
+            (e.position_rms_mm_ci95, e.orientation_rms_deg_ci95) =
+                bootstrap::intervals(&ok, common.seed);
+        }
         if counts[i] > 1 {
             let per_instance: Vec<f64> = ok
                 .chunks(n_tracks)
@@ -777,7 +798,10 @@ fn build(
             });
         }
         Source::ChipMethod(c, method) => {
-            let deployment = deployment_of(track, common, seed);
+            let mut deployment = deployment_of(track, common, seed);
+            if let Some(rho) = &track.fir_rho {
+                deployment.rho = rho.clone();
+            }
             let own =
                 c.chip
                     .part
@@ -851,9 +875,13 @@ fn summarise(
         error_vs_truth: truth.stats(),
         position_rms_mm: has_linear.then(|| next.linear_rms()),
         orientation_rms_deg: next.angle_rms(),
+        fit: None,
         error_vs_next: Some(ErrorVsNext {
             position_rms_mm: next.linear_rms(),
+            position_rms_mm_ci95: None,
             position_rms_pct: next.linear_rms_pct(),
+            orientation_rms_deg: next.angle_rms(),
+            orientation_rms_deg_ci95: None,
             steps: next.steps,
         }),
         error_at_use: ErrorAtUse {

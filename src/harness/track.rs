@@ -47,6 +47,9 @@ pub(crate) struct Track<'a> {
     pub ranges: Vec<f64>,
     /// Normalisation factors of the paper's modules.
     pub rho: RhoTable,
+    /// The factors the DSPs' FIR programs narrow their differences with,
+    /// when not `rho` (a measured file: their own, from the fitting data).
+    pub fir_rho: Option<RhoTable>,
 }
 
 impl Track<'_> {
@@ -60,6 +63,8 @@ impl Track<'_> {
 
 /// What runs along a track: an implementation (fed windows) or a classical
 /// predictor (fed samples, built afresh for each horizon).
+// One runner per row and track: its size costs nothing.
+#[allow(clippy::large_enum_variant)]
 pub(crate) enum Runner {
     /// The f64 references and the chips.
     Implementation(Box<dyn Implementation>),
@@ -173,6 +178,9 @@ pub(crate) struct TrackRun {
     pub truth: metrics::AccuracyAccumulator,
     /// Against the truth, one step ahead, raw.
     pub next: PositionSums,
+    /// A measured file: each one-step prediction's squared errors, in order
+    /// (for the intervals, [`super::bootstrap`]); else empty.
+    pub next_steps: Vec<super::bootstrap::ScoredStep>,
     /// Against the truth at the instant of use.
     pub at_use: PositionSums,
     /// Periods ahead at use.
@@ -223,6 +231,7 @@ pub(crate) fn run_track(
     let mut loss = metrics::AccuracyAccumulator::default();
     let mut truth = metrics::AccuracyAccumulator::default();
     let mut next = PositionSums::default();
+    let mut next_steps = Vec::new();
     let mut window = Window::with_dofs(track.dofs);
     let mut expected = Prediction::new(dofs.len());
     let mut costs = Vec::with_capacity(steps.len());
@@ -264,12 +273,17 @@ pub(crate) fn run_track(
                 }
             }
         }
-        next.add(
+        let mut one = PositionSums::default();
+        one.add(
             track,
             &p.position[..dofs.len()],
             track.truth_position(s.k + 1),
             measured,
         );
+        next.merge(&one);
+        if measured {
+            next_steps.push(super::bootstrap::ScoredStep { k: s.k, sums: one });
+        }
         if let Some(c) = &s.cost {
             costs.push(c.clone());
         }
@@ -295,6 +309,7 @@ pub(crate) fn run_track(
         loss,
         truth,
         next,
+        next_steps,
         at_use,
         use_periods,
         costs,

@@ -20,7 +20,9 @@
 //! (`x = z2`, `dx = (z2 - z1)/T`, `ddx = (z2 - 2 z1 + z0)/T^2`) and is updated
 //! with every later sample; the prediction `K` periods ahead is the
 //! predict step with `K T`. It predicts from the sixth sample of a segment
-//! on, like the paper's window. Angles are filtered on their unwrapped branch.
+//! on, like the paper's window. Angles are filtered on their unwrapped branch,
+//! with a `theta` of their own when one is given
+//! ([`AlphaBetaGamma::with_angle_theta`]).
 
 use super::{DofSet, Prediction, WINDOW_LEN, Window};
 use crate::{Error, Result};
@@ -89,6 +91,10 @@ impl GhkState {
 pub struct AlphaBetaGamma {
     theta: f64,
     gains: (f64, f64, f64),
+    /// The gains of each DOF: `gains`, or an angle's own
+    /// ([`AlphaBetaGamma::with_angle_theta`]).
+    dof_gains: [(f64, f64, f64); 6],
+    angle_theta: f64,
     period: f64,
     horizon: usize,
     window: Window,
@@ -105,6 +111,8 @@ impl AlphaBetaGamma {
         Ok(AlphaBetaGamma {
             theta,
             gains,
+            dof_gains: [gains; 6],
+            angle_theta: theta,
             period,
             horizon,
             window: Window::with_dofs(dofs),
@@ -113,9 +121,25 @@ impl AlphaBetaGamma {
         })
     }
 
-    /// The damping parameter.
+    /// The same tracker with `theta` for its angle DOFs (the linear ones
+    /// keep theirs): each DOF is filtered on its own, in its own unit.
+    pub fn with_angle_theta(mut self, theta: f64) -> Result<Self> {
+        let gains = critical_damping_gains(theta)?;
+        for i in self.window.dofs().angles() {
+            self.dof_gains[i] = gains;
+        }
+        self.angle_theta = theta;
+        Ok(self)
+    }
+
+    /// The damping parameter (of the linear DOFs).
     pub fn theta(&self) -> f64 {
         self.theta
+    }
+
+    /// The damping parameter of the angle DOFs.
+    pub fn angle_theta(&self) -> f64 {
+        self.angle_theta
     }
 
     /// The gains `(g, h, k)`.
@@ -150,7 +174,7 @@ impl AlphaBetaGamma {
             if self.seen == 3 {
                 self.state[i] = GhkState::from_three(h[2], h[1], h[0], self.period);
             } else if self.seen > 3 {
-                self.state[i].update(h[0], self.gains, self.period);
+                self.state[i].update(h[0], self.dof_gains[i], self.period);
             }
         }
         if self.seen < WINDOW_LEN {

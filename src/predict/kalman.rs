@@ -21,7 +21,14 @@
 //! differences have under the measurement noise, `P0 = R J J^T`; every later
 //! sample is one predict and one update. The prediction `K` periods ahead is
 //! `F(K T) x`; it is given from the sixth sample of a segment on, like the
-//! paper's window. Angles are filtered on their unwrapped branch.
+//! paper's window. Angles are filtered on their unwrapped branch, with
+//! parameters of their own when given ([`KalmanTracker::with_angle_params`]).
+//!
+//! Scaling R, Q and so P0 by one factor leaves every gain, and so every
+//! prediction, unchanged: the predictions depend on the ratio
+//! `process_sigma / measurement_sigma` only. The scale is what the
+//! innovations tell ([`KalmanTracker::innovation_scale`]): the mean of
+//! `y^2 / S` is 1 when R and Q are the true variances.
 
 use nalgebra::{SMatrix, SVector};
 
@@ -114,6 +121,17 @@ struct Model<const N: usize> {
     r: f64,
 }
 
+impl<const N: usize> Model<N> {
+    fn new(params: KalmanParams, period: f64) -> Self {
+        Model {
+            f: transition::<N>(period),
+            q: q_discrete_white_noise::<N>(period, params.process_sigma * params.process_sigma),
+            h: SMatrix::from_fn(|_, j| if j == 0 { 1.0 } else { 0.0 }),
+            r: params.measurement_sigma * params.measurement_sigma,
+        }
+    }
+}
+
 impl<const N: usize> KalmanFilter<N> {
     /// The filter started from the `N` latest samples `z` (latest first).
     pub fn from_samples(z: &[f64], period: f64, r: f64) -> Self {
@@ -130,7 +148,8 @@ impl<const N: usize> KalmanFilter<N> {
         self.p = m.f * self.p * m.f.transpose() + m.q;
     }
 
-    fn update(&mut self, z: f64, m: &Model<N>) {
+    /// One update; returns the normalised squared innovation `y^2 / S`.
+    fn update(&mut self, z: f64, m: &Model<N>) -> f64 {
         let y = z - (m.h * self.x)[0];
         let pht = self.p * m.h.transpose();
         let s = (m.h * pht)[0] + m.r;
@@ -138,6 +157,7 @@ impl<const N: usize> KalmanFilter<N> {
         self.x += k * y;
         let i_kh = SMatrix::<f64, N, N>::identity() - k * m.h;
         self.p = i_kh * self.p * i_kh.transpose() + k * m.r * k.transpose();
+        y * y / s
     }
 }
 
@@ -147,6 +167,10 @@ impl<const N: usize> KalmanFilter<N> {
 pub struct KalmanTracker<const N: usize> {
     params: KalmanParams,
     model: Model<N>,
+    angle_params: KalmanParams,
+    angle_model: Model<N>,
+    /// Per DOF, the sum of `y^2 / S` over every update and their count.
+    innovations: [(f64, u64); 6],
     ahead: SMatrix<f64, N, N>,
     period: f64,
     horizon: usize,
@@ -173,16 +197,13 @@ impl<const N: usize> KalmanTracker<N> {
         }
         params.validate("kalman")?;
         super::abg::check_period_horizon("kalman", period, horizon)?;
-        let r = params.measurement_sigma * params.measurement_sigma;
-        let model = Model {
-            f: transition::<N>(period),
-            q: q_discrete_white_noise::<N>(period, params.process_sigma * params.process_sigma),
-            h: SMatrix::from_fn(|_, j| if j == 0 { 1.0 } else { 0.0 }),
-            r,
-        };
+        let model = Model::new(params, period);
         Ok(KalmanTracker {
             params,
             model,
+            angle_params: params,
+            angle_model: model,
+            innovations: [(0.0, 0); 6],
             ahead: transition::<N>(horizon as f64 * period),
             period,
             horizon,
@@ -195,9 +216,35 @@ impl<const N: usize> KalmanTracker<N> {
         })
     }
 
-    /// The parameters.
+    /// The same tracker with `params` for its angle DOFs (the linear ones
+    /// keep theirs): each DOF is filtered on its own, in its own unit.
+    pub fn with_angle_params(mut self, params: KalmanParams) -> Result<Self> {
+        params.validate("kalman")?;
+        self.angle_params = params;
+        self.angle_model = Model::new(params, self.period);
+        Ok(self)
+    }
+
+    /// The parameters (of the linear DOFs).
     pub fn params(&self) -> KalmanParams {
         self.params
+    }
+
+    /// The parameters of the angle DOFs.
+    pub fn angle_params(&self) -> KalmanParams {
+        self.angle_params
+    }
+
+    /// The mean normalised squared innovation `y^2 / S` over every update
+    /// of the DOFs `dofs` since the tracker was built (restarts included),
+    /// and how many updates: the factor by which R and Q would have to be
+    /// scaled for the innovations to have the variance the filter assumes
+    /// (the maximum-likelihood scale for the given ratio of the two).
+    pub fn innovation_scale(&self, dofs: impl Iterator<Item = usize>) -> (f64, u64) {
+        let (sum, n) = dofs.fold((0.0, 0), |(s, n), i| {
+            (s + self.innovations[i].0, n + self.innovations[i].1)
+        });
+        (if n > 0 { sum / n as f64 } else { f64::NAN }, n)
     }
 
     /// The filter of DOF `i` after the latest sample (unwrapped branch).
@@ -224,11 +271,18 @@ impl<const N: usize> KalmanTracker<N> {
         let n = self.window.dofs().len();
         for i in 0..n {
             let h = self.window.history(i);
+            let model = if self.window.dofs().as_slice()[i].is_angle() {
+                &self.angle_model
+            } else {
+                &self.model
+            };
             if self.seen == N {
-                self.filters[i] = KalmanFilter::from_samples(h, self.period, self.model.r);
+                self.filters[i] = KalmanFilter::from_samples(h, self.period, model.r);
             } else if self.seen > N {
-                self.filters[i].predict(&self.model);
-                self.filters[i].update(h[0], &self.model);
+                self.filters[i].predict(model);
+                let nis = self.filters[i].update(h[0], model);
+                self.innovations[i].0 += nis;
+                self.innovations[i].1 += 1;
             }
         }
         if self.seen < WINDOW_LEN {

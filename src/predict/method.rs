@@ -2,7 +2,7 @@
 //! trait each method's type implements (its name, title, host operation
 //! count and constructor), the object-safe [`OnlinePredictor`] it builds (fed
 //! one sample at a time), what it is built from ([`OnlineConfig`],
-//! [`ClassicalParams`]) and its operation count on the host
+//! [`ClassicalParams`], [`GroupParams`]) and its operation count on the host
 //! ([`HostOperations`]). The methods' types ([`super::methods`]) import this
 //! module; the list of methods ([`super::registry`]) imports both, so no
 //! import runs back from a method to the list.
@@ -42,10 +42,13 @@ pub trait Predictor {
     fn build<'a>(config: &OnlineConfig<'a>) -> Result<Box<dyn OnlinePredictor + 'a>>;
 }
 
-/// The parameters of the classical predictors.
+/// The parameters of the classical predictors for one group of DOFs: the
+/// linear DOFs (positions, in the file's unit, mm) or the angles (degrees).
+/// Each DOF is filtered on its own, so a group's parameters act on its DOFs
+/// only, and each group is fitted on its own error ([`crate::harness::fit`]).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct ClassicalParams {
+pub struct GroupParams {
     /// Damping parameter `theta` of the critically damped g-h-k tracker
     /// (0 <= theta <= 1; larger is smoother and slower).
     pub abg_theta: f64,
@@ -55,22 +58,78 @@ pub struct ClassicalParams {
     pub kalman_ca: KalmanParams,
 }
 
+impl GroupParams {
+    /// The a-priori set for positions in millimetres measured to a few
+    /// millimetres (the Hawk-Eye file): theta 0.5; R from a 5 mm measurement
+    /// sigma; the CV filter's white acceleration of 10 m/s^2 (about g, which
+    /// it does not model); the CA filter's change of acceleration of
+    /// 1 m/s^2 per period.
+    pub const LINEAR: GroupParams = GroupParams {
+        abg_theta: 0.5,
+        kalman_cv: KalmanParams {
+            measurement_sigma: 5.0,
+            process_sigma: 10_000.0,
+        },
+        kalman_ca: KalmanParams {
+            measurement_sigma: 5.0,
+            process_sigma: 1_000.0,
+        },
+    };
+
+    /// The a-priori set for angles in degrees measured to about half a
+    /// degree (a camera's or an IMU's orientation): theta 0.5; a 0.5 deg
+    /// measurement sigma; the CV filter's angular acceleration of
+    /// 1,000 deg/s^2 (a hand-held object's turn of 90 deg in a third of a
+    /// second); the CA filter's change of 100 deg/s^2 per period.
+    pub const ANGLES: GroupParams = GroupParams {
+        abg_theta: 0.5,
+        kalman_cv: KalmanParams {
+            measurement_sigma: 0.5,
+            process_sigma: 1_000.0,
+        },
+        kalman_ca: KalmanParams {
+            measurement_sigma: 0.5,
+            process_sigma: 100.0,
+        },
+    };
+}
+
+/// The parameters of the classical predictors: one set for the linear DOFs
+/// (mm), one for the angles (degrees).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClassicalParams {
+    /// For positions (the linear DOFs), in the file's unit (mm).
+    pub linear: GroupParams,
+    /// For the angles, in degrees.
+    pub angles: GroupParams,
+}
+
+impl ClassicalParams {
+    /// One set for every DOF, each read in its own unit: what the generated
+    /// scenarios run (their noise is a share of each DOF's range, so no set
+    /// in degrees is better founded than the millimetre one there).
+    pub const fn uniform(group: GroupParams) -> Self {
+        ClassicalParams {
+            linear: group,
+            angles: group,
+        }
+    }
+
+    /// The set of the DOF group `angle` (true: the angles).
+    pub fn group(&self, angle: bool) -> &GroupParams {
+        if angle { &self.angles } else { &self.linear }
+    }
+}
+
 impl Default for ClassicalParams {
-    /// Defaults for positions in millimetres measured to a few millimetres
-    /// (the Hawk-Eye file): theta 0.5; R from a 5 mm measurement sigma; the
-    /// CV filter's white acceleration of 10 m/s^2 (about g, which it does not
-    /// model); the CA filter's change of acceleration of 1 m/s^2 per period.
+    /// [`GroupParams::LINEAR`] for positions, [`GroupParams::ANGLES`] for
+    /// angles: the a-priori sets a measured file starts from when nothing
+    /// is fitted (`--no-fit`).
     fn default() -> Self {
         ClassicalParams {
-            abg_theta: 0.5,
-            kalman_cv: KalmanParams {
-                measurement_sigma: 5.0,
-                process_sigma: 10_000.0,
-            },
-            kalman_ca: KalmanParams {
-                measurement_sigma: 5.0,
-                process_sigma: 1_000.0,
-            },
+            linear: GroupParams::LINEAR,
+            angles: GroupParams::ANGLES,
         }
     }
 }

@@ -301,7 +301,9 @@ impl Predictor for Abg {
         ops(3 + 4 + 4, 1 + 3 + 3 + 3, 2)
     }
     fn build<'a>(c: &OnlineConfig<'a>) -> Result<Box<dyn OnlinePredictor + 'a>> {
-        let tracker = AlphaBetaGamma::new(c.classical.abg_theta, c.dofs, c.period, c.horizon)?;
+        let (linear, angles) = (c.classical.linear, c.classical.angles);
+        let tracker = AlphaBetaGamma::new(linear.abg_theta, c.dofs, c.period, c.horizon)?
+            .with_angle_theta(angles.abg_theta)?;
         Ok(Classical::boxed(Abg::NAME, c.dofs, tracker))
     }
 }
@@ -317,7 +319,9 @@ impl Predictor for KalmanCv {
         kalman_ops(2)
     }
     fn build<'a>(c: &OnlineConfig<'a>) -> Result<Box<dyn OnlinePredictor + 'a>> {
-        let filter = kalman::KalmanCv::new(c.classical.kalman_cv, c.dofs, c.period, c.horizon)?;
+        let (linear, angles) = (c.classical.linear, c.classical.angles);
+        let filter = kalman::KalmanCv::new(linear.kalman_cv, c.dofs, c.period, c.horizon)?
+            .with_angle_params(angles.kalman_cv)?;
         Ok(Classical::boxed(KalmanCv::NAME, c.dofs, filter))
     }
 }
@@ -333,7 +337,9 @@ impl Predictor for KalmanCa {
         kalman_ops(3)
     }
     fn build<'a>(c: &OnlineConfig<'a>) -> Result<Box<dyn OnlinePredictor + 'a>> {
-        let filter = kalman::KalmanCa::new(c.classical.kalman_ca, c.dofs, c.period, c.horizon)?;
+        let (linear, angles) = (c.classical.linear, c.classical.angles);
+        let filter = kalman::KalmanCa::new(linear.kalman_ca, c.dofs, c.period, c.horizon)?
+            .with_angle_params(angles.kalman_ca)?;
         Ok(Classical::boxed(KalmanCa::NAME, c.dofs, filter))
     }
 }

@@ -27,7 +27,9 @@ pub use conditioning::{Quantity, Rho, RhoTable};
 pub use cubic::{ExactCubic, PaperCubic};
 pub use kalman::{KalmanCa, KalmanCv, KalmanParams};
 pub use least_squares::{FirWeights, FitDegree, LeastSquares};
-pub use online::{ClassicalParams, HostOperations, Method, OnlineConfig, OnlinePredictor};
+pub use online::{
+    ClassicalParams, GroupParams, HostOperations, Method, OnlineConfig, OnlinePredictor,
+};
 pub use predictor::{FloatPredictor, Prediction, StreamingPredictor};
 pub use window::{Dof, DofSet, ObjectKind, WINDOW_LEN, Window};
 

@@ -6,7 +6,9 @@
 //! [`OnlineConfig`], [`HostOperations`], [`ClassicalParams`]) is
 //! [`super::method`]'s, below the list.
 
-pub use super::method::{ClassicalParams, HostOperations, OnlineConfig, OnlinePredictor};
+pub use super::method::{
+    ClassicalParams, GroupParams, HostOperations, OnlineConfig, OnlinePredictor,
+};
 pub use super::registry::Method;
 use crate::{Error, Result};
 

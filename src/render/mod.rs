@@ -9,6 +9,7 @@ pub mod budget;
 pub mod compare;
 pub mod compare_figure;
 pub mod decision;
+pub mod fit;
 pub mod latency_figure;
 pub mod metadata;
 pub mod output;

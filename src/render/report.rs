@@ -252,6 +252,9 @@ impl ReportDocument {
                     .into(),
             ),
             Block::Table(summary_table(&self.report)),
+        ]);
+        blocks.extend(super::fit::blocks(&self.report));
+        blocks.extend([
             Block::Heading(2, "Parts, memory and provenance".into()),
             Block::Paragraph(
                 "Parts include the host processor where the part needs one. Memory in words, used of \

@@ -94,6 +94,19 @@ impl MeasurementFile {
             check_finite(source, dofs, k, *t, s)?;
         }
         let period = period_of(source, &times)?;
+        Self::with_period(dofs, times, samples, period, tolerance, source)
+    }
+
+    /// [`MeasurementFile::new`] with the period given (the values already
+    /// checked): the segments and breaks that period gives.
+    fn with_period(
+        dofs: DofSet,
+        times: Vec<f64>,
+        samples: Vec<Vec<f64>>,
+        period: f64,
+        tolerance: f64,
+        source: &str,
+    ) -> Result<Self> {
         let mut tally = SamplingTally::new(period, tolerance, time_decimals(&times), usize::MAX);
         let mut segments = Vec::new();
         let mut start = 0;
@@ -119,6 +132,24 @@ impl MeasurementFile {
             sha256: None,
             tally,
         })
+    }
+
+    /// The rows `rows` as a file of their own, named `source`: one part of a
+    /// chronological split (fitting on one part, scoring on the other). It
+    /// keeps the whole file's period and tolerance, so its segments and
+    /// breaks are the whole file's inside `rows`, and its first row starts a
+    /// segment: no window or filter state reaches across the split.
+    pub fn part(&self, rows: Range<usize>, source: &str) -> Result<MeasurementFile> {
+        let mut part = Self::with_period(
+            self.dofs,
+            self.times[rows.clone()].to_vec(),
+            self.samples[rows].to_vec(),
+            self.period,
+            self.tolerance,
+            source,
+        )?;
+        part.sha256 = self.sha256.clone();
+        Ok(part)
     }
 
     /// The statistics of the sampling (gaps, restarts, jitter, working

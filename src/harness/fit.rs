@@ -1,0 +1,843 @@
+//! The fitting protocol of `report --input`: every predictor's free
+//! parameters are fitted by one rule on fitting data, and every predictor
+//! is scored on other data (docs/real-data.md, "The fitting protocol").
+//!
+//! The rule: each parameter minimises the one-step-ahead RMS error of its
+//! predictor (the prediction made at a sample against the next measurement
+//! of the same segment) over the fitting data, per DOF group: the linear
+//! DOFs (mm) and the angles (degrees) are filtered and fitted apart, each
+//! group on its own error. The search is a grid over the parameter's range
+//! (log-spaced for a scale) and a golden-section refinement between the
+//! grid points beside the best; it draws nothing at random, so it gives the
+//! same bits every run, and its work is bounded ([`GRID_POINTS`] +
+//! [`GOLDEN_STEPS`] runs over the fitting data per parameter).
+//!
+//! The parameters, per method:
+//! - alpha-beta-gamma: `theta` per group;
+//! - the Kalman filters: their predictions depend on the ratio
+//!   `process_sigma / measurement_sigma` only (scaling R, Q and P0 together
+//!   changes no gain), so the ratio is what the one-step error fits; the
+//!   scale is then the maximum-likelihood one for that ratio, the mean of
+//!   the normalised squared innovations `y^2 / S` (1 when R and Q are the
+//!   noise's variances). A sigma given by hand fixes the scale instead;
+//! - the network (the f64 reference and every chip that runs it): the
+//!   position factor `rho` per group. The velocity and acceleration factors
+//!   do not enter a position prediction, so no position error can fit them;
+//!   they come from the fitting data by the `--rho auto` rule;
+//! - the least-squares fits and the cubics have no free parameter: their
+//!   window is the paper's six samples, for which the DSPs' FIR programs
+//!   are compiled (a longer window would be another predictor, not a
+//!   tuning of this one);
+//! - the DSPs' FIR programs narrow each difference to 16 bits with a shift
+//!   of their own, set from the fitting data: twice the largest five-period
+//!   difference seen there must fit ([`fir_rho`]), not the network's rho.
+//!
+//! Where the data come from ([`FitOn`]): by default a chronological split
+//! of the scored file (fit on the first [`DEFAULT_FIT_FRACTION`] of its
+//! rows, score on the rest, the split a restart); or another file, whole;
+//! or nothing (`--no-fit`: every parameter as given or its a-priori
+//! default, the whole file scored). Parameters given by hand (`--params
+//! FILE`, RON, or the flags) are used as given and not fitted.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::motion::MeasurementFile;
+use crate::net::Network;
+use crate::predict::kalman::KalmanTracker;
+use crate::predict::{
+    AlphaBetaGamma, ClassicalParams, GroupParams, KalmanParams, Method, OnlineConfig, Prediction,
+    Rho, RhoTable,
+};
+use crate::{Error, Result};
+
+/// The share of a file's rows that its parameters are fitted on by default:
+/// half, so that the fitted and the scored part are alike in length and a
+/// score rests on as many steps as its fit.
+pub const DEFAULT_FIT_FRACTION: f64 = 0.5;
+
+/// Grid points of every search.
+pub const GRID_POINTS: usize = 17;
+
+/// Golden-section steps after the grid (each shrinks the bracket by 0.618).
+pub const GOLDEN_STEPS: usize = 24;
+
+/// What the parameters are fitted on.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FitOn {
+    /// The first `fraction` of the scored file's rows; scored on the rest.
+    Split(f64),
+    /// Another file, whole; the scored file is scored whole.
+    File(PathBuf),
+    /// Nothing: every parameter as given or its default; scored whole.
+    Nothing,
+}
+
+/// How a run's parameters are chosen: the data they are fitted on, and
+/// those given by hand.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FitSpec {
+    /// The fitting data.
+    pub on: FitOn,
+    /// Parameters given by hand (not fitted): the flags'.
+    pub given: GivenParams,
+    /// A `--params` RON file, read when the run starts; `given` overrides
+    /// what it sets.
+    pub params_file: Option<PathBuf>,
+}
+
+impl FitSpec {
+    /// Nothing fitted: every parameter its default (the whole file scored).
+    pub fn none() -> Self {
+        FitSpec {
+            on: FitOn::Nothing,
+            ..FitSpec::default()
+        }
+    }
+
+    /// Every parameter given: the `--params` file's, each overridden by
+    /// a flag's where one is given; all checked.
+    pub fn resolved_given(&self) -> Result<GivenParams> {
+        let file = match &self.params_file {
+            Some(path) => GivenParams::read(path)?,
+            None => GivenParams::default(),
+        };
+        let merged = self.given.or(&file);
+        merged.validate("options")?;
+        Ok(merged)
+    }
+}
+
+impl Default for FitOn {
+    /// The chronological split at [`DEFAULT_FIT_FRACTION`].
+    fn default() -> Self {
+        FitOn::Split(DEFAULT_FIT_FRACTION)
+    }
+}
+
+/// Alpha-beta-gamma parameters given by hand.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GivenAbg {
+    /// `theta` of the linear DOFs.
+    pub theta_linear: Option<f64>,
+    /// `theta` of the angles.
+    pub theta_angles: Option<f64>,
+}
+
+/// Kalman parameters given by hand.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GivenKalman {
+    /// Measurement sigma of the linear DOFs, mm.
+    pub measurement_sigma_mm: Option<f64>,
+    /// Process sigma of the linear DOFs, mm/s^2.
+    pub process_sigma_mm: Option<f64>,
+    /// Measurement sigma of the angles, degrees.
+    pub measurement_sigma_deg: Option<f64>,
+    /// Process sigma of the angles, deg/s^2.
+    pub process_sigma_deg: Option<f64>,
+}
+
+/// Network parameters given by hand.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GivenNetwork {
+    /// The position factor of the linear DOFs, mm.
+    pub rho_mm: Option<f64>,
+    /// The position factor of the angles, degrees.
+    pub rho_deg: Option<f64>,
+}
+
+/// Parameters fixed by hand (`--params FILE` and the flags); each one not
+/// given is fitted. The RON file names them as the report's JSON does:
+/// `(abg: (theta_linear: 0.6), kalman_cv: (measurement_sigma_mm: 3.0),
+/// network: (rho_mm: 30.0))`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GivenParams {
+    /// Alpha-beta-gamma.
+    pub abg: GivenAbg,
+    /// The constant-velocity Kalman filter.
+    pub kalman_cv: GivenKalman,
+    /// The constant-acceleration Kalman filter.
+    pub kalman_ca: GivenKalman,
+    /// The network's normalisation.
+    pub network: GivenNetwork,
+}
+
+/// The largest `--params` file read (bytes).
+pub const PARAMS_FILE_CAP: u64 = 64 * 1024;
+
+impl GivenAbg {
+    fn or(&self, o: &Self) -> Self {
+        GivenAbg {
+            theta_linear: self.theta_linear.or(o.theta_linear),
+            theta_angles: self.theta_angles.or(o.theta_angles),
+        }
+    }
+}
+
+impl GivenKalman {
+    fn or(&self, o: &Self) -> Self {
+        GivenKalman {
+            measurement_sigma_mm: self.measurement_sigma_mm.or(o.measurement_sigma_mm),
+            process_sigma_mm: self.process_sigma_mm.or(o.process_sigma_mm),
+            measurement_sigma_deg: self.measurement_sigma_deg.or(o.measurement_sigma_deg),
+            process_sigma_deg: self.process_sigma_deg.or(o.process_sigma_deg),
+        }
+    }
+}
+
+impl GivenParams {
+    /// Each value of `self`, or `other`'s where `self` sets none.
+    pub fn or(&self, other: &Self) -> Self {
+        GivenParams {
+            abg: self.abg.or(&other.abg),
+            kalman_cv: self.kalman_cv.or(&other.kalman_cv),
+            kalman_ca: self.kalman_ca.or(&other.kalman_ca),
+            network: GivenNetwork {
+                rho_mm: self.network.rho_mm.or(other.network.rho_mm),
+                rho_deg: self.network.rho_deg.or(other.network.rho_deg),
+            },
+        }
+    }
+
+    /// Reads a `--params` RON file (capped), every value checked.
+    pub fn read(path: &Path) -> Result<Self> {
+        let text = crate::io::read_capped(path, PARAMS_FILE_CAP, "params file")?;
+        let options = ron::Options::default()
+            .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+        let given: GivenParams = options.from_str(&text).map_err(|e| Error::Parse {
+            path: path.to_path_buf(),
+            location: format!("{}:{}", e.span.start.line, e.span.start.col),
+            message: e.code.to_string(),
+        })?;
+        given.validate(&path.display().to_string())?;
+        Ok(given)
+    }
+
+    /// Checks every value given: theta in [0, 1], sigmas and rho finite and
+    /// positive.
+    pub fn validate(&self, source: &str) -> Result<()> {
+        for (name, v) in [
+            ("abg.theta_linear", self.abg.theta_linear),
+            ("abg.theta_angles", self.abg.theta_angles),
+        ] {
+            if let Some(v) = v
+                && !(0.0..=1.0).contains(&v)
+            {
+                return Err(Error::invalid(
+                    source,
+                    name,
+                    format!("{v}: between 0 and 1"),
+                ));
+            }
+        }
+        let positive = [
+            ("kalman_cv", &self.kalman_cv),
+            ("kalman_ca", &self.kalman_ca),
+        ]
+        .into_iter()
+        .flat_map(|(m, k)| {
+            [
+                (format!("{m}.measurement_sigma_mm"), k.measurement_sigma_mm),
+                (format!("{m}.process_sigma_mm"), k.process_sigma_mm),
+                (
+                    format!("{m}.measurement_sigma_deg"),
+                    k.measurement_sigma_deg,
+                ),
+                (format!("{m}.process_sigma_deg"), k.process_sigma_deg),
+            ]
+        })
+        .chain([
+            ("network.rho_mm".to_string(), self.network.rho_mm),
+            ("network.rho_deg".to_string(), self.network.rho_deg),
+        ]);
+        for (name, v) in positive {
+            if let Some(v) = v
+                && !(v.is_finite() && (1e-9..=1e9).contains(&v))
+            {
+                return Err(Error::invalid(
+                    source,
+                    name,
+                    format!("{v}: must be finite, between 1e-9 and 1e9"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// How a parameter got its value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum How {
+    /// Fitted on the fitting data.
+    Fitted,
+    /// Given by hand (`--params`, a flag, `--rho`).
+    Given,
+    /// Its a-priori default (`--no-fit`).
+    Default,
+}
+
+/// One parameter of one method.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Param {
+    /// Its name, as `--params` and the JSON name it.
+    pub name: &'static str,
+    /// Its value.
+    pub value: f64,
+    /// Its unit (`mm`, `deg`, `mm/s^2`, `1`).
+    pub unit: &'static str,
+    /// Where it came from.
+    pub how: How,
+}
+
+/// What a report row says of its fit (JSON `fit`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RowFit {
+    /// The fitting data, `as given` when nothing of the row was fitted, or
+    /// `no free parameters`.
+    pub on: String,
+    /// Every parameter of the row's predictor, by name.
+    pub params: BTreeMap<&'static str, f64>,
+    /// The names of those given by hand or left at their default.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub not_fitted: Vec<&'static str>,
+}
+
+/// The fitted parameters of every method.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fit {
+    /// What they were fitted on (`the first 50 % of FILE (rows 2-1486)`).
+    pub on: String,
+    /// The scored data (`the rest of FILE (rows 1487-2970)`).
+    pub scored: String,
+    /// The classical predictors' parameters.
+    pub classical: ClassicalParams,
+    /// The network's factors, one per DOF.
+    pub rho: RhoTable,
+    /// The DSP FIR programs' own scaling ([`fir_rho`]).
+    pub fir_rho: RhoTable,
+    /// Every parameter, per method name (`abg`, `kalman-cv`, `network`, ...).
+    pub params: BTreeMap<&'static str, Vec<Param>>,
+}
+
+impl Fit {
+    /// The fit of a row running `method`; `fir`: a DSP's FIR program.
+    pub fn row(&self, method: Method, fir: bool) -> RowFit {
+        let key = if fir { "fir" } else { method.name() };
+        let Some(params) = self.params.get(key).filter(|p| !p.is_empty()) else {
+            return RowFit {
+                on: "no free parameters".to_string(),
+                params: BTreeMap::new(),
+                not_fitted: Vec::new(),
+            };
+        };
+        let fitted = params.iter().any(|p| p.how == How::Fitted);
+        RowFit {
+            on: if fitted {
+                self.on.clone()
+            } else {
+                "as given".to_string()
+            },
+            params: params.iter().map(|p| (p.name, p.value)).collect(),
+            not_fitted: params
+                .iter()
+                .filter(|p| p.how != How::Fitted)
+                .map(|p| p.name)
+                .collect(),
+        }
+    }
+}
+
+/// The minimum of `f` over `[lo, hi]`: the best of [`GRID_POINTS`] evenly
+/// spaced points, then [`GOLDEN_STEPS`] golden-section steps between its
+/// neighbours. Non-finite values count as worst. Returns `(x, f(x))`.
+pub fn minimise(mut f: impl FnMut(f64) -> Result<f64>, lo: f64, hi: f64) -> Result<(f64, f64)> {
+    let mut score = |x: f64| -> Result<f64> {
+        let v = f(x)?;
+        Ok(if v.is_finite() { v } else { f64::INFINITY })
+    };
+    let step = (hi - lo) / (GRID_POINTS - 1) as f64;
+    let mut best = (lo, f64::INFINITY, 0);
+    for i in 0..GRID_POINTS {
+        let x = lo + step * i as f64;
+        let v = score(x)?;
+        if v < best.1 {
+            best = (x, v, i);
+        }
+    }
+    let (mut a, mut b) = (
+        lo + step * best.2.saturating_sub(1) as f64,
+        lo + step * (best.2 + 1).min(GRID_POINTS - 1) as f64,
+    );
+    let r = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
+    let (mut fc, mut fd) = (score(c)?, score(d)?);
+    for _ in 0..GOLDEN_STEPS {
+        if fc < fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - r * (b - a);
+            fc = score(c)?;
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + r * (b - a);
+            fd = score(d)?;
+        }
+    }
+    for (x, v) in [(c, fc), (d, fd)] {
+        if v < best.1 {
+            best = (x, v, best.2);
+        }
+    }
+    Ok((best.0, best.1))
+}
+
+/// One-step RMS errors of a predictor over `file`, per group.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GroupRms {
+    /// Over the linear DOFs (mm); NaN without any.
+    pub linear: f64,
+    /// Over the angles (degrees, differences wrapped); NaN without any.
+    pub angles: f64,
+}
+
+impl GroupRms {
+    fn get(&self, angles: bool) -> f64 {
+        if angles { self.angles } else { self.linear }
+    }
+}
+
+/// Runs a predictor along every segment of `file` (`step(None)` restarts
+/// it, `step(Some(sample))` feeds a sample) and scores each prediction
+/// against the next measurement of its segment.
+pub fn one_step_rms(
+    file: &MeasurementFile,
+    mut step: impl FnMut(Option<&[f64]>) -> Result<Option<Prediction>>,
+) -> Result<GroupRms> {
+    let mut sums = [(0.0, 0u64); 2];
+    let dofs = file.dofs.as_slice();
+    for segment in &file.segments {
+        step(None)?;
+        for k in segment.clone() {
+            let Some(p) = step(Some(&file.samples[k]))? else {
+                continue;
+            };
+            if k + 1 >= segment.end {
+                continue;
+            }
+            for (i, d) in dofs.iter().enumerate() {
+                let mut e = p.position[i] - file.samples[k + 1][i];
+                if d.is_angle() {
+                    e = crate::predict::window::wrap_degrees(e);
+                }
+                let s = &mut sums[usize::from(d.is_angle())];
+                s.0 += e * e;
+                s.1 += 1;
+            }
+        }
+    }
+    let rms = |(sq, n): (f64, u64)| {
+        if n == 0 {
+            f64::NAN
+        } else {
+            (sq / n as f64).sqrt()
+        }
+    };
+    Ok(GroupRms {
+        linear: rms(sums[0]),
+        angles: rms(sums[1]),
+    })
+}
+
+/// The groups `file` has: `false` for its linear DOFs, `true` for angles.
+fn groups(file: &MeasurementFile) -> Vec<bool> {
+    let mut g = Vec::new();
+    if file.dofs.linear().next().is_some() {
+        g.push(false);
+    }
+    if file.dofs.angles().next().is_some() {
+        g.push(true);
+    }
+    g
+}
+
+/// Everything a fit needs besides the data.
+pub struct FitInputs<'a> {
+    /// What the data are, for the page (`the first 50 % of FILE ...`).
+    pub on: String,
+    /// What is scored, for the page.
+    pub scored: String,
+    /// The trained network.
+    pub network: &'a Network,
+    /// The model's factors (where the data cannot give one).
+    pub model_rho: Rho,
+    /// The network's factors when given (`--rho`): then not fitted.
+    pub rho_given: Option<RhoTable>,
+    /// The rest of what was given.
+    pub given: GivenParams,
+    /// No fitting: every parameter not given keeps its default.
+    pub no_fit: bool,
+}
+
+/// Fits every method's parameters on `data`.
+pub fn fit(data: &MeasurementFile, inputs: &FitInputs) -> Result<Fit> {
+    let defaults = ClassicalParams::default();
+    let mut classical = defaults;
+    let mut params = BTreeMap::new();
+    params.insert("abg", fit_abg(data, inputs, &mut classical)?);
+    params.insert("kalman-cv", fit_kalman::<2>(data, inputs, &mut classical)?);
+    params.insert("kalman-ca", fit_kalman::<3>(data, inputs, &mut classical)?);
+    let (rho, network) = fit_rho(data, inputs)?;
+    params.insert("network", network);
+    let fir_rho = fir_rho(data, &rho);
+    let fir = groups(data)
+        .into_iter()
+        .map(|angles| {
+            let i = data
+                .dofs
+                .as_slice()
+                .iter()
+                .position(|d| d.is_angle() == angles)
+                .expect("a group has a DOF");
+            Param {
+                name: if angles {
+                    "difference_span_deg"
+                } else {
+                    "difference_span_mm"
+                },
+                value: 5.0 * fir_rho.0[i].position,
+                unit: if angles { "deg" } else { "mm" },
+                how: How::Fitted,
+            }
+        })
+        .collect();
+    params.insert("fir", fir);
+    Ok(Fit {
+        on: inputs.on.clone(),
+        scored: inputs.scored.clone(),
+        classical,
+        rho,
+        fir_rho,
+        params,
+    })
+}
+
+fn fit_abg(
+    data: &MeasurementFile,
+    inputs: &FitInputs,
+    classical: &mut ClassicalParams,
+) -> Result<Vec<Param>> {
+    let mut out = Vec::new();
+    for angles in groups(data) {
+        let (name, given) = if angles {
+            ("theta_angles", inputs.given.abg.theta_angles)
+        } else {
+            ("theta_linear", inputs.given.abg.theta_linear)
+        };
+        let (value, how) = match given {
+            Some(v) => (v, How::Given),
+            None if inputs.no_fit => (classical.group(angles).abg_theta, How::Default),
+            None => {
+                let rms = |theta: f64| -> Result<f64> {
+                    let mut t = AlphaBetaGamma::new(theta, data.dofs, data.period, 1)?
+                        .with_angle_theta(theta)?;
+                    let r = one_step_rms(data, |s| match s {
+                        None => {
+                            t.restart();
+                            Ok(None)
+                        }
+                        Some(v) => t.push(v),
+                    })?;
+                    Ok(r.get(angles))
+                };
+                (minimise(rms, 0.0, 1.0)?.0, How::Fitted)
+            }
+        };
+        group_mut(classical, angles).abg_theta = value;
+        out.push(Param {
+            name,
+            value,
+            unit: "1",
+            how,
+        });
+    }
+    Ok(out)
+}
+
+fn group_mut(c: &mut ClassicalParams, angles: bool) -> &mut GroupParams {
+    if angles { &mut c.angles } else { &mut c.linear }
+}
+
+/// The CV (`N` = 2) or CA (3) filter's parameters of a group.
+fn kalman_mut<const N: usize>(g: &mut GroupParams) -> &mut KalmanParams {
+    if N == 2 {
+        &mut g.kalman_cv
+    } else {
+        &mut g.kalman_ca
+    }
+}
+
+/// The smallest measurement sigma a fit gives (file units): what noise-free
+/// data get.
+const MIN_SIGMA: f64 = 1e-6;
+
+/// The ratio `process_sigma / measurement_sigma` searched, decades (1/s^2).
+const KALMAN_RATIO_DECADES: (f64, f64) = (-2.0, 8.0);
+
+fn fit_kalman<const N: usize>(
+    data: &MeasurementFile,
+    inputs: &FitInputs,
+    classical: &mut ClassicalParams,
+) -> Result<Vec<Param>> {
+    let given = if N == 2 {
+        inputs.given.kalman_cv
+    } else {
+        inputs.given.kalman_ca
+    };
+    let mut out = Vec::new();
+    for angles in groups(data) {
+        let (r_given, q_given) = if angles {
+            (given.measurement_sigma_deg, given.process_sigma_deg)
+        } else {
+            (given.measurement_sigma_mm, given.process_sigma_mm)
+        };
+        let default = *kalman_mut::<N>(group_mut(classical, angles));
+        let run = |p: KalmanParams| -> Result<(GroupRms, f64)> {
+            let mut t =
+                KalmanTracker::<N>::new(p, data.dofs, data.period, 1)?.with_angle_params(p)?;
+            let r = one_step_rms(data, |s| match s {
+                None => {
+                    t.restart();
+                    Ok(None)
+                }
+                Some(v) => t.push(v),
+            })?;
+            let idx: Vec<usize> = data
+                .dofs
+                .as_slice()
+                .iter()
+                .enumerate()
+                .filter(|(_, d)| d.is_angle() == angles)
+                .map(|(i, _)| i)
+                .collect();
+            Ok((r, t.innovation_scale(idx.into_iter()).0))
+        };
+        let (chosen, how_r, how_q) = match (r_given, q_given) {
+            (Some(r), Some(q)) => (
+                KalmanParams {
+                    measurement_sigma: r,
+                    process_sigma: q,
+                },
+                How::Given,
+                How::Given,
+            ),
+            _ if inputs.no_fit => (
+                KalmanParams {
+                    measurement_sigma: r_given.unwrap_or(default.measurement_sigma),
+                    process_sigma: q_given.unwrap_or(default.process_sigma),
+                },
+                if r_given.is_some() {
+                    How::Given
+                } else {
+                    How::Default
+                },
+                if q_given.is_some() {
+                    How::Given
+                } else {
+                    How::Default
+                },
+            ),
+            _ => {
+                let unit = |ratio: f64| KalmanParams {
+                    measurement_sigma: 1.0,
+                    process_sigma: ratio,
+                };
+                let (decades, _) = minimise(
+                    |d| Ok(run(unit(10f64.powf(d)))?.0.get(angles)),
+                    KALMAN_RATIO_DECADES.0,
+                    KALMAN_RATIO_DECADES.1,
+                )?;
+                let ratio = 10f64.powf(decades);
+                let fitted = match (r_given, q_given) {
+                    (Some(r), None) => KalmanParams {
+                        measurement_sigma: r,
+                        process_sigma: r * ratio,
+                    },
+                    (None, Some(q)) => KalmanParams {
+                        measurement_sigma: q / ratio,
+                        process_sigma: q,
+                    },
+                    _ => {
+                        // Noise-free data give a scale of 0, which no filter
+                        // takes; any scale predicts the same, so a tiny one
+                        // says "no noise seen".
+                        let scale = run(unit(ratio))?.1.sqrt();
+                        let scale = if scale.is_finite() && scale > MIN_SIGMA {
+                            scale
+                        } else {
+                            MIN_SIGMA
+                        };
+                        KalmanParams {
+                            measurement_sigma: scale,
+                            process_sigma: scale * ratio,
+                        }
+                    }
+                };
+                let how = |g: Option<f64>| if g.is_some() { How::Given } else { How::Fitted };
+                (fitted, how(r_given), how(q_given))
+            }
+        };
+        chosen.validate(if N == 2 { "kalman_cv" } else { "kalman_ca" })?;
+        *kalman_mut::<N>(group_mut(classical, angles)) = chosen;
+        let (r_name, q_name, unit, rate) = if angles {
+            (
+                "measurement_sigma_deg",
+                "process_sigma_deg",
+                "deg",
+                "deg/s^2",
+            )
+        } else {
+            ("measurement_sigma_mm", "process_sigma_mm", "mm", "mm/s^2")
+        };
+        out.push(Param {
+            name: r_name,
+            value: chosen.measurement_sigma,
+            unit,
+            how: how_r,
+        });
+        out.push(Param {
+            name: q_name,
+            value: chosen.process_sigma,
+            unit: rate,
+            how: how_q,
+        });
+    }
+    Ok(out)
+}
+
+/// How far the network's position factor is searched from the leading
+/// samples' (`--rho auto`) value, decades either side.
+const RHO_DECADES: f64 = 2.0;
+
+fn fit_rho(data: &MeasurementFile, inputs: &FitInputs) -> Result<(RhoTable, Vec<Param>)> {
+    let dofs = data.dofs;
+    let lead = data.auto_rho(inputs.model_rho);
+    let first = |angles: bool| {
+        dofs.as_slice()
+            .iter()
+            .position(|d| d.is_angle() == angles)
+            .expect("a group has a DOF")
+    };
+    let with = |rho: &RhoTable, angles: bool, position: f64| {
+        let mut t = rho.clone();
+        for (i, d) in dofs.as_slice().iter().enumerate() {
+            if d.is_angle() == angles {
+                t.0[i].position = position;
+            }
+        }
+        t
+    };
+    // What a group's position factor starts from: `--rho` as given, the
+    // model's without fitting, else the leading samples' (whose velocity and
+    // acceleration factors are kept).
+    let mut rho = match (&inputs.rho_given, inputs.no_fit) {
+        (Some(r), _) => r.clone(),
+        (None, true) => RhoTable::uniform(dofs.len(), inputs.model_rho),
+        (None, false) => lead.clone(),
+    };
+    let mut out = Vec::new();
+    for angles in groups(data) {
+        let given = if angles {
+            inputs.given.network.rho_deg
+        } else {
+            inputs.given.network.rho_mm
+        };
+        let (value, how) = match (given, &inputs.rho_given) {
+            (Some(v), _) => (v, How::Given),
+            (None, Some(r)) => (r.0[first(angles)].position, How::Given),
+            (None, None) if inputs.no_fit => (inputs.model_rho.position, How::Default),
+            (None, None) => {
+                let centre = lead.0[first(angles)].position.log10();
+                let score = |d: f64| -> Result<f64> {
+                    let table = with(&rho, angles, 10f64.powf(d));
+                    let config = OnlineConfig {
+                        dofs,
+                        period: data.period,
+                        horizon: 1,
+                        rho: &table,
+                        classical: ClassicalParams::default(),
+                        network: Some(inputs.network),
+                    };
+                    let mut p = crate::predict::online::build(Method::Network, &config)?;
+                    Ok(one_step_rms(data, |s| match s {
+                        None => {
+                            p.restart();
+                            Ok(None)
+                        }
+                        Some(v) => p.push(v),
+                    })?
+                    .get(angles))
+                };
+                let (d, _) = minimise(score, centre - RHO_DECADES, centre + RHO_DECADES)?;
+                (10f64.powf(d), How::Fitted)
+            }
+        };
+        rho = with(&rho, angles, value);
+        out.push(Param {
+            name: if angles { "rho_deg" } else { "rho_mm" },
+            value,
+            unit: if angles { "deg" } else { "mm" },
+            how,
+        });
+    }
+    rho.validate(&data.source)?;
+    Ok((rho, out))
+}
+
+/// The factors the DSPs' FIR programs narrow their differences with:
+/// per DOF, a position factor of a fifth of the largest five-period
+/// difference in `data` (so that the program's `10 rho` holds twice that
+/// difference, docs/dsp.md), the other factors `network`'s.
+pub fn fir_rho(data: &MeasurementFile, network: &RhoTable) -> RhoTable {
+    let dofs = data.dofs.as_slice();
+    let mut span = vec![0.0f64; dofs.len()];
+    for segment in &data.segments {
+        for (i, d) in dofs.iter().enumerate() {
+            // The segment's values on one branch (angles unwrapped step by step).
+            let mut x = Vec::with_capacity(segment.len());
+            for k in segment.clone() {
+                let v = data.samples[k][i];
+                let v = match x.last() {
+                    Some(&prev) if d.is_angle() => {
+                        prev + crate::predict::window::wrap_degrees(v - prev)
+                    }
+                    _ => v,
+                };
+                x.push(v);
+            }
+            for k in 0..x.len() {
+                for j in 1..=5.min(k) {
+                    span[i] = span[i].max((x[k - j] - x[k]).abs());
+                }
+            }
+        }
+    }
+    RhoTable(
+        span.iter()
+            .zip(&network.0)
+            .map(|(s, r)| Rho {
+                position: (s / 5.0).max(1e-6),
+                ..*r
+            })
+            .collect(),
+    )
+}
