@@ -240,6 +240,12 @@ pub enum CommandOption {
     TimeUnit,
     /// Refuse a measured file's dropout rows instead of skipping them.
     Strict,
+    /// The file the parameters are fitted on.
+    FitOn,
+    /// The share of a file's rows the parameters are fitted on.
+    FitFraction,
+    /// The file of parameters given by hand.
+    Params,
 }
 
 /// How the front end names an option in the library's advice (the CLI: its
@@ -296,6 +302,9 @@ impl CommandOption {
             CommandOption::JitterTolerance => "jitter_tolerance",
             CommandOption::TimeUnit => "time_unit",
             CommandOption::Strict => "strict",
+            CommandOption::FitOn => "fit_on",
+            CommandOption::FitFraction => "fit_fraction",
+            CommandOption::Params => "params",
         }
     }
 }

@@ -114,7 +114,8 @@ fn t_in_milliseconds_is_refused_without_time_unit_and_read_with_it() {
         let off = predict(&later, method, &[]);
         assert_ne!(stdout(&off), stdout(&want), "{method}: the broken case");
     }
-    // report --input: every row's scores and the period the same.
+    // report --input: every row's scores, fitted parameters and the period
+    // the same (the rows name the file they were fitted on: FILE here).
     let report = |input: &Path, flags: &[&str]| -> Value {
         let args = [
             &[
@@ -131,7 +132,7 @@ fn t_in_milliseconds_is_refused_without_time_unit_and_read_with_it() {
         .concat();
         let o = run_cli(&args);
         assert!(o.status.success(), "{}", stderr(&o));
-        serde_json::from_str(&stdout(&o)).unwrap()
+        serde_json::from_str(&stdout(&o).replace(input.to_str().unwrap(), "FILE")).unwrap()
     };
     let got = report(&ms, &["--time-unit", "ms"]);
     let want = report(&seconds, &[]);
@@ -250,17 +251,20 @@ fn jitter_that_restarts_too_often_names_the_tolerance_that_keeps_the_rows() {
     assert!(stderr(&o).contains(&format!("--jitter-tolerance {value}")));
 }
 
-/// A `t,x,y` file of 40 rows at 50 Hz (x = k^2 / 10, y = 2 k), with the
-/// rows of `dropouts` (0 is the first after the header) given `value` for x.
+/// A `t,x,y` file of 40 rows at 50 Hz (x = 100 sin(0.3 k), y = 50 cos(0.2
+/// k) + 2 k), with the rows of `dropouts` (0 is the first after the header)
+/// given `value` for x.
 fn dropout_csv(dropouts: &[usize], value: &str) -> String {
     let mut s = String::from("t,x,y\n");
     for k in 0..40 {
+        let u = k as f64;
         let x = if dropouts.contains(&k) {
             value.to_string()
         } else {
-            format!("{}", (k * k) as f64 / 10.0)
+            format!("{:.4}", 100.0 * (0.3 * u).sin())
         };
-        s.push_str(&format!("{:.2},{x},{}\n", k as f64 * 0.02, 2 * k));
+        let y = 50.0 * (0.2 * u).cos() + 2.0 * u;
+        s.push_str(&format!("{:.2},{x},{y:.4}\n", u * 0.02));
     }
     s
 }
@@ -329,6 +333,48 @@ fn a_dropout_is_skipped_and_restarts_the_window_unless_strict() {
     assert_eq!(j["input"]["dropouts"], 2);
     assert_eq!(j["input"]["samples"], 38);
     assert_eq!(j["input"]["restarts"], 2);
+    // The split keeps the dropouts: 38 samples, the first 19 fitted (rows
+    // 2-21, the dropout row 16 inside), the 19 after them scored (rows
+    // 22-41), where the dropout row 29 still restarts the window: segments
+    // of 7 and 12 samples, 1 + 6 scored steps (19 samples in one piece
+    // would give 13; the file without dropouts scores 20 rows, 14 steps).
+    let steps = |j: &Value| -> u64 {
+        let rows = j["implementations"].as_array().unwrap();
+        let r = rows
+            .iter()
+            .find(|r| r["method"] == "ls-line" && r["chip_file"].is_null())
+            .expect("the host ls-line row");
+        r["error_vs_next"]["steps"].as_u64().unwrap()
+    };
+    assert!(
+        j["input"]["fit"]["on"]
+            .as_str()
+            .unwrap()
+            .contains("(rows 2-21)"),
+        "{}",
+        j["input"]["fit"]
+    );
+    assert!(
+        j["input"]["fit"]["scored"]
+            .as_str()
+            .unwrap()
+            .contains("(rows 22-41)"),
+        "{}",
+        j["input"]["fit"]
+    );
+    assert_eq!(steps(&j), 7);
+    let whole = write(&dir, "whole.csv", &dropout_csv(&[], ""));
+    let o = run_cli(&[
+        "report",
+        "--input",
+        whole.to_str().unwrap(),
+        "--chips",
+        "chips/ti-tms320c25.ron",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(steps(&serde_json::from_str(&stdout(&o)).unwrap()), 14);
     let md = stdout(&run_cli(&[&args[..], &["chips/ti-tms320c25.ron"]].concat()));
     assert!(md.contains("2 dropout row(s) skipped"), "{md}");
     let o = run_cli(&[&args[..], &["chips/ti-tms320c25.ron", "--strict"]].concat());
@@ -412,10 +458,12 @@ fn any_subset_of_dofs_by_name_runs_with_the_object_it_describes() {
             "spatial"
         };
         assert_eq!(j["layout"], layout);
-        // 194 steps per instance (an analog part runs several).
+        // Fitted on the first half, scored on the 100 rows after it: 94
+        // steps per instance (an analog part runs several).
+        assert_eq!(j["input"]["fit"]["scored_samples"], 100);
         for r in j["implementations"].as_array().unwrap() {
             let steps = r["error_vs_next"]["steps"].as_u64().unwrap();
-            assert!(steps > 0 && steps % 194 == 0, "{}: {steps}", r["name"]);
+            assert!(steps > 0 && steps % 94 == 0, "{}: {steps}", r["name"]);
         }
     }
     // The named objects and the refusals, naming the column.

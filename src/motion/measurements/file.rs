@@ -46,12 +46,16 @@ pub struct MeasurementFile {
     tally: SamplingTally,
     /// The dropout rows, in order.
     dropout_rows: Vec<usize>,
+    /// The row (1 is the header) the samples start from: 2 for a whole
+    /// file, the first row of a part ([`MeasurementFile::part`]).
+    first_row: usize,
 }
 
-/// The row (1 is the header) of sample `k` of rows from which the rows
-/// `dropouts` (in order) were left out.
-fn row_with_dropouts(dropouts: &[usize], k: usize) -> usize {
-    let mut row = k + 2;
+/// The row (1 is the header) of sample `k` of rows counted from
+/// `first_row` from which the rows `dropouts` (in order, each after
+/// `first_row` but the leading ones of a whole file) were left out.
+fn row_with_dropouts(dropouts: &[usize], first_row: usize, k: usize) -> usize {
+    let mut row = first_row + k;
     for &d in dropouts {
         if d <= row {
             row += 1;
@@ -118,7 +122,7 @@ impl MeasurementFile {
             k = 0;
             samples.retain(|_| (keep(k), k += 1).0);
         }
-        let row_of = |k: usize| row_with_dropouts(&dropout_rows, k);
+        let row_of = |k: usize| row_with_dropouts(&dropout_rows, 2, k);
         if times.len() < WINDOW_LEN || times.len() != samples.len() {
             return Err(Error::invalid(
                 source,
@@ -148,7 +152,28 @@ impl MeasurementFile {
         }
         let period = period_of(source, &times)?;
         check_period(source, period, options.time_unit)?;
-        let mut tally = SamplingTally::new(period, tolerance, time_decimals(&times), usize::MAX);
+        Self::with_period(
+            dofs,
+            (times, samples),
+            (period, tolerance),
+            (dropout_rows, 2),
+            source,
+        )
+    }
+
+    /// [`MeasurementFile::new`] with the period given (the values already
+    /// checked): the segments and breaks that period gives, a new segment
+    /// after each of the `dropout_rows` (rows as the input numbers them,
+    /// the samples starting at `first_row`).
+    fn with_period(
+        dofs: DofSet,
+        (times, samples): (Vec<f64>, Vec<Vec<f64>>),
+        (period, tolerance): (f64, f64),
+        (dropout_rows, first_row): (Vec<usize>, usize),
+        source: &str,
+    ) -> Result<Self> {
+        let mut tally = SamplingTally::new(period, tolerance, time_decimals(&times), usize::MAX)
+            .from_row(first_row);
         let mut segments = Vec::new();
         let mut start = 0;
         let mut dropouts = dropout_rows.iter().peekable();
@@ -181,6 +206,7 @@ impl MeasurementFile {
             sha256: None,
             tally,
             dropout_rows,
+            first_row,
         })
     }
 
@@ -196,7 +222,37 @@ impl MeasurementFile {
 
     /// The row in the input (1 is the header) of sample `k`.
     pub fn row_of(&self, k: usize) -> usize {
-        row_with_dropouts(&self.dropout_rows, k)
+        row_with_dropouts(&self.dropout_rows, self.first_row, k)
+    }
+
+    /// The samples `rows` as a file of their own, named `source`: one part
+    /// of a chronological split (fitting on one part, scoring on the
+    /// other). It keeps the whole file's period and tolerance, so its
+    /// segments and breaks are the whole file's inside `rows` (a dropout
+    /// inside it still restarts the window after it), its rows are numbered
+    /// as the file numbers them, and its first row starts a segment: no
+    /// window or filter state reaches across the split.
+    pub fn part(&self, rows: Range<usize>, source: &str) -> Result<MeasurementFile> {
+        let first_row = self.row_of(rows.start);
+        let last_row = self.row_of(rows.end.max(rows.start + 1) - 1);
+        let dropouts = self
+            .dropout_rows
+            .iter()
+            .copied()
+            .filter(|&d| d > first_row && d < last_row)
+            .collect();
+        let mut part = Self::with_period(
+            self.dofs,
+            (
+                self.times[rows.clone()].to_vec(),
+                self.samples[rows].to_vec(),
+            ),
+            (self.period, self.tolerance),
+            (dropouts, first_row),
+            source,
+        )?;
+        part.sha256 = self.sha256.clone();
+        Ok(part)
     }
 
     /// The statistics of the sampling (gaps, restarts, jitter, working

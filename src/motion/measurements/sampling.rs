@@ -548,6 +548,8 @@ pub struct SamplingTally {
     dropouts: usize,
     after_dropout: bool,
     irregular: Irregular,
+    /// The row (1 is the header) of the first sample counted.
+    first_row: usize,
 }
 
 /// What the restarts at irregular steps cost: the rows they left
@@ -587,7 +589,15 @@ impl SamplingTally {
             dropouts: 0,
             after_dropout: false,
             irregular: Irregular::default(),
+            first_row: 2,
         }
+    }
+
+    /// The tally numbering rows from `row` (1 is the header) on: for a part
+    /// of a file that starts there ([`super::MeasurementFile::part`]).
+    pub fn from_row(mut self, row: usize) -> Self {
+        self.first_row = row;
+        self
     }
 
     /// Counts a dropout row (skipped): the next sample starts a new
@@ -602,7 +612,7 @@ impl SamplingTally {
     /// and dropout so far counted.
     #[inline]
     pub fn next_row(&self) -> usize {
-        self.len + self.dropouts + 2
+        self.first_row + self.len + self.dropouts
     }
 
     /// Counts the next sample (time `time`, DOF values `values`); the break
