@@ -721,16 +721,16 @@ fn report_input_shows_the_fir_rows_beside_the_f64_fits() {
                 .find(|r| r.method == m.name() && r.chip_file.is_none())
                 .unwrap();
             let (a, b) = (
-                row.error_vs_next.unwrap().position_rms_mm,
-                f64_row.error_vs_next.unwrap().position_rms_mm,
+                row.error_vs_next.as_ref().unwrap().position_rms_mm,
+                f64_row.error_vs_next.as_ref().unwrap().position_rms_mm,
             );
             assert!(
                 (a - b).abs() < 0.01 * b,
                 "{name}: {a} mm against the f64 fit's {b} mm"
             );
             assert_eq!(
-                row.error_vs_next.unwrap().steps,
-                f64_row.error_vs_next.unwrap().steps
+                row.error_vs_next.as_ref().unwrap().steps,
+                f64_row.error_vs_next.as_ref().unwrap().steps
             );
             assert!(row.error_at_use.position_rms_mm > 0.0);
         }

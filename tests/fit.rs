@@ -204,6 +204,34 @@ fn the_split_fits_on_the_first_part_only() {
             row["name"]
         );
     }
+    // The paired comparison: the lowest row has none, every other row is
+    // compared with it, and its interval holds the difference of the two
+    // RMS values the rows print.
+    let rows = split["implementations"].as_array().unwrap();
+    let rms = |r: &serde_json::Value| r["error_vs_next"]["position_rms_mm"].as_f64().unwrap();
+    let best = rows
+        .iter()
+        .min_by(|a, b| rms(a).total_cmp(&rms(b)))
+        .unwrap();
+    assert!(best["error_vs_next"].get("versus_best").is_none());
+    for row in rows.iter().filter(|r| r["name"] != best["name"]) {
+        let v = &row["error_vs_next"]["versus_best"];
+        assert_eq!(v["best"], best["name"], "{}", row["name"]);
+        let ci = v["position_rms_mm_diff_ci95"].as_array().unwrap();
+        let (lo, hi) = (ci[0].as_f64().unwrap(), ci[1].as_f64().unwrap());
+        let d = rms(row) - rms(best);
+        assert!(lo <= d && d <= hi, "{}: {lo} {d} {hi}", row["name"]);
+    }
+    // The exact cubic through four noisy samples multiplies the noise
+    // (its extrapolation weights are 4, -6, 4, -1: a gain of sqrt(69)),
+    // so it is resolved as beaten.
+    let row = |method: &str| {
+        rows.iter()
+            .find(|r| r["method"] == method && r["chip_file"].is_null())
+            .unwrap()
+    };
+    let exact = &row("exact-cubic")["error_vs_next"]["versus_best"]["position_rms_mm_diff_ci95"];
+    assert!(exact[0].as_f64().unwrap() > 0.0, "{exact}");
 }
 
 fn planar_file(dir: &tempfile::TempDir) -> std::path::PathBuf {

@@ -229,7 +229,7 @@ fn error_vs_next_is_the_rms_of_prediction_minus_next_measurement() {
         ("cubic", &paper),
     ] {
         let r = row(&report, method);
-        let e = r.error_vs_next.unwrap();
+        let e = r.error_vs_next.as_ref().unwrap();
         let (rms, steps) = expected(f);
         assert_eq!(e.steps, steps, "{method}: 4 + 3 steps, none across the gap");
         assert_eq!(steps, 7);
@@ -266,6 +266,7 @@ fn error_vs_next_is_the_rms_of_prediction_minus_next_measurement() {
     };
     let got = row(&report, "ls-line")
         .error_vs_next
+        .as_ref()
         .unwrap()
         .position_rms_mm;
     assert!(
@@ -329,12 +330,12 @@ fn a_slow_parts_latency_costs_it_accuracy_at_use() {
     assert!((fast.error_at_use.delay_seconds - period).abs() < 1e-12);
     // Same arithmetic, so the same one-step error; the delay alone costs.
     assert_eq!(
-        slow.error_vs_next.unwrap().position_rms_mm,
-        fast.error_vs_next.unwrap().position_rms_mm
+        slow.error_vs_next.as_ref().unwrap().position_rms_mm,
+        fast.error_vs_next.as_ref().unwrap().position_rms_mm
     );
     assert_eq!(
         fast.error_at_use.position_rms_mm,
-        fast.error_vs_next.unwrap().position_rms_mm
+        fast.error_vs_next.as_ref().unwrap().position_rms_mm
     );
     assert!(slow.error_at_use.position_rms_mm > 1.5 * fast.error_at_use.position_rms_mm);
     // The f64 references have no latency of their own: one period.

@@ -14,6 +14,7 @@
 //! wholly below another's beats it on this file at that confidence.
 
 use super::track::{PositionSums, TrackRun};
+
 use crate::net::rng::SplitMix64;
 
 /// Bootstrap replicates per interval.
@@ -28,35 +29,32 @@ pub(crate) struct ScoredStep {
     pub sums: PositionSums,
 }
 
-/// The 95 % intervals of the linear RMS (mm) and the angle RMS (degrees)
-/// over the steps of `runs` (the instances of one row summed per step),
-/// `None` where a group has no step.
-pub(crate) fn intervals(runs: &[&TrackRun], seed: u64) -> (Option<[f64; 2]>, Option<[f64; 2]>) {
+/// Each scored step of `runs` (the instances of one row) with its squared
+/// errors summed over the instances, in sample order.
+pub(crate) fn scored_steps(runs: &[&TrackRun]) -> Vec<(usize, PositionSums)> {
     let mut by_step: std::collections::BTreeMap<usize, PositionSums> = Default::default();
     for r in runs {
         for s in &r.next_steps {
             by_step.entry(s.k).or_default().merge(&s.sums);
         }
     }
-    intervals_of(&by_step.into_iter().collect::<Vec<_>>(), seed)
+    by_step.into_iter().collect()
 }
 
-/// [`intervals`] of scored steps `(sample index, squared errors)` in
-/// sample order; consecutive indices are consecutive steps of a segment.
-fn intervals_of(
-    steps: &[(usize, PositionSums)],
-    seed: u64,
-) -> (Option<[f64; 2]>, Option<[f64; 2]>) {
-    if steps.is_empty() {
-        return (None, None);
+/// Draws [`REPLICATES`] resamples of the steps whose sample indices are
+/// `ks` (in order; consecutive indices are consecutive steps of a
+/// segment) and hands each one's blocks of step positions to `each`.
+fn resample(ks: &[usize], seed: u64, mut each: impl FnMut(&[std::ops::Range<usize>])) {
+    let n = ks.len();
+    if n == 0 {
+        return;
     }
-    let n = steps.len();
     let block = (n as f64).cbrt().ceil() as usize;
     // Runs of consecutive steps (a segment's scored steps are consecutive).
     let mut blocks = Vec::new();
     let mut start = 0;
     for i in 1..=n {
-        if i == n || steps[i].0 != steps[i - 1].0 + 1 {
+        if i == n || ks[i] != ks[i - 1] + 1 {
             let len = i - start;
             if len <= block {
                 blocks.push(start..i);
@@ -67,17 +65,35 @@ fn intervals_of(
         }
     }
     let mut rng = SplitMix64::new(seed ^ 0xB007_57A9_0000_0095);
-    let mut linear = Vec::with_capacity(REPLICATES);
-    let mut angles = Vec::with_capacity(REPLICATES);
+    let mut drawn = Vec::new();
     for _ in 0..REPLICATES {
-        let mut sums = PositionSums::default();
+        drawn.clear();
         let mut taken = 0;
         while taken < n {
             let pick = ((rng.next_u64() as u128 * blocks.len() as u128) >> 64) as usize;
-            for (_, s) in &steps[blocks[pick].clone()] {
+            taken += blocks[pick].len();
+            drawn.push(blocks[pick].clone());
+        }
+        each(&drawn);
+    }
+}
+
+/// The 95 % intervals of the linear RMS (mm) and the angle RMS (degrees)
+/// of scored steps `(sample index, squared errors)` in sample order,
+/// `None` where a group has no step.
+pub(crate) fn intervals_of(
+    steps: &[(usize, PositionSums)],
+    seed: u64,
+) -> (Option<[f64; 2]>, Option<[f64; 2]>) {
+    let ks: Vec<usize> = steps.iter().map(|s| s.0).collect();
+    let mut linear = Vec::with_capacity(REPLICATES);
+    let mut angles = Vec::with_capacity(REPLICATES);
+    resample(&ks, seed, |blocks| {
+        let mut sums = PositionSums::default();
+        for b in blocks {
+            for (_, s) in &steps[b.clone()] {
                 sums.merge(s);
             }
-            taken += blocks[pick].len();
         }
         if sums.linear_n > 0 {
             linear.push(sums.linear_rms());
@@ -85,7 +101,44 @@ fn intervals_of(
         if let Some(a) = sums.angle_rms() {
             angles.push(a);
         }
-    }
+    });
+    (percentiles(linear), percentiles(angles))
+}
+
+/// The 95 % intervals of `RMS(a) - RMS(b)` over the steps both rows
+/// scored, linear (mm) and angles (degrees), each replicate drawing the
+/// same blocks for both: a paired comparison, far sharper than two
+/// intervals side by side, since the hard steps (a kick, a bounce) are
+/// hard for every predictor. An interval wholly above 0: `b` beats `a`.
+pub(crate) fn versus(
+    a: &[(usize, PositionSums)],
+    b: &[(usize, PositionSums)],
+    seed: u64,
+) -> (Option<[f64; 2]>, Option<[f64; 2]>) {
+    let by_k: std::collections::HashMap<usize, &PositionSums> =
+        b.iter().map(|(k, s)| (*k, s)).collect();
+    let pairs: Vec<(usize, PositionSums, PositionSums)> = a
+        .iter()
+        .filter_map(|(k, s)| by_k.get(k).map(|t| (*k, *s, **t)))
+        .collect();
+    let ks: Vec<usize> = pairs.iter().map(|p| p.0).collect();
+    let mut linear = Vec::with_capacity(REPLICATES);
+    let mut angles = Vec::with_capacity(REPLICATES);
+    resample(&ks, seed, |blocks| {
+        let (mut sa, mut sb) = (PositionSums::default(), PositionSums::default());
+        for r in blocks {
+            for (_, x, y) in &pairs[r.clone()] {
+                sa.merge(x);
+                sb.merge(y);
+            }
+        }
+        if sa.linear_n > 0 && sb.linear_n > 0 {
+            linear.push(sa.linear_rms() - sb.linear_rms());
+        }
+        if let (Some(x), Some(y)) = (sa.angle_rms(), sb.angle_rms()) {
+            angles.push(x - y);
+        }
+    });
     (percentiles(linear), percentiles(angles))
 }
 
@@ -149,6 +202,27 @@ mod tests {
         assert!(angles.is_none());
         // The same seed, the same bits.
         assert_eq!(intervals_of(&steps(&normals(n, 1)), 42).0, ci);
+    }
+
+    #[test]
+    fn a_paired_interval_sees_a_small_steady_difference() {
+        // b's errors are a's scaled by 0.97 (plus nothing): its RMS is 3 %
+        // lower on every resample, so the paired interval of a - b lies
+        // above 0 and around 0.03 RMS(a), though the two rows' own
+        // intervals overlap (broken case: compared side by side they would
+        // not be told apart).
+        let e = normals(1500, 9);
+        let a = steps(&e);
+        let b = steps(&e.iter().map(|x| 0.97 * x).collect::<Vec<_>>());
+        let [lo, hi] = versus(&a, &b, 5).0.unwrap();
+        assert!(lo > 0.0 && hi < 0.05, "{lo} {hi}");
+        let (ia, ib) = (
+            intervals_of(&a, 5).0.unwrap(),
+            intervals_of(&b, 5).0.unwrap(),
+        );
+        assert!(ib[1] > ia[0], "the side-by-side intervals overlap");
+        // And a row against itself differs by exactly 0.
+        assert_eq!(versus(&a, &a, 5).0, Some([0.0, 0.0]));
     }
 
     #[test]

@@ -279,6 +279,43 @@ fn fitting_and_scored(
     }
 }
 
+/// Gives every row the paired interval of its one-step RMS minus the best
+/// row's (the lowest position RMS; the lowest orientation RMS on a file
+/// without a linear DOF), so the page says "beats" only where the
+/// difference is resolved.
+fn compare_with_best(rows: &mut [super::ImplementationReport], seed: u64) {
+    let key = |r: &super::ImplementationReport| {
+        let e = r.error_vs_next.as_ref()?;
+        if e.position_rms_mm_ci95.is_some() {
+            Some(e.position_rms_mm)
+        } else {
+            e.orientation_rms_deg
+        }
+    };
+    let Some(best) = (0..rows.len())
+        .filter(|&i| key(&rows[i]).is_some_and(f64::is_finite))
+        .min_by(|&a, &b| key(&rows[a]).unwrap().total_cmp(&key(&rows[b]).unwrap()))
+    else {
+        return;
+    };
+    let best_steps = std::mem::take(&mut rows[best].scored_steps);
+    let best_name = rows[best].name.clone();
+    for (i, r) in rows.iter_mut().enumerate() {
+        if i == best {
+            continue;
+        }
+        let (linear, angles) = super::bootstrap::versus(&r.scored_steps, &best_steps, seed);
+        if let Some(e) = &mut r.error_vs_next {
+            e.versus_best = Some(super::VersusBest {
+                best: best_name.clone(),
+                position_rms_mm_diff_ci95: linear,
+                orientation_rms_deg_diff_ci95: angles,
+            });
+        }
+    }
+    rows[best].scored_steps = best_steps;
+}
+
 /// Every implementation run over `scored` with the parameters of `fit`,
 /// each row saying how its parameters were set.
 fn run_scored(
@@ -349,6 +386,7 @@ fn run_scored(
         let fir = r.chip_file.is_some() && method != Method::Network;
         r.fit = Some(fit.row(method, fir));
     }
+    compare_with_best(&mut implementations, config.seed);
     failures.sort_by(|a, b| a.chip_file.cmp(&b.chip_file));
     Ok(Report {
         object: scored.dofs.layout(),

@@ -13,6 +13,7 @@
 mod bootstrap;
 pub mod budget;
 pub mod fit;
+mod latency;
 pub mod loaded;
 pub mod measured;
 pub mod metrics;
@@ -331,6 +332,10 @@ pub struct ImplementationReport {
     /// A measured file: how the row's parameters were set.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub fit: Option<fit::RowFit>,
+    /// A measured file: each scored step's squared errors (the instances
+    /// summed), for the paired intervals ([`bootstrap::versus`]).
+    #[serde(skip)]
+    pub(crate) scored_steps: Vec<(usize, track::PositionSums)>,
     /// The error at the instant the answer is used (docs/real-data.md): the
     /// prediction `K = ceil((vision + worst latency) / T)` periods ahead
     /// (at least 1) against the truth then; the f64 references and the
@@ -406,7 +411,7 @@ pub struct Report {
 }
 
 /// Error against the next measurement of a measured file.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ErrorVsNext {
     /// RMS over every scored step and every position (linear) DOF of the
     /// prediction minus the next measurement, in the file's unit (mm).
@@ -425,6 +430,27 @@ pub struct ErrorVsNext {
     pub orientation_rms_deg_ci95: Option<[f64; 2]>,
     /// Steps scored (a prediction whose next sample lies past a break is not).
     pub steps: usize,
+    /// The paired comparison with the report's best row (the lowest
+    /// position RMS, or orientation RMS without a linear DOF) on a
+    /// measured file; `None` for the best row itself and on scenarios.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub versus_best: Option<VersusBest>,
+}
+
+/// How far a row's one-step RMS lies above the best row's, as a 95 %
+/// interval of the paired difference (both rows resampled on the same
+/// blocks of steps, [`bootstrap::versus`]): an interval wholly above 0
+/// means the best row beats this one on this file.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct VersusBest {
+    /// The best row's name.
+    pub best: String,
+    /// The interval of this row's position RMS minus the best's, mm.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub position_rms_mm_diff_ci95: Option<[f64; 2]>,
+    /// The same for the orientation RMS, degrees.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub orientation_rms_deg_diff_ci95: Option<[f64; 2]>,
 }
 
 /// How to build an implementation for a track.
@@ -716,8 +742,9 @@ pub(crate) fn run_sources(
         let shape = common.network.shape();
         let mut report = summarise(&ok, common.vision_latency, method, &shape);
         if let Some(e) = &mut report.error_vs_next {
+            report.scored_steps = bootstrap::scored_steps(&ok);
             (e.position_rms_mm_ci95, e.orientation_rms_deg_ci95) =
-                bootstrap::intervals(&ok, common.seed);
+                bootstrap::intervals_of(&report.scored_steps, common.seed);
         }
         if counts[i] > 1 {
             let per_instance: Vec<f64> = ok
@@ -860,7 +887,7 @@ fn summarise(
         at_use.merge(&r.at_use);
     }
     let costs: Vec<&StepCost> = runs.iter().flat_map(|r| r.costs.iter()).collect();
-    let latency = latency_of(&costs);
+    let latency = latency::latency_of(&costs);
     let period = runs.iter().map(|r| r.period).fold(f64::INFINITY, f64::min);
     let slack = period - vision_latency - latency.worst_seconds;
     let has_linear = next.linear_n > 0;
@@ -876,12 +903,14 @@ fn summarise(
         position_rms_mm: has_linear.then(|| next.linear_rms()),
         orientation_rms_deg: next.angle_rms(),
         fit: None,
+        scored_steps: Vec::new(),
         error_vs_next: Some(ErrorVsNext {
             position_rms_mm: next.linear_rms(),
             position_rms_mm_ci95: None,
             position_rms_pct: next.linear_rms_pct(),
             orientation_rms_deg: next.angle_rms(),
             orientation_rms_deg_ci95: None,
+            versus_best: None,
             steps: next.steps,
         }),
         error_at_use: ErrorAtUse {
@@ -912,52 +941,6 @@ fn summarise(
         memory: runs[0].memory.clone(),
     }
 }
-fn latency_of(costs: &[&StepCost]) -> Latency {
-    let n = costs.len().max(1) as f64;
-    let modelled = costs.iter().any(|c| !c.stages.is_empty());
-    let mut stages: Vec<StageSummary> = Vec::new();
-    for c in costs {
-        for s in &c.stages {
-            match stages
-                .iter_mut()
-                .find(|x| s.name == x.name && s.unit == x.unit)
-            {
-                Some(x) => {
-                    x.cycles += s.cycles as f64;
-                    x.seconds += s.seconds;
-                    x.worst_seconds = x.worst_seconds.max(s.seconds);
-                }
-                None => stages.push(StageSummary {
-                    name: s.name.to_string(),
-                    unit: s.unit.to_string(),
-                    cycles: s.cycles as f64,
-                    seconds: s.seconds,
-                    worst_seconds: s.seconds,
-                }),
-            }
-        }
-    }
-    for s in &mut stages {
-        s.cycles /= n;
-        s.seconds /= n;
-    }
-    // (An empty float sum is -0.0; a reference without a cost model takes 0.)
-    let seconds = if modelled {
-        costs.iter().map(|c| c.seconds()).sum::<f64>() / n
-    } else {
-        0.0
-    };
-    let worst_seconds = costs.iter().map(|c| c.seconds()).fold(0.0, f64::max);
-    Latency {
-        seconds,
-        worst_seconds,
-        cycles: costs.iter().map(|c| c.cycles() as f64).sum::<f64>() / n,
-        steps_per_second: (modelled && seconds > 0.0).then(|| 1.0 / seconds),
-        modelled,
-        stages,
-    }
-}
-
 /// The chip files of a directory, or the files given.
 pub fn expand_chip_paths(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
     let mut out = Vec::new();

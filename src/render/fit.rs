@@ -59,8 +59,8 @@ pub fn blocks(report: &Report) -> Vec<Block> {
     blocks.push(Block::Paragraph(
         "RMS of the prediction minus the next measurement; the interval is a moving block \
          bootstrap over the scored steps (blocks of n^(1/3) steps, 1000 replicates, seeded), \
-         the same blocks for every row, so one row beats another only where its interval lies \
-         below the other's."
+         the same blocks for every row. The paired column resamples a row and the best row on the \
+         same blocks: one beats the other only where that interval excludes 0."
             .into(),
     ));
     blocks.push(Block::Table(interval_table(&report.implementations)));
@@ -88,7 +88,6 @@ fn interval_table(rows: &[ImplementationReport]) -> Table {
         let all: Vec<Option<f64>> = next
             .iter()
             .flat_map(|e| {
-                let e = e.copied();
                 let ci = e.and_then(|e| e.position_rms_mm_ci95);
                 [
                     e.map(|e| e.position_rms_mm),
@@ -126,6 +125,37 @@ fn interval_table(rows: &[ImplementationReport]) -> Table {
                 .collect(),
         ));
     }
+    let diff = |f: &dyn Fn(&crate::harness::VersusBest) -> Option<[f64; 2]>| {
+        let ends: Vec<Option<f64>> = next
+            .iter()
+            .flat_map(|e| {
+                let ci = e.and_then(|e| e.versus_best.as_ref()).and_then(f);
+                [ci.map(|c| c[0]), ci.map(|c| c[1])]
+            })
+            .collect();
+        let cells = column(&ends);
+        next.iter()
+            .zip(cells.chunks(2))
+            .map(|(e, c)| match e.map(|e| e.versus_best.as_ref()) {
+                Some(Some(v)) if f(v).is_some() => format!("{} to {}", c[0], c[1]),
+                Some(None) => "best".to_string(),
+                _ => String::new(),
+            })
+            .collect::<Vec<_>>()
+    };
+    if has_linear {
+        columns.push((
+            "minus the best, paired 95 % (mm)".into(),
+            Align::Right,
+            diff(&|v| v.position_rms_mm_diff_ci95),
+        ));
+    } else if has_angles {
+        columns.push((
+            "minus the best, paired 95 % (deg)".into(),
+            Align::Right,
+            diff(&|v| v.orientation_rms_deg_diff_ci95),
+        ));
+    }
     columns.push((
         "parameters".into(),
         Align::Left,
@@ -141,40 +171,68 @@ fn interval_table(rows: &[ImplementationReport]) -> Table {
 }
 
 /// What the intervals allow one to say: the row with the lowest position
-/// (else orientation) RMS, and every row whose interval overlaps its.
+/// (else orientation) RMS, the rows it does not resolve from (their paired
+/// difference interval reaches 0) and how much it beats the next one by.
 pub fn ranking(rows: &[ImplementationReport]) -> Vec<String> {
-    let scored: Vec<(&str, f64, [f64; 2], &str)> = rows
-        .iter()
-        .filter_map(|r| {
-            let e = r.error_vs_next.as_ref()?;
-            match (e.position_rms_mm_ci95, e.orientation_rms_deg_ci95) {
-                (Some(ci), _) => Some((r.name.as_str(), e.position_rms_mm, ci, "mm")),
-                (None, Some(ci)) => Some((r.name.as_str(), e.orientation_rms_deg?, ci, "deg")),
-                _ => None,
-            }
-        })
-        .collect();
-    let Some(best) = scored.iter().min_by(|a, b| a.1.total_cmp(&b.1)) else {
+    let Some((best, unit)) = rows.iter().find_map(|r| {
+        let e = r.error_vs_next.as_ref()?;
+        if e.versus_best.is_some() {
+            return None;
+        }
+        match (e.position_rms_mm_ci95, e.orientation_rms_deg_ci95) {
+            (Some(ci), _) => Some(((r.name.as_str(), e.position_rms_mm, ci), "mm")),
+            (None, Some(ci)) => Some(((r.name.as_str(), e.orientation_rms_deg?, ci), "deg")),
+            _ => None,
+        }
+    }) else {
         return Vec::new();
     };
-    let tied: Vec<&str> = scored
+    // (name, paired interval of its RMS minus the best's)
+    let others: Vec<(&str, [f64; 2])> = rows
         .iter()
-        .filter(|s| s.0 != best.0 && s.2[0] <= best.2[1])
-        .map(|s| s.0)
+        .filter_map(|r| {
+            let v = r.error_vs_next.as_ref()?.versus_best.as_ref()?;
+            let ci = if unit == "mm" {
+                v.position_rms_mm_diff_ci95
+            } else {
+                v.orientation_rms_deg_diff_ci95
+            }?;
+            Some((r.name.as_str(), ci))
+        })
         .collect();
     let mut lines = vec![format!(
-        "Lowest one-step error: {} ({:.3} {}, 95 % interval {:.3} to {:.3}).",
-        best.0, best.1, best.3, best.2[0], best.2[1]
+        "Lowest one-step error: {} ({:.3} {unit}, 95 % interval {:.3} to {:.3}).",
+        best.0, best.1, best.2[0], best.2[1]
     )];
-    if tied.is_empty() {
-        lines.push(
-            "Its interval lies below every other row's: it beats each of them on this file.".into(),
-        );
+    let unresolved: Vec<String> = others
+        .iter()
+        .filter(|o| o.1[0] <= 0.0)
+        .map(|o| format!("{} ({:+.2} to {:+.2} {unit})", o.0, o.1[0], o.1[1]))
+        .collect();
+    let beaten: Vec<&(&str, [f64; 2])> = others.iter().filter(|o| o.1[0] > 0.0).collect();
+    if unresolved.is_empty() {
+        lines.push(format!(
+            "It beats every other row on this file: each one's paired difference interval lies above 0{}.",
+            beaten
+                .iter()
+                .min_by(|a, b| a.1[0].total_cmp(&b.1[0]))
+                .map(|n| format!(
+                    " (the closest, {}, by {:.2} to {:.2} {unit})",
+                    n.0, n.1[0], n.1[1]
+                ))
+                .unwrap_or_default()
+        ));
     } else {
         lines.push(format!(
-            "Not distinguishable from it on this file (intervals overlap): {}. Every other row is beaten.",
-            tied.join(", ")
+            "Not resolved from it on this file (the paired difference interval reaches 0): {}.",
+            unresolved.join(", ")
         ));
+        if !beaten.is_empty() {
+            lines.push(format!(
+                "It beats the other {} rows (their paired difference interval lies above 0).",
+                beaten.len()
+            ));
+        }
     }
     lines
 }
