@@ -430,7 +430,8 @@ fn outputs_that_are_not_regular_files_are_written_in_place() {
 /// The commands issue 29's first list did not name: each one's standard
 /// output on a full disk, and each file it writes (an output directory's
 /// page or file made a symlink to `/dev/full`, which the writer follows and
-/// writes in place) ends in exit 1 naming the output and the OS error.
+/// writes in place) ends in exit 1 naming the output, the file the symlink
+/// names, and the OS error.
 #[test]
 fn a_full_disk_fails_vectors_verify_compare_sweep_figures_and_train_too() {
     let Some(_) = dev_full() else { return };
@@ -530,12 +531,42 @@ fn a_full_disk_fails_vectors_verify_compare_sweep_figures_and_train_too() {
         let o = command(&args).output().unwrap();
         let e = stderr(&o);
         assert_eq!(o.status.code(), Some(1), "{args:?}: {e}");
-        assert!(
-            e.contains("No space left")
-                && (e.contains("writing /dev/full") || e.contains(target.to_str().unwrap())),
-            "{args:?}: {e}"
+        // The error names the path given and the file it stands for: a
+        // user who typed `out/x.png` learns it was a link to a full disk.
+        let named = format!(
+            "writing {} (a symlink to /dev/full): No space left",
+            target.display()
         );
+        assert!(e.contains(&named), "{args:?}: {e}");
     }
+    // The same through `predict --output`, its stream's first error included.
+    let target = link(&dir.path().join("p"), "predictions.csv");
+    let o = command(&[
+        "predict",
+        "--input",
+        HAWKEYE,
+        "--output",
+        target.to_str().unwrap(),
+    ])
+    .output()
+    .unwrap();
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    let named = format!("writing {} (a symlink to /dev/full)", target.display());
+    assert!(e.contains(&named) && e.contains("No space left"), "{e}");
+    // Broken case: a plain file is named as itself, with no symlink said.
+    let plain = dir.path().join("p/plain.csv");
+    let o = command(&[
+        "predict",
+        "--input",
+        HAWKEYE,
+        "--output",
+        plain.to_str().unwrap(),
+    ])
+    .output()
+    .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("symlink"), "{}", stderr(&o));
     // The vectors directory whose header failed has no manifest: a reader
     // never takes it for a complete one.
     assert!(!dir.path().join("v2/manifest.json").exists());

@@ -265,15 +265,13 @@ pub fn run_to_formats(
     match output {
         Some(path) => {
             let file = OutputFile::create(path)?;
-            let mut out = Checked::new(
-                std::io::BufWriter::with_capacity(1 << 16, file),
-                path.display(),
-            );
+            let name = file.name().to_string();
+            let mut out = Checked::new(std::io::BufWriter::with_capacity(1 << 16, file), &name);
             let done = run_formats(job, &mut out, formats);
             let (buffered, done) = out.finish(done)?;
             let file = buffered
                 .into_inner()
-                .map_err(|e| write_error(path.display(), e.into_error()))?;
+                .map_err(|e| write_error(&name, e.into_error()))?;
             file.commit()?;
             Ok(done)
         }

@@ -11,7 +11,9 @@
 //! is complete, then the directory is synced (best effort), so a failed or
 //! killed run leaves the previous file byte for byte, or none. A target that
 //! exists and is not a regular file (`/dev/full`, `/dev/stdout`, a FIFO) is
-//! written in place: there is nothing to rename over it. A directory of
+//! written in place: there is nothing to rename over it. Through a symlink
+//! an error names both the path given and the file it names
+//! (`writing out/a.svg (a symlink to /dev/full): ...`). A directory of
 //! outputs gets, last, [`LISTING`]: the SHA-256 and name of every file the
 //! run wrote (`sha256sum -c` checks it), so a reader can tell a complete set
 //! from one a killed run left half replaced.
@@ -50,7 +52,7 @@ pub fn write_stdout(bytes: &[u8]) -> Result<()> {
 pub fn write_file(path: &Path, bytes: impl AsRef<[u8]>) -> Result<()> {
     let mut file = OutputFile::create(path)?;
     file.write_all(bytes.as_ref())
-        .map_err(|e| write_error(path.display(), e))?;
+        .map_err(|e| write_error(file.name(), e))?;
     file.commit()
 }
 
@@ -82,6 +84,9 @@ pub fn write_listing(dir: &Path, files: &[PathBuf]) -> Result<PathBuf> {
 #[derive(Debug)]
 pub struct OutputFile {
     target: PathBuf,
+    /// How errors name the output: the path given, and through a symlink
+    /// the file it names too (`out/a.svg (a symlink to /dev/full)`).
+    name: String,
     sink: Sink,
 }
 
@@ -96,13 +101,18 @@ enum Sink {
 impl OutputFile {
     /// Starts writing `path` (a symlink is followed to the file it names).
     pub fn create(path: &Path) -> Result<Self> {
-        let named = |e| write_error(path.display(), e);
         let target = match std::fs::symlink_metadata(path) {
             Ok(m) if m.file_type().is_symlink() => {
                 std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf())
             }
             _ => path.to_path_buf(),
         };
+        let name = if target == path {
+            path.display().to_string()
+        } else {
+            format!("{} (a symlink to {})", path.display(), target.display())
+        };
+        let named = |e| write_error(&name, e);
         let existing = std::fs::metadata(&target).ok();
         if let Some(m) = &existing
             && !m.is_file()
@@ -116,6 +126,7 @@ impl OutputFile {
             let file = File::create(&target).map_err(named)?;
             return Ok(OutputFile {
                 target,
+                name,
                 sink: Sink::InPlace(BufWriter::with_capacity(1 << 16, file)),
             });
         }
@@ -123,11 +134,11 @@ impl OutputFile {
             Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
             _ => PathBuf::from("."),
         };
-        let name = target
+        let file_name = target
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
-        let prefix = format!(".{name}.");
+        let prefix = format!(".{file_name}.");
         let mut builder = tempfile::Builder::new();
         builder.prefix(&prefix).suffix(".tmp");
         if let Some(permissions) = output_permissions(existing.as_ref()) {
@@ -136,6 +147,7 @@ impl OutputFile {
         let temp = builder.tempfile_in(&dir).map_err(named)?;
         Ok(OutputFile {
             target,
+            name,
             sink: Sink::Replacing(BufWriter::with_capacity(1 << 16, temp)),
         })
     }
@@ -145,12 +157,18 @@ impl OutputFile {
         &self.target
     }
 
+    /// How errors name this output: its path, and for a symlink the file
+    /// it names as well.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
     /// Flushes and syncs the bytes, renames the temporary file over the
     /// target and syncs the directory (best effort: not every file system
     /// syncs a directory). Any failure before the rename leaves the target
     /// as it was.
     pub fn commit(self) -> Result<()> {
-        let named = |e| write_error(self.target.display(), e);
+        let named = |e| write_error(&self.name, e);
         match self.sink {
             Sink::InPlace(mut out) => out.flush().map_err(named),
             Sink::Replacing(out) => {
