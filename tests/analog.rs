@@ -790,6 +790,21 @@ fn retraining_through_the_chip_lowers_the_tuned_instances_error() {
     assert!(serde_json::to_string(&r).unwrap().contains("\"after\""));
     let (r2, _) = retrain::retrain(&chip, &d, &p, None, &settings).unwrap();
     assert_eq!(r, r2, "seeded and deterministic");
+    // docs/etann.md quotes this measurement (issue 29); a digit changed fails.
+    crate::common::check_page(
+        "etann.md",
+        &[crate::common::quote(
+            "retraining lowers the mean training RMS of the 3 instances it was tuned through from ",
+            &[format!(
+                "{before:.5} to {after:.5} ({:.1} %), and a rate of 3.0 makes them worse ({bad_after:.5};",
+                100.0 * (1.0 - after / before)
+            )],
+        )],
+        &[
+            ("from 0.03090 to", "from 0.03091 to"),
+            ("(1.7 %)", "(1.8 %)"),
+        ],
+    );
 }
 
 #[test]

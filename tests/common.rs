@@ -182,6 +182,49 @@ pub fn check_quotes(doc: &str, quotes: &[Quote]) -> Result<(), String> {
     Ok(())
 }
 
+/// The text of `docs/NAME`.
+pub fn page(name: &str) -> String {
+    std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("docs")
+            .join(name),
+    )
+    .unwrap()
+}
+
+/// `docs/NAME` against `quotes`, then each `broken` edit of it (a changed
+/// digit, a renamed label) must fail.
+pub fn check_page(name: &str, quotes: &[Quote], broken: &[(&str, &str)]) {
+    let text = page(name);
+    if let Err(e) = check_quotes(&text, quotes) {
+        panic!("docs/{name} is stale: {e}");
+    }
+    for (from, to) in broken {
+        let edited = text.replacen(from, to, 1);
+        assert!(
+            edited != text,
+            "the broken case edits docs/{name}: {from:?}"
+        );
+        assert!(
+            check_quotes(&edited, quotes).is_err(),
+            "docs/{name} with {from:?} -> {to:?} passed"
+        );
+    }
+}
+
+/// `12774` as the model docs write it: `12,774`.
+pub fn commas(v: u64) -> String {
+    let s = v.to_string();
+    let mut out = String::new();
+    for (i, c) in s.chars().enumerate() {
+        if i > 0 && (s.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
 /// A number as the page writes it: groups of three digits apart from 10 000 on
 /// (and 1 000 to 9 999 too, as the page does).
 pub fn n(v: u64) -> String {

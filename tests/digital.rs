@@ -22,13 +22,13 @@ use rand::{RngExt, SeedableRng};
 
 const CHIP: &str = "chips/ns-cnu3232s.ron";
 
-fn chip() -> ChipFile {
+pub(crate) fn chip() -> ChipFile {
     ChipFile::load(Path::new(CHIP))
         .expect("the shipped chip file loads")
         .chip
 }
 
-fn spec_of(chip: &ChipFile) -> DigitalUnitSpec {
+pub(crate) fn spec_of(chip: &ChipFile) -> DigitalUnitSpec {
     match &chip.part {
         Part::DigitalNeuralUnit(s) => s.clone(),
         other => panic!("not a digital unit: {other:?}"),
@@ -37,7 +37,7 @@ fn spec_of(chip: &ChipFile) -> DigitalUnitSpec {
 
 /// A circle of radius 100 mm sampled every 0.04 s (a turn in 4 s),
 /// rotating at 90 deg/s; spatial adds z and two more angles.
-fn circle(kind: ObjectKind, steps: usize) -> Vec<Vec<f64>> {
+pub(crate) fn circle(kind: ObjectKind, steps: usize) -> Vec<Vec<f64>> {
     let period = 0.04;
     (0..steps)
         .map(|k| {
@@ -53,7 +53,7 @@ fn circle(kind: ObjectKind, steps: usize) -> Vec<Vec<f64>> {
 }
 
 /// rho per DOF = 22.5 * max|D1| / 18, so the largest first difference is 0.8.
-fn rho_for(path: &[Vec<f64>]) -> RhoTable {
+pub(crate) fn rho_for(path: &[Vec<f64>]) -> RhoTable {
     let dofs = path[0].len();
     RhoTable(
         (0..dofs)
@@ -68,7 +68,7 @@ fn rho_for(path: &[Vec<f64>]) -> RhoTable {
     )
 }
 
-fn deployment(kind: ObjectKind, rho: RhoTable) -> Deployment {
+pub(crate) fn deployment(kind: ObjectKind, rho: RhoTable) -> Deployment {
     Deployment {
         network: default_model().unwrap().1,
         kind,
@@ -80,7 +80,7 @@ fn deployment(kind: ObjectKind, rho: RhoTable) -> Deployment {
 
 /// Position differences between `imp` and the float predictor along `path`,
 /// in % of each DOF's range: (rms, max).
-fn position_error_pct(
+pub(crate) fn position_error_pct(
     imp: &mut dyn Implementation,
     path: &[Vec<f64>],
     kind: ObjectKind,

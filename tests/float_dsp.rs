@@ -295,3 +295,201 @@ fn the_dsp96002_loads_with_its_sources_and_is_in_the_report() {
         "{text}"
     );
 }
+
+/// docs/float-dsp.md's own studies, recomputed (issue 29: the model docs'
+/// numbers come from the binary): the bound's constants from calculus, the
+/// table's error scanned here against libm's `tanh`, the losses on the
+/// 400-step circle above, the data words from the refusal of a file too
+/// small, the unit costs from the chip files' sequences.
+#[test]
+fn the_studies_docs_float_dsp_md_quotes_are_what_this_file_measures() {
+    use crate::common::{check_page, commas, quote};
+    let (_, network) = default_model().unwrap();
+    let c30 = ChipFile::load(&chip_path("ti-tms320c30.ron")).unwrap().chip;
+    let t = float_spec(&c30).float_cycles.sigmoid_table.unwrap();
+    // f = tanh(x/2): |f''| = t (1 - t^2) / 2 with t = tanh(x/2), largest at
+    // t = 1/sqrt(3): 1 / (3 sqrt 3) at x = 2 atanh(1/sqrt 3).
+    let peak = 1.0 / (3.0 * 3f64.sqrt());
+    let at_peak = 2.0 * (1.0 / 3f64.sqrt()).atanh();
+    let h = t.range / (t.entries - 1) as f64;
+    let interpolation = h * h / 8.0 * peak;
+    let saturation = 1.0 - (t.range / 2.0).tanh();
+    // The table's largest error against the f64 sigmoid, and where.
+    let (mut worst, mut worst_at) = (0.0f64, 0.0f32);
+    for i in 0..=400_000 {
+        let s = -20.0 + i as f32 * 1e-4;
+        let e = (f64::from(t.eval(s)) - (f64::from(s) / 2.0).tanh()).abs();
+        if e > worst {
+            (worst, worst_at) = (e, s);
+        }
+    }
+    assert!(f64::from(worst_at.abs()) > t.range, "{worst_at}");
+    // The losses on the 400-step circle, with the table and without.
+    let text = chip_text("ti-tms320c30.ron");
+    let start = text.find("            sigmoid_table: Some((").unwrap();
+    let end = text[start..].find("            )),\n").unwrap() + start + 16;
+    let exact_text = format!("{}{}", &text[..start], &text[end..]);
+    let loss_of = |text: &str| {
+        let chip = load_chip_text(text).unwrap();
+        let mut imp = build(&chip, None, &deployment(network.clone())).unwrap();
+        let tol = imp.info().tolerance.position_rms_pct;
+        (loss(imp.as_mut(), &network, 400).0, tol)
+    };
+    let (table_loss, tolerance) = loss_of(&text);
+    let (c30_exact, _) = loss_of(&exact_text);
+    let c40 = chip_text("ti-tms320c40.ron");
+    let start = c40.find("            sigmoid_table: Some((").unwrap();
+    let end = c40[start..].find("            )),\n").unwrap() + start + 16;
+    let (c40_exact, _) = loss_of(&format!("{}{}", &c40[..start], &c40[end..]));
+    // The data words a planar deployment needs: the refusal of a file
+    // with too few names each part.
+    let small = text.replacen("data_words: 2048", "data_words: 1000", 1);
+    let chip = load_chip_text(&small).unwrap();
+    let e = build(&chip, None, &deployment(network.clone()))
+        .err()
+        .expect("refused")
+        .to_string();
+    let needs = &e[e.find("data words (").expect(&e) + "data words (".len()..];
+    let needs = &needs[..needs.find(')').unwrap()];
+    let table_words = needs.rsplit(' ').next().unwrap();
+    let rest = needs[..needs.rfind(", sigmoid table").unwrap()].to_string();
+    let rest_words: u64 = rest
+        .split(", ")
+        .map(|p| p.rsplit(' ').next().unwrap().parse::<u64>().unwrap())
+        .sum();
+    let weights = rest.split(", ").next().unwrap().rsplit(' ').next().unwrap();
+    let m96 = float_spec(
+        &ChipFile::load(&chip_path("motorola-dsp96002.ron"))
+            .unwrap()
+            .chip,
+    );
+    assert!(rest_words + t.entries as u64 + 1 > m96.data_words as u64);
+    // A unit's cost beside its sigmoid, from each file's sequence.
+    let spec = |f: &str| float_spec(&ChipFile::load(&chip_path(f)).unwrap().chip);
+    let base = |s: &FloatSpec| {
+        let mut s = s.clone();
+        s.float_cycles.sigmoid_table = None;
+        s.float_cycles.sigmoid = 0;
+        let per_unit = unit_from_list(&s, 3) - 3;
+        assert_eq!(unit_from_list(&s, 20) - 20, per_unit, "one cycle per input");
+        per_unit
+    };
+    let (s30, s40) = (spec("ti-tms320c30.ron"), spec("ti-tms320c40.ron"));
+    let cycles_of = |s: &FloatSpec, asm: &str| {
+        s.float_cycles
+            .unit_sequence
+            .iter()
+            .find(|i| i.asm.starts_with(asm))
+            .unwrap_or_else(|| panic!("no {asm}"))
+            .cycles
+    };
+    let quotes = vec![
+        quote(
+            "`max|f''| = ",
+            &[format!(
+                "{peak:.5}` for `f(x) = tanh(x/2)`, at `x = {at_peak:.3}`"
+            )],
+        ),
+        quote(
+            "balances the two: interpolation ",
+            &[format!("{interpolation:.1e}, saturation {saturation:.1e}.")],
+        ),
+        quote(
+            "RAM blocks beside the weights (",
+            &[format!(
+                "{table_words} + {rest_words} words for a planar deployment: {rest};"
+            )],
+        ),
+        quote(
+            "The DSP96002's ",
+            &[format!(
+                "{} data words (512 X + 512 Y) leave no room for it beside the {weights} weights",
+                m96.data_words
+            )],
+        ),
+        quote(
+            "| table, N = 1024, R = 13 (C30, C40) | ",
+            &[format!(
+                "{worst:.2e} (at \\|x\\| beyond R) | {table_loss:.2e} % |"
+            )],
+        ),
+        quote(
+            &format!(
+                "| exact, C30 (sigmoid {} cycles) | a few f32 ulps | ",
+                s30.float_cycles.sigmoid
+            ),
+            &[format!("{c30_exact:.2e} % |")],
+        ),
+        quote(
+            &format!(
+                "| exact, C40 (sigmoid {} cycles) | a few f32 ulps | ",
+                s40.float_cycles.sigmoid
+            ),
+            &[format!("{c40_exact:.2e} % |")],
+        ),
+        quote(
+            "Both are far inside the float tolerance (",
+            &[format!("{tolerance} % RMS)")],
+        ),
+        quote(
+            "so a unit costs ",
+            &[format!(
+                "`{} + n` plus the sigmoid. The table sigmoid:",
+                base(&s30)
+            )],
+        ),
+        quote(
+            "(table: ",
+            &[format!(
+                "{} instructions below; exact: {} C30, {} C40) | once | {} |",
+                t.sequence.len(),
+                s30.float_cycles.sigmoid,
+                s40.float_cycles.sigmoid,
+                t.sequence.iter().map(|i| i.cycles).sum::<u32>()
+            )],
+        ),
+        quote(
+            "`CMPF 0.0, R2`, `LDFGE`, `LDFLT`: ",
+            &[format!(
+                "{} single-cycle instructions.",
+                commas(t.sequence.len() as u64)
+            )],
+        ),
+        quote(
+            "`move d0.s,y:(r3)+` (1): ",
+            &[format!("`{} + n` plus the sigmoid.", base(&m96))],
+        ),
+        quote(
+            "the sigmoid (",
+            &[format!("{}, Derived", m96.float_cycles.sigmoid)],
+        ),
+        quote(
+            "The Assumed cycle counts (RPTS ",
+            &[format!(
+                "{}, REP {}, `FIX`/`FLOAT`/ conditional loads 1, module overheads {})",
+                cycles_of(&s30, "RPTS"),
+                cycles_of(&m96, "rep"),
+                s30.float_cycles.module_overhead
+            )],
+        ),
+    ];
+    assert_eq!(base(&s30), base(&s40));
+    assert!(t.sequence.iter().all(|i| i.cycles == 1));
+    assert_eq!(
+        s30.float_cycles.module_overhead,
+        m96.float_cycles.module_overhead
+    );
+    check_page(
+        "float-dsp.md",
+        &quotes,
+        &[
+            ("4.53e-6 (at", "4.54e-6 (at"),
+            ("| 3.46e-6 % | 21,999", "| 3.47e-6 % | 21,999"),
+            ("interpolation 3.9e-6", "interpolation 3.8e-6"),
+            ("0.19245", "0.19246"),
+            ("1025 + 606", "1025 + 651"),
+            ("costs `7 + n`", "costs `8 + n`"),
+            ("(RPTS 4,", "(RPTS 3,"),
+        ],
+    );
+}

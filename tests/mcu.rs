@@ -170,6 +170,31 @@ fn m4_step_cycles_equal_the_count_from_the_chip_file() {
     // Weights copied to RAM: no stalls.
     let (ram, _) = step(&chip_text(M4).replace("weights: Flash", "weights: Ram")).unwrap();
     assert_eq!(stage(&ram, "layer 2"), 9 * (layer[1] - stalls[1]));
+    // docs/mcu.md quotes these counts ("The step, counted").
+    let smlads = 10 * 5 * 4;
+    let elements = 20 + 20 + 1;
+    use crate::common::{check_page, commas, quote};
+    check_page(
+        "mcu.md",
+        &[
+            quote(
+                "of which TANH is ",
+                &[format!(
+                    "{} cycles a module ({elements} elements x {tanh}) against {} for the three FULLY_CONNECTED kernels",
+                    commas(elements * tanh),
+                    commas(fc1 + fc2 + fc3)
+                )],
+            ),
+            quote(
+                "moves layer 2 by exactly its ",
+                &[format!("{smlads} SMLADs a module")],
+            ),
+        ],
+        &[
+            ("14,637 cycles", "14,638 cycles"),
+            ("2,689 for", "2,698 for"),
+        ],
+    );
 }
 
 /// The M7 file's layer 2, counted by hand: dual issue halves a block's

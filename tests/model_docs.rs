@@ -5,26 +5,12 @@
 //! this test when it goes stale (issue 29).
 
 use serde_json::Value;
-use std::path::Path;
 
-use crate::common::{Quote, check_quotes, chip_text, quote, run_cli, stderr, stdout, temp_dir};
-
-/// `12774` as the pages write it: `12,774`.
-fn commas(v: u64) -> String {
-    let s = v.to_string();
-    let mut out = String::new();
-    for (i, c) in s.chars().enumerate() {
-        if i > 0 && (s.len() - i).is_multiple_of(3) {
-            out.push(',');
-        }
-        out.push(c);
-    }
-    out
-}
+use crate::common::{check_page, chip_text, commas, quote, run_cli, stderr, stdout, temp_dir};
 
 /// `report --no-cubic --format json` over `chips` (paths or chip texts
 /// written to a temporary file), with `extra` arguments.
-fn report(chips: &[&str], extra: &[&str]) -> Value {
+pub(crate) fn report(chips: &[&str], extra: &[&str]) -> Value {
     let dir = temp_dir();
     let mut args = vec!["report".to_string(), "--chips".to_string()];
     for (k, c) in chips.iter().enumerate() {
@@ -45,7 +31,7 @@ fn report(chips: &[&str], extra: &[&str]) -> Value {
 }
 
 /// The implementation row of `report` named `name` (a prefix).
-fn row<'r>(r: &'r Value, name: &str) -> &'r Value {
+pub(crate) fn row<'r>(r: &'r Value, name: &str) -> &'r Value {
     r["implementations"]
         .as_array()
         .unwrap()
@@ -54,15 +40,15 @@ fn row<'r>(r: &'r Value, name: &str) -> &'r Value {
         .unwrap_or_else(|| panic!("no row {name}"))
 }
 
-fn cycles(im: &Value) -> u64 {
+pub(crate) fn cycles(im: &Value) -> u64 {
     im["latency"]["cycles"].as_f64().unwrap().round() as u64
 }
 
-fn seconds(im: &Value) -> f64 {
+pub(crate) fn seconds(im: &Value) -> f64 {
     im["latency"]["seconds"].as_f64().unwrap()
 }
 
-fn stage(im: &Value, name: &str, what: &str) -> f64 {
+pub(crate) fn stage(im: &Value, name: &str, what: &str) -> f64 {
     im["latency"]["stages"]
         .as_array()
         .unwrap()
@@ -77,7 +63,7 @@ fn stage_cycles(im: &Value, name: &str) -> u64 {
     stage(im, name, "cycles").round() as u64
 }
 
-fn loss(im: &Value, q: &str, what: &str) -> f64 {
+pub(crate) fn loss(im: &Value, q: &str, what: &str) -> f64 {
     im["accuracy_loss"][q][what].as_f64().unwrap()
 }
 
@@ -104,53 +90,6 @@ fn note_number(im: &Value, after: &str) -> f64 {
     *note_numbers(im, after)
         .first()
         .unwrap_or_else(|| panic!("no note with {after:?}: {}", im["notes"]))
-}
-
-/// The number just before `before` in one of the row's notes.
-fn note_number_before(im: &Value, before: &str) -> f64 {
-    im["notes"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find_map(|n| {
-            let n = n.as_str().unwrap();
-            let head = &n[..n.find(before)?];
-            let num: String = head
-                .chars()
-                .rev()
-                .take_while(|c| c.is_ascii_digit() || *c == '.')
-                .collect::<Vec<_>>()
-                .into_iter()
-                .rev()
-                .collect();
-            num.parse().ok()
-        })
-        .unwrap_or_else(|| panic!("no note with {before:?}: {}", im["notes"]))
-}
-
-fn page(name: &str) -> String {
-    std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("docs")
-            .join(name),
-    )
-    .unwrap()
-}
-
-/// `page` against `quotes`, then each `broken` edit of it must fail.
-fn check_page(name: &str, quotes: &[Quote], broken: &[(&str, &str)]) {
-    let text = page(name);
-    if let Err(e) = check_quotes(&text, quotes) {
-        panic!("docs/{name} is stale: {e}");
-    }
-    for (from, to) in broken {
-        let edited = text.replacen(from, to, 1);
-        assert_ne!(edited, text, "the broken case edits docs/{name}: {from:?}");
-        assert!(
-            check_quotes(&edited, quotes).is_err(),
-            "docs/{name} with {from:?} -> {to:?} passed"
-        );
-    }
 }
 
 /// `text` without its `float_cycles.sigmoid_table` block: the exact sigmoid.
@@ -456,13 +395,6 @@ fn the_numbers_docs_mcu_md_quotes_are_what_the_binary_reports() {
                 loss(f407, "velocity", "rms_pct"),
                 truth(f407),
                 truth(reference)
-            )],
-        ),
-        quote(
-            "For the 3-20-20-1 network the arena is ",
-            &[format!(
-                "{} bytes",
-                commas(note_number_before(f407, " RAM bytes of") as u64)
             )],
         ),
     ];

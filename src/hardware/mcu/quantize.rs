@@ -400,7 +400,18 @@ mod tests {
             "41^3 grid: cube calibration max {cube_max:.4} rms {cube_rms:.5}; \
              training patterns max {patterns_max:.4} rms {patterns_rms:.5}"
         );
-        // Bounds from the measurement recorded in docs/mcu.md.
+        // docs/mcu.md's table is this measurement (issue 29: the model
+        // docs' numbers come from the binary); a digit changed fails.
+        let rows = [
+            format!("| cube [-1, 1]^3, 41^3 grid (default) | {cube_max:.4} | {cube_rms:.4} |"),
+            format!("| the 333 training patterns only | {patterns_max:.3} | {patterns_rms:.3} |"),
+        ];
+        let page = include_str!("../../../docs/mcu.md");
+        for row in &rows {
+            assert!(page.contains(row.as_str()), "docs/mcu.md lacks {row}");
+            let broken = row.replacen("| 0.", "| 1.", 1);
+            assert!(!page.contains(broken.as_str()), "{broken}");
+        }
         assert!(cube_max < 0.07, "{cube_max}");
         assert!(
             patterns_max > 2.0 * cube_max,
