@@ -12,7 +12,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
-use crate::common::{stderr, temp_dir};
+use crate::common::{stderr, stdout, temp_dir};
 
 const BIN: &str = env!("CARGO_BIN_EXE_anticipator");
 const C25: &str = "chips/ti-tms320c25.ron";
@@ -68,6 +68,10 @@ fn a_full_disk_fails_every_command_that_writes_naming_the_output() {
         ],
         &["experiment", "table1", "--runs", "1"],
         &["train", "--json", "--max-epochs", "1"],
+        // clap's own output too: the help and the version.
+        &["--help"],
+        &["--version"],
+        &["report", "--help"],
     ];
     for args in to_stdout {
         let o = command(args).stdout(dev_full().unwrap()).output().unwrap();
@@ -95,6 +99,7 @@ fn a_closed_pipe_is_a_quiet_success() {
     for args in [
         &["predict", "--input", HAWKEYE][..],
         &["report", "--chips", C25, "--no-cubic", "--format", "json"][..],
+        &["report", "--help"][..],
     ] {
         let mut child = command(args)
             .stdout(Stdio::piped())
@@ -109,6 +114,22 @@ fn a_closed_pipe_is_a_quiet_success() {
         assert!(o.status.success(), "{args:?}: {e}");
         assert!(!e.contains("error"), "{args:?}: {e}");
     }
+    // The help on a pipe that stays open: all of it, exit 0, as clap gave it.
+    let o = command(&["report", "--help"]).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("Usage: anticipator report"),
+        "{}",
+        stdout(&o)
+    );
+    let o = command(&["--version"]).output().unwrap();
+    assert_eq!(
+        stdout(&o),
+        format!("anticipator {}\n", env!("CARGO_PKG_VERSION"))
+    );
+    // A refused flag stays clap's exit 2 with its message on standard error.
+    let o = command(&["report", "--no-such-flag"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 }
 
 /// Every regular file of `dir` whose name does not start with `.` (a

@@ -60,11 +60,37 @@ pub fn flag(option: CommandOption) -> &'static str {
 
 /// The job the command line asks for and the format to print its outcome in.
 pub fn parse() -> (anticipator::app::Job, Format) {
-    let cli = Cli::parse();
+    let cli = Cli::try_parse().unwrap_or_else(|e| exit_on(&e));
     if let Some(limit) = cli.max_work {
         anticipator::work::set_limit(limit);
     }
     cli.command.into_job()
+}
+
+/// Ends the process for a parse that gives no job: `--help` and
+/// `--version` go to standard output through the checked writer (a full
+/// disk is exit 1 naming standard output, a closed pipe a quiet 0, as for
+/// every command; issue 29), every other case as clap ends it (a refused
+/// flag: its message on standard error, exit 2).
+fn exit_on(e: &clap::Error) -> ! {
+    use clap::error::ErrorKind;
+    use std::io::IsTerminal;
+    if !matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+        e.exit()
+    }
+    let text = if std::io::stdout().is_terminal() {
+        e.render().ansi().to_string()
+    } else {
+        e.render().to_string()
+    };
+    match anticipator::io::output::write_stdout(text.as_bytes()) {
+        Ok(()) => std::process::exit(0),
+        Err(w) if w.is_closed_pipe() => std::process::exit(0),
+        Err(w) => {
+            eprintln!("error: {w}");
+            std::process::exit(1)
+        }
+    }
 }
 
 #[derive(Parser, Debug)]
