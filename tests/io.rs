@@ -12,7 +12,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
-use crate::common::{stderr, temp_dir};
+use crate::common::{stderr, stdout, temp_dir};
 
 const BIN: &str = env!("CARGO_BIN_EXE_anticipator");
 const C25: &str = "chips/ti-tms320c25.ron";
@@ -68,6 +68,10 @@ fn a_full_disk_fails_every_command_that_writes_naming_the_output() {
         ],
         &["experiment", "table1", "--runs", "1"],
         &["train", "--json", "--max-epochs", "1"],
+        // clap's own output too: the help and the version.
+        &["--help"],
+        &["--version"],
+        &["report", "--help"],
     ];
     for args in to_stdout {
         let o = command(args).stdout(dev_full().unwrap()).output().unwrap();
@@ -95,6 +99,7 @@ fn a_closed_pipe_is_a_quiet_success() {
     for args in [
         &["predict", "--input", HAWKEYE][..],
         &["report", "--chips", C25, "--no-cubic", "--format", "json"][..],
+        &["report", "--help"][..],
     ] {
         let mut child = command(args)
             .stdout(Stdio::piped())
@@ -109,6 +114,22 @@ fn a_closed_pipe_is_a_quiet_success() {
         assert!(o.status.success(), "{args:?}: {e}");
         assert!(!e.contains("error"), "{args:?}: {e}");
     }
+    // The help on a pipe that stays open: all of it, exit 0, as clap gave it.
+    let o = command(&["report", "--help"]).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("Usage: anticipator report"),
+        "{}",
+        stdout(&o)
+    );
+    let o = command(&["--version"]).output().unwrap();
+    assert_eq!(
+        stdout(&o),
+        format!("anticipator {}\n", env!("CARGO_PKG_VERSION"))
+    );
+    // A refused flag stays clap's exit 2 with its message on standard error.
+    let o = command(&["report", "--no-such-flag"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 }
 
 /// Every regular file of `dir` whose name does not start with `.` (a
@@ -430,7 +451,8 @@ fn outputs_that_are_not_regular_files_are_written_in_place() {
 /// The commands issue 29's first list did not name: each one's standard
 /// output on a full disk, and each file it writes (an output directory's
 /// page or file made a symlink to `/dev/full`, which the writer follows and
-/// writes in place) ends in exit 1 naming the output and the OS error.
+/// writes in place) ends in exit 1 naming the output, the file the symlink
+/// names, and the OS error.
 #[test]
 fn a_full_disk_fails_vectors_verify_compare_sweep_figures_and_train_too() {
     let Some(_) = dev_full() else { return };
@@ -530,12 +552,42 @@ fn a_full_disk_fails_vectors_verify_compare_sweep_figures_and_train_too() {
         let o = command(&args).output().unwrap();
         let e = stderr(&o);
         assert_eq!(o.status.code(), Some(1), "{args:?}: {e}");
-        assert!(
-            e.contains("No space left")
-                && (e.contains("writing /dev/full") || e.contains(target.to_str().unwrap())),
-            "{args:?}: {e}"
+        // The error names the path given and the file it stands for: a
+        // user who typed `out/x.png` learns it was a link to a full disk.
+        let named = format!(
+            "writing {} (a symlink to /dev/full): No space left",
+            target.display()
         );
+        assert!(e.contains(&named), "{args:?}: {e}");
     }
+    // The same through `predict --output`, its stream's first error included.
+    let target = link(&dir.path().join("p"), "predictions.csv");
+    let o = command(&[
+        "predict",
+        "--input",
+        HAWKEYE,
+        "--output",
+        target.to_str().unwrap(),
+    ])
+    .output()
+    .unwrap();
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    let named = format!("writing {} (a symlink to /dev/full)", target.display());
+    assert!(e.contains(&named) && e.contains("No space left"), "{e}");
+    // Broken case: a plain file is named as itself, with no symlink said.
+    let plain = dir.path().join("p/plain.csv");
+    let o = command(&[
+        "predict",
+        "--input",
+        HAWKEYE,
+        "--output",
+        plain.to_str().unwrap(),
+    ])
+    .output()
+    .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("symlink"), "{}", stderr(&o));
     // The vectors directory whose header failed has no manifest: a reader
     // never takes it for a complete one.
     assert!(!dir.path().join("v2/manifest.json").exists());
