@@ -37,6 +37,7 @@ mod parallelism;
 mod predictor;
 mod profile;
 mod real_data;
+mod real_data_docs;
 mod report_out;
 mod room_sizes;
 mod vectors_spec;
