@@ -479,9 +479,12 @@ fn the_compare_csv_has_one_line_per_row_and_empty_fields_for_absent_values() {
     let text = anticipator::render::compare::csv(&c).unwrap();
     assert_eq!(
         text,
-        "name,chip_file,parts,accuracy_loss_pct,error_vs_truth_pct,latency_seconds,pareto,fits\n\
-         f64 network,,2,0.00001,1.5,,false,\n\
-         \"chip, rev B\",chips/x.ron,2,0.00001,1.5,0.000025,true,false\n"
+        "name,chip_file,parts,accuracy_loss_pct,error_vs_truth_pct,latency_seconds,pareto,fits,\
+         method,row,accuracy_loss_pct_mean,accuracy_loss_pct_p95,error_vs_truth_mm,\
+         error_at_use_delay_seconds,error_at_use_position_mm,error_at_use_orientation_deg,\
+         worst_latency_seconds,slack_seconds,power_typical_w,power_max_w,decision\n\
+         f64 network,,2,0.00001,1.5,,false,,network,reference,,,,0.04,,,,,,,\n\
+         \"chip, rev B\",chips/x.ron,2,0.00001,1.5,0.000025,true,false,network,not run on a part,,,,0.04,,,,,,,\n"
     );
 }
 

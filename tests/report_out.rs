@@ -596,3 +596,136 @@ fn the_verdict_weighs_accuracy_over_the_parts_running_the_network() {
         .unwrap();
     assert!(loss >= own, "ls-line {loss} vs own error {own}");
 }
+
+/// The cells of the Markdown table whose header line starts with `head`:
+/// one map of column name to cell per row.
+fn markdown_table(md: &str, head: &str) -> Vec<std::collections::BTreeMap<String, String>> {
+    let cells = |l: &str| -> Vec<String> {
+        l.trim()
+            .trim_matches('|')
+            .split('|')
+            .map(|c| c.trim().to_string())
+            .collect()
+    };
+    let mut lines = md.lines().skip_while(|l| !l.starts_with(head));
+    let header = cells(lines.next().expect("the table is on the page"));
+    lines
+        .skip(1)
+        .take_while(|l| l.starts_with('|'))
+        .map(|l| header.iter().cloned().zip(cells(l)).collect())
+        .collect()
+}
+
+/// Whether `csv_value` (full precision) rounds to the page's `cell` (three
+/// significant figures, fixed or scientific).
+fn shows_as(csv_value: &str, cell: &str) -> bool {
+    let (Ok(v), Ok(c)) = (csv_value.parse::<f64>(), cell.parse::<f64>()) else {
+        return false;
+    };
+    let magnitude = c.abs().max(f64::MIN_POSITIVE).log10().floor();
+    (v - c).abs() <= 0.5 * 10f64.powf(magnitude - 2.0) * 1.000_001
+}
+
+#[test]
+fn the_csv_holds_the_candidate_table_and_the_metadata_a_sidecar() {
+    let dir = temp_dir();
+    let out = dir.path().join("r");
+    ok(&[
+        "report",
+        "--scenario",
+        "circle",
+        "--chips",
+        C25,
+        CNU,
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let read = |f: &str| std::fs::read_to_string(out.join(f)).unwrap();
+    // The sidecar is the JSON's metadata, and the listing names it.
+    let json: serde_json::Value = serde_json::from_str(&read("report.json")).unwrap();
+    let meta: serde_json::Value = serde_json::from_str(&read("report.meta.json")).unwrap();
+    assert_eq!(meta, json["metadata"]);
+    assert!(meta["chips"].as_array().unwrap().len() == 2);
+    assert!(read("files.sha256").contains("  report.meta.json\n"));
+    // One CSV line per row; the candidates' lines carry what the page's
+    // candidate table shows, which is computed from the decision's
+    // candidates, not from the rows the CSV is written from.
+    let csv_text = read("report.csv");
+    let mut reader = csv::Reader::from_reader(csv_text.as_bytes());
+    let header = reader.headers().unwrap().clone();
+    let lines: Vec<std::collections::BTreeMap<String, String>> = reader
+        .records()
+        .map(|r| {
+            header
+                .iter()
+                .map(String::from)
+                .zip(r.unwrap().iter().map(String::from))
+                .collect()
+        })
+        .collect();
+    assert_eq!(
+        lines.len(),
+        json["implementations"].as_array().unwrap().len()
+    );
+    let page = markdown_table(&read("report.md"), "| candidate |");
+    assert_eq!(page.len(), 1 + 3 + 1, "C25 network and 3 FIR programs, CNU");
+    let agree = |lines: &[std::collections::BTreeMap<String, String>]| -> Result<(), String> {
+        for p in &page {
+            let l = lines
+                .iter()
+                .find(|l| l["name"] == p["candidate"])
+                .ok_or(format!("no CSV line for {}", p["candidate"]))?;
+            for (csv_col, page_col) in [
+                ("error_at_use_position_mm", "pos error at use mm"),
+                ("error_at_use_orientation_deg", "angle error at use deg"),
+            ] {
+                if !shows_as(&l[csv_col], &p[page_col]) {
+                    return Err(format!(
+                        "{}: {csv_col} {} is shown as {}",
+                        p["candidate"], l[csv_col], p[page_col]
+                    ));
+                }
+            }
+            if l["decision"] != p["decision"] || l["row"] != p["row"] {
+                return Err(format!("{}: {l:?} against {p:?}", p["candidate"]));
+            }
+        }
+        Ok(())
+    };
+    agree(&lines).unwrap();
+    let picks: Vec<&str> = lines
+        .iter()
+        .filter(|l| l["decision"] == "pick")
+        .map(|l| l["name"].as_str())
+        .collect();
+    assert_eq!(picks, [json["decision"]["pick"]["name"].as_str().unwrap()]);
+    // Not candidates: the references, with no decision and no memory unit.
+    let reference = lines.iter().find(|l| l["row"] == "reference").unwrap();
+    assert_eq!(
+        (
+            reference["decision"].as_str(),
+            reference["memory_unit"].as_str()
+        ),
+        ("", "")
+    );
+    // Broken cases: an error at use 2 % off, or the pick moved to another
+    // line, is seen.
+    let mut off = lines.clone();
+    let c25 = off
+        .iter_mut()
+        .find(|l| l["name"] == "TI TMS320C25")
+        .unwrap();
+    let v: f64 = c25["error_at_use_position_mm"].parse().unwrap();
+    c25.insert("error_at_use_position_mm".into(), (v * 1.02).to_string());
+    assert!(agree(&off).is_err());
+    let mut moved = lines.clone();
+    for l in &mut moved {
+        let d = match l["decision"].as_str() {
+            "pick" => "meets all",
+            "meets all" => "pick",
+            d => d,
+        };
+        l.insert("decision".into(), d.into());
+    }
+    assert!(agree(&moved).is_err());
+}

@@ -8,6 +8,7 @@ use super::table::{Align, Table, column};
 use crate::Result;
 use crate::plot::FigureFormat;
 use crate::studies::compare::Comparison;
+use crate::studies::decision::Candidate;
 
 /// What `compare` prints: the decision, the table (one number format per
 /// column, a reference's latency `none`), the error at use, the plots
@@ -45,10 +46,16 @@ pub fn csv(comparison: &Comparison) -> Result<String> {
 }
 
 /// The comparison's CSV records: the fields of
-/// [`crate::studies::compare::CompareRow`], numbers as Rust prints them,
-/// absent values as empty fields; no header line when there is no row.
+/// [`crate::studies::compare::CompareRow`], then the decision's columns
+/// (what the page's candidate table shows: the error at use in mm and
+/// degrees, worst latency, slack, power, the decision on the row), numbers
+/// as Rust prints them, absent values as empty fields; no header line
+/// when there is no row. An analog row's `accuracy_loss_pct` pools every
+/// instance; `accuracy_loss_pct_mean` and `_p95` are the spread the page
+/// shows.
 pub fn records(comparison: &Comparison) -> Records {
     let o = |v: Option<String>| v.unwrap_or_default();
+    let n = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
     Records {
         header: if comparison.rows.is_empty() {
             vec![]
@@ -62,6 +69,19 @@ pub fn records(comparison: &Comparison) -> Records {
                 "latency_seconds",
                 "pareto",
                 "fits",
+                "method",
+                "row",
+                "accuracy_loss_pct_mean",
+                "accuracy_loss_pct_p95",
+                "error_vs_truth_mm",
+                "error_at_use_delay_seconds",
+                "error_at_use_position_mm",
+                "error_at_use_orientation_deg",
+                "worst_latency_seconds",
+                "slack_seconds",
+                "power_typical_w",
+                "power_max_w",
+                "decision",
             ]
             .map(String::from)
             .to_vec()
@@ -70,6 +90,13 @@ pub fn records(comparison: &Comparison) -> Records {
             .rows
             .iter()
             .map(|r| {
+                let candidate = comparison.candidates.iter().find(|c| {
+                    Some(&c.chip_file) == r.chip_file.as_ref()
+                        && c.name == r.name
+                        && c.method == r.method
+                });
+                let spread = r.instances.as_ref().map(|i| i.position_rms_pct);
+                let u = &r.error_at_use;
                 vec![
                     r.name.clone(),
                     o(r.chip_file.as_ref().map(|p| p.display().to_string())),
@@ -79,9 +106,37 @@ pub fn records(comparison: &Comparison) -> Records {
                     o(r.latency_seconds.map(|l| l.to_string())),
                     r.pareto.to_string(),
                     o(r.fits.map(|f| f.to_string())),
+                    r.method.clone(),
+                    row_kind(candidate, r.chip_file.is_some()),
+                    n(spread.map(|s| s.mean)),
+                    n(spread.map(|s| s.p95)),
+                    n(r.position_rms_mm),
+                    u.delay_seconds.to_string(),
+                    // Empty without linear DOFs, as the candidate table.
+                    n(r.position_rms_mm.map(|_| u.position_rms_mm)),
+                    n(u.orientation_rms_deg),
+                    n(candidate.map(|c| c.worst_latency_s)),
+                    n(candidate.map(|c| c.slack_s)),
+                    n(candidate.and_then(|c| c.power).map(|p| p.typical_w)),
+                    n(candidate.and_then(|c| c.power).map(|p| p.max_w)),
+                    match (&comparison.decision, candidate) {
+                        (Some(d), Some(c)) => super::decision::verdict(d, c),
+                        _ => String::new(),
+                    },
                 ]
             })
             .collect(),
+    }
+}
+
+/// The `row` field of a CSV line: `network` or `program` for a candidate,
+/// `reference` for an f64 row, `not run on a part` for a chip row that is
+/// not a candidate (one without a latency model).
+pub fn row_kind(candidate: Option<&Candidate>, on_a_part: bool) -> String {
+    match candidate {
+        Some(c) => c.row.describe().trim_end_matches(" row").to_string(),
+        None if on_a_part => "not run on a part".to_string(),
+        None => "reference".to_string(),
     }
 }
 

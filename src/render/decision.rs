@@ -145,32 +145,37 @@ fn margin(k: &Check) -> String {
     }
 }
 
+/// What the decision made of candidate `c`: "pick", "runner-up",
+/// "fails <requirement>" or "meets all" (the decision table's column and
+/// the CSV's `decision` field).
+pub fn verdict(d: &Decision, c: &Candidate) -> String {
+    let same = |choice: &Option<Choice>| {
+        choice
+            .as_ref()
+            .is_some_and(|p| p.name == c.name && p.chip_file == c.chip_file && p.method == c.method)
+    };
+    if same(&d.pick) {
+        "pick".to_string()
+    } else if same(&d.runner_up) {
+        "runner-up".to_string()
+    } else if let Some(r) = d
+        .rejected
+        .iter()
+        .find(|r| r.name == c.name && r.chip_file == c.chip_file && r.method == c.method)
+    {
+        format!("fails {}", r.fails)
+    } else {
+        "meets all".to_string()
+    }
+}
+
 /// One row per candidate: its kind of row, its errors at use in their own
 /// units (mm, deg), worst-case latency, slack, power and what it meets.
 pub fn candidate_table(d: &Decision, candidates: &[Candidate]) -> Table {
     let col = |f: &dyn Fn(&Candidate) -> Option<f64>| {
         column(&candidates.iter().map(f).collect::<Vec<_>>())
     };
-    let same = |choice: &Option<Choice>, c: &Candidate| {
-        choice
-            .as_ref()
-            .is_some_and(|p| p.name == c.name && p.chip_file == c.chip_file && p.method == c.method)
-    };
-    let verdict = |c: &Candidate| {
-        if same(&d.pick, c) {
-            "pick".to_string()
-        } else if same(&d.runner_up, c) {
-            "runner-up".to_string()
-        } else if let Some(r) = d
-            .rejected
-            .iter()
-            .find(|r| r.name == c.name && r.chip_file == c.chip_file && r.method == c.method)
-        {
-            format!("fails {}", r.fails)
-        } else {
-            "meets all".to_string()
-        }
-    };
+    let verdict = |c: &Candidate| verdict(d, c);
     Table::from_columns(vec![
         (
             "candidate".into(),

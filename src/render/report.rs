@@ -403,9 +403,10 @@ impl ReportDocument {
         Ok(serde_json::Value::Object(doc))
     }
 
-    /// Writes `report.md`, `report.html`, `report.json`, `report.csv` and
-    /// the compare plot (`compare.svg`, `compare.png`) into `dir`; returns
-    /// the files.
+    /// Writes `report.md`, `report.html`, `report.json`, `report.csv`,
+    /// `report.meta.json` (the metadata alone, the CSV's sidecar) and the
+    /// plots (`compare.svg`, `compare.png`, `latency.svg`, `latency.png`)
+    /// into `dir`; returns the files.
     pub fn write(&mut self, dir: &Path) -> Result<Vec<PathBuf>> {
         let mut comparison = self.comparison();
         let mut files = comparison.write_plots(dir)?;
@@ -435,6 +436,13 @@ impl ReportDocument {
         }
         files.extend(latency);
         files.extend(write_page(dir, "report", &self.page()?)?);
+        // The CSV has no room for the metadata: a sidecar keeps it beside
+        // the table (the JSON's `"metadata"`, byte for byte).
+        let meta = serde_json::to_string_pretty(&self.metadata)
+            .map_err(|e| Error::Unsupported(e.to_string()))?;
+        let path = dir.join("report.meta.json");
+        crate::io::output::write_file(&path, format!("{meta}\n"))?;
+        files.push(path);
         Ok(files)
     }
 }
@@ -860,6 +868,19 @@ pub fn records(doc: &ReportDocument) -> Records {
         "overflows",
         "clipped",
         "steps",
+        "method",
+        "row",
+        "error_at_use_delay_seconds",
+        "error_at_use_position_mm",
+        "error_at_use_orientation_deg",
+        "power_typical_w",
+        "power_max_w",
+        "program_memory_used",
+        "program_memory_available",
+        "data_memory_used",
+        "data_memory_available",
+        "memory_unit",
+        "decision",
     ]);
     let o = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
     for (r, d) in doc.report.implementations.iter().zip(&doc.decisions) {
@@ -900,6 +921,51 @@ pub fn records(doc: &ReportDocument) -> Records {
             t.overflows().to_string(),
             t.clipped.to_string(),
             (doc.steps * instances).to_string(),
+        ]);
+        // The decision table's columns, so one CSV line per candidate holds
+        // what the page's first table shows.
+        let candidate = doc.candidates.iter().find(|c| {
+            c.name == r.name && Some(&c.chip_file) == r.chip_file.as_ref() && c.method == r.method
+        });
+        let u = &r.error_at_use;
+        let mem = &d.memory;
+        let unit = |u: MemoryUnit| if u.is_words() { "words" } else { "bytes" };
+        let n = |v: Option<u64>| v.map(|x| x.to_string()).unwrap_or_default();
+        out.rows.last_mut().unwrap().extend([
+            r.method.clone(),
+            super::compare::row_kind(candidate, r.chip_file.is_some()),
+            u.delay_seconds.to_string(),
+            // Empty without linear DOFs, as the candidates' column.
+            o(r.position_rms_mm.map(|_| u.position_rms_mm)),
+            o(u.orientation_rms_deg),
+            o(candidate.and_then(|c| c.power).map(|p| p.typical_w)),
+            o(candidate.and_then(|c| c.power).map(|p| p.max_w)),
+            n(mem.program_used),
+            n(mem.program_available),
+            n(mem.data_used),
+            n(mem.data_available),
+            if [
+                mem.program_used,
+                mem.program_available,
+                mem.data_used,
+                mem.data_available,
+            ]
+            .iter()
+            .all(Option::is_none)
+            {
+                String::new()
+            } else if mem.program_unit == mem.data_unit {
+                unit(mem.program_unit).to_string()
+            } else {
+                format!(
+                    "program {}, data {}",
+                    unit(mem.program_unit),
+                    unit(mem.data_unit)
+                )
+            },
+            candidate
+                .map(|c| super::decision::verdict(&doc.decision, c))
+                .unwrap_or_default(),
         ]);
     }
     out
