@@ -729,3 +729,144 @@ fn the_csv_holds_the_candidate_table_and_the_metadata_a_sidecar() {
     }
     assert!(agree(&moved).is_err());
 }
+
+/// What the first printed sheet of a saved page holds: the elements of the
+/// body before the print page break (`div.rest`), or an error saying what
+/// does not belong there.
+fn front_of(html: &str) -> Result<Vec<String>, String> {
+    let doc = parse(html).map_err(|e| e.to_string())?;
+    let body = doc
+        .descendants()
+        .find(|n| n.has_tag_name("body"))
+        .ok_or("no body")?;
+    let mut front = vec![];
+    let mut rest = false;
+    for n in body.children().filter(|n| n.is_element()) {
+        if n.has_tag_name("div") && n.attribute("class") == Some("rest") {
+            rest = true;
+            // After the break: only folded sections.
+            for c in n.children().filter(|c| c.is_element()) {
+                if !(c.has_tag_name("details") && c.attribute("class") == Some("section")) {
+                    return Err(format!(
+                        "{} outside a section after the break",
+                        c.tag_name().name()
+                    ));
+                }
+            }
+            continue;
+        }
+        if rest && !n.has_tag_name("script") {
+            return Err(format!("{} after the break", n.tag_name().name()));
+        }
+        if !rest {
+            front.push(n.tag_name().name().to_string());
+        }
+    }
+    if !rest {
+        return Err("no page break".into());
+    }
+    let text: String = body
+        .children()
+        .filter(|n| n.is_element() && !["div", "figure", "script"].contains(&n.tag_name().name()))
+        .flat_map(|n| n.descendants().filter_map(|d| d.text()).collect::<Vec<_>>())
+        .collect();
+    // The front prints on one sheet: the decision, one table and one plot;
+    // the hashes and the long lists come after the break.
+    if front.iter().filter(|t| *t == "table").count() > 1 {
+        return Err(format!("more than the candidate table in front: {front:?}"));
+    }
+    if front.iter().filter(|t| *t == "figure").count() > 1 {
+        return Err(format!("more than one plot in front: {front:?}"));
+    }
+    if text
+        .split(|c: char| !c.is_ascii_hexdigit())
+        .any(|w| w.len() == 64)
+    {
+        return Err("a SHA-256 in front".into());
+    }
+    // The default report's front is about 7,200 characters and prints on
+    // one A4 sheet at the print style's 8 pt (looked at in a browser).
+    if text.len() > 9000 {
+        return Err(format!("{} characters of text in front", text.len()));
+    }
+    Ok(front)
+}
+
+#[test]
+fn the_first_page_holds_the_decision_its_table_and_the_plot_and_the_rest_follows_a_break() {
+    let dir = temp_dir();
+    let out = dir.path().join("r");
+    ok(&["report", "--out", out.to_str().unwrap()]);
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    let front = front_of(&html).unwrap();
+    assert_eq!(
+        front
+            .iter()
+            .filter(|t| ["h1", "dl", "h2", "table", "figure"].contains(&t.as_str()))
+            .cloned()
+            .collect::<Vec<_>>(),
+        ["h1", "dl", "h2", "table", "figure"],
+        "{front:?}"
+    );
+    // The print style breaks before the rest and the sections are opened
+    // for print.
+    assert!(html.contains("div.rest{break-before:page}"));
+    assert!(html.contains("beforeprint"));
+    // Every section is headed, the files with their hashes among them.
+    let doc = parse(&html).unwrap();
+    let sections: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("section"))
+        .filter_map(|n| {
+            n.descendants()
+                .find(|d| d.has_tag_name("h2"))
+                .and_then(|h| h.text())
+        })
+        .collect();
+    for s in [
+        "Verdict",
+        "Summary",
+        "Parts, memory and provenance",
+        "Arithmetic",
+        "Files read",
+    ] {
+        assert!(sections.contains(&s), "{s}: {sections:?}");
+    }
+    // Numbers do not break: every word with a digit and a sign in the
+    // front's paragraphs and list items is one unbreakable span.
+    let loose = |html: &str| -> Vec<String> {
+        let doc = parse(html).unwrap();
+        doc.descendants()
+            .filter(|n| n.has_tag_name("p") || n.has_tag_name("li"))
+            .flat_map(|n| {
+                n.children()
+                    .filter(|c| c.is_text())
+                    .filter_map(|c| c.text())
+            })
+            .flat_map(|t| t.split(' '))
+            .filter(|w| w.contains('-') && w.chars().any(|c| c.is_ascii_digit()))
+            .map(String::from)
+            .collect()
+    };
+    assert_eq!(loose(&html), Vec::<String>::new());
+    // Broken cases: the summary table moved in front, the hashes in front,
+    // no break at all, a number left breakable: each is seen.
+    let moved = html.replacen(
+        "<div class=\"rest\">\n",
+        "<table><tbody><tr><td>x</td></tr></tbody></table>\n<div class=\"rest\">\n",
+        1,
+    );
+    assert!(front_of(&moved).is_err());
+    let hashed = html.replacen(
+        "<h2>Decision</h2>",
+        &format!("<h2>Decision</h2><p>model SHA-256 {}</p>", "ab".repeat(32)),
+        1,
+    );
+    assert!(front_of(&hashed).is_err());
+    let flat = html.replacen("<div class=\"rest\">", "<div>", 1);
+    assert!(front_of(&flat).is_err());
+    let breakable = html
+        .replacen("<span class=\"nb\">", "", 1)
+        .replacen("</span>", "", 1);
+    assert!(!loose(&breakable).is_empty());
+}

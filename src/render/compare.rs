@@ -31,6 +31,7 @@ pub fn page(comparison: &Comparison) -> Page {
     Page {
         title: Some("Comparison".into()),
         header: vec![],
+        files: vec![],
         blocks,
     }
 }

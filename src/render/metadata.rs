@@ -259,20 +259,13 @@ impl Metadata {
         })
     }
 
-    /// The header lines of a page: `(key, value)`.
+    /// The header lines of a page, `(key, value)`: what was run, short;
+    /// the files read and the scenarios' descriptions are [`Self::files`].
     pub fn header(&self) -> Vec<(String, String)> {
-        let names: Vec<String> = self
+        let names: Vec<&str> = self
             .scenarios
             .iter()
-            .map(|s| {
-                let name = s["name"].as_str().unwrap_or("?");
-                format!(
-                    "{name} ({} samples at {} s, {})",
-                    s["samples"],
-                    s["period"],
-                    s["description"].as_str().unwrap_or("")
-                )
-            })
+            .map(|s| s["name"].as_str().unwrap_or("?"))
             .collect();
         let noise = if self.noise.kind == "none" {
             "none (clean measurements)".to_string()
@@ -296,7 +289,7 @@ impl Metadata {
                 levels.join("; ")
             )
         };
-        let mut h = vec![
+        vec![
             (
                 "tool".to_string(),
                 format!("anticipator {} (revision {})", self.version, self.revision),
@@ -319,7 +312,7 @@ impl Metadata {
                         i.restarts
                     ),
                 ),
-                None => ("scenarios".into(), names.join("; ")),
+                None => ("scenarios".into(), names.join(", ")),
             },
             ("noise".into(), noise),
             (
@@ -334,10 +327,38 @@ impl Metadata {
                 format!("{} s", self.vision_latency),
             ),
             (
-                "model".into(),
-                format!("{} (SHA-256 {})", self.model.file, self.model.sha256),
+                "files".into(),
+                format!(
+                    "the model and {} chip file(s), with their SHA-256 under Files read",
+                    self.chips.len()
+                ),
             ),
-        ];
+        ]
+    }
+
+    /// The header's long entries: each scenario with its parameters, the
+    /// model and every chip file with its SHA-256.
+    pub fn files(&self) -> Vec<(String, String)> {
+        let mut h: Vec<(String, String)> = self
+            .scenarios
+            .iter()
+            .map(|s| {
+                (
+                    "scenario".to_string(),
+                    format!(
+                        "{} ({} samples at {} s, {})",
+                        s["name"].as_str().unwrap_or("?"),
+                        s["samples"],
+                        s["period"],
+                        s["description"].as_str().unwrap_or("")
+                    ),
+                )
+            })
+            .collect();
+        h.push((
+            "model".into(),
+            format!("{} (SHA-256 {})", self.model.file, self.model.sha256),
+        ));
         for c in &self.chips {
             h.push((
                 "chip file".into(),

@@ -19,6 +19,10 @@ pub struct Page {
     pub title: Option<String>,
     /// The metadata header, `key: value`, in order.
     pub header: Vec<(String, String)>,
+    /// The header's long entries, `key: value` (the files read with their
+    /// SHA-256, the scenarios' descriptions): written after the header,
+    /// folded in HTML so the header stays a few lines.
+    pub files: Vec<(String, String)>,
     /// The body.
     pub blocks: Vec<Block>,
 }
@@ -29,6 +33,7 @@ impl Page {
         Page {
             title: Some(title.into()),
             header,
+            files: vec![],
             blocks: vec![],
         }
     }
@@ -38,6 +43,7 @@ impl Page {
         Page {
             title: None,
             header: vec![],
+            files: vec![],
             blocks,
         }
     }
@@ -51,7 +57,10 @@ impl Page {
     /// Whether the page holds nothing at all (no title, header or block):
     /// every writer writes it as no text.
     pub fn is_empty(&self) -> bool {
-        self.title.is_none() && self.header.is_empty() && self.blocks.is_empty()
+        self.title.is_none()
+            && self.header.is_empty()
+            && self.files.is_empty()
+            && self.blocks.is_empty()
     }
 
     /// The page's JSON data: its first [`Block::Data`].
@@ -92,6 +101,17 @@ pub enum Block {
         /// File name of the plot beside the page.
         file: String,
     },
+    /// A section after the page's front (what a reader needs first: the
+    /// decision, the summary, the plot): its heading and blocks. Markdown
+    /// writes it as a level-2 heading and its blocks; HTML as a folded
+    /// `details` after a print page break, so the front prints on one sheet.
+    Section {
+        /// The heading.
+        title: String,
+        /// Its blocks (never [`Block::Data`] or [`Block::Records`], which
+        /// stay at the page's top level).
+        blocks: Vec<Block>,
+    },
     /// Preformatted text, written as it is (lines ending in `\n`): the
     /// text of a result laid out by hand (Markdown or plain lines).
     Text(String),
@@ -101,6 +121,29 @@ pub enum Block {
     /// The page's rows for spreadsheets, written by the CSV writer (and by
     /// no other).
     Records(Records),
+}
+
+/// `blocks` grouped into [`Block::Section`]s: each level-2 heading starts
+/// a section holding the blocks up to the next one; blocks before the
+/// first heading, and the data and records blocks, stay as they are.
+pub fn sections(blocks: Vec<Block>) -> Vec<Block> {
+    let mut out = vec![];
+    let mut tail = vec![];
+    for b in blocks {
+        match b {
+            Block::Heading(2, title) => out.push(Block::Section {
+                title,
+                blocks: vec![],
+            }),
+            Block::Data(_) | Block::Records(_) => tail.push(b),
+            b => match out.last_mut() {
+                Some(Block::Section { blocks, .. }) => blocks.push(b),
+                _ => out.push(b),
+            },
+        }
+    }
+    out.extend(tail);
+    out
 }
 
 /// How the JSON writer lays out a [`Data`] block.

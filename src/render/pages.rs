@@ -79,6 +79,7 @@ pub fn write_compare(dir: &Path, metadata: &Metadata, c: &Comparison) -> Result<
     let page = Page {
         title: Some("anticipator compare".into()),
         header: metadata.header(),
+        files: metadata.files(),
         blocks,
     };
     write_page(dir, "compare", &page)
@@ -281,6 +282,7 @@ pub fn write_sweep(
     let page = Page {
         title: Some(format!("anticipator sweep of {}", s.parameter)),
         header: metadata.header(),
+        files: metadata.files(),
         blocks,
     };
     write_page(dir, &sweep_stem(s), &page)
@@ -408,6 +410,7 @@ pub fn write_budget(
     let doc = Page {
         title: Some("anticipator budget".into()),
         header: metadata.header(),
+        files: metadata.files(),
         blocks,
     };
     write_page(dir, "budget", &doc)

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use super::metadata::Metadata;
-use super::page::{Block, Data, Page, Records};
+use super::page::{Block, Data, Page, Records, sections};
 use super::table::{Align, Table, column};
 use super::write::write_page;
 use crate::hardware::chip_file::{ChipFile, SourceKind};
@@ -238,8 +238,17 @@ impl ReportDocument {
     /// counters, arithmetic; its JSON ([`Self::json_value`]) and its CSV
     /// records ([`records`]).
     pub fn page(&self) -> Result<Page> {
-        let mut blocks = super::decision::blocks(&self.decision, &self.candidates);
-        blocks.extend([
+        // The front, what prints on the first sheet: the decision with its
+        // candidate table, and the compare plot. Everything else follows in
+        // sections.
+        let mut front = super::decision::blocks(&self.decision, &self.candidates);
+        let mut plots = self.plots.iter().map(|(title, svg, file)| Block::Svg {
+            title: title.clone(),
+            svg: svg.clone(),
+            file: file.clone(),
+        });
+        front.extend(plots.next());
+        let mut blocks = vec![
             Block::Heading(2, "Verdict".into()),
             Block::List(self.verdict.clone()),
             Block::Heading(2, "Summary".into()),
@@ -252,7 +261,7 @@ impl ReportDocument {
                     .into(),
             ),
             Block::Table(summary_table(&self.report)),
-        ]);
+        ];
         blocks.extend(super::fit::blocks(&self.report));
         blocks.extend([
             Block::Heading(2, "Parts, memory and provenance".into()),
@@ -266,13 +275,7 @@ impl ReportDocument {
             Block::Table(decision_table(&self.decisions)),
         ]);
         blocks.extend(super::latency_figure::blocks(&self.report));
-        for (title, svg, file) in &self.plots {
-            blocks.push(Block::Svg {
-                title: title.clone(),
-                svg: svg.clone(),
-                file: file.clone(),
-            });
-        }
+        blocks.extend(plots);
         for r in self
             .report
             .implementations
@@ -348,11 +351,14 @@ impl ReportDocument {
                     .collect(),
             ));
         }
-        blocks.push(Block::Data(Data::pretty(self.json_value()?)));
-        blocks.push(Block::Records(records(self)));
+        front.extend(sections(blocks));
+        front.push(Block::Data(Data::pretty(self.json_value()?)));
+        front.push(Block::Records(records(self)));
+        let blocks = front;
         Ok(Page {
             title: Some("anticipator report".into()),
             header: self.metadata.header(),
+            files: self.metadata.files(),
             blocks,
         })
     }

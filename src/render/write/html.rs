@@ -25,12 +25,27 @@ const CSS: &str = "body{font-family:sans-serif;max-width:80em;margin:1em auto;pa
 table{border-collapse:collapse;margin:0.5em 0 1em 0;font-size:0.9em}\
 th,td{border:1px solid #bbb;padding:2px 6px;vertical-align:top}\
 th{background:#eee;text-align:left}td.num{text-align:right;font-variant-numeric:tabular-nums}\
-dl.meta{display:grid;grid-template-columns:max-content auto;gap:0 1em;font-size:0.9em}\
+td.num,.nb{white-space:nowrap}\
+dl.meta{display:grid;grid-template-columns:max-content auto;gap:0 1em;font-size:0.9em;margin:0.5em 0}\
 dl.meta dt{font-weight:bold}dl.meta dd{margin:0;word-break:break-all}\
+details.section{margin:0.5em 0}\
+details.section>summary{cursor:pointer}details.section>summary>h2{display:inline}\
 figure{margin:1em 0}figure svg{max-width:100%;height:auto}\
-@media print{body{max-width:none}}";
+@page{size:A4;margin:12mm}\
+@media print{body{max-width:none;margin:0;padding:0;font-size:8pt}\
+h1{font-size:14pt;margin:0 0 0.3em 0}h2{font-size:11pt;margin:0.6em 0 0.2em 0}p,ul{margin:0.3em 0}\
+table{font-size:7pt;margin:0.3em 0}th,td{padding:1px 3px}\
+figure{margin:0.3em 0;break-inside:avoid}figure svg{max-height:80mm;width:auto}\
+div.rest{break-before:page}details.section{break-inside:auto}}";
 
-/// The page as one HTML file.
+/// Opens every folded part before the page is printed (and closes those
+/// the reader had closed again after), so paper holds all of it.
+const PRINT_SCRIPT: &str = "window.addEventListener('beforeprint',function(){document.querySelectorAll('details').forEach(function(d){d.dataset.was=d.open?'1':'';d.open=true;});});\
+window.addEventListener('afterprint',function(){document.querySelectorAll('details').forEach(function(d){d.open=d.dataset.was==='1';});});";
+
+/// The page as one HTML file: the header, the page's front, then, after a
+/// print page break, its sections, each folded, and last the header's long
+/// entries (the files read with their SHA-256) as a section of their own.
 pub fn page_text(page: &Page) -> String {
     let title = escape(page.title.as_deref().unwrap_or_default());
     let mut s = format!(
@@ -40,11 +55,53 @@ pub fn page_text(page: &Page) -> String {
         let _ = writeln!(s, "<dt>{}</dt><dd>{}</dd>", escape(k), escape(v));
     }
     s.push_str("</dl>\n");
+    let mut rest = false;
     for b in &page.blocks {
+        if matches!(b, Block::Section { .. }) && !rest {
+            rest = true;
+            s.push_str("<div class=\"rest\">\n");
+        }
         block(b, &mut s);
+    }
+    if !page.files.is_empty() {
+        if !rest {
+            rest = true;
+            s.push_str("<div class=\"rest\">\n");
+        }
+        s.push_str(
+            "<details class=\"section\"><summary><h2>Files read</h2></summary>\n<dl class=\"meta\">\n",
+        );
+        for (k, v) in &page.files {
+            let _ = writeln!(s, "<dt>{}</dt><dd>{}</dd>", escape(k), escape(v));
+        }
+        s.push_str("</dl>\n</details>\n");
+    }
+    if rest {
+        s.push_str("</div>\n");
+        let _ = writeln!(s, "<script>{PRINT_SCRIPT}</script>");
     }
     s.push_str("</body>\n</html>\n");
     s
+}
+
+/// `text` escaped, each word that holds a digit and a sign or a dash
+/// (`-9.14`, `3.08e-2`, `2-1486`) kept on one line.
+fn text(t: &str) -> String {
+    let mut out = String::with_capacity(t.len());
+    for (i, word) in t.split(' ').enumerate() {
+        if i > 0 {
+            out.push(' ');
+        }
+        let breakable = word.contains(['-', '+', '\u{2212}'])
+            && word.chars().any(|c| c.is_ascii_digit())
+            && word.len() > 1;
+        if breakable {
+            let _ = write!(out, "<span class=\"nb\">{}</span>", escape(word));
+        } else {
+            out.push_str(&escape(word));
+        }
+    }
+    out
 }
 
 fn block(b: &Block, s: &mut String) {
@@ -54,12 +111,12 @@ fn block(b: &Block, s: &mut String) {
             let _ = writeln!(s, "<h{l}>{}</h{l}>", escape(t));
         }
         Block::Paragraph(t) => {
-            let _ = writeln!(s, "<p>{}</p>", escape(t));
+            let _ = writeln!(s, "<p>{}</p>", text(t));
         }
         Block::List(items) => {
             s.push_str("<ul>\n");
             for i in items {
-                let _ = writeln!(s, "<li>{}</li>", escape(i));
+                let _ = writeln!(s, "<li>{}</li>", text(i));
             }
             s.push_str("</ul>\n");
         }
@@ -71,6 +128,17 @@ fn block(b: &Block, s: &mut String) {
                 inline_svg(svg),
                 escape(title)
             );
+        }
+        Block::Section { title, blocks } => {
+            let _ = writeln!(
+                s,
+                "<details class=\"section\"><summary><h2>{}</h2></summary>",
+                escape(title)
+            );
+            for b in blocks {
+                block(b, s);
+            }
+            s.push_str("</details>\n");
         }
         Block::Text(t) => {
             let _ = writeln!(s, "<pre>{}</pre>", escape(t.trim_end()));

@@ -1,5 +1,6 @@
 //! The Markdown writer: a page's title (`# title`), its header as a list of
-//! `**key**: value` lines and its blocks, each after one blank line; tables
+//! `**key**: value` lines and its blocks, each after one blank line, the
+//! header's long entries last under `## Files read`; tables
 //! as pipe tables, plots as links to their files, preformatted text as it
 //! is. Data and records blocks are for programs and are not written.
 
@@ -35,6 +36,13 @@ pub fn page_text(page: &Page) -> String {
         pieces.push(s);
     }
     pieces.extend(page.blocks.iter().filter_map(block));
+    if !page.files.is_empty() {
+        let mut s = "## Files read\n\n".to_string();
+        for (k, v) in &page.files {
+            let _ = writeln!(s, "- **{k}**: {v}");
+        }
+        pieces.push(s);
+    }
     pieces.join("\n")
 }
 
@@ -68,6 +76,16 @@ fn block(b: &Block) -> Option<String> {
             let _ = writeln!(s, "![{title}]({file})");
         }
         Block::Text(t) => s.push_str(t),
+        Block::Section {
+            title,
+            blocks: inner,
+        } => {
+            let _ = writeln!(s, "## {title}");
+            for b in inner.iter().filter_map(block) {
+                s.push('\n');
+                s.push_str(&b);
+            }
+        }
         Block::Data(_) | Block::Records(_) => return None,
     }
     Some(s)

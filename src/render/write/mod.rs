@@ -73,11 +73,17 @@ pub fn render(page: &Page, format: Format) -> Result<String> {
     if page.is_empty() {
         return Ok(String::new());
     }
-    for b in &page.blocks {
-        if let Block::Table(t) = b {
-            t.check()?;
+    fn check(blocks: &[Block]) -> Result<()> {
+        for b in blocks {
+            match b {
+                Block::Table(t) => t.check()?,
+                Block::Section { blocks, .. } => check(blocks)?,
+                _ => {}
+            }
         }
+        Ok(())
     }
+    check(&page.blocks)?;
     format.writer().write(page)
 }
 
