@@ -26,7 +26,11 @@ pub(super) fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// The positive range of `values`, widened by half a decade each way.
+/// How far a log axis reaches past its data, as a factor each way (a
+/// sixteenth of a decade: the markers at the ends stay whole).
+pub(super) const LOG_PAD: f64 = 1.155;
+
+/// The positive range of `values`, widened by [`LOG_PAD`] each way.
 pub(super) fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in values.filter(|v| v.is_finite() && *v > 0.0) {
@@ -34,7 +38,7 @@ pub(super) fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
         hi = hi.max(v);
     }
     if lo.is_finite() {
-        (lo / 1.5, hi * 1.5)
+        (lo / LOG_PAD, hi * LOG_PAD)
     } else {
         (1e-3, 1.0)
     }
@@ -100,40 +104,64 @@ pub(super) fn draw_2d<DB: DrawingBackend>(
         let (best, n) = emptiest_corner(&pts, size);
         corner = best;
         if n > 0 {
-            if equal_aspect || size.1 > 0.6 {
+            // Every corner covers data. An equal-aspect panel puts the
+            // legend at its right; a linear y axis grows at the top by at
+            // most a third of the data's span (a legend of a quarter of the
+            // height); otherwise the legend goes in a strip under the
+            // panel, so that a log axis is not stretched by decades to
+            // make room.
+            let share = size.1 + 0.04;
+            if equal_aspect {
                 placement = Legend::Outside;
                 (x0, x1, y0, y1) = ranges(w.saturating_sub(strip(Legend::Outside) as u32));
-            } else {
-                // Room at the top: the data keeps the lower part.
-                let share = (size.1 + 0.04).min(0.6);
+            } else if !log_y && share <= 0.25 {
                 corner = (true, true);
-                if log_y {
-                    let (a, b) = (y0.log10(), y1.log10());
-                    y1 = 10f64.powf(a + (b - a) / (1.0 - share));
-                } else {
-                    y1 = y0 + (y1 - y0) / (1.0 - share);
-                }
+                y1 = y0 + (y1 - y0) / (1.0 - share);
+            } else {
+                placement = Legend::Below;
             }
         }
     } else if placement == Legend::Outside {
         (x0, x1, y0, y1) = ranges(w.saturating_sub(strip(Legend::Outside) as u32));
     }
-    let (chart_area, legend_area) = if placement == Legend::Outside {
-        let (a, b) = area.split_horizontally(w as i32 - strip(Legend::Outside));
-        (a, Some(b))
-    } else {
-        (area.clone(), None)
+    let (chart_area, legend_area) = match placement {
+        Legend::Outside => {
+            let (a, b) = area.split_horizontally(w as i32 - strip(Legend::Outside));
+            (a, Some((b, (4, CAPTION + MARGIN))))
+        }
+        Legend::Below => {
+            let (a, b) = area.split_vertically(h as i32 - lh - 8);
+            let x = (Y_LABEL_AREA + MARGIN).min((w as i32 - lw).max(0));
+            (a, Some((b, (x, 2))))
+        }
+        _ => (area.clone(), None),
     };
-    if let Some(strip_area) = &legend_area {
-        draw_legend(strip_area, (4, CAPTION + MARGIN), &entries)?;
+    if let Some((strip_area, origin)) = &legend_area {
+        draw_legend(strip_area, *origin, &entries)?;
     }
     let inside = (placement == Legend::Auto).then_some((corner, (lw, lh), &entries[..]));
+    // The y label area holds the widest tick label and the axis name
+    // beside it (six-character labels such as "30.030" ran into the name).
+    let y_ticks = if log_y {
+        log_ticks(y0, y1)
+    } else {
+        axis_ticks(&RangedCoordf64::from(y0..y1))
+    };
+    let widest = tick_labels(&y_ticks)
+        .iter()
+        .map(|l| text_width(l, TICK_FONT))
+        .max()
+        .unwrap_or(0);
+    let y_label_area = Y_LABEL_AREA.max(widest + font_px(AXIS_FONT).ceil() as i32 + 18);
     let mut builder = ChartBuilder::on(&chart_area);
     builder
-        .caption(&panel.title, ("sans-serif", 18))
+        .caption(&panel.title, ("sans-serif", CAPTION_FONT))
         .margin(MARGIN as u32)
         .x_label_area_size(X_LABEL_AREA as u32)
-        .y_label_area_size(Y_LABEL_AREA as u32);
+        .y_label_area_size(y_label_area as u32);
+    // Log axes carry a tick in every decade they show (log_ticks), not
+    // plotters' own choice, which can skip the decades below 1.
+    let log_axis = |lo: f64, hi: f64| (lo..hi).log_scale().with_key_points(log_ticks(lo, hi));
     match (log_x, log_y) {
         (false, false) => finish_2d(
             builder.build_cartesian_2d(x0..x1, y0..y1)?,
@@ -142,19 +170,19 @@ pub(super) fn draw_2d<DB: DrawingBackend>(
             inside,
         ),
         (false, true) => finish_2d(
-            builder.build_cartesian_2d(x0..x1, (y0..y1).log_scale())?,
+            builder.build_cartesian_2d(x0..x1, log_axis(y0, y1))?,
             panel,
             series,
             inside,
         ),
         (true, false) => finish_2d(
-            builder.build_cartesian_2d((x0..x1).log_scale(), y0..y1)?,
+            builder.build_cartesian_2d(log_axis(x0, x1), y0..y1)?,
             panel,
             series,
             inside,
         ),
         (true, true) => finish_2d(
-            builder.build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())?,
+            builder.build_cartesian_2d(log_axis(x0, x1), log_axis(y0, y1))?,
             panel,
             series,
             inside,
@@ -194,13 +222,13 @@ where
         .y_label_formatter(&fy)
         .x_desc(&panel.x_label)
         .y_desc(&panel.y_label)
-        .label_style(("sans-serif", 13))
-        .axis_desc_style(("sans-serif", 15))
+        .label_style(("sans-serif", TICK_FONT))
+        .axis_desc_style(("sans-serif", AXIS_FONT))
         .draw()?;
     for s in series {
         draw_series_2d(&mut chart, s)?;
     }
-    draw_point_labels(&mut chart, &panel.point_labels)?;
+    labels::draw_point_labels(&mut chart, &panel.point_labels, series)?;
     if let Some(((right, top), (lw, lh), entries)) = inside {
         let plain = chart.plotting_area().strip_coord_spec();
         let (pw, ph) = plain.dim_in_pixel();
@@ -211,65 +239,52 @@ where
     Ok(())
 }
 
-/// Draws each point label beside its point, trying four offsets and
-/// keeping the first that overlaps no label already placed.
-pub(super) fn draw_point_labels<'a, DB, X, Y>(
-    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
-    labels: &[PointLabel],
-) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>>
-where
-    DB: DrawingBackend + 'a,
-    X: Ranged<ValueType = f64>,
-    Y: Ranged<ValueType = f64>,
-{
-    let mut placed: Vec<(i32, i32, i32, i32)> = Vec::new();
-    let h = LEGEND_FONT as i32 + 2;
-    let (xr, yr) = chart.plotting_area().get_pixel_range();
-    for l in labels {
-        let (px, py) = chart.backend_coord(&l.at);
-        let w = (l.text.chars().count() as f64 * 6.2) as i32;
-        let candidates = [
-            (8, -h - 2),
-            (8, 4),
-            (-w - 8, -h - 2),
-            (-w - 8, 4),
-            (8, -2 * h - 4),
-            (8, h + 6),
-        ];
-        let overlaps = |r: (i32, i32, i32, i32)| {
-            placed
-                .iter()
-                .any(|q| r.0 < q.2 && q.0 < r.2 && r.1 < q.3 && q.1 < r.3)
-        };
-        let inside = |(dx, dy): (i32, i32)| {
-            xr.contains(&(px + dx)) && xr.contains(&(px + dx + w)) && yr.contains(&(py + dy))
-        };
-        let (dx, dy) = candidates
-            .iter()
-            .copied()
-            .find(|&(dx, dy)| {
-                inside((dx, dy)) && !overlaps((px + dx, py + dy, px + dx + w, py + dy + h))
-            })
-            .or_else(|| candidates.iter().copied().find(|&c| inside(c)))
-            .unwrap_or(candidates[0]);
-        placed.push((px + dx, py + dy, px + dx + w, py + dy + h));
-        chart.draw_series(std::iter::once(
-            EmptyElement::at(l.at)
-                + Text::new(
-                    l.text.clone(),
-                    (dx, dy),
-                    ("sans-serif", LEGEND_FONT).into_font().color(&rgb(l.color)),
-                ),
-        ))?;
-    }
-    Ok(())
-}
-
 pub(super) fn dash_for(style: LineStyle) -> (u32, u32) {
     match style {
         LineStyle::Dashed => (10, 6),
+        LineStyle::LongDashed => (18, 5),
         _ => (2, 4),
     }
+}
+
+/// The pieces of a pixel polyline drawn "on" by a dash `pattern` (on,
+/// off, on, off .. lengths in pixels, repeated).
+pub(super) fn dash_pieces(pixels: &[(i32, i32)], pattern: &[f64]) -> Vec<Vec<(i32, i32)>> {
+    let mut out = Vec::new();
+    let (mut k, mut left) = (0usize, pattern[0]);
+    let mut current: Vec<(i32, i32)> = pixels.first().copied().into_iter().collect();
+    for w in pixels.windows(2) {
+        let (a, b) = (
+            (w[0].0 as f64, w[0].1 as f64),
+            (w[1].0 as f64, w[1].1 as f64),
+        );
+        let len = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
+        let mut at = 0.0;
+        while len - at > left {
+            at += left;
+            let t = at / len;
+            let p = (
+                (a.0 + t * (b.0 - a.0)).round() as i32,
+                (a.1 + t * (b.1 - a.1)).round() as i32,
+            );
+            if k % 2 == 0 {
+                current.push(p);
+                out.push(std::mem::take(&mut current));
+            } else {
+                current = vec![p];
+            }
+            k += 1;
+            left = pattern[k % pattern.len()];
+        }
+        left -= len - at;
+        if k % 2 == 0 {
+            current.push(w[1]);
+        }
+    }
+    if k % 2 == 0 && current.len() > 1 {
+        out.push(current);
+    }
+    out
 }
 
 pub(super) fn draw_series_2d<'a, DB, CT>(
@@ -291,7 +306,7 @@ where
                 chart.draw_series(LineSeries::new(path.iter().copied(), stroke))?;
                 chart.draw_series(path.iter().map(|&p| Circle::new(p, 4, color.filled())))?;
             }
-            LineStyle::Dashed | LineStyle::Dotted => {
+            LineStyle::Dashed | LineStyle::LongDashed | LineStyle::Dotted => {
                 let (size, gap) = dash_for(s.style);
                 chart.draw_series(DashedLineSeries::new(
                     path.iter().copied(),
@@ -299,6 +314,20 @@ where
                     gap,
                     stroke,
                 ))?;
+            }
+            LineStyle::DashDot => {
+                let (xr, yr) = chart.plotting_area().get_pixel_range();
+                let pixels: Vec<(i32, i32)> = path
+                    .iter()
+                    .map(|p| {
+                        let (x, y) = chart.as_coord_spec().translate(p);
+                        (x - xr.start, y - yr.start)
+                    })
+                    .collect();
+                let plain = chart.plotting_area().strip_coord_spec();
+                for piece in dash_pieces(&pixels, &[10.0, 4.0, 2.0, 4.0]) {
+                    plain.draw(&PathElement::new(piece, stroke))?;
+                }
             }
             LineStyle::Points => {
                 chart.draw_series(path.iter().map(|&p| Circle::new(p, 2, color.filled())))?;
@@ -311,6 +340,24 @@ where
             }
             LineStyle::Rings => {
                 chart.draw_series(path.iter().map(|&p| Circle::new(p, 9, stroke)))?;
+            }
+            LineStyle::Triangles => {
+                chart.draw_series(
+                    path.iter()
+                        .map(|&p| TriangleMarker::new(p, MARKER, color.filled())),
+                )?;
+            }
+            LineStyle::Squares => {
+                chart.draw_series(
+                    path.iter()
+                        .map(|&p| EmptyElement::at(p) + square((0, 0), color)),
+                )?;
+            }
+            LineStyle::Diamonds => {
+                chart.draw_series(
+                    path.iter()
+                        .map(|&p| EmptyElement::at(p) + diamond((0, 0), color)),
+                )?;
             }
         }
     }
@@ -330,7 +377,7 @@ pub(super) fn draw_3d<'a, DB: DrawingBackend + 'a>(
     // plotters' 3-D y axis is the vertical one: draw (x, z_data, y_data)
     // so that the data's z is up.
     let mut chart = ChartBuilder::on(area)
-        .caption(&panel.title, ("sans-serif", 18))
+        .caption(&panel.title, ("sans-serif", CAPTION_FONT))
         .margin(10)
         .build_cartesian_3d(x0..x1, z0..z1, y0..y1)?;
     chart.with_projection(|mut p| {
@@ -362,11 +409,11 @@ pub(super) fn draw_3d<'a, DB: DrawingBackend + 'a>(
             LineStyle::Solid | LineStyle::SolidPoints => {
                 chart.draw_series(LineSeries::new(pts, stroke))?;
             }
-            LineStyle::Dashed | LineStyle::Dotted => {
+            LineStyle::Dashed | LineStyle::LongDashed | LineStyle::DashDot | LineStyle::Dotted => {
                 let (size, gap) = dash_for(s.style);
                 chart.draw_series(DashedLineSeries::new(pts, size, gap, stroke))?;
             }
-            LineStyle::Points | LineStyle::Crosses | LineStyle::Discs | LineStyle::Rings => {
+            _ => {
                 chart.draw_series(pts.into_iter().map(|p| Circle::new(p, 2, color.filled())))?;
             }
         }

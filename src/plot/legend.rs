@@ -3,10 +3,28 @@
 
 use super::*;
 
-/// Font size of legend text and point labels (px).
-pub(super) const LEGEND_FONT: u32 = 13;
+/// Font sizes as given to plotters, which draws text at 1/1.24 of them
+/// (so 15 is 12.1 px in the SVG): the figure title, panel titles, tick
+/// labels, axis names, legend text and point labels.
+pub(super) const TITLE_FONT: u32 = 26;
+pub(super) const CAPTION_FONT: u32 = 19;
+pub(super) const TICK_FONT: u32 = 15;
+pub(super) const AXIS_FONT: u32 = 16;
+pub(super) const LEGEND_FONT: u32 = 15;
 /// Height of one legend row (px).
-pub(super) const LEGEND_ROW: i32 = 18;
+pub(super) const LEGEND_ROW: i32 = 20;
+
+/// The pixel size of text as plotters draws it at `font`.
+pub(super) fn font_px(font: u32) -> f64 {
+    font as f64 / 1.24
+}
+
+/// An upper estimate of the width of `text` at `font` (px): DejaVu Sans
+/// averages about 0.55 em per character and its digits and capitals reach
+/// 0.64 to 0.77 em, so 0.66 em per character bounds ordinary labels.
+pub(super) fn text_width(text: &str, font: u32) -> i32 {
+    (text.chars().count() as f64 * font_px(font) * 0.66).ceil() as i32
+}
 
 /// The legend entries of a panel: series with a non-empty label.
 pub(super) fn legend_entries<'a>(
@@ -15,18 +33,15 @@ pub(super) fn legend_entries<'a>(
     items.filter(|e| !e.0.is_empty()).collect()
 }
 
-/// Approximate pixel size of a legend box (DejaVu Sans at 13 px is about
-/// 6.2 px per character on average; a little more for margin).
+/// Pixel size of a legend box: the widest label (upper estimate), the
+/// sample and a margin.
 pub(super) fn legend_size(entries: &[(&str, LineStyle, (u8, u8, u8))]) -> (i32, i32) {
-    let chars = entries
+    let widest = entries
         .iter()
-        .map(|e| e.0.chars().count())
+        .map(|e| text_width(e.0, LEGEND_FONT))
         .max()
         .unwrap_or(0);
-    (
-        (chars as f64 * 6.4) as i32 + 50,
-        entries.len() as i32 * LEGEND_ROW + 10,
-    )
+    (widest + 50, entries.len() as i32 * LEGEND_ROW + 10)
 }
 
 /// Draws a legend box with its top-left corner at `origin` (pixels of
@@ -64,8 +79,14 @@ pub(super) fn draw_legend<DB: DrawingBackend>(
         if radius > 0 {
             area.draw(&Circle::new((x + 20, cy), radius, color.filled()))?;
         }
-        if *style == LineStyle::Rings {
-            area.draw(&Circle::new((x + 20, cy), 7, stroke))?;
+        match style {
+            LineStyle::Rings => area.draw(&Circle::new((x + 20, cy), 7, stroke))?,
+            LineStyle::Triangles => {
+                area.draw(&TriangleMarker::new((x + 20, cy), MARKER, color.filled()))?
+            }
+            LineStyle::Squares => area.draw(&square((x + 20, cy), color))?,
+            LineStyle::Diamonds => area.draw(&diamond((x + 20, cy), color))?,
+            _ => {}
         }
         if cross {
             area.draw(&Cross::new((x + 20, cy), 4, stroke))?;
@@ -116,10 +137,7 @@ pub(super) fn unit_points(series: &[Series], ux: Unit, uy: Unit) -> Vec<(f64, f6
                 .map(|&(x, y)| (ux.map(x), uy.map(y)))
                 .filter(|p| p.0.is_finite() && p.1.is_finite())
                 .collect();
-            let joined = !matches!(
-                s.style,
-                LineStyle::Points | LineStyle::Crosses | LineStyle::Discs | LineStyle::Rings
-            );
+            let joined = s.style.joined();
             if joined && mapped.len() > 1 {
                 for w in mapped.windows(2) {
                     let steps = (((w[1].0 - w[0].0).abs() + (w[1].1 - w[0].1).abs()) * 60.0)
@@ -185,10 +203,32 @@ pub(super) fn legend_parts(style: LineStyle) -> ([Vec<(i32, i32)>; 4], u32, bool
         LineStyle::Solid => ([seg(0, 24), vec![], vec![], vec![]], 0, false),
         LineStyle::SolidPoints => ([seg(0, 24), vec![], vec![], vec![]], 4, false),
         LineStyle::Dashed => ([seg(0, 10), seg(15, 25), vec![], vec![]], 0, false),
+        LineStyle::LongDashed => ([seg(0, 15), seg(19, 25), vec![], vec![]], 0, false),
+        LineStyle::DashDot => ([seg(0, 9), seg(12, 14), seg(17, 25), vec![]], 0, false),
         LineStyle::Dotted => ([seg(0, 2), seg(7, 9), seg(14, 16), seg(21, 23)], 0, false),
         LineStyle::Points => (none(), 3, false),
         LineStyle::Crosses => (none(), 0, true),
         LineStyle::Discs => (none(), 5, false),
-        LineStyle::Rings => (none(), 0, false),
+        LineStyle::Rings | LineStyle::Triangles | LineStyle::Squares | LineStyle::Diamonds => {
+            (none(), 0, false)
+        }
     }
+}
+
+/// Half-size of the triangle, square and diamond markers (px).
+pub(super) const MARKER: i32 = 6;
+
+/// A filled square marker centred at `(x, y)` (pixels).
+pub(super) fn square((x, y): (i32, i32), color: RGBColor) -> Rectangle<(i32, i32)> {
+    let r = MARKER - 1;
+    Rectangle::new([(x - r, y - r), (x + r, y + r)], color.filled())
+}
+
+/// An open diamond marker centred at `(x, y)` (pixels).
+pub(super) fn diamond((x, y): (i32, i32), color: RGBColor) -> PathElement<(i32, i32)> {
+    let r = MARKER + 1;
+    PathElement::new(
+        vec![(x, y - r), (x + r, y), (x, y + r), (x - r, y), (x, y - r)],
+        color.stroke_width(2),
+    )
 }

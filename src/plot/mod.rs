@@ -2,10 +2,16 @@
 //! each a 2-D line/scatter chart (or a 3-D line chart) with a title, axis
 //! labels with units, and a legend; it is written as PNG or SVG.
 //!
-//! PNG text is rendered by plotters' pure-Rust `ab_glyph` backend with the
-//! DejaVu Sans face from the `dejavu` crate, registered once per process
-//! under the family name `sans-serif`; no system font library is used. SVG
-//! needs no font (the viewer renders `<text font-family="sans-serif">`).
+//! A figure is drawn once, as SVG (plotters' SVG backend, text as
+//! `<text font-family="sans-serif">`); its PNG is that SVG rasterised by
+//! `resvg` ([`raster`]), which lays text out with a real shaper (glyph
+//! advances and kerning) in the DejaVu Sans face of the `dejavu` crate,
+//! the only font it is given: no system font is read, so a PNG has the
+//! same bytes on every machine (the face's licence, Bitstream Vera with
+//! DejaVu's changes in the public domain, is `licenses/DejaVu-fonts.txt`;
+//! the PNGs carry its glyphs). Plotters measures text with the same face
+//! (its `ab_glyph` feature, registered once per process as `sans-serif`)
+//! to place labels.
 //!
 //! Line styles follow the paper: real path dotted, cubic prediction dashed,
 //! network solid; [`LineStyle::Points`] draws markers only (noisy samples).
@@ -41,19 +47,22 @@ use serde::{Deserialize, Serialize};
 use crate::{Error, Result};
 
 mod draw;
+mod key;
+mod labels;
 mod legend;
+mod raster;
 mod ticks;
 
 use draw::*;
 use legend::*;
 use ticks::*;
-pub use ticks::{tick_label, tick_labels};
+pub use ticks::{log_ticks, significant, tick_label, tick_labels};
 
 /// The file format of a figure.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FigureFormat {
-    /// Bitmap, text rendered with the embedded DejaVu Sans.
+    /// Bitmap: the SVG rasterised by resvg, text in the embedded DejaVu Sans.
     #[default]
     Png,
     /// Vector.
@@ -90,6 +99,10 @@ pub enum LineStyle {
     Solid,
     /// Long dashes (the cubic polynomial).
     Dashed,
+    /// Longer dashes with short gaps.
+    LongDashed,
+    /// Dashes and dots alternating.
+    DashDot,
     /// Dots (the real path).
     Dotted,
     /// Small circles at the points, no line (measurements).
@@ -102,18 +115,42 @@ pub enum LineStyle {
     Discs,
     /// A large open ring at each point, no line (to ring chosen points).
     Rings,
+    /// A filled triangle at each point, no line.
+    Triangles,
+    /// A filled square at each point, no line.
+    Squares,
+    /// An open diamond at each point, no line.
+    Diamonds,
+}
+
+impl LineStyle {
+    /// Whether the style joins its points by a line.
+    pub fn joined(self) -> bool {
+        matches!(
+            self,
+            LineStyle::Solid
+                | LineStyle::Dashed
+                | LineStyle::LongDashed
+                | LineStyle::DashDot
+                | LineStyle::Dotted
+                | LineStyle::SolidPoints
+        )
+    }
 }
 
 /// Where a panel's legend goes.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Legend {
     /// Inside the plotting area, in the corner that covers the fewest data
-    /// points; when every corner covers some, the y range grows at the top
-    /// (linear or log y) or the legend moves outside (equal-aspect panels).
+    /// points; when every corner covers some, a linear y range grows at the
+    /// top (by at most a third), an equal-aspect panel puts it outside and
+    /// any other goes [`Legend::Below`].
     #[default]
     Auto,
     /// In a strip at the right of the panel, off the data.
     Outside,
+    /// In a strip under the panel's x axis, off the data.
+    Below,
     /// No legend (another panel of the figure carries it).
     Hidden,
 }
@@ -298,6 +335,27 @@ pub struct Figure {
     pub columns: usize,
     /// Size in pixels (SVG user units).
     pub size: (u32, u32),
+    /// A key under the panels, for the whole figure (empty: none).
+    pub key: FigureKey,
+}
+
+/// The key of a figure, in a strip under its panels: a legend box of
+/// series styles (drawn once for every panel) and lines of text in
+/// columns beside it (a numbered key: "3 TI TMS320C25, 1 part" for the
+/// point labelled `3`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FigureKey {
+    /// Legend entries: label, style and colour of each kind of series.
+    pub legend: Vec<(String, LineStyle, (u8, u8, u8))>,
+    /// Lines of text, flowed into columns.
+    pub lines: Vec<String>,
+}
+
+impl FigureKey {
+    /// Whether the key draws nothing.
+    pub fn is_empty(&self) -> bool {
+        self.legend.is_empty() && self.lines.is_empty()
+    }
 }
 
 /// Colours used across figures: real path, cubic, network, exact cubic,
@@ -343,7 +401,14 @@ impl Figure {
             panels,
             columns: columns.max(1),
             size,
+            key: FigureKey::default(),
         }
+    }
+
+    /// The same figure with `key` in a strip under its panels.
+    pub fn with_key(mut self, key: FigureKey) -> Self {
+        self.key = key;
+        self
     }
 
     /// Writes the figure to `path` (the extension is replaced by the
@@ -355,26 +420,7 @@ impl Figure {
         }
         match format {
             FigureFormat::Png => {
-                register_font_once()?;
-                // Drawn into memory and encoded as the backend's own file
-                // writer encodes it (the image crate's PNG encoder), so the
-                // file is written whole and checked (crate::io::output).
-                let (width, height) = self.size;
-                let mut rgb = vec![0u8; 3 * width as usize * height as usize];
-                {
-                    let root = BitMapBackend::with_buffer(&mut rgb, self.size).into_drawing_area();
-                    self.draw(&root).map_err(|e| draw_error(&path, e))?;
-                    root.present().map_err(|e| draw_error(&path, e))?;
-                }
-                let mut png = Vec::new();
-                image::ImageEncoder::write_image(
-                    image::codecs::png::PngEncoder::new(&mut png),
-                    &rgb,
-                    width,
-                    height,
-                    image::ColorType::Rgb8,
-                )
-                .map_err(|e| draw_error(&path, e))?;
+                let png = self.to_png().map_err(|e| draw_error(&path, e))?;
                 crate::io::output::write_file(&path, png)?;
             }
             FigureFormat::Svg => {
@@ -402,12 +448,30 @@ impl Figure {
         Ok(text)
     }
 
+    /// The figure as PNG bytes: the SVG of [`Figure::to_svg`] rasterised
+    /// by resvg, whose text layout shapes each string with the embedded
+    /// DejaVu Sans (advances and kerning), the only font it is given; the
+    /// same figure gives the same bytes on every machine.
+    pub fn to_png(&self) -> std::result::Result<Vec<u8>, String> {
+        let svg = self.to_svg().map_err(|e| e.to_string())?;
+        raster::svg_to_png(&svg)
+    }
+
     fn draw<DB: DrawingBackend>(
         &self,
         root: &DrawingArea<DB, Shift>,
     ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
         root.fill(&WHITE)?;
-        let body = root.titled(&self.title, ("sans-serif", 26))?;
+        let titled = root.titled(&self.title, ("sans-serif", TITLE_FONT))?;
+        let body = if self.key.is_empty() {
+            titled
+        } else {
+            let (w, h) = titled.dim_in_pixel();
+            let layout = key::layout(&titled, w as i32, &self.key);
+            let (top, strip) = titled.split_vertically(h as i32 - layout.height);
+            key::draw(&strip, &self.key, &layout)?;
+            top
+        };
         let rows = self.panels.len().div_ceil(self.columns).max(1);
         let cells = body.split_evenly((rows, self.columns));
         for (panel, area) in self.panels.iter().zip(cells.iter()) {

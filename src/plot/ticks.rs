@@ -137,3 +137,76 @@ pub(super) fn label_of(ticks: &[f64], labels: &[String], v: f64) -> String {
         .min_by(|a, b| (a.0 - v).abs().total_cmp(&(b.0 - v).abs()))
         .map_or_else(|| tick_label(v), |(_, l)| l.clone())
 }
+
+/// The ticks of a logarithmic axis from `lo` to `hi` (both positive):
+/// every power of ten within the range, and 2 and 5 times each (also 3,
+/// 4, 6 .. 9 on an axis shorter than a decade) where the axis spans fewer
+/// than three decades or an end decade, shown at least half, would
+/// otherwise have no tick; so every decade the axis shows (half of it or
+/// more) carries a labelled tick.
+pub fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    if !(lo > 0.0 && hi > lo && lo.is_finite() && hi.is_finite()) {
+        return Vec::new();
+    }
+    let (a, b) = (lo.log10().floor() as i32, hi.log10().floor() as i32);
+    let span = hi.log10() - lo.log10();
+    let within = |v: f64| v >= lo * (1.0 - 1e-12) && v <= hi * (1.0 + 1e-12);
+    let dense: &[f64] = if span < 1.0 {
+        &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]
+    } else {
+        &[1.0, 2.0, 5.0]
+    };
+    let mut out = Vec::new();
+    for k in a..=b {
+        let decade = 10f64.powi(k);
+        // A wide axis adds ticks only to an end decade it shows at least
+        // half of (less would crowd the next power's label).
+        let shown = hi.min(decade * 10.0).log10() - lo.max(decade).log10();
+        if span >= 3.0 && !within(decade) && shown < 0.5 {
+            continue;
+        }
+        let extra = span < 3.0 || !within(decade);
+        let mults: &[f64] = if extra { dense } else { &[1.0] };
+        let mut ticks: Vec<f64> = mults
+            .iter()
+            .map(|m| m * decade)
+            .filter(|v| within(*v))
+            .collect();
+        if ticks.is_empty() && shown >= 0.25 {
+            // A decade the axis enters only near its top: the nearest of
+            // 1 .. 9 times the decade inside the range (not when it shows
+            // less than a quarter of the decade: 0.9 would sit on 1).
+            ticks.extend(
+                (1..10)
+                    .map(|m| m as f64 * decade)
+                    .filter(|v| within(*v))
+                    .take(1),
+            );
+        }
+        out.extend(ticks);
+    }
+    out
+}
+
+/// `v` with `digits` significant digits: fixed notation from 1e-3 to 1e5
+/// ("0.00150", "129", "12.5"), scientific outside it ("1.50e-5"); zero is
+/// "0".
+pub fn significant(v: f64, digits: usize) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let digits = digits.max(1);
+    let magnitude = v.abs().log10().floor() as i32;
+    if !(-3..5).contains(&magnitude) {
+        return format!("{v:.prec$e}", prec = digits - 1);
+    }
+    let decimals = (digits as i32 - 1 - magnitude).max(0) as usize;
+    let s = format!("{v:.decimals$}");
+    // Rounding up can add a digit (9.996 -> "10.00"): drop the extra one.
+    let shown: f64 = s.parse().unwrap_or(v);
+    if shown.abs() >= 10f64.powi(magnitude + 1) && decimals > 0 {
+        format!("{v:.prec$}", prec = decimals - 1)
+    } else {
+        s
+    }
+}
