@@ -559,12 +559,17 @@ fn the_compare_svg_has_one_legend_entry_per_series_and_a_label_per_point() {
         }
     }
     assert!(legend > 0);
+    // The key names each f64 row once by its number (chips first, then
+    // the references, in the rows' order); the one at the left edge says
+    // its value beside its number.
     for name in [
-        "paper's cubic (f64): no latency model",
-        "exact cubic (f64) = 1.5e-14, at the left edge",
+        "5 float reference (network, f64)",
+        "6 paper's cubic (f64)",
+        "7 exact cubic (f64)",
     ] {
         assert_eq!(count(name), 1, "{name}: {texts:?}");
     }
+    assert_eq!(count("7 = 1.5e-14, at the edge"), 1, "{texts:?}");
     assert_eq!(
         count("latency budget (period - vision) 20 ms"),
         1,
@@ -575,15 +580,21 @@ fn the_compare_svg_has_one_legend_entry_per_series_and_a_label_per_point() {
         1,
         "{texts:?}"
     );
-    // Each chip's point is labelled in both panels.
-    for r in comparison
+    // Each chip is named once in the key and numbered in both panels.
+    for (k, r) in comparison
         .rows
         .iter()
         .filter(|r| r.latency_seconds.is_some())
+        .enumerate()
     {
         let label = compare_figure::point_label(r);
         assert!(label.starts_with(&r.name));
-        assert_eq!(count(&label), 2, "{label}: {texts:?}");
+        assert_eq!(
+            count(&format!("{} {label}", k + 1)),
+            1,
+            "{label}: {texts:?}"
+        );
+        assert_eq!(count(&(k + 1).to_string()), 2, "{label}: {texts:?}");
     }
     // One notation per axis: the loss axis is all scientific.
     assert!(count("1e-6") >= 1, "{texts:?}");

@@ -31,6 +31,7 @@ mod model_docs;
 mod network;
 mod page_writers;
 mod parallelism;
+mod plot_layout;
 mod predictor;
 mod profile;
 mod real_data;

@@ -7,20 +7,26 @@
 use std::path::{Path, PathBuf};
 
 use crate::Result;
-use crate::plot::{Figure, FigureFormat, Legend, LineStyle, Panel, PointLabel, Series, colors};
+use crate::plot::{
+    Figure, FigureFormat, FigureKey, Legend, LineStyle, Panel, PointLabel, Series, colors,
+};
 use crate::studies::compare::{CompareRow, Comparison};
 
 /// The two-panel figure of a comparison.
 ///
-/// Left: accuracy loss against latency per step, one disc per chip
-/// labelled with the chip's name, the Pareto front ringed and joined by a
-/// dashed staircase, the f64 references as vertical lines (they have no
-/// latency model) and the latency budget as a dotted horizontal line.
-/// Right: the error against the clean path on the same latency axis, to
-/// show that the chips' loss is small beside the predictor's own error.
-/// One legend, at the right of the right panel, off the data; the latency
-/// axis spans the chips' latencies (and the budget when it lies within a
-/// decade of them; farther up, the legend gives it instead).
+/// Left: accuracy loss against latency per step; right: the error against
+/// the clean path on the same latency axis, to show that the chips' loss
+/// is small beside the predictor's own error. Each chip is a numbered
+/// marker (a disc for a network on a chip, a triangle for a predictor
+/// program on a DSP), the Pareto front ringed (and joined by a dashed
+/// staircase on the left), the f64 rows, which have no latency model, as
+/// numbered vertical lines in three groups (the f64 network, the paper's
+/// cubic, the other host predictors), and the latency budget as a
+/// horizontal line. At most eight kinds of series, each with its own
+/// colour and marker; one key under both panels gives the styles and the
+/// name of every number. The latency axis spans the chips' latencies (and
+/// the budget when it lies within a decade of them; farther up, the key
+/// gives it instead).
 pub fn figure(comparison: &Comparison) -> Figure {
     let chips: Vec<&CompareRow> = comparison
         .rows
@@ -34,38 +40,55 @@ pub fn figure(comparison: &Comparison) -> Figure {
         .collect();
     let us = |r: &CompareRow| r.latency_seconds.unwrap_or(0.0) * 1e6;
     let budget_us = comparison.latency_budget_seconds.map(|b| b * 1e6);
-    let left = scatter_panel(
+    let panel = |title: &str, x_label: &str, value: fn(&CompareRow) -> f64, front: bool| {
+        scatter_panel(
+            title,
+            x_label,
+            &chips
+                .iter()
+                .map(|r| Point {
+                    x: value(r),
+                    latency_us: us(r),
+                    pareto: r.pareto,
+                    program: r.method != "network",
+                })
+                .collect::<Vec<_>>(),
+            &references
+                .iter()
+                .map(|r| (r.name.as_str(), value(r)))
+                .collect::<Vec<_>>(),
+            budget_us,
+            front,
+        )
+        .with_legend(Legend::Hidden)
+    };
+    let left = panel(
         "Accuracy loss against latency per step",
-        "position RMS accuracy loss vs the f64 network (% of working range, log)",
-        chips
-            .iter()
-            .map(|r| (r.accuracy_loss_pct, us(r), r.pareto))
-            .collect(),
-        &chips,
-        references
-            .iter()
-            .map(|r| (r.name.as_str(), r.accuracy_loss_pct))
-            .collect(),
-        budget_us,
+        "position RMS loss vs the f64 network (% of range, log)",
+        |r| r.accuracy_loss_pct,
         true,
-    )
-    .with_legend(Legend::Hidden);
-    let right = scatter_panel(
-        "Error against the clean path (the predictor's own error)",
-        "position RMS error vs the true path (% of working range, log)",
-        chips
-            .iter()
-            .map(|r| (r.error_vs_truth_pct, us(r), r.pareto))
-            .collect(),
-        &chips,
+    );
+    let right = panel(
+        "Error against the clean path",
+        "position RMS error vs the true path (% of range, log)",
+        |r| r.error_vs_truth_pct,
+        false,
+    );
+    let mut lines: Vec<String> = chips
+        .iter()
+        .enumerate()
+        .map(|(k, r)| format!("{} {}", k + 1, point_label(r)))
+        .collect();
+    lines.extend(
         references
             .iter()
-            .map(|r| (r.name.as_str(), r.error_vs_truth_pct))
-            .collect(),
-        budget_us,
-        false,
-    )
-    .with_legend(Legend::Outside);
+            .enumerate()
+            .map(|(k, r)| format!("{} {}", chips.len() + k + 1, r.name)),
+    );
+    let key = FigureKey {
+        legend: key_legend(&chips, &references, budget_us),
+        lines,
+    };
     Figure::new(
         format!(
             "anticipator compare: {} scenario{}",
@@ -78,8 +101,56 @@ pub fn figure(comparison: &Comparison) -> Figure {
         ),
         vec![left, right],
         2,
-        (1800, 760),
+        (1200, 900),
     )
+    .with_key(key)
+}
+
+/// The styles of the figure's series kinds (one legend for both panels).
+fn key_legend(
+    chips: &[&CompareRow],
+    references: &[&CompareRow],
+    budget_us: Option<f64>,
+) -> Vec<(String, LineStyle, (u8, u8, u8))> {
+    let mut out = Vec::new();
+    if chips.iter().any(|r| r.method == "network") {
+        out.push((NETWORK_LABEL.into(), LineStyle::Discs, ON_CHIP));
+    }
+    if chips.iter().any(|r| r.method != "network") {
+        out.push((PROGRAM_LABEL.into(), LineStyle::Triangles, PROGRAM));
+    }
+    if chips.iter().any(|r| r.pareto) {
+        out.push((RING_LABEL.into(), LineStyle::Rings, FRONT_RING));
+        out.push((FRONT_LABEL.into(), LineStyle::Dashed, colors::REAL));
+    }
+    for group in [Group::Network, Group::Paper, Group::Host] {
+        if references.iter().any(|r| Group::of(&r.name) == group) {
+            let (label, style, color) = group.style();
+            out.push((label.into(), style, color));
+        }
+    }
+    if let Some(b) = budget_us {
+        let (lo, hi) = positive_span(
+            chips
+                .iter()
+                .filter_map(|r| r.latency_seconds.map(|s| s * 1e6)),
+        )
+        .unwrap_or((1.0, 1e3));
+        out.push((
+            format!(
+                "latency budget (period - vision) {} ms{}",
+                crate::plot::tick_label(b / 1e3),
+                if b <= 10.0 * hi && b >= lo / 10.0 {
+                    ""
+                } else {
+                    ": off the latency axis"
+                }
+            ),
+            LineStyle::LongDashed,
+            BUDGET,
+        ));
+    }
+    out
 }
 
 /// Writes the figure of `comparison` to `path` (extension replaced by the
@@ -94,21 +165,69 @@ pub fn svg(comparison: &Comparison) -> Result<String> {
     figure(comparison).to_svg()
 }
 
-const PALETTE: [(u8, u8, u8); 10] = [
-    (200, 30, 30),
-    (0, 90, 200),
-    (0, 140, 60),
-    (170, 90, 0),
-    (120, 0, 160),
-    (0, 150, 150),
-    (90, 90, 90),
-    (220, 120, 0),
-    (160, 0, 90),
-    (60, 60, 200),
-];
+/// Colours of the series kinds: networks on chips, programs on DSPs, the
+/// front's rings, the budget.
+const ON_CHIP: (u8, u8, u8) = (0, 90, 200);
+const PROGRAM: (u8, u8, u8) = (220, 120, 0);
+const FRONT_RING: (u8, u8, u8) = (120, 0, 160);
+const BUDGET: (u8, u8, u8) = (120, 120, 120);
 
+/// Legend texts of the series kinds.
+pub const NETWORK_LABEL: &str = "network on a chip (numbered, see the key)";
+/// Legend text of the least-squares and other programs on a DSP.
+pub const PROGRAM_LABEL: &str = "predictor program on a DSP (numbered)";
+const RING_LABEL: &str = "on the Pareto front (loss, latency)";
 /// Legend text of the Pareto front's staircase.
 const FRONT_LABEL: &str = "Pareto front (staircase, left panel)";
+
+/// The three groups of f64 rows, each drawn alike.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Group {
+    Network,
+    Paper,
+    Host,
+}
+
+impl Group {
+    fn of(name: &str) -> Group {
+        if name.contains("network") {
+            Group::Network
+        } else if name.contains("paper") {
+            Group::Paper
+        } else {
+            Group::Host
+        }
+    }
+
+    fn style(self) -> (&'static str, LineStyle, (u8, u8, u8)) {
+        match self {
+            Group::Network => (
+                "f64 network (no latency model)",
+                LineStyle::Solid,
+                colors::NETWORK,
+            ),
+            Group::Paper => (
+                "paper's cubic, f64 (no latency model)",
+                LineStyle::DashDot,
+                colors::EXACT,
+            ),
+            Group::Host => (
+                "other f64 predictors on the host (numbered)",
+                LineStyle::Dotted,
+                (0, 150, 150),
+            ),
+        }
+    }
+}
+
+/// One chip's point: its x value, its latency (us), whether it is on the
+/// front and whether it runs a predictor program rather than the network.
+struct Point {
+    x: f64,
+    latency_us: f64,
+    pareto: bool,
+    program: bool,
+}
 
 /// The text beside a chip's point: its name and how many parts it uses.
 pub fn point_label(row: &CompareRow) -> String {
@@ -128,16 +247,15 @@ fn positive_span(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     lo.is_finite().then_some((lo, hi))
 }
 
-/// One log-log panel: chips as labelled discs (`(x, latency us, on
-/// front)`), the front ringed (and joined when `front` is set), references
-/// as vertical lines across the latency range, the latency budget as a
-/// horizontal line.
+/// One log-log panel: chips as numbered markers, the front ringed (and
+/// joined when `front` is set), the f64 rows as numbered vertical lines
+/// across the latency range, the latency budget as a horizontal line.
+/// Numbers run over the chips, then the references, as in the key.
 fn scatter_panel(
     title: &str,
     x_label: &str,
-    points: Vec<(f64, f64, bool)>,
-    chips: &[&CompareRow],
-    references: Vec<(&str, f64)>,
+    points: &[Point],
+    references: &[(&str, f64)],
     budget_us: Option<f64>,
     front: bool,
 ) -> Panel {
@@ -147,7 +265,7 @@ fn scatter_panel(
     // edge, a third of the smallest chip value, and their label says so.
     let smallest_chip = points
         .iter()
-        .map(|p| p.0)
+        .map(|p| p.x)
         .filter(|v| *v > 0.0)
         .fold(f64::INFINITY, f64::min);
     let smallest = references
@@ -165,44 +283,48 @@ fn scatter_panel(
     let at_floor = |v: f64| if v > floor { v } else { floor };
     // The latency axis: the chips' latencies, and the budget when it is
     // within a decade of them.
-    let (lat_lo, lat_hi) = positive_span(points.iter().map(|p| p.1)).unwrap_or((1.0, 1e3));
+    let (lat_lo, lat_hi) = positive_span(points.iter().map(|p| p.latency_us)).unwrap_or((1.0, 1e3));
     let budget_shown = budget_us.filter(|b| *b > 0.0 && *b <= 10.0 * lat_hi && *b >= lat_lo / 10.0);
-    let (lat_lo, lat_hi) =
-        budget_shown.map_or((lat_lo, lat_hi), |b| (lat_lo.min(b), lat_hi.max(b)));
-    // The plot module widens a log range by 1.5 each way: the reference
-    // lines run from edge to edge.
-    let (bottom, top) = (lat_lo / 1.4, lat_hi * 1.4);
+    let (bottom, top) = budget_shown.map_or((lat_lo, lat_hi), |b| (lat_lo.min(b), lat_hi.max(b)));
     let mut series = Vec::new();
     let mut labels = Vec::new();
-    for (k, (row, &(x, y, _))) in chips.iter().zip(&points).enumerate() {
-        let color = PALETTE[k % PALETTE.len()];
-        let at = (at_floor(x), y);
-        // The point's label names the chip and its parts, so the chips
-        // need no legend entries.
-        series.push(Series {
-            label: String::new(),
-            paths: vec![vec![at]],
-            style: LineStyle::Discs,
-            color,
-        });
+    for (kind, color, style) in [
+        (false, ON_CHIP, LineStyle::Discs),
+        (true, PROGRAM, LineStyle::Triangles),
+    ] {
+        let at: Vec<(f64, f64)> = points
+            .iter()
+            .filter(|p| p.program == kind)
+            .map(|p| (at_floor(p.x), p.latency_us))
+            .collect();
+        if !at.is_empty() {
+            series.push(Series {
+                label: String::new(),
+                paths: vec![at],
+                style,
+                color,
+            });
+        }
+    }
+    for (k, p) in points.iter().enumerate() {
         labels.push(PointLabel {
-            at,
-            text: point_label(row),
-            color,
+            at: (at_floor(p.x), p.latency_us),
+            text: (k + 1).to_string(),
+            color: if p.program { PROGRAM } else { ON_CHIP },
         });
     }
     let mut members: Vec<(f64, f64)> = points
         .iter()
-        .filter(|p| p.2)
-        .map(|p| (at_floor(p.0), p.1))
+        .filter(|p| p.pareto)
+        .map(|p| (at_floor(p.x), p.latency_us))
         .collect();
     members.sort_by(|a, b| a.0.total_cmp(&b.0));
     if !members.is_empty() {
         series.push(Series::line(
-            "on the Pareto front (loss, latency)",
+            RING_LABEL,
             members.clone(),
             LineStyle::Rings,
-            colors::REAL,
+            FRONT_RING,
         ));
         if front {
             // The front as a staircase: from each member, the latency holds
@@ -218,63 +340,52 @@ fn scatter_panel(
                 LineStyle::Dashed,
                 colors::REAL,
             ));
-        } else {
-            // The legend is drawn beside this panel: name the left panel's
-            // staircase too.
+        }
+    }
+    for group in [Group::Network, Group::Paper, Group::Host] {
+        let mut paths = Vec::new();
+        for (k, (name, x)) in references.iter().enumerate() {
+            if Group::of(name) != group {
+                continue;
+            }
+            let n = points.len() + k + 1;
+            let x = at_floor(*x);
+            paths.push(vec![(x, bottom), (x, top)]);
+            let value = references[k].1;
+            labels.push(PointLabel {
+                at: (x, top),
+                text: if value > floor {
+                    n.to_string()
+                } else {
+                    format!("{n} = {}, at the edge", crate::plot::significant(value, 2))
+                },
+                color: group.style().2,
+            });
+        }
+        if !paths.is_empty() {
+            let (label, style, color) = group.style();
             series.push(Series {
-                label: FRONT_LABEL.into(),
-                paths: vec![],
-                style: LineStyle::Dashed,
-                color: colors::REAL,
+                label: label.into(),
+                paths,
+                style,
+                color,
             });
         }
     }
-    for (name, x) in references {
-        let (style, color) = if name.contains("network") {
-            (LineStyle::Solid, colors::NETWORK)
-        } else if name.contains("paper") {
-            (LineStyle::Dashed, colors::CUBIC)
-        } else {
-            (LineStyle::Dotted, colors::EXACT)
-        };
-        let label = if x > floor {
-            format!("{name}: no latency model")
-        } else if x > 0.0 {
-            format!("{name} = {x:.1e}, at the left edge")
-        } else {
-            format!("{name} = 0, at the left edge")
-        };
+    if let Some(b) = budget_shown {
+        let (x0, x1) = positive_span(
+            points
+                .iter()
+                .map(|p| at_floor(p.x))
+                .chain(std::iter::once(floor)),
+        )
+        .unwrap_or((floor, 1.0));
         series.push(Series::line(
-            label,
-            vec![(at_floor(x), bottom), (at_floor(x), top)],
-            style,
-            color,
+            "latency budget",
+            vec![(x0, b), (x1, b)],
+            LineStyle::LongDashed,
+            BUDGET,
         ));
-    }
-    if let Some(b) = budget_us {
-        let ms = crate::plot::tick_label(b / 1e3);
-        if budget_shown.is_some() {
-            let (x0, x1) = positive_span(
-                points
-                    .iter()
-                    .map(|p| at_floor(p.0))
-                    .chain(std::iter::once(floor)),
-            )
-            .unwrap_or((floor, 1.0));
-            series.push(Series::line(
-                format!("latency budget (period - vision) {ms} ms"),
-                vec![(x0, b), (x1, b)],
-                LineStyle::Dotted,
-                (120, 120, 120),
-            ));
-        } else {
-            series.push(Series {
-                label: format!("latency budget {ms} ms: off the latency axis"),
-                paths: vec![],
-                style: LineStyle::Dotted,
-                color: (120, 120, 120),
-            });
-        }
     }
     Panel::chart(title, x_label, "latency per step (µs, log)", series)
         .with_log_x()

@@ -16,22 +16,11 @@ use super::table::{Align, Table, column};
 use super::write::markdown::blocks as blocks_markdown;
 use crate::Result;
 use crate::harness::{ErrorAtUse, ImplementationReport, Report};
-use crate::plot::{Figure, FigureFormat, LineStyle, Panel, Series, colors};
+use crate::plot::{
+    Figure, FigureFormat, FigureKey, Legend, LineStyle, Panel, PointLabel, Series, colors,
+};
 use crate::predict::HostOperations;
 use crate::studies::compare::{CompareRow, Comparison};
-
-const PALETTE: [(u8, u8, u8); 10] = [
-    (200, 30, 30),
-    (0, 90, 200),
-    (0, 140, 60),
-    (170, 90, 0),
-    (120, 0, 160),
-    (0, 150, 150),
-    (90, 90, 90),
-    (220, 120, 0),
-    (160, 0, 90),
-    (60, 60, 200),
-];
 
 /// The delay before a row's answer is used: vision latency plus its worst
 /// step (none for the f64 references and the host's classical predictors).
@@ -44,8 +33,45 @@ pub fn delay_of(report: &Report, r: &ImplementationReport) -> f64 {
         }
 }
 
-/// The figure: one marker per row at (delay in ms, error at use in mm);
-/// the sampling instants the answers wait for as dotted vertical lines.
+/// The kinds of row, each drawn with its own marker and colour: a network
+/// on a chip, a predictor program on a DSP, the f64 references (network,
+/// paper's cubic, exact cubic) and the other f64 predictors on the host.
+const KINDS: [(&str, LineStyle, (u8, u8, u8)); 4] = [
+    ("network on a chip", LineStyle::Discs, (0, 90, 200)),
+    (
+        "predictor program on a DSP",
+        LineStyle::Triangles,
+        (220, 120, 0),
+    ),
+    (
+        "f64 reference on the host",
+        LineStyle::Diamonds,
+        (200, 30, 30),
+    ),
+    (
+        "other f64 predictor on the host",
+        LineStyle::Squares,
+        (0, 150, 150),
+    ),
+];
+
+/// The kind of a row (an index into [`KINDS`]).
+fn kind_of(r: &ImplementationReport) -> usize {
+    let method = r.method.to_string();
+    let network = method == "network";
+    let reference = matches!(method.as_str(), "network" | "cubic" | "exact-cubic");
+    match (r.latency.modelled, network, reference) {
+        (true, true, _) => 0,
+        (true, false, _) => 1,
+        (false, _, true) => 2,
+        (false, _, false) => 3,
+    }
+}
+
+/// The figure: one numbered marker per row at (delay in ms, error at use
+/// in mm), one marker and colour per kind of row; the sampling instants
+/// the answers wait for as dotted vertical lines; a key under the panel
+/// names each number with its error (three significant digits) and delay.
 pub fn figure(report: &Report) -> Figure {
     let rows = &report.implementations;
     let period = rows
@@ -53,54 +79,79 @@ pub fn figure(report: &Report) -> Figure {
         .map(|r| r.budget.period)
         .fold(f64::INFINITY, f64::min);
     let mut series = Vec::new();
-    let top = rows
-        .iter()
-        .map(|r| r.error_at_use.position_rms_mm)
-        .fold(0.0, f64::max)
-        .max(1e-9)
-        * 1.1;
+    let errors = || rows.iter().map(|r| r.error_at_use.position_rms_mm);
+    let (bottom, top) = (
+        errors().fold(f64::INFINITY, f64::min).min(0.0),
+        errors().fold(0.0, f64::max).max(1e-9),
+    );
     let right = rows
         .iter()
         .map(|r| delay_of(report, r).max(r.error_at_use.delay_seconds))
         .fold(0.0, f64::max);
+    let mut legend = Vec::new();
     if period.is_finite() && period > 0.0 {
         let mut k = 1;
         let mut lines = Vec::new();
         while (k as f64) * period <= right * (1.0 + 1e-9) && k <= 100 {
             let x = k as f64 * period * 1e3;
-            lines.push(vec![(x, 0.0), (x, top)]);
+            lines.push(vec![(x, bottom), (x, top)]);
             k += 1;
         }
+        let label = format!(
+            "sampling instants (T = {} ms): an answer is used at the next one",
+            crate::plot::tick_label(period * 1e3)
+        );
+        legend.push((label.clone(), LineStyle::Dotted, colors::MEASURED));
         series.push(Series {
-            label: format!(
-                "sampling instants (T = {} ms): an answer is used at the next one",
-                crate::plot::tick_label(period * 1e3)
-            ),
+            label,
             paths: lines,
             style: LineStyle::Dotted,
             color: colors::MEASURED,
         });
     }
+    let mut labels = Vec::new();
+    let mut lines = Vec::new();
+    for (kind, &(name, style, color)) in KINDS.iter().enumerate() {
+        let members: Vec<(usize, &ImplementationReport)> = rows
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| kind_of(r) == kind)
+            .collect();
+        if members.is_empty() {
+            continue;
+        }
+        legend.push((format!("{name} (numbered, see the key)"), style, color));
+        let mut points = Vec::new();
+        for &(k, r) in &members {
+            let at = (delay_of(report, r) * 1e3, r.error_at_use.position_rms_mm);
+            points.push(at);
+            labels.push(PointLabel {
+                at,
+                text: (k + 1).to_string(),
+                color,
+            });
+        }
+        series.push(Series {
+            label: name.into(),
+            paths: vec![points],
+            style,
+            color,
+        });
+    }
     for (k, r) in rows.iter().enumerate() {
-        let x = delay_of(report, r) * 1e3;
-        let y = r.error_at_use.position_rms_mm;
         let origin = if r.latency.modelled {
             format!("{} part{}", r.parts, if r.parts == 1 { "" } else { "s" })
         } else {
             "no latency of its own".to_string()
         };
-        series.push(Series {
-            label: format!(
-                "{} [{}], {origin}: {:.1} mm at {} ms",
-                r.name,
-                r.method,
-                y,
-                crate::plot::tick_label(r.error_at_use.delay_seconds * 1e3)
-            ),
-            paths: vec![vec![(x, y)], vec![(x, y * 1.004)], vec![(x, y * 0.996)]],
-            style: LineStyle::Points,
-            color: PALETTE[k % PALETTE.len()],
-        });
+        lines.push(format!(
+            "{} {} [{}], {origin}: {} mm at {} ms",
+            k + 1,
+            r.name,
+            r.method,
+            mm_text(r.error_at_use.position_rms_mm),
+            crate::plot::tick_label(r.error_at_use.delay_seconds * 1e3)
+        ));
     }
     let title = match &report.input {
         Some(i) => format!("Error at use on {}", i.file),
@@ -114,13 +165,26 @@ pub fn figure(report: &Report) -> Figure {
         ),
         "position RMS error at use (mm)",
         series,
-    );
+    )
+    .with_legend(Legend::Hidden)
+    .with_point_labels(labels);
     Figure::new(
         "anticipator: the error at the time the answer is used",
         vec![panel],
         1,
-        (1400, 900),
+        (1200, 1000),
     )
+    .with_key(FigureKey { legend, lines })
+}
+
+/// An error in mm with three significant digits; below 1e-9 mm (the f64
+/// arithmetic's rounding on a path of metres, not an error) as "< 1e-9".
+fn mm_text(v: f64) -> String {
+    if v.abs() < 1e-9 {
+        "< 1e-9".to_string()
+    } else {
+        crate::plot::significant(v, 3)
+    }
 }
 
 /// Writes `latency.png` and `latency.svg` into `dir`; returns the paths.

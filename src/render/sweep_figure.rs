@@ -178,13 +178,35 @@ pub fn figure(sweep: &Sweep) -> Figure {
             (120, 120, 120),
         ));
     }
-    // The axis reaches the budget, so the margin to it reads off the plot.
+    // The axis reaches the budget, so the margin to it reads off the plot;
+    // when the budget (or the latencies) span more than a factor 20 the
+    // axis is logarithmic, so a 129 us line is not flattened to zero
+    // under a 20,000 us budget.
+    let lat = || {
+        ok.iter()
+            .map(|p| p.latency_seconds * 1e6)
+            .filter(|v| *v > 0.0)
+    };
+    let (lat_lo, lat_hi) = lat().fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(v), h.max(v)));
+    let lat_hi = sweep
+        .latency_budget_seconds
+        .map_or(lat_hi, |b| lat_hi.max(b * 1e6));
+    let log_latency = lat_lo.is_finite() && lat_hi / lat_lo > 20.0;
     let latency = Panel::chart(
         "Latency per step (cost model)",
         x_label.clone(),
-        "latency per step (µs)",
+        if log_latency {
+            "latency per step (µs, log)"
+        } else {
+            "latency per step (µs)"
+        },
         latency_series,
     );
+    let latency = if log_latency {
+        latency.with_log_y()
+    } else {
+        latency
+    };
     let panels = vec![
         Panel::chart(
             "Accuracy loss vs the f64 network",
@@ -199,6 +221,6 @@ pub fn figure(sweep: &Sweep) -> Figure {
         format!("Sweep of {} over {}", sweep.chip, sweep.parameter),
         panels,
         2,
-        (1500, 600),
+        (1200, 600),
     )
 }

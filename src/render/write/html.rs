@@ -12,6 +12,12 @@ use crate::render::page::{Block, Page};
 use crate::render::table::{Align, Table, escape, inline_svg};
 
 /// The HTML writer.
+///
+/// Inline plots show at their natural pixel size (their text is drawn at
+/// 12 px and more; scaled to the column it was about 7 px): the figures
+/// are at most 1200 px wide, within the 80 em column on a desktop, and a
+/// narrower window scrolls the figure sideways rather than shrinking it.
+/// Printed, a figure is scaled to the sheet's width.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Html;
 
@@ -27,8 +33,8 @@ th,td{border:1px solid #bbb;padding:2px 6px;vertical-align:top}\
 th{background:#eee;text-align:left}td.num{text-align:right;font-variant-numeric:tabular-nums}\
 dl.meta{display:grid;grid-template-columns:max-content auto;gap:0 1em;font-size:0.9em}\
 dl.meta dt{font-weight:bold}dl.meta dd{margin:0;word-break:break-all}\
-figure{margin:1em 0}figure svg{max-width:100%;height:auto}\
-@media print{body{max-width:none}}";
+figure{margin:1em 0;overflow-x:auto}figure svg{max-width:none;height:auto}\
+@media print{body{max-width:none}figure svg{max-width:100%}}";
 
 /// The page as one HTML file.
 pub fn page_text(page: &Page) -> String {
