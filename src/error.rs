@@ -236,6 +236,16 @@ pub enum CommandOption {
     Input,
     /// The accepted sampling jitter, a fraction of the period.
     JitterTolerance,
+    /// The unit of a measured file's time column.
+    TimeUnit,
+    /// Refuse a measured file's dropout rows instead of skipping them.
+    Strict,
+    /// The file the parameters are fitted on.
+    FitOn,
+    /// The share of a file's rows the parameters are fitted on.
+    FitFraction,
+    /// The file of parameters given by hand.
+    Params,
 }
 
 /// How the front end names an option in the library's advice (the CLI: its
@@ -290,6 +300,11 @@ impl CommandOption {
             CommandOption::RhoFactors => "rho factors",
             CommandOption::Input => "input",
             CommandOption::JitterTolerance => "jitter_tolerance",
+            CommandOption::TimeUnit => "time_unit",
+            CommandOption::Strict => "strict",
+            CommandOption::FitOn => "fit_on",
+            CommandOption::FitFraction => "fit_fraction",
+            CommandOption::Params => "params",
         }
     }
 }

@@ -103,15 +103,25 @@ fn predict_with_the_cubic_and_a_horizon() {
 }
 
 fn refused(csv: &str, expect: &[&str]) {
+    refused_with(csv, &[], expect)
+}
+
+/// [`refused`] with more flags for `predict`.
+fn refused_with(csv: &str, flags: &[&str], expect: &[&str]) {
     let dir = temp_dir();
     let input = write(&dir, "bad.csv", csv);
-    let o = run_cli(&[
-        "predict",
-        "--input",
-        input.to_str().unwrap(),
-        "--method",
-        "cubic",
-    ]);
+    let args = [
+        &[
+            "predict",
+            "--input",
+            input.to_str().unwrap(),
+            "--method",
+            "cubic",
+        ][..],
+        flags,
+    ]
+    .concat();
+    let o = run_cli(&args);
     assert!(!o.status.success(), "should fail: {csv}");
     let e = stderr(&o);
     assert!(e.contains("bad.csv"), "names the file: {e}");
@@ -130,8 +140,10 @@ fn predict_refuses_bad_measurements_naming_row_column_and_value() {
         l[k] = text.to_string();
         l.join("\n") + "\n"
     };
-    refused(
+    // A NaN is a dropout unless --strict (tests/input.rs has the dropout).
+    refused_with(
         &with_line(3, "0.08,1.0,NaN,2.4"),
+        &["--strict"],
         &["row 4", "column y", "NaN"],
     );
     refused(
@@ -147,7 +159,7 @@ fn predict_refuses_bad_measurements_naming_row_column_and_value() {
         &["row 5", "does not increase"],
     );
     refused(&with_line(4, "0.17,1.0,2.0,2.4"), &["row 5", "uniform"]);
-    refused(&with_line(0, "t,x,y,phi"), &["header", "phi"]);
+    refused(&with_line(0, "t,x,y,rho"), &["header", "rho"]);
     refused(&with_line(0, "t,x,y"), &["header"]);
     refused(&with_line(0, "x,y,theta,t"), &["header", "first column"]);
     lines.truncate(5);
@@ -467,9 +479,12 @@ fn the_compare_csv_has_one_line_per_row_and_empty_fields_for_absent_values() {
     let text = anticipator::render::compare::csv(&c).unwrap();
     assert_eq!(
         text,
-        "name,chip_file,parts,accuracy_loss_pct,error_vs_truth_pct,latency_seconds,pareto,fits\n\
-         f64 network,,2,0.00001,1.5,,false,\n\
-         \"chip, rev B\",chips/x.ron,2,0.00001,1.5,0.000025,true,false\n"
+        "name,chip_file,parts,accuracy_loss_pct,error_vs_truth_pct,latency_seconds,pareto,fits,\
+         method,row,accuracy_loss_pct_mean,accuracy_loss_pct_p95,error_vs_truth_mm,\
+         error_at_use_delay_seconds,error_at_use_position_mm,error_at_use_orientation_deg,\
+         worst_latency_seconds,slack_seconds,power_typical_w,power_max_w,decision\n\
+         f64 network,,2,0.00001,1.5,,false,,network,reference,,,,0.04,,,,,,,\n\
+         \"chip, rev B\",chips/x.ron,2,0.00001,1.5,0.000025,true,false,network,not run on a part,,,,0.04,,,,,,,\n"
     );
 }
 
@@ -508,7 +523,7 @@ fn predict_runs_every_method_on_the_hawkeye_file_with_clean_times() {
         assert_eq!(lines.count() + 1, 2969 - 5, "{method}");
         let e = stderr(&o);
         assert!(
-            e.contains("2969 samples") && e.contains("0 gap(s), 0 restart(s)"),
+            e.contains("2969 samples") && e.contains("0 gap(s), 0 dropout(s), 0 restart(s)"),
             "{method}: {e}"
         );
         assert!(e.contains("position RMS"), "{method}: {e}");
@@ -536,7 +551,7 @@ fn a_gap_restarts_the_window_and_is_counted() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let e = stderr(&o);
-    assert!(e.contains("1 gap(s), 1 restart(s)"), "{e}");
+    assert!(e.contains("1 gap(s), 0 dropout(s), 1 restart(s)"), "{e}");
     assert!(
         e.contains("restart at row 12") && e.contains("gap of"),
         "{e}"

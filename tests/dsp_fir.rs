@@ -688,6 +688,8 @@ fn report_input_shows_the_fir_rows_beside_the_f64_fits() {
     let config = MeasuredConfig {
         input: input.clone(),
         jitter_tolerance: 0.01,
+        time_unit: None,
+        strict: false,
         rho: RhoSpec::Auto(Rho::uniform(r)),
         chips: vec![
             root().join("chips/ti-tms320c25.ron"),
@@ -699,7 +701,7 @@ fn report_input_shows_the_fir_rows_beside_the_f64_fits() {
         vision_latency: 0.0,
         seed: 1,
         chips_sampled: 1,
-        classical: Default::default(),
+        fit: anticipator::harness::fit::FitSpec::none(),
     };
     let report = run_measured(&config).unwrap();
     assert!(report.failures.is_empty(), "{:?}", report.failures);
@@ -721,16 +723,16 @@ fn report_input_shows_the_fir_rows_beside_the_f64_fits() {
                 .find(|r| r.method == m.name() && r.chip_file.is_none())
                 .unwrap();
             let (a, b) = (
-                row.error_vs_next.unwrap().position_rms_mm,
-                f64_row.error_vs_next.unwrap().position_rms_mm,
+                row.error_vs_next.as_ref().unwrap().position_rms_mm,
+                f64_row.error_vs_next.as_ref().unwrap().position_rms_mm,
             );
             assert!(
                 (a - b).abs() < 0.01 * b,
                 "{name}: {a} mm against the f64 fit's {b} mm"
             );
             assert_eq!(
-                row.error_vs_next.unwrap().steps,
-                f64_row.error_vs_next.unwrap().steps
+                row.error_vs_next.as_ref().unwrap().steps,
+                f64_row.error_vs_next.as_ref().unwrap().steps
             );
             assert!(row.error_at_use.position_rms_mm > 0.0);
         }

@@ -9,7 +9,7 @@ use anticipator::hardware::chip_file::ChipFile;
 use anticipator::harness::measured::{MeasuredConfig, RhoSpec, run as run_measured};
 use anticipator::harness::{self, HarnessConfig, Report};
 use anticipator::motion::Scenario;
-use anticipator::predict::{ClassicalParams, Rho};
+use anticipator::predict::Rho;
 use serde_json::Value;
 
 use crate::common::{run_cli, stderr, stdout, temp_dir, write};
@@ -38,6 +38,8 @@ fn measured(input: &Path, rho: RhoSpec, chips: Vec<PathBuf>, vision: f64) -> Mea
     MeasuredConfig {
         input: input.to_path_buf(),
         jitter_tolerance: 0.01,
+        time_unit: None,
+        strict: false,
         rho,
         chips,
         loaded_chips: vec![],
@@ -45,7 +47,7 @@ fn measured(input: &Path, rho: RhoSpec, chips: Vec<PathBuf>, vision: f64) -> Mea
         vision_latency: vision,
         seed: 1,
         chips_sampled: 1,
-        classical: ClassicalParams::default(),
+        fit: anticipator::harness::fit::FitSpec::none(),
     }
 }
 
@@ -127,9 +129,11 @@ fn report_input_on_the_hawkeye_file_emits_the_keys_for_every_row() {
     );
     for r in rows {
         let e = &r["error_vs_next"];
-        // 300 samples, one segment: predictions from the sixth to the
-        // second last sample are scored.
-        assert_eq!(e["steps"], 300 - 6, "{}", r["name"]);
+        // 300 samples, one segment, fitted on the first 150 and scored on
+        // the other 150: predictions from their sixth to their second last
+        // sample are scored.
+        assert_eq!(e["steps"], 150 - 6, "{}", r["name"]);
+        assert_eq!(input["fit"]["scored_samples"], 150);
         let mm = e["position_rms_mm"].as_f64().unwrap();
         assert!(mm > 0.0 && mm.is_finite(), "{}", r["name"]);
         assert!(e["position_rms_pct"].as_f64().unwrap() > 0.0);
@@ -227,7 +231,7 @@ fn error_vs_next_is_the_rms_of_prediction_minus_next_measurement() {
         ("cubic", &paper),
     ] {
         let r = row(&report, method);
-        let e = r.error_vs_next.unwrap();
+        let e = r.error_vs_next.as_ref().unwrap();
         let (rms, steps) = expected(f);
         assert_eq!(e.steps, steps, "{method}: 4 + 3 steps, none across the gap");
         assert_eq!(steps, 7);
@@ -264,6 +268,7 @@ fn error_vs_next_is_the_rms_of_prediction_minus_next_measurement() {
     };
     let got = row(&report, "ls-line")
         .error_vs_next
+        .as_ref()
         .unwrap()
         .position_rms_mm;
     assert!(
@@ -283,6 +288,8 @@ fn a_gap_is_counted_in_input_gaps_from_the_cli() {
         path.to_str().unwrap(),
         "--chips",
         "chips/ti-tms320c30.ron",
+        // The whole file scored: 19 rows are too few to split.
+        "--no-fit",
         "--format",
         "json",
     ]);
@@ -325,12 +332,12 @@ fn a_slow_parts_latency_costs_it_accuracy_at_use() {
     assert!((fast.error_at_use.delay_seconds - period).abs() < 1e-12);
     // Same arithmetic, so the same one-step error; the delay alone costs.
     assert_eq!(
-        slow.error_vs_next.unwrap().position_rms_mm,
-        fast.error_vs_next.unwrap().position_rms_mm
+        slow.error_vs_next.as_ref().unwrap().position_rms_mm,
+        fast.error_vs_next.as_ref().unwrap().position_rms_mm
     );
     assert_eq!(
         fast.error_at_use.position_rms_mm,
-        fast.error_vs_next.unwrap().position_rms_mm
+        fast.error_vs_next.as_ref().unwrap().position_rms_mm
     );
     assert!(slow.error_at_use.position_rms_mm > 1.5 * fast.error_at_use.position_rms_mm);
     // The f64 references have no latency of their own: one period.
@@ -597,7 +604,12 @@ fn the_measured_files_header_comes_from_the_file() {
     let o = run_cli(&[&args[..], &["--format", "json"]].concat());
     assert!(o.status.success(), "{}", stderr(&o));
     let j: Value = serde_json::from_str(&stdout(&o)).unwrap();
-    assert_eq!(j["input"]["object"], "a tracked point", "x, y, z is a ball");
+    assert_eq!(j["input"]["object"], "point in space", "x, y, z is a ball");
+    assert_eq!(
+        j["object"], "point in space",
+        "not the planar layout it runs on"
+    );
+    assert_eq!(j["layout"], "planar");
     assert_eq!(j["input"]["dofs"], "x,y,z");
     assert_eq!(j["input"]["sha256"].as_str(), Some(sha.as_str()));
     assert_eq!(
@@ -605,7 +617,7 @@ fn the_measured_files_header_comes_from_the_file() {
         Some(sha.as_str())
     );
     assert_eq!(j["metadata"]["input"]["rows"].as_u64(), Some(rows as u64));
-    assert_eq!(j["metadata"]["object"], "a tracked point");
+    assert_eq!(j["metadata"]["object"], "point in space");
     let period = j["input"]["period"].as_f64().unwrap();
     assert!((period - 0.019999).abs() < 5e-7, "{period}");
     assert_eq!(j["metadata"]["period"].as_f64(), Some(period));

@@ -128,13 +128,19 @@ pub struct MeasuredInput {
     pub rho: MeasuredRho,
     /// Accepted sampling jitter, as a fraction of the period.
     pub jitter_tolerance: f64,
+    /// The unit of `t` when given (`None`: seconds).
+    pub time_unit: Option<crate::motion::TimeUnit>,
+    /// Refuse dropout rows instead of skipping them.
+    pub strict: bool,
+    /// What the parameters are fitted on and which are given.
+    pub fit: harness::fit::FitSpec,
 }
 
 /// `--rho` of `report --input`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum MeasuredRho {
-    /// The model's factor.
-    Model,
+    /// Fitted by the protocol (the model's factor without fitting).
+    Fitted,
     /// One factor for every module.
     Value(f64),
     /// Each DOF's factors from the leading samples.
@@ -278,7 +284,7 @@ pub(crate) fn measured_run(
         acceleration: file.rho,
     };
     let rho = match m.rho {
-        MeasuredRho::Model => harness::measured::RhoSpec::Fixed(model),
+        MeasuredRho::Fitted => harness::measured::RhoSpec::Fitted(model),
         MeasuredRho::Value(v) => harness::measured::RhoSpec::Fixed(crate::predict::Rho {
             position: v,
             velocity: v,
@@ -289,6 +295,8 @@ pub(crate) fn measured_run(
     let config = harness::measured::MeasuredConfig {
         input: m.input,
         jitter_tolerance: m.jitter_tolerance,
+        time_unit: m.time_unit,
+        strict: m.strict,
         rho,
         chips: chips.paths(),
         loaded_chips: vec![],
@@ -296,7 +304,7 @@ pub(crate) fn measured_run(
         vision_latency,
         seed: run.seed,
         chips_sampled: run.chips_sampled,
-        classical: crate::predict::ClassicalParams::default(),
+        fit: m.fit,
     };
     check_measured_work(&config, chips)?;
     progress.begin("running implementations on the measured file", None);

@@ -42,9 +42,12 @@ impl Command {
                         rho: match a.rho {
                             Some(RhoArg::Auto) => anticipator::app::MeasuredRho::Auto,
                             Some(RhoArg::Value(v)) => anticipator::app::MeasuredRho::Value(v),
-                            None => anticipator::app::MeasuredRho::Model,
+                            None => anticipator::app::MeasuredRho::Fitted,
                         },
                         jitter_tolerance: a.jitter_tolerance,
+                        time_unit: a.time_unit.map(TimeUnitArg::unit),
+                        strict: a.strict,
+                        fit: a.fit.spec(),
                     }),
                     out: a.out,
                     profile: a.profile,
@@ -180,6 +183,8 @@ impl PredictArgs {
             ],
             rho_auto: auto,
             jitter_tolerance: a.jitter_tolerance,
+            time_unit: a.time_unit.map(TimeUnitArg::unit),
+            strict: a.strict,
             output: a.output,
             formats: anticipator::app::predict::Formats {
                 input: a.input_format.format(),

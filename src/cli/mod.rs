@@ -55,16 +55,47 @@ pub fn flag(option: CommandOption) -> &'static str {
         CommandOption::RhoFactors => "--rho-*",
         CommandOption::Input => "--input",
         CommandOption::JitterTolerance => "--jitter-tolerance",
+        CommandOption::TimeUnit => "--time-unit",
+        CommandOption::Strict => "--strict",
+        CommandOption::FitOn => "--fit-on",
+        CommandOption::FitFraction => "--fit-fraction",
+        CommandOption::Params => "--params",
     }
 }
 
 /// The job the command line asks for and the format to print its outcome in.
 pub fn parse() -> (anticipator::app::Job, Format) {
-    let cli = Cli::parse();
+    let cli = Cli::try_parse().unwrap_or_else(|e| exit_on(&e));
     if let Some(limit) = cli.max_work {
         anticipator::work::set_limit(limit);
     }
     cli.command.into_job()
+}
+
+/// Ends the process for a parse that gives no job: `--help` and
+/// `--version` go to standard output through the checked writer (a full
+/// disk is exit 1 naming standard output, a closed pipe a quiet 0, as for
+/// every command; issue 29), every other case as clap ends it (a refused
+/// flag: its message on standard error, exit 2).
+fn exit_on(e: &clap::Error) -> ! {
+    use clap::error::ErrorKind;
+    use std::io::IsTerminal;
+    if !matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+        e.exit()
+    }
+    let text = if std::io::stdout().is_terminal() {
+        e.render().ansi().to_string()
+    } else {
+        e.render().to_string()
+    };
+    match anticipator::io::output::write_stdout(text.as_bytes()) {
+        Ok(()) => std::process::exit(0),
+        Err(w) if w.is_closed_pipe() => std::process::exit(0),
+        Err(w) => {
+            eprintln!("error: {w}");
+            std::process::exit(1)
+        }
+    }
 }
 
 #[derive(Parser, Debug)]
@@ -541,17 +572,29 @@ struct ReportArgs {
     /// Leave out the paper's cubic and exact cubic reference rows.
     #[arg(long)]
     no_cubic: bool,
-    /// A measurement CSV (t,x,y,theta, t,x,y,z,theta,phi,psi or t,x,y,z) to
-    /// run every implementation and predictor on instead of the scenarios.
+    /// A measurement CSV (t and one to six of x,y,z,theta,phi,psi, in any
+    /// order) to run every implementation and predictor on instead of the
+    /// scenarios.
     #[arg(long)]
     input: Option<PathBuf>,
-    /// With --input: `auto` (each DOF's rho from the first 100 samples) or
-    /// one rho for every module (default: the model's).
+    /// With --input: `auto` (each DOF's rho from the first 100 samples of
+    /// the fitting data) or one rho for every module (default: fitted, the
+    /// model's with --no-fit).
     #[arg(long, value_parser = parse_rho, requires = "input")]
     rho: Option<RhoArg>,
     /// With --input: accepted sampling jitter, as a fraction of the period.
     #[arg(long, default_value_t = 0.01)]
     jitter_tolerance: f64,
+    /// With --input: the unit of the t column (converted to seconds); without
+    /// it t is in seconds and a period outside 0.1 ms to 10 s is refused.
+    #[arg(long, value_enum, requires = "input")]
+    time_unit: Option<TimeUnitArg>,
+    /// With --input: refuse a row with an empty or NaN value instead of
+    /// skipping it as a dropout (and restarting after it).
+    #[arg(long, requires = "input")]
+    strict: bool,
+    #[command(flatten)]
+    fit: FitArgs,
     /// Write the one-page report here: report.md, report.html (self-contained),
     /// report.json, report.csv and the compare plot.
     #[arg(long, value_name = "DIR")]
@@ -647,6 +690,72 @@ impl ValueEnum for MethodArg {
     }
 }
 
+/// How `report --input` fits every predictor's parameters (docs/real-data.md).
+#[derive(clap::Args, Debug)]
+struct FitArgs {
+    /// With --input: fit every parameter on this file (the same DOFs) and
+    /// score on the whole --input file (default: a chronological split).
+    #[arg(
+        long,
+        value_name = "FILE",
+        requires = "input",
+        conflicts_with = "no_fit"
+    )]
+    fit_on: Option<PathBuf>,
+    /// With --input: the share of its rows, from the start, the parameters
+    /// are fitted on; the rest is scored.
+    #[arg(long, default_value_t = anticipator::harness::fit::DEFAULT_FIT_FRACTION, requires = "input")]
+    fit_fraction: f64,
+    /// With --input: fit nothing; every parameter as given or its default,
+    /// the whole file scored.
+    #[arg(long, requires = "input")]
+    no_fit: bool,
+    /// With --input: parameters given by hand, a RON file
+    /// (`(abg: (theta_linear: 0.6), kalman_cv: (measurement_sigma_mm: 3.0))`);
+    /// those given are not fitted.
+    #[arg(long, value_name = "FILE", requires = "input")]
+    params: Option<PathBuf>,
+    /// With --input: alpha-beta-gamma's theta for every DOF (not fitted).
+    #[arg(long, requires = "input")]
+    abg_theta: Option<f64>,
+    /// With --input: both Kalman filters' measurement sigma of the linear
+    /// DOFs, mm (their process sigma is then fitted for it).
+    #[arg(long, requires = "input")]
+    measurement_sigma_mm: Option<f64>,
+    /// With --input: both Kalman filters' measurement sigma of the angles,
+    /// degrees.
+    #[arg(long, requires = "input")]
+    measurement_sigma_deg: Option<f64>,
+}
+
+impl FitArgs {
+    /// The spec; `--params` is read when the job runs (its errors then
+    /// name the file).
+    fn spec(&self) -> anticipator::harness::fit::FitSpec {
+        use anticipator::harness::fit::{FitOn, FitSpec};
+        let on = match (&self.fit_on, self.no_fit) {
+            (_, true) => FitOn::Nothing,
+            (Some(path), false) => FitOn::File(path.clone()),
+            (None, false) => FitOn::Split(self.fit_fraction),
+        };
+        let mut spec = FitSpec {
+            on,
+            given: Default::default(),
+            params_file: self.params.clone(),
+        };
+        let g = &mut spec.given;
+        if let Some(t) = self.abg_theta {
+            g.abg.theta_linear = Some(t);
+            g.abg.theta_angles = Some(t);
+        }
+        for k in [&mut g.kalman_cv, &mut g.kalman_ca] {
+            k.measurement_sigma_mm = self.measurement_sigma_mm.or(k.measurement_sigma_mm);
+            k.measurement_sigma_deg = self.measurement_sigma_deg.or(k.measurement_sigma_deg);
+        }
+        spec
+    }
+}
+
 /// `--rho`: `auto`, or one factor for every module.
 #[derive(Clone, Copy, Debug)]
 enum RhoArg {
@@ -668,7 +777,7 @@ struct PredictArgs {
     /// The trained model (.ron or .json); the built-in default model if omitted.
     #[arg(long)]
     model: Option<PathBuf>,
-    /// Measurement CSV: t,x,y,theta, t,x,y,z,theta,phi,psi or t,x,y,z.
+    /// Measurement CSV: t and one to six of x,y,z,theta,phi,psi, in any order.
     #[arg(long)]
     input: PathBuf,
     /// Write predictions here instead of standard output.
@@ -681,6 +790,15 @@ struct PredictArgs {
     /// irregularity, a gap or time going backwards restarts the window.
     #[arg(long, default_value_t = 0.01)]
     jitter_tolerance: f64,
+    /// The unit of the t column (converted to seconds; the predictions' t
+    /// is in seconds); without it t is in seconds and a period outside
+    /// 0.1 ms to 10 s is refused.
+    #[arg(long, value_enum)]
+    time_unit: Option<TimeUnitArg>,
+    /// Refuse a row with an empty or NaN value instead of skipping it as a
+    /// dropout (and restarting after it).
+    #[arg(long)]
+    strict: bool,
     /// `auto`: each DOF's rho from the first 100 samples (their largest
     /// module input maps to 0.8, the training domain); or one rho for every
     /// module (the --rho-* flags override it).
@@ -704,6 +822,27 @@ struct PredictArgs {
     /// Format of the predictions: csv, or binary (docs/streaming.md).
     #[arg(long, value_enum, default_value = "csv")]
     output_format: StreamFormatArg,
+}
+
+/// `--time-unit` of a measured file's t column.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+enum TimeUnitArg {
+    S,
+    Ms,
+    Us,
+    Ns,
+}
+
+impl TimeUnitArg {
+    fn unit(self) -> anticipator::motion::TimeUnit {
+        use anticipator::motion::TimeUnit;
+        match self {
+            TimeUnitArg::S => TimeUnit::Seconds,
+            TimeUnitArg::Ms => TimeUnit::Milliseconds,
+            TimeUnitArg::Us => TimeUnit::Microseconds,
+            TimeUnitArg::Ns => TimeUnit::Nanoseconds,
+        }
+    }
 }
 
 /// `--input-format`, `--output-format` of `predict`.

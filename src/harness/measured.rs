@@ -1,6 +1,6 @@
 //! `report --input`: the harness on a measured file instead of generated
-//! scenarios. The file is read as it comes ([`read_measurements`]: jitter,
-//! gaps, restarts); every implementation (the f64 network, the paper's and
+//! scenarios. The file is read as it comes ([`read_measurements_with`]:
+//! jitter, gaps, dropouts, restarts, the unit of `t`); every implementation (the f64 network, the paper's and
 //! the exact cubic, the classical predictors, every chip, and the
 //! least-squares FIR programs of the fixed-point DSPs) runs along each
 //! segment and is scored one step ahead against the next measurement of
@@ -12,14 +12,16 @@ use serde::Serialize;
 
 use std::sync::Arc;
 
+use super::fit::{Fit, FitInputs, FitOn, FitSpec, Param};
 use super::loaded::ChipSet;
 use super::{CLASSICAL_ROWS, Common, Report, Source, run_sources, track};
 use crate::hardware::chip_file::LoadedChip;
 use crate::motion::measurements::DomainShare;
-use crate::motion::{MeasurementFile, read_measurements};
+use crate::motion::{MeasurementFile, ReadOptions, read_measurements_with};
 use crate::net::Network;
-use crate::predict::{ClassicalParams, Rho, RhoTable};
+use crate::predict::{Method, Rho, RhoTable};
 use crate::{Error, Result};
+use std::collections::BTreeMap;
 
 /// How the paper's modules are normalised on a measured file.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -29,6 +31,9 @@ pub enum RhoSpec {
     /// `--rho auto` ([`MeasurementFile::auto_rho`]), these factors where a
     /// quantity does not move in the leading samples.
     Auto(Rho),
+    /// Fitted by the protocol ([`super::fit`]); these factors (the model's)
+    /// where nothing is fitted.
+    Fitted(Rho),
 }
 
 /// A validated run over a measured file.
@@ -52,8 +57,13 @@ pub struct MeasuredConfig {
     pub seed: u64,
     /// Emulated instances of each analog part (at least 1).
     pub chips_sampled: usize,
-    /// Parameters of the classical predictors.
-    pub classical: ClassicalParams,
+    /// How every predictor's parameters are chosen (fitted on what, or
+    /// given).
+    pub fit: FitSpec,
+    /// The unit of `t` when given (`None`: seconds, range-checked).
+    pub time_unit: Option<crate::motion::TimeUnit>,
+    /// Refuse dropout rows (an empty or NaN value) instead of skipping them.
+    pub strict: bool,
 }
 
 /// What a report says of the measured file it ran on.
@@ -72,9 +82,20 @@ pub struct InputSummary {
     pub period: f64,
     /// The DOFs of the header (`x,y,z`).
     pub dofs: String,
-    /// What the DOFs describe: `a tracked point` (positions only), `planar`
-    /// (x, y, theta) or `spatial` (x, y, z and three angles).
+    /// What the DOFs describe ([`crate::predict::DofSet::object`]: `point
+    /// in a plane`, `point in space`, `planar`, `spatial`, `orientation
+    /// only`, `partial pose`).
     pub object: &'static str,
+    /// The chips' module layout the DOFs run on (`planar`: 9 modules,
+    /// `spatial`: 18), padded with constant columns when the DOFs are
+    /// neither three nor six.
+    pub layout: crate::predict::ObjectKind,
+    /// Dropout rows (an empty or NaN value), skipped, each a restart after it.
+    pub dropouts: usize,
+    /// Warnings for standard error about the sampling (restarts at
+    /// irregular steps that left rows unpredicted).
+    #[serde(skip)]
+    pub warnings: Vec<String>,
     /// SHA-256 of the file's bytes, hashed as it was read.
     pub sha256: Option<String>,
     /// The working range: the largest extent of a linear DOF (mm).
@@ -86,18 +107,27 @@ pub struct InputSummary {
     /// Per DOF, the share of the network's conditioned inputs outside its
     /// training domain with those factors.
     pub out_of_domain: Vec<DomainShare>,
+    /// What the parameters were fitted on and what was scored.
+    pub fit: FitSummary,
 }
 
-/// What a file's DOFs describe, for its header: positions alone are a
-/// tracked point (a ball), x, y, theta a planar object, six DOFs a spatial
-/// one.
+/// What a measured report fitted and scored.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FitSummary {
+    /// The fitting data (`the first 50 % of FILE (rows 2-1486)`, another
+    /// file, or `nothing (--no-fit)`).
+    pub on: String,
+    /// The scored data.
+    pub scored: String,
+    /// Samples scored over.
+    pub scored_samples: usize,
+    /// Every method's parameters: name, value, unit and how each was set.
+    pub params: BTreeMap<&'static str, Vec<Param>>,
+}
+
+/// What a file's DOFs describe, for its header: [`crate::predict::DofSet::object`].
 pub fn object_of(dofs: &crate::predict::DofSet) -> &'static str {
-    let angles = dofs.as_slice().iter().filter(|d| d.is_angle()).count();
-    match (angles, dofs.len()) {
-        (0, _) => "a tracked point",
-        (_, 6) => "spatial",
-        _ => "planar",
-    }
+    dofs.object()
 }
 
 /// Runs every implementation over the file of `config`, reading its chip
@@ -126,8 +156,21 @@ pub fn run_loaded(config: &MeasuredConfig, chips: &ChipSet) -> Result<Report> {
             ),
         ));
     }
-    let file = read_measurements(&config.input, config.jitter_tolerance)?;
+    let file = read_measurements_with(&config.input, &config.read_options())?;
     run_file_loaded(&file, config, chips)
+}
+
+impl MeasuredConfig {
+    /// How the measured files (the scored one and a `--fit-on` one) are
+    /// read: the jitter tolerance, the unit of `t`, dropouts skipped or
+    /// refused.
+    pub fn read_options(&self) -> ReadOptions {
+        ReadOptions {
+            tolerance: self.jitter_tolerance,
+            time_unit: self.time_unit,
+            strict: self.strict,
+        }
+    }
 }
 
 /// [`run`] on a file already read.
@@ -135,26 +178,188 @@ pub fn run_file(file: &MeasurementFile, config: &MeasuredConfig) -> Result<Repor
     run_file_loaded(file, config, &ChipSet::load(&config.chips))
 }
 
-/// [`run_file`] with the chip files already read into `chips`.
+/// [`run_file`] with the chip files already read into `chips`: the
+/// parameters fitted ([`super::fit`]) on the data `config.fit` names, then
+/// every implementation scored on the rest.
 pub fn run_file_loaded(
     file: &MeasurementFile,
     config: &MeasuredConfig,
     chips: &ChipSet,
 ) -> Result<Report> {
-    let (rho, choice) = match config.rho {
-        RhoSpec::Fixed(r) => (RhoTable::uniform(file.dofs.len(), r), "fixed"),
-        RhoSpec::Auto(r) => (file.auto_rho(r), "auto"),
+    let (fitting, scored, on, scored_label) = fitting_and_scored(file, config)?;
+    let (rho_given, model) = match config.rho {
+        RhoSpec::Fixed(r) => (Some(RhoTable::uniform(file.dofs.len(), r)), r),
+        RhoSpec::Auto(r) => (Some(fitting.auto_rho(r)), r),
+        RhoSpec::Fitted(r) => (None, r),
     };
+    let no_fit = config.fit.on == FitOn::Nothing;
+    let fit = super::fit::fit(
+        &fitting,
+        &FitInputs {
+            on,
+            scored: scored_label,
+            network: &config.network,
+            model_rho: model,
+            rho_given,
+            given: config.fit.resolved_given()?,
+            no_fit,
+        },
+    )?;
+    let choice = match config.rho {
+        RhoSpec::Fixed(_) => "fixed",
+        RhoSpec::Auto(_) => "auto",
+        RhoSpec::Fitted(_) if no_fit => "model",
+        RhoSpec::Fitted(_) => "fitted",
+    };
+    let rho = fit.rho.clone();
     rho.validate(&file.source)?;
-    let working = file.working_range();
-    let ranges: Vec<f64> = file
+    let mut report = run_scored(&scored, config, chips, &fit)?;
+    report.input = Some(InputSummary {
+        file: file.source.clone(),
+        samples: file.len(),
+        gaps: file.gaps(),
+        restarts: file.restarts(),
+        period: file.period,
+        dofs: file.dofs.name(),
+        object: object_of(&file.dofs),
+        layout: file.dofs.layout(),
+        dropouts: file.dropouts(),
+        warnings: file.tally().jitter_warning().into_iter().collect(),
+        sha256: file.sha256.clone(),
+        working_range: file.working_range(),
+        rho_choice: choice.to_string(),
+        out_of_domain: scored.out_of_domain(&rho),
+        rho,
+        fit: FitSummary {
+            on: fit.on.clone(),
+            scored: fit.scored.clone(),
+            scored_samples: scored.len(),
+            params: fit.params.clone(),
+        },
+    });
+    Ok(report)
+}
+
+/// The fitting data and the scored data of `file` under `config.fit`, with
+/// how the page names each.
+fn fitting_and_scored(
+    file: &MeasurementFile,
+    config: &MeasuredConfig,
+) -> Result<(MeasurementFile, MeasurementFile, String, String)> {
+    let name = &file.source;
+    match &config.fit.on {
+        FitOn::Nothing => Ok((
+            file.clone(),
+            file.clone(),
+            "nothing (every parameter as given or its default)".to_string(),
+            format!("all of {name}"),
+        )),
+        FitOn::File(path) => {
+            let other = read_measurements_with(path, &config.read_options())?;
+            if other.dofs != file.dofs {
+                return Err(Error::option(
+                    &other.source,
+                    crate::CommandOption::FitOn,
+                    format!(
+                        "holds {}, the scored file {name} holds {}: fit on a file of the same DOFs",
+                        other.dofs, file.dofs
+                    ),
+                ));
+            }
+            let on = format!("{} ({} rows)", other.source, other.len());
+            Ok((other, file.clone(), on, format!("all of {name}")))
+        }
+        FitOn::Split(fraction) => {
+            let f = *fraction;
+            if !(f.is_finite() && (0.05..=0.95).contains(&f)) {
+                return Err(Error::option(
+                    "options",
+                    crate::CommandOption::FitFraction,
+                    format!("{f}: between 0.05 and 0.95 of the rows"),
+                ));
+            }
+            let n = file.len();
+            let cut = ((n as f64) * f).round() as usize;
+            // Rows as the file numbers them: the header is line 1, and the
+            // dropout rows skipped count.
+            let rows = |a: usize, b: usize| {
+                format!("rows {}-{}", file.row_of(a), file.row_of(b.max(1) - 1))
+            };
+            let on = format!("the first {:.0} % of {name} ({})", 100.0 * f, rows(0, cut));
+            let scored = format!("the rest of {name} ({})", rows(cut, n));
+            let part = |r: std::ops::Range<usize>, what: &str| {
+                file.part(r, name).map_err(|e| {
+                    Error::option(
+                        name,
+                        crate::CommandOption::FitFraction,
+                        format!("{f}: the {what} part cannot be predicted over ({e})"),
+                    )
+                })
+            };
+            Ok((
+                part(0..cut, "fitting")?,
+                part(cut..n, "scored")?,
+                on,
+                scored,
+            ))
+        }
+    }
+}
+
+/// Gives every row the paired interval of its one-step RMS minus the best
+/// row's (the lowest position RMS; the lowest orientation RMS on a file
+/// without a linear DOF), so the page says "beats" only where the
+/// difference is resolved.
+fn compare_with_best(rows: &mut [super::ImplementationReport], seed: u64) {
+    let key = |r: &super::ImplementationReport| {
+        let e = r.error_vs_next.as_ref()?;
+        if e.position_rms_mm_ci95.is_some() {
+            Some(e.position_rms_mm)
+        } else {
+            e.orientation_rms_deg
+        }
+    };
+    let Some(best) = (0..rows.len())
+        .filter(|&i| key(&rows[i]).is_some_and(f64::is_finite))
+        .min_by(|&a, &b| key(&rows[a]).unwrap().total_cmp(&key(&rows[b]).unwrap()))
+    else {
+        return;
+    };
+    let best_steps = std::mem::take(&mut rows[best].scored_steps);
+    let best_name = rows[best].name.clone();
+    for (i, r) in rows.iter_mut().enumerate() {
+        if i == best {
+            continue;
+        }
+        let (linear, angles) = super::bootstrap::versus(&r.scored_steps, &best_steps, seed);
+        if let Some(e) = &mut r.error_vs_next {
+            e.versus_best = Some(super::VersusBest {
+                best: best_name.clone(),
+                position_rms_mm_diff_ci95: linear,
+                orientation_rms_deg_diff_ci95: angles,
+            });
+        }
+    }
+    rows[best].scored_steps = best_steps;
+}
+
+/// Every implementation run over `scored` with the parameters of `fit`,
+/// each row saying how its parameters were set.
+fn run_scored(
+    scored: &MeasurementFile,
+    config: &MeasuredConfig,
+    chips: &ChipSet,
+    fit: &Fit,
+) -> Result<Report> {
+    let working = scored.working_range();
+    let ranges: Vec<f64> = scored
         .dofs
         .as_slice()
         .iter()
         .enumerate()
         .map(|(i, d)| {
             if d.is_angle() {
-                let (lo, hi) = file
+                let (lo, hi) = scored
                     .samples
                     .iter()
                     .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
@@ -167,14 +372,15 @@ pub fn run_file_loaded(
         })
         .collect();
     let tracks = vec![track::Track {
-        name: file.source.clone(),
-        dofs: file.dofs,
-        period: file.period,
-        measured: &file.samples,
-        segments: file.segments.clone(),
+        name: scored.source.clone(),
+        dofs: scored.dofs,
+        period: scored.period,
+        measured: &scored.samples,
+        segments: scored.segments.clone(),
         truth: track::Truth::Measured,
         ranges,
-        rho: rho.clone(),
+        rho: fit.rho.clone(),
+        fir_rho: Some(fit.fir_rho.clone()),
     }];
     let mut sources = vec![
         Source::NetworkReference,
@@ -198,31 +404,25 @@ pub fn run_file_loaded(
         vision_latency: config.vision_latency,
         seed: config.seed,
         chips_sampled: config.chips_sampled,
-        classical: config.classical,
+        classical: fit.classical,
         profile: false,
     };
-    let (implementations, _) = run_sources(&sources, &tracks, &common, &mut failures)?;
+    let (mut implementations, _) = run_sources(&sources, &tracks, &common, &mut failures)?;
+    for r in &mut implementations {
+        let method: Method = r.method.parse().unwrap_or(Method::Network);
+        let fir = r.chip_file.is_some() && method != Method::Network;
+        r.fit = Some(fit.row(method, fir));
+    }
+    compare_with_best(&mut implementations, config.seed);
     failures.sort_by(|a, b| a.chip_file.cmp(&b.chip_file));
     Ok(Report {
-        object: file.dofs.layout(),
-        scenarios: vec![file.source.clone()],
+        object: object_of(&scored.dofs).to_string(),
+        layout: Some(scored.dofs.layout()),
+        scenarios: vec![scored.source.clone()],
         vision_latency: config.vision_latency,
         implementations,
         failures,
-        input: Some(InputSummary {
-            file: file.source.clone(),
-            samples: file.len(),
-            gaps: file.gaps(),
-            restarts: file.restarts(),
-            period: file.period,
-            dofs: file.dofs.name(),
-            object: object_of(&file.dofs),
-            sha256: file.sha256.clone(),
-            working_range: working,
-            rho_choice: choice.to_string(),
-            out_of_domain: file.out_of_domain(&rho),
-            rho,
-        }),
+        input: None,
         profile: None,
     })
 }

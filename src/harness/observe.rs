@@ -80,13 +80,31 @@ impl ProfileObserver {
     }
 }
 
-/// The deployment of the network on `track` with instance seed `seed`.
+/// The deployment of the network on `track` with instance seed `seed`: on
+/// the smallest module layout that holds the track's DOFs, the factors of a
+/// padded column (always zero, never scored: see [`crate::predict::window`])
+/// those of the first DOF.
 pub(crate) fn deployment_of(track: &track::Track, common: &Common, seed: u64) -> Deployment {
+    let kind = track.dofs.layout();
     Deployment {
         network: common.network.clone(),
-        kind: track.dofs.layout(),
+        kind,
         period: track.period,
-        rho: track.rho.clone(),
+        rho: padded_rho(&track.rho, kind),
         seed,
     }
+}
+
+/// `rho` (one entry per DOF of a set) for the module layout `kind`: the
+/// columns a set is padded with (always zero, never scored) take the first
+/// DOF's factors.
+pub(crate) fn padded_rho(
+    rho: &crate::predict::RhoTable,
+    kind: crate::predict::ObjectKind,
+) -> crate::predict::RhoTable {
+    let mut rho = rho.clone();
+    if let Some(&first) = rho.0.first() {
+        rho.0.resize(rho.0.len().max(kind.dofs().len()), first);
+    }
+    rho
 }

@@ -8,8 +8,8 @@ use std::path::Path;
 
 use super::rows::RowReader;
 use super::sampling::{
-    AUTO_RHO_SAMPLES, Break, SamplingTally, check_finite, check_tolerance, lead_rho, period_of,
-    round_time, time_decimals, window_in,
+    AUTO_RHO_SAMPLES, Break, BreakKind, ReadOptions, SamplingTally, check_finite, check_period,
+    check_row, check_tolerance, lead_rho, period_of, round_time, time_decimals, window_in,
 };
 use crate::predict::{
     ClassicalParams, DisplacementMap, DofSet, Method, OnlineConfig, OnlinePredictor, Prediction,
@@ -44,6 +44,26 @@ pub struct MeasurementFile {
     pub sha256: Option<String>,
     /// The statistics of the sampling, counted once as the file was read.
     tally: SamplingTally,
+    /// The dropout rows, in order.
+    dropout_rows: Vec<usize>,
+    /// The row (1 is the header) the samples start from: 2 for a whole
+    /// file, the first row of a part ([`MeasurementFile::part`]).
+    first_row: usize,
+}
+
+/// The row (1 is the header) of sample `k` of rows counted from
+/// `first_row` from which the rows `dropouts` (in order, each after
+/// `first_row` but the leading ones of a whole file) were left out.
+fn row_with_dropouts(dropouts: &[usize], first_row: usize, k: usize) -> usize {
+    let mut row = first_row + k;
+    for &d in dropouts {
+        if d <= row {
+            row += 1;
+        } else {
+            break;
+        }
+    }
+    row
 }
 
 /// A prediction made at one sample.
@@ -69,39 +89,106 @@ impl MeasurementFile {
         tolerance: f64,
         source: &str,
     ) -> Result<Self> {
+        MeasurementFile::with_options(dofs, times, samples, &ReadOptions::new(tolerance), source)
+    }
+
+    /// [`MeasurementFile::new`] by `options`: unless `options.strict`, a
+    /// row with a NaN value is a dropout, left out and counted, and the
+    /// next sample starts a new segment. `times` are in seconds already
+    /// (`options.time_unit` names the unit they were read in, for the
+    /// period's check).
+    pub fn with_options(
+        dofs: DofSet,
+        mut times: Vec<f64>,
+        mut samples: Vec<Vec<f64>>,
+        options: &ReadOptions,
+        source: &str,
+    ) -> Result<Self> {
+        let tolerance = options.tolerance;
         check_tolerance(source, tolerance)?;
+        let mut dropout_rows = Vec::new();
+        if times.len() == samples.len() {
+            for (k, (t, s)) in times.iter().zip(&samples).enumerate() {
+                if s.len() == dofs.len() && check_row(source, dofs, k + 2, (*t, s), options.strict)?
+                {
+                    dropout_rows.push(k + 2);
+                }
+            }
+        }
+        if !dropout_rows.is_empty() {
+            let keep = |k: usize| dropout_rows.binary_search(&(k + 2)).is_err();
+            let mut k = 0;
+            times.retain(|_| (keep(k), k += 1).0);
+            k = 0;
+            samples.retain(|_| (keep(k), k += 1).0);
+        }
+        let row_of = |k: usize| row_with_dropouts(&dropout_rows, 2, k);
         if times.len() < WINDOW_LEN || times.len() != samples.len() {
             return Err(Error::invalid(
                 source,
                 "rows",
                 format!(
-                    "{} samples: at least {WINDOW_LEN} are needed to predict",
-                    times.len().min(samples.len())
+                    "{} samples{}: at least {WINDOW_LEN} are needed to predict",
+                    times.len().min(samples.len()),
+                    match dropout_rows.len() {
+                        0 => String::new(),
+                        d => format!(" ({d} dropout row(s) skipped)"),
+                    }
                 ),
             ));
         }
         for (k, (t, s)) in times.iter().zip(&samples).enumerate() {
             if s.len() != dofs.len() {
                 if !t.is_finite() {
-                    check_finite(source, dofs, k, *t, &[])?;
+                    check_finite(source, dofs, row_of(k), *t, &[])?;
                 }
                 return Err(Error::invalid(
                     source,
-                    format!("row {}", k + 2),
+                    format!("row {}", row_of(k)),
                     format!("{} values, expected {}", s.len(), dofs.len()),
                 ));
             }
-            check_finite(source, dofs, k, *t, s)?;
+            check_finite(source, dofs, row_of(k), *t, s)?;
         }
         let period = period_of(source, &times)?;
-        let mut tally = SamplingTally::new(period, tolerance, time_decimals(&times), usize::MAX);
+        check_period(source, period, options.time_unit)?;
+        Self::with_period(
+            dofs,
+            (times, samples),
+            (period, tolerance),
+            (dropout_rows, 2),
+            source,
+        )
+    }
+
+    /// [`MeasurementFile::new`] with the period given (the values already
+    /// checked): the segments and breaks that period gives, a new segment
+    /// after each of the `dropout_rows` (rows as the input numbers them,
+    /// the samples starting at `first_row`).
+    fn with_period(
+        dofs: DofSet,
+        (times, samples): (Vec<f64>, Vec<Vec<f64>>),
+        (period, tolerance): (f64, f64),
+        (dropout_rows, first_row): (Vec<usize>, usize),
+        source: &str,
+    ) -> Result<Self> {
+        let mut tally = SamplingTally::new(period, tolerance, time_decimals(&times), usize::MAX)
+            .from_row(first_row);
         let mut segments = Vec::new();
         let mut start = 0;
+        let mut dropouts = dropout_rows.iter().peekable();
         for (k, (t, s)) in times.iter().zip(&samples).enumerate() {
+            // The dropout rows before this sample's row, counted in order.
+            while dropouts.next_if(|&&r| r <= tally.next_row()).is_some() {
+                tally.dropout();
+            }
             if tally.take(*t, s).is_some() {
                 segments.push(start..k);
                 start = k;
             }
+        }
+        for _ in dropouts {
+            tally.dropout();
         }
         segments.push(start..times.len());
         if tally.longest() < WINDOW_LEN {
@@ -118,7 +205,54 @@ impl MeasurementFile {
             breaks: tally.listed_breaks().to_vec(),
             sha256: None,
             tally,
+            dropout_rows,
+            first_row,
         })
+    }
+
+    /// The rows (1 is the header) that were dropouts, skipped.
+    pub fn dropout_rows(&self) -> &[usize] {
+        &self.dropout_rows
+    }
+
+    /// Dropout rows (an empty or NaN value), skipped.
+    pub fn dropouts(&self) -> usize {
+        self.dropout_rows.len()
+    }
+
+    /// The row in the input (1 is the header) of sample `k`.
+    pub fn row_of(&self, k: usize) -> usize {
+        row_with_dropouts(&self.dropout_rows, self.first_row, k)
+    }
+
+    /// The samples `rows` as a file of their own, named `source`: one part
+    /// of a chronological split (fitting on one part, scoring on the
+    /// other). It keeps the whole file's period and tolerance, so its
+    /// segments and breaks are the whole file's inside `rows` (a dropout
+    /// inside it still restarts the window after it), its rows are numbered
+    /// as the file numbers them, and its first row starts a segment: no
+    /// window or filter state reaches across the split.
+    pub fn part(&self, rows: Range<usize>, source: &str) -> Result<MeasurementFile> {
+        let first_row = self.row_of(rows.start);
+        let last_row = self.row_of(rows.end.max(rows.start + 1) - 1);
+        let dropouts = self
+            .dropout_rows
+            .iter()
+            .copied()
+            .filter(|&d| d > first_row && d < last_row)
+            .collect();
+        let mut part = Self::with_period(
+            self.dofs,
+            (
+                self.times[rows.clone()].to_vec(),
+                self.samples[rows].to_vec(),
+            ),
+            (self.period, self.tolerance),
+            (dropouts, first_row),
+            source,
+        )?;
+        part.sha256 = self.sha256.clone();
+        Ok(part)
     }
 
     /// The statistics of the sampling (gaps, restarts, jitter, working
@@ -193,7 +327,7 @@ impl MeasurementFile {
                     if let Some(i) = p.get(q).iter().position(|v| !v.is_finite()) {
                         return Err(Error::invalid(
                             &self.source,
-                            format!("row {}", k + 2),
+                            format!("row {}", self.row_of(k)),
                             format!(
                                 "the predicted {} of {} is {}: the measurements are too large for double precision at this period",
                                 q.name(),
@@ -260,12 +394,17 @@ impl MeasurementFile {
     /// domain; pooled, 1.2 %). A quantity whose inputs are all zero there
     /// keeps `fallback`.
     pub fn auto_rho(&self, fallback: Rho) -> RhoTable {
+        let after_dropout = |k: usize| {
+            self.breaks
+                .binary_search_by_key(&k, |b| b.index)
+                .is_ok_and(|i| self.breaks[i].kind == BreakKind::Dropout)
+        };
         lead_rho(
             self.dofs,
             self.len().min(AUTO_RHO_SAMPLES),
             (self.period, self.tolerance),
             fallback,
-            |k| self.times[k],
+            (|k| self.times[k], after_dropout),
             |k, i| self.samples[k][i],
         )
     }
@@ -288,9 +427,15 @@ impl MeasurementFile {
 /// ([`RowReader`]); the period, the segments and the checks are
 /// [`MeasurementFile::new`]'s, over the whole file.
 pub fn read_measurements(path: &Path, tolerance: f64) -> Result<MeasurementFile> {
+    read_measurements_with(path, &ReadOptions::new(tolerance))
+}
+
+/// [`read_measurements`] by `options` (the unit of `t`, dropouts skipped
+/// or refused).
+pub fn read_measurements_with(path: &Path, options: &ReadOptions) -> Result<MeasurementFile> {
     let source = path.display().to_string();
     let mut input = crate::io::Hashing::new(crate::io::LineCapped::open(path)?);
-    let mut file = parse_measurements(&mut input, &source, tolerance)?;
+    let mut file = parse_measurements_with(&mut input, &source, options)?;
     file.sha256 = Some(input.hex());
     Ok(file)
 }
@@ -303,8 +448,18 @@ pub fn parse_measurements(
     source: &str,
     tolerance: f64,
 ) -> Result<MeasurementFile> {
+    parse_measurements_with(input, source, &ReadOptions::new(tolerance))
+}
+
+/// [`parse_measurements`] by `options`.
+pub fn parse_measurements_with(
+    input: impl std::io::Read,
+    source: &str,
+    options: &ReadOptions,
+) -> Result<MeasurementFile> {
     let source = source.to_string();
     let mut rows = RowReader::new(input, &source)?;
+    rows.configure(options);
     let mut times = Vec::new();
     let mut samples = Vec::new();
     while let Some((t, v)) = rows.next_row()? {
@@ -312,5 +467,5 @@ pub fn parse_measurements(
         samples.push(v[..rows.dofs.len()].to_vec());
     }
     let dofs = rows.dofs;
-    MeasurementFile::new(dofs, times, samples, tolerance, &source)
+    MeasurementFile::with_options(dofs, times, samples, options, &source)
 }
