@@ -178,35 +178,12 @@ pub fn figure(sweep: &Sweep) -> Figure {
             (120, 120, 120),
         ));
     }
-    // The axis reaches the budget, so the margin to it reads off the plot;
-    // when the budget (or the latencies) span more than a factor 20 the
-    // axis is logarithmic, so a 129 us line is not flattened to zero
-    // under a 20,000 us budget.
-    let lat = || {
-        ok.iter()
-            .map(|p| p.latency_seconds * 1e6)
-            .filter(|v| *v > 0.0)
-    };
-    let (lat_lo, lat_hi) = lat().fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(v), h.max(v)));
-    let lat_hi = sweep
-        .latency_budget_seconds
-        .map_or(lat_hi, |b| lat_hi.max(b * 1e6));
-    let log_latency = lat_lo.is_finite() && lat_hi / lat_lo > 20.0;
-    let latency = Panel::chart(
-        "Latency per step (cost model)",
+    let latency = latency_panel(
+        &ok,
+        sweep.latency_budget_seconds,
         x_label.clone(),
-        if log_latency {
-            "latency per step (µs, log)"
-        } else {
-            "latency per step (µs)"
-        },
         latency_series,
     );
-    let latency = if log_latency {
-        latency.with_log_y()
-    } else {
-        latency
-    };
     let panels = vec![
         Panel::chart(
             "Accuracy loss vs the f64 network",
@@ -223,4 +200,34 @@ pub fn figure(sweep: &Sweep) -> Figure {
         2,
         (1200, 600),
     )
+}
+
+/// The latency panel. The axis reaches the budget, so the margin to it
+/// reads off the plot; when the budget (or the latencies) span more than a
+/// factor 20 the axis is logarithmic, so a 129 us line is not flattened to
+/// zero under a 20,000 us budget.
+fn latency_panel(
+    ok: &[&SweepPoint],
+    budget_seconds: Option<f64>,
+    x_label: String,
+    series: Vec<Series>,
+) -> Panel {
+    let (lat_lo, lat_hi) = ok
+        .iter()
+        .map(|p| p.latency_seconds * 1e6)
+        .filter(|v| *v > 0.0)
+        .fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(v), h.max(v)));
+    let lat_hi = budget_seconds.map_or(lat_hi, |b| lat_hi.max(b * 1e6));
+    let log_latency = lat_lo.is_finite() && lat_hi / lat_lo > 20.0;
+    let y_label = if log_latency {
+        "latency per step (µs, log)"
+    } else {
+        "latency per step (µs)"
+    };
+    let panel = Panel::chart("Latency per step (cost model)", x_label, y_label, series);
+    if log_latency {
+        panel.with_log_y()
+    } else {
+        panel
+    }
 }
