@@ -12,6 +12,12 @@ use crate::render::page::{Block, Page};
 use crate::render::table::{Align, Table, escape, inline_svg};
 
 /// The HTML writer.
+///
+/// Inline plots show at their natural pixel size (their text is drawn at
+/// 12 px and more; scaled to the column it was about 7 px): the figures
+/// are at most 1200 px wide, within the 80 em column on a desktop, and a
+/// narrower window scrolls the figure sideways rather than shrinking it.
+/// Printed, a figure is scaled to the sheet's width.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Html;
 
@@ -30,12 +36,12 @@ dl.meta{display:grid;grid-template-columns:max-content auto;gap:0 1em;font-size:
 dl.meta dt{font-weight:bold}dl.meta dd{margin:0;word-break:break-all}\
 details.section{margin:0.5em 0}\
 details.section>summary{cursor:pointer}details.section>summary>h2{display:inline}\
-figure{margin:1em 0}figure svg{max-width:100%;height:auto}\
+figure{margin:1em 0;overflow-x:auto}figure svg{max-width:none;height:auto}\
 @page{size:A4;margin:12mm}\
 @media print{body{max-width:none;margin:0;padding:0;font-size:8pt}\
 h1{font-size:14pt;margin:0 0 0.3em 0}h2{font-size:11pt;margin:0.6em 0 0.2em 0}p,ul{margin:0.3em 0}\
 table{font-size:7pt;margin:0.3em 0}th,td{padding:1px 3px}\
-figure{margin:0.3em 0;break-inside:avoid}figure svg{max-height:80mm;width:auto}\
+figure{margin:0.3em 0;break-inside:avoid}figure svg{max-width:100%;max-height:80mm;width:auto}\
 div.rest{break-before:page}details.section{break-inside:auto}}";
 
 /// Opens every folded part before the page is printed (and closes those
