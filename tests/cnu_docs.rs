@@ -271,7 +271,7 @@ fn the_runs_docs_cnu_md_quotes_are_what_the_binary_gives() {
     let p = row(&r, "Neural");
     let rated = after(p, "one unit rated ");
     let pipeline = after(p, "full pipeline ");
-    let clocks = after(p, "latency ");
+    let clocks = after(p, "the array alone takes ");
     let us = after(p, " cycles = ");
     // The shipped file's weight scale per layer (the report's notes) and
     // the model's largest weight.

@@ -626,6 +626,6 @@ fn the_measured_files_header_comes_from_the_file() {
         md.contains(&format!("SHA-256 {sha}; DOFs x,y,z; {rows} rows")),
         "{md}"
     );
-    assert!(md.contains("0.019999 s, the file's median step"), "{md}");
+    assert!(md.contains("19.999 ms, the file's median step"), "{md}");
     assert!(!md.contains("- **object**: -"), "{md}");
 }

@@ -870,3 +870,66 @@ fn the_first_page_holds_the_decision_its_table_and_the_plot_and_the_rest_follows
         .replacen("</span>", "", 1);
     assert!(!loose(&breakable).is_empty());
 }
+
+/// The words of a rendered page that show float noise: a decimal number
+/// with more than seven significant digits (`19.998999999999878`), an
+/// exponent below -9 (`6.37e-14`), a positive exponent of a number that
+/// fits fixed point (`1.50e1`), or a value that is not a number.
+fn noisy_numbers(text: &str) -> Vec<String> {
+    let mut out = vec![];
+    for raw in text.split(|c: char| c.is_whitespace() || "|(),;:[]/=*`'\"".contains(c)) {
+        let w = raw
+            .trim_end_matches(['.', '%'])
+            .trim_start_matches(['+', '~']);
+        if ["NaN", "inf", "-inf"].contains(&w) {
+            out.push(w.to_string());
+            continue;
+        }
+        if w.parse::<f64>().is_err() || !w.contains(['.', 'e']) {
+            continue;
+        }
+        let (mantissa, exponent) = match w.split_once('e') {
+            Some((m, e)) => (m, e.parse::<i32>().unwrap_or(0)),
+            None => (w, 0),
+        };
+        let digits = mantissa
+            .chars()
+            .filter(char::is_ascii_digit)
+            .collect::<String>()
+            .trim_start_matches('0')
+            .len();
+        if digits > 7 || exponent < -9 || (1..5).contains(&exponent) {
+            out.push(w.to_string());
+        }
+    }
+    out
+}
+
+#[test]
+fn no_page_shows_float_noise() {
+    // The checker sees each kind of noise the pages once showed.
+    for bad in [
+        "Period 19.998999999999878 ms",
+        "spans +-0.8888888888888888",
+        "| 6.37e-14 |",
+        "15.0000 beside 1.50e1 ms",
+        "error NaN mm",
+    ] {
+        assert!(!noisy_numbers(bad).is_empty(), "{bad}");
+    }
+    assert_eq!(
+        noisy_numbers("19.999 ms, 3.94e-4 deg, 1.30e0 mm, < 1e-9 deg, 2-1486, 1e5, 0.0314"),
+        Vec::<String>::new()
+    );
+    let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/hawkeye-ball-1.csv");
+    let input = input.to_str().unwrap();
+    for args in [
+        vec!["report"],
+        vec!["report", "--input", input, "--chips-sampled", "2"],
+        vec!["compare"],
+        vec!["budget", "--period", "0.04", "--vision-latency", "0.02"],
+    ] {
+        let page = stdout(&ok(&args));
+        assert_eq!(noisy_numbers(&page), Vec::<String>::new(), "{args:?}");
+    }
+}

@@ -318,13 +318,17 @@ impl Metadata {
             (
                 "period".into(),
                 match (&self.input, self.period) {
-                    (Some(_), Some(p)) => format!("{:.6} s, the file's median step", p),
-                    (_, p) => p.map_or("each scenario's own".into(), |p| format!("{p} s")),
+                    (Some(_), Some(p)) => {
+                        format!("{}, the file's median step", super::number::seconds(p, 5))
+                    }
+                    (_, p) => p.map_or("each scenario's own".into(), |p| {
+                        super::number::seconds(p, 5)
+                    }),
                 },
             ),
             (
                 "vision latency".into(),
-                format!("{} s", self.vision_latency),
+                super::number::seconds(self.vision_latency, 5),
             ),
             (
                 "files".into(),

@@ -12,6 +12,7 @@ pub mod decision;
 pub mod fit;
 pub mod latency_figure;
 pub mod metadata;
+pub mod number;
 pub mod output;
 pub mod page;
 pub mod pages;

@@ -288,10 +288,10 @@ impl ReportDocument {
                 p.push_str(&format!("Chip file: {}. ", f.display()));
             }
             p.push_str(&format!(
-                "Period {} ms, vision latency {} ms. Cycles are counted at each unit's own clock; \
+                "Period {}, vision latency {}. Cycles are counted at each unit's own clock; \
                  only the seconds add up.",
-                r.budget.period * 1e3,
-                r.budget.vision_latency * 1e3
+                super::number::seconds(r.budget.period, 5),
+                super::number::seconds(r.budget.vision_latency, 5)
             ));
             blocks.push(Block::Paragraph(p));
             blocks.push(Block::Table(stage_table(r)));

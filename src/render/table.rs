@@ -14,13 +14,15 @@ pub const SIGNIFICANT: i32 = 3;
 /// when every non-zero magnitude lies in `[0.01, 1e5)` (as many decimals
 /// as the smallest needs for [`SIGNIFICANT`] figures, at most 4), else
 /// scientific with [`SIGNIFICANT`] figures (`9.51e-3`). An exact zero is
-/// `0`, `None` is `-`, a value that is not finite is `failed`.
+/// `0`, a value below [`super::number::RESOLUTION`] (rounding noise such as
+/// an exact predictor's 6.37e-14 deg) `< 1e-9` and leaves the notation to
+/// the others, `None` is `-`, a value that is not finite is `failed`.
 pub fn column(values: &[Option<f64>]) -> Vec<String> {
     let finite: Vec<f64> = values
         .iter()
         .flatten()
         .copied()
-        .filter(|v| v.is_finite() && *v != 0.0)
+        .filter(|v| v.is_finite() && v.abs() >= super::number::RESOLUTION)
         .map(f64::abs)
         .collect();
     let min = finite.iter().copied().fold(f64::INFINITY, f64::min);
@@ -37,6 +39,9 @@ pub fn column(values: &[Option<f64>]) -> Vec<String> {
             None => "-".to_string(),
             Some(v) if !v.is_finite() => "failed".to_string(),
             Some(v) if *v == 0.0 => "0".to_string(),
+            Some(v) if v.abs() < super::number::RESOLUTION => {
+                super::number::BELOW_RESOLUTION.to_string()
+            }
             Some(v) if scientific => format!("{:.*e}", (SIGNIFICANT - 1) as usize, v),
             Some(v) => format!("{v:.decimals$}"),
         })

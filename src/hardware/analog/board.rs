@@ -170,7 +170,7 @@ impl EtannBoard {
         let (used, levels) = instance.levels_used(0);
         let volts = instance.layer1_volts();
         notes.push(format!(
-            "layer-1 input scale: conditioned inputs of +-{} (the DAC full scale) reach the chip as +-{volts:.4} of its +-{} input range, so the largest layer-1 weight uses {used} of {levels} levels; the +-{trained_range} the network was trained on spans +-{:.4}",
+            "layer-1 input scale: conditioned inputs of +-{} (the DAC full scale) reach the chip as +-{volts:.4} of its +-{} input range, so the largest layer-1 weight uses {used} of {levels} levels; the +-{trained_range:.4} the network was trained on spans +-{:.4}",
             spec.dac.range,
             spec.input_range,
             trained_range * volts / spec.dac.range

@@ -278,7 +278,7 @@ impl CnuArray {
             ));
         }
         notes.push(format!(
-            "{used} units of {} allowed; latency {} cycles = {:.2} us per step; full pipeline {:.0} steps/s (limited by {}); one unit rated {:.0} patterns/s",
+            "{used} units of {} allowed; the array alone takes {} cycles = {:.2} us per step (the row's latency adds the host's conditioning and the transfers, see the stage table); full pipeline {:.0} steps/s (limited by {}); one unit rated {:.0} patterns/s",
             parts.max(),
             timing.latency_cycles(),
             timing.latency_seconds() * 1e6,
