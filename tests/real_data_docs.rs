@@ -167,8 +167,8 @@ fn the_contest_and_the_whole_file_tables_are_what_the_binary_gives() {
             ("| +1.68 to +3.20 |", "| +1.68 to +3.21 |"),
             ("| 28.96 |", "| 28.69 |"),
             (
-                "| 65.5 (40 ms) | 65.5 (40 ms) |",
-                "| 65.5 (40 ms) | 65.6 (40 ms) |",
+                "| 80.4 (40 ms) | 80.4 (40 ms) |",
+                "| 80.4 (40 ms) | 80.5 (40 ms) |",
             ),
             ("`abg` theta 0.226", "`abg` theta 0.262"),
         ],

@@ -323,6 +323,10 @@ pub struct ImplementationReport {
     /// RMS one step ahead of the position error against the truth over
     /// every scored step and every linear DOF, mm (`None` without one).
     pub position_rms_mm: Option<f64>,
+    /// The same in % of the linear DOFs' range (`None` without one), never
+    /// pooled with the angles as `error_vs_truth.position` is.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub position_rms_pct: Option<f64>,
     /// The same over the angle DOFs, degrees (`None` without angles).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub orientation_rms_deg: Option<f64>,
@@ -369,6 +373,13 @@ pub struct ImplementationReport {
 }
 
 impl ImplementationReport {
+    /// The one-step position error in % of the working range over the
+    /// linear DOFs (as the mm), else over the angles (orientation only).
+    pub fn error_position_pct(&self) -> f64 {
+        self.position_rms_pct
+            .unwrap_or(self.error_vs_truth.position.rms_pct)
+    }
+
     /// Whether it runs the network (every chip does; a DSP's FIR rows run
     /// their `ls-*` fit): the rows whose loss is what a part's arithmetic
     /// costs, which the Pareto front and the verdict weigh.
@@ -767,7 +778,6 @@ pub(crate) fn run_sources(
             report.latency = first.latency;
             report.budget = first.budget;
             report.notes = first.notes;
-            report.error_at_use = first.error_at_use;
             report.instances = Some(InstanceSpread {
                 count: counts[i],
                 position_rms_pct: SpreadStats::of(&per_instance),
@@ -907,6 +917,7 @@ fn summarise(
         accuracy_loss: loss.stats(),
         error_vs_truth: truth.stats(),
         position_rms_mm: has_linear.then(|| next.linear_rms()),
+        position_rms_pct: has_linear.then(|| next.linear_rms_pct()),
         orientation_rms_deg: next.angle_rms(),
         fit: None,
         scored_steps: Vec::new(),

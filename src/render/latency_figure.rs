@@ -237,7 +237,7 @@ pub fn blocks(report: &Report) -> Vec<Block> {
         if report.input.is_some() {
             "Error against the next measurement, RMS over every scored step and every position DOF."
         } else {
-            "Error against the clean path one step ahead, RMS over every step, linear DOFs in mm, angles in degrees."
+            "Error against the clean path one step ahead, RMS over every step, linear DOFs in mm, angles in degrees, the % over the linear DOFs alone. Analog rows pool every emulated instance one step ahead and at use alike, so at a delay of one period the two are one figure; the instances' spread is in the summary."
         }
     )));
     let rows = &report.implementations;
@@ -270,7 +270,7 @@ pub fn blocks(report: &Report) -> Vec<Block> {
                 Align::Right,
                 numbers(&|r| match &r.error_vs_next {
                     Some(e) => Some(e.position_rms_pct),
-                    None => Some(r.error_vs_truth.position.rms_pct),
+                    None => Some(r.error_position_pct()),
                 }),
             ),
             (
@@ -289,6 +289,9 @@ pub fn blocks(report: &Report) -> Vec<Block> {
             ),
         ]
         .into_iter()
+        // The steps scored against a next measurement: a measured file's
+        // column, not a column of dashes on the generated scenarios.
+        .filter(|(h, _, _)| h != "steps" || rows.iter().any(|r| r.error_vs_next.is_some()))
         .chain(at_use_columns(
             &rows.iter().map(|r| r.error_at_use).collect::<Vec<_>>(),
             &rows.iter().map(|r| r.host_operations).collect::<Vec<_>>(),

@@ -185,7 +185,7 @@ fn decision(r: &ImplementationReport, pareto: bool) -> Decision {
         parts: r.parts,
         parts_including_host: r.parts + usize::from(host.is_some()),
         host,
-        error_vs_truth_pct: r.error_vs_truth.position.rms_pct,
+        error_vs_truth_pct: r.error_position_pct(),
         position_rms_mm: find_number(&value, "position_rms_mm"),
         orientation_rms_deg: find_number(&value, "orientation_rms_deg"),
         latency_seconds: r.latency.modelled.then_some(r.latency.seconds),
@@ -519,7 +519,7 @@ pub fn summary_table(report: &Report) -> Table {
         (
             "error pos RMS %".into(),
             Align::Right,
-            col(&|r| Some(r.error_vs_truth.position.rms_pct)),
+            col(&|r| Some(r.error_position_pct())),
         ),
         (
             "latency us".into(),
@@ -770,14 +770,14 @@ pub fn verdict(report: &Report, ds: &[Decision]) -> Vec<String> {
     let networks: Vec<&(&ImplementationReport, &Decision)> =
         rows.iter().filter(|(r, _)| r.runs_network()).collect();
     if let (Some(reference), false) = (report.implementations.first(), networks.is_empty()) {
-        let own = reference.error_vs_truth.position.rms_pct;
+        let own = reference.error_position_pct();
         let within = networks
             .iter()
             .all(|(r, _)| r.accuracy_loss.position.rms_pct < own);
         let (lo, hi) = networks
             .iter()
             .fold((f64::INFINITY, 0.0f64), |(l, h), (r, _)| {
-                let e = r.error_vs_truth.position.rms_pct;
+                let e = r.error_position_pct();
                 (l.min(e), h.max(e))
             });
         if within {
@@ -908,7 +908,7 @@ pub fn records(doc: &ReportDocument) -> Records {
             r.accuracy_loss.acceleration.rms_pct.to_string(),
             o(r.instances.as_ref().map(|i| i.position_rms_pct.mean)),
             o(r.instances.as_ref().map(|i| i.position_rms_pct.p95)),
-            r.error_vs_truth.position.rms_pct.to_string(),
+            r.error_position_pct().to_string(),
             o(d.position_rms_mm),
             o(d.orientation_rms_deg),
             o(opt(m, r.latency.seconds)),

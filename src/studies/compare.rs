@@ -124,7 +124,7 @@ pub fn compare(report: &Report) -> Comparison {
             error_at_use: r.error_at_use,
             host_operations: r.host_operations,
             accuracy_loss_pct: r.accuracy_loss.position.rms_pct,
-            error_vs_truth_pct: r.error_vs_truth.position.rms_pct,
+            error_vs_truth_pct: r.error_position_pct(),
             latency_seconds: r.latency.modelled.then_some(r.latency.seconds),
             pareto: front.contains(&i),
             fits: r.latency.modelled.then_some(r.budget.fits),
