@@ -933,3 +933,71 @@ fn no_page_shows_float_noise() {
         assert_eq!(noisy_numbers(&page), Vec::<String>::new(), "{args:?}");
     }
 }
+
+#[test]
+fn every_percentage_is_of_the_same_range_as_its_millimetres() {
+    let j: serde_json::Value = serde_json::from_str(&stdout(&ok(&[
+        "report",
+        "--scenario",
+        "circle",
+        "--chips",
+        C25,
+        ETANN,
+        "--chips-sampled",
+        "2",
+        "--format",
+        "json",
+    ])))
+    .unwrap();
+    // mm / % is the working range's hundredth: one value for every figure
+    // of a row that is over the linear DOFs.
+    let range_of = |mm: f64, pct: f64| mm / pct;
+    let check = |rows: &[serde_json::Value], one_step_pct: &str| -> Result<(), String> {
+        for r in rows {
+            let one = range_of(
+                r["position_rms_mm"].as_f64().unwrap(),
+                r.pointer(one_step_pct).and_then(|v| v.as_f64()).unwrap(),
+            );
+            let u = &r["error_at_use"];
+            let at_use = range_of(
+                u["position_rms_mm"].as_f64().unwrap(),
+                u["position_rms_pct"].as_f64().unwrap(),
+            );
+            if (one / at_use - 1.0).abs() > 1e-9 {
+                return Err(format!(
+                    "{}: range {one} one step, {at_use} at use",
+                    r["name"]
+                ));
+            }
+            // At a delay of one period the two are one figure, analog rows
+            // included.
+            if u["delay_seconds"] == 0.04 && r["position_rms_mm"] != u["position_rms_mm"] {
+                return Err(format!("{}: one step and at use differ", r["name"]));
+            }
+        }
+        Ok(())
+    };
+    let rows = j["implementations"].as_array().unwrap();
+    assert!(
+        rows.iter()
+            .any(|r| r["name"].as_str().unwrap().contains("ETANN"))
+    );
+    check(rows, "/position_rms_pct").unwrap();
+    // Broken case: the pooled x, y, theta percentage is of another range.
+    assert!(check(rows, "/error_vs_truth/position/rms_pct").is_err());
+    // The page's summary shows the same % as the error table's at use.
+    let md = stdout(&ok(&["report", "--scenario", "circle", "--chips", C25]));
+    let summary = markdown_table(&md, "| implementation | parts |");
+    let errors = markdown_table(&md, "| implementation | method | error pos RMS mm |");
+    for s in &summary {
+        let e = errors
+            .iter()
+            .find(|e| e["implementation"] == s["implementation"])
+            .unwrap();
+        assert_eq!(
+            s["error pos RMS %"], e["at use %"],
+            "{}",
+            s["implementation"]
+        );
+    }
+}
