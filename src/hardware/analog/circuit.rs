@@ -45,6 +45,7 @@ use crate::net::{Network, SplitMix64, TrainingSet};
 use crate::{Error, Result};
 
 mod curve;
+mod kernel;
 mod physics;
 
 pub use curve::Curve;
@@ -210,34 +211,54 @@ pub struct ChipInstance {
     pub(crate) tally: Tally,
     clips: ProgrammingClips,
     /// Scratch: chip-side values of the current layer's inputs and outputs,
-    /// and the multiplier outputs of its inputs.
+    /// the multiplier outputs of its inputs and its read-noise draws.
     scratch_in: Vec<f64>,
     scratch_out: Vec<f64>,
     scratch_m: Vec<f64>,
+    scratch_z: Vec<f64>,
+    /// The synapse multiplier and the converters' constants, from `spec`.
+    mul: kernel::Multiplier,
+    conv: Converters,
 }
 
-/// The sums of units `i0..i0 + B` of a layer of `n` units: `bias_i +
-/// sum_j w_ji m_j` with `w` by input (`[j * n + i]`), each unit's sum in
-/// the order bias, input 0, 1, ...; `B` accumulators stay in registers
-/// over the inputs.
-#[inline(always)]
-fn sum_block<const B: usize>(
-    i0: usize,
-    n: usize,
-    bias: &[f64],
-    w: &[f64],
-    m: &[f64],
-    out: &mut [f64],
-) {
-    let mut acc = [0.0f64; B];
-    acc.copy_from_slice(&bias[i0..i0 + B]);
-    for (row, &mj) in w.chunks_exact(n).zip(m) {
-        let row: &[f64; B] = row[i0..i0 + B].try_into().expect("B units from i0");
-        for k in 0..B {
-            acc[k] += row[k] * mj;
+/// The DAC's and ADC's constants, computed once from the spec with the
+/// expressions [`ChipInstance::dac`] and [`ChipInstance::adc`] define.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Converters {
+    dac_step: f64,
+    dac_levels: f64,
+    adc_step: f64,
+    adc_codes: f64,
+    adc_low: f64,
+}
+
+impl Converters {
+    fn new(spec: &AnalogArraySpec) -> Self {
+        Converters {
+            dac_step: spec.dac_step(),
+            dac_levels: levels_per_side(spec.dac.bits),
+            adc_step: spec.adc_step(),
+            adc_codes: (2f64).powi(spec.adc.bits as i32) - 1.0,
+            adc_low: spec.adc.low,
         }
     }
-    out[i0..i0 + B].copy_from_slice(&acc);
+
+    fn dac(&self, x: f64, noise_lsb: f64) -> (f64, bool) {
+        let step = self.dac_step;
+        quantise_symmetric(x + noise_lsb * step, step, self.dac_levels)
+    }
+
+    fn adc(&self, u: f64, noise_lsb: f64) -> (f64, bool) {
+        let (step, codes, low) = (self.adc_step, self.adc_codes, self.adc_low);
+        let k = round_half_away((u - low) / step + noise_lsb);
+        if k < 0.0 {
+            (low, true)
+        } else if k > codes {
+            (low + codes * step, true)
+        } else {
+            (low + k * step, false)
+        }
+    }
 }
 
 /// The mean of every layer's inputs over the paper's 333 training inputs
@@ -455,7 +476,10 @@ impl ChipInstance {
             clips: ProgrammingClips::default(),
             scratch_in: vec![0.0; network.max_width()],
             scratch_out: vec![0.0; network.max_width()],
-            scratch_m: Vec::with_capacity(network.max_width()),
+            scratch_m: vec![0.0; network.max_width()],
+            scratch_z: vec![0.0; network.max_width()],
+            mul: kernel::Multiplier::new(spec.input_range, spec.multiplier_nonlinearity),
+            conv: Converters::new(spec),
         };
         instance.program(network)?;
         Ok(instance)
@@ -671,8 +695,7 @@ impl ChipInstance {
     /// The synapse multiplier's output for an input of `v` volts and a unit
     /// weight: `v (1 - k (v / input_range)^2)`.
     pub fn multiplier(&self, v: f64) -> f64 {
-        let r = v / self.spec.input_range;
-        v * (1.0 - self.spec.multiplier_nonlinearity * r * r)
+        self.mul.eval(v)
     }
 
     /// The DAC: a conditioned network input, with `noise_lsb` DAC LSBs of
@@ -680,24 +703,14 @@ impl ChipInstance {
     /// units, and whether it was clipped. The chip sees it times
     /// `layer1_volts / dac.range`.
     pub fn dac(spec: &AnalogArraySpec, x: f64, noise_lsb: f64) -> (f64, bool) {
-        let step = spec.dac_step();
-        quantise_symmetric(x + noise_lsb * step, step, levels_per_side(spec.dac.bits))
+        Converters::new(spec).dac(x, noise_lsb)
     }
 
     /// The ADC: a neuron output voltage, with `noise_lsb` ADC LSBs of noise
     /// added before rounding, to the converted voltage, and whether it was
     /// clipped.
     pub fn adc(spec: &AnalogArraySpec, u: f64, noise_lsb: f64) -> (f64, bool) {
-        let step = spec.adc_step();
-        let codes = (2f64).powi(spec.adc.bits as i32) - 1.0;
-        let k = ((u - spec.adc.low) / step + noise_lsb).round();
-        if k < 0.0 {
-            (spec.adc.low, true)
-        } else if k > codes {
-            (spec.adc.low + codes * step, true)
-        } else {
-            (spec.adc.low + k * step, false)
-        }
+        Converters::new(spec).adc(u, noise_lsb)
     }
 
     fn draw(&mut self, sigma: f64) -> f64 {
@@ -716,26 +729,11 @@ impl ChipInstance {
     /// Summed inputs `s_i` (before offset and gain) of `layer` of `module`
     /// for chip-side inputs `v`, into `out`.
     pub fn summed_inputs(&mut self, module: usize, layer: usize, v: &[f64], out: &mut [f64]) {
-        let mut m = std::mem::take(&mut self.scratch_m);
-        m.clear();
-        m.extend(v.iter().map(|&vj| self.multiplier(vj)));
+        let m = &mut self.scratch_m[..v.len()];
+        kernel::multipliers(v, m, &self.mul);
         let cl = &self.modules[module][layer];
-        let (n, w) = (cl.outputs, &cl.weights_by_input[..]);
-        let (bias, out) = (&cl.bias[..n], &mut out[..n]);
-        let mut i = 0;
-        while i + 8 <= n {
-            sum_block::<8>(i, n, bias, w, &m, out);
-            i += 8;
-        }
-        if i + 4 <= n {
-            sum_block::<4>(i, n, bias, w, &m, out);
-            i += 4;
-        }
-        while i < n {
-            sum_block::<1>(i, n, bias, w, &m, out);
-            i += 1;
-        }
-        self.scratch_m = m;
+        let n = cl.outputs;
+        kernel::layer_sums(&cl.bias[..n], &cl.weights_by_input, m, &mut out[..n]);
     }
 
     /// Neuron outputs `u_i` (volts, read noise included) of `layer` of
@@ -749,30 +747,12 @@ impl ChipInstance {
         let n = cl.outputs;
         let (out, gain, offset) = (&mut out[..n], &cl.gain[..n], &cl.offset[..n]);
         // In passes, so that each loop is one kind of work: the curve's
-        // evaluations are independent of each other and of the noise
-        // stream's chain.
-        for ((o, &g), &off) in out.iter_mut().zip(gain).zip(offset) {
-            *o = self.curve.eval(g * (*o + off));
-        }
-        let rng = &mut self.noise;
-        let mut saturated = 0;
-        for o in out.iter_mut() {
-            let z = if noise > 0.0 {
-                noise * gaussian(rng)
-            } else {
-                0.0
-            };
-            let u = lo + (hi - lo) * (*o + z);
-            *o = if u > hi {
-                saturated += 1;
-                hi
-            } else if u < lo {
-                saturated += 1;
-                lo
-            } else {
-                u
-            };
-        }
+        // evaluations are independent of each other, the noise draws one
+        // chain through the stream (in the units' order, as before).
+        self.curve.eval_layer(gain, offset, out);
+        let z = &mut self.scratch_z[..n];
+        kernel::fill_noise(&mut self.noise, noise, z);
+        let saturated = kernel::read_out(lo, hi, z, out);
         self.tally.layer_saturations[layer] += saturated;
     }
 
@@ -791,7 +771,7 @@ impl ChipInstance {
         let to_volts = self.layer1_volts / self.spec.dac.range;
         for (k, &x) in inputs.iter().enumerate() {
             let z = self.draw(self.spec.dac.noise_sigma_lsb);
-            let (q, clip) = Self::dac(&self.spec, x, z);
+            let (q, clip) = self.conv.dac(x, z);
             self.tally.dac_clipped += clip as u64;
             v[k] = q * to_volts;
         }
@@ -807,7 +787,7 @@ impl ChipInstance {
                 let mut row = Vec::with_capacity(n_out);
                 for &x in &u[..n_out] {
                     let z = self.draw(self.spec.adc.noise_sigma_lsb);
-                    row.push(a * Self::adc(&self.spec, x, z).0 + c);
+                    row.push(a * self.conv.adc(x, z).0 + c);
                 }
                 t.push(row);
             }
@@ -815,7 +795,7 @@ impl ChipInstance {
             n_in = n_out;
         }
         let z = self.draw(self.spec.adc.noise_sigma_lsb);
-        let (volts, clip) = Self::adc(&self.spec, v[0], z);
+        let (volts, clip) = self.conv.adc(v[0], z);
         self.tally.adc_clipped += clip as u64;
         self.tally.adc_conversions += 1;
         let y = a * volts + c;

@@ -76,22 +76,32 @@ impl Curve {
     pub fn eval(&self, x: f64) -> f64 {
         match &self.table {
             None => 1.0 / (1.0 + (-x).exp()),
-            Some(t) => {
-                let p = (x - t.x0) * t.inv_h;
-                if p.is_nan() || p <= 0.0 {
-                    return t.first; // below the table, or NaN
+            Some(t) => t.view().eval(x),
+        }
+    }
+
+    /// `out[i] = eval(gain[i] (out[i] + offset[i]))` for every unit of a
+    /// layer (the same bits, four units at a time where AVX2 runs).
+    pub fn eval_layer(&self, gain: &[f64], offset: &[f64], out: &mut [f64]) {
+        match &self.table {
+            None => {
+                for ((o, &g), &off) in out.iter_mut().zip(gain).zip(offset) {
+                    *o = self.eval(g * (*o + off));
                 }
-                if p >= t.cubics.len() as f64 {
-                    return t.last;
-                }
-                // 0 < p < intervals (at most a few thousand): the i32
-                // truncation is the floor, one instruction each way where
-                // a u64 conversion takes a dozen on x86-64.
-                let k = p as i32;
-                let s = p - f64::from(k);
-                let c = &t.cubics[k as usize];
-                c[0] + s * (c[1] + s * (c[2] + s * c[3]))
             }
+            Some(t) => t.view().eval_layer(gain, offset, out),
+        }
+    }
+}
+
+impl CurveTable {
+    fn view(&self) -> kernel::Table<'_> {
+        kernel::Table {
+            x0: self.x0,
+            inv_h: self.inv_h,
+            first: self.first,
+            last: self.last,
+            cubics: &self.cubics,
         }
     }
 }

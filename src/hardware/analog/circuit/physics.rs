@@ -126,10 +126,31 @@ impl FixedPattern {
     }
 }
 
+/// `x.round()` (ties away from zero, the sign of zero kept) without the
+/// libm call that baseline x86-64 makes of it: below `2^52` in magnitude
+/// the truncation through `i64` and the fraction `x - t` are exact, so the
+/// tie test is exact; beyond, and for NaN, `f64::round` itself.
+#[inline]
+pub fn round_half_away(x: f64) -> f64 {
+    const LIMIT: f64 = 4_503_599_627_370_496.0; // 2^52
+    if x.is_nan() || x.abs() >= LIMIT {
+        return x.round();
+    }
+    let t = ((x as i64) as f64).copysign(x);
+    let d = x - t;
+    if d >= 0.5 {
+        t + 1.0
+    } else if d <= -0.5 {
+        t - 1.0
+    } else {
+        t
+    }
+}
+
 /// `x` on the symmetric grid of `step` with `levels` per side: the
 /// quantised value and whether it was clipped. Ties round away from zero.
 pub fn quantise_symmetric(x: f64, step: f64, levels: f64) -> (f64, bool) {
-    let k = (x / step).round();
+    let k = round_half_away(x / step);
     if k > levels {
         (levels * step, true)
     } else if k < -levels {

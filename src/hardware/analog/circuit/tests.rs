@@ -14,6 +14,48 @@ fn quantiser_rounds_and_clips() {
 }
 
 #[test]
+fn round_half_away_is_f64_round() {
+    let mut r = SplitMix64::new(9);
+    let mut xs = vec![
+        0.5,
+        -0.5,
+        1.5,
+        -1.5,
+        2.5,
+        0.49999999999999994,
+        -0.49999999999999994,
+        0.0,
+        -0.0,
+        -0.3,
+        0.3,
+        4_503_599_627_370_495.5,
+        4_503_599_627_370_497.0,
+        1e300,
+        -1e300,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::MIN_POSITIVE,
+        9_007_199_254_740_993.0,
+    ];
+    for _ in 0..100_000 {
+        let scale = [1.0, 10.0, 4096.0, 1e9, 1e16][(r.next_u64() % 5) as usize];
+        xs.push(r.next_symmetric(scale));
+        xs.push((r.next_symmetric(scale) * 2.0).round() / 2.0); // ties
+    }
+    for &x in &xs {
+        assert_eq!(round_half_away(x).to_bits(), x.round().to_bits(), "{x}");
+    }
+    assert!(round_half_away(f64::NAN).is_nan());
+    // Sharp: rounding by adding a half and flooring differs from it (on
+    // the largest double below a half, and on negative ties).
+    let naive = |x: f64| (x + 0.5).floor();
+    assert!(
+        xs.iter()
+            .any(|&x| naive(x).to_bits() != x.round().to_bits())
+    );
+}
+
+#[test]
 fn gaussian_draws_have_unit_variance() {
     let mut r = SplitMix64::new(7);
     let n = 20_000;
