@@ -137,14 +137,13 @@ pub fn round_half_away(x: f64) -> f64 {
         return x.round();
     }
     let t = ((x as i64) as f64).copysign(x);
+    // The fraction has the sign of `x`: a tie or more moves one away from
+    // zero; otherwise adding a zero of `t`'s sign keeps `t` (and its sign).
+    // Written as a select, not branches: the DAC's and ADC's fractions
+    // fall either side of a half at random.
     let d = x - t;
-    if d >= 0.5 {
-        t + 1.0
-    } else if d <= -0.5 {
-        t - 1.0
-    } else {
-        t
-    }
+    let step = if d.abs() >= 0.5 { 1.0 } else { 0.0 };
+    t + f64::copysign(step, x)
 }
 
 /// `x` on the symmetric grid of `step` with `levels` per side: the
