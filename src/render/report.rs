@@ -37,11 +37,11 @@ pub struct Provenance {
 
 impl Provenance {
     /// The mark in a table: `A2 D1 of 14` (assumed, derived, of all
-    /// numbers), `sourced` when none is assumed or derived, `-` for a
-    /// reference row.
+    /// numbers), `sourced` when none is assumed or derived, `no chip file`
+    /// for a reference row.
     pub fn mark(&self) -> String {
         if self.numbers == 0 {
-            "-".into()
+            "no chip file".into()
         } else if self.assumed.is_empty() && self.derived.is_empty() {
             format!("sourced ({})", self.numbers)
         } else {
@@ -267,7 +267,8 @@ impl ReportDocument {
             Block::Heading(2, "Parts, memory and provenance".into()),
             Block::Paragraph(
                 "Parts include the host processor where the part needs one. Memory in words, used of \
-                 available (- where the model does not report it). Provenance: A assumed, D derived, of \
+                 available (empty where the row runs on no part; \"use not modelled\" where the model does \
+                 not count it). Provenance: A assumed, D derived, of \
                  all the numbers of the chip file the row's latency and accuracy rest on; the paths are \
                  listed under Provenance."
                     .into(),
@@ -565,14 +566,14 @@ fn none_for_references(rows: &[ImplementationReport], cells: Vec<String>) -> Vec
 /// The decision table.
 pub fn decision_table(ds: &[Decision]) -> Table {
     let col = |f: &dyn Fn(&Decision) -> Option<f64>| column(&ds.iter().map(f).collect::<Vec<_>>());
-    let used_of = |u: Option<u64>, a: Option<u64>, unit: MemoryUnit| match (u, a) {
-        (None, None) => "-".to_string(),
-        (u, a) => format!(
-            "{} of {}{}",
-            u.map_or("-".into(), |v| v.to_string()),
-            a.map_or("-".into(), |v| v.to_string()),
-            if unit.is_words() { "" } else { " bytes" }
-        ),
+    let used_of = |u: Option<u64>, a: Option<u64>, unit: MemoryUnit| {
+        let unit = if unit.is_words() { "" } else { " bytes" };
+        match (u, a) {
+            (None, None) => String::new(),
+            (Some(u), Some(a)) => format!("{u} of {a}{unit}"),
+            (None, Some(a)) => format!("use not modelled, of {a}{unit}"),
+            (Some(u), None) => format!("{u}{unit}, size not given"),
+        }
     };
     Table::from_columns(vec![
         (

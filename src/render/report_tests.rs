@@ -111,5 +111,10 @@ fn a_memory_in_bytes_says_so_and_words_stay_as_they_were() {
         cells.contains(&"1200 of 32768 bytes".to_string()),
         "{cells:?}"
     );
-    assert!(cells.contains(&"3 of -".to_string()), "{cells:?}");
+    assert!(
+        cells.contains(&"3, size not given".to_string()),
+        "{cells:?}"
+    );
+    // Broken case: no dash stands in for the missing size.
+    assert!(!cells.iter().any(|c| c.contains(" of -")), "{cells:?}");
 }
