@@ -1001,3 +1001,28 @@ fn every_percentage_is_of_the_same_range_as_its_millimetres() {
         );
     }
 }
+
+#[test]
+fn a_stage_without_a_clock_says_timed_not_zero() {
+    let md = stdout(&ok(&[
+        "report",
+        "--scenario",
+        "circle",
+        "--chips",
+        ETANN,
+        "--chips-sampled",
+        "1",
+    ]));
+    let zero_clock = |md: &str| {
+        md.lines()
+            .any(|l| l.starts_with('|') && l.contains("| 0 | 0 |"))
+    };
+    assert!(!zero_clock(&md), "{md}");
+    let layer = md
+        .lines()
+        .find(|l| l.starts_with("| layer 1 | etann |"))
+        .unwrap();
+    assert!(layer.contains("| timed | timed |"), "{layer}");
+    // Broken case: the old row is seen.
+    assert!(zero_clock("| dac | board | 0 | 0 | 1.000 |"));
+}

@@ -290,7 +290,7 @@ impl ReportDocument {
             }
             p.push_str(&format!(
                 "Period {}, vision latency {}. Cycles are counted at each unit's own clock; \
-                 only the seconds add up.",
+                 only the seconds add up; a stage its data sheet times in seconds says timed.",
                 super::number::seconds(r.budget.period, 5),
                 super::number::seconds(r.budget.vision_latency, 5)
             ));
@@ -647,10 +647,21 @@ pub fn stage_table(r: &ImplementationReport) -> Table {
     let st = &r.latency.stages;
     let clock = column(
         &st.iter()
-            .map(|s| (s.seconds > 0.0).then(|| s.cycles / s.seconds / 1e6))
+            .map(|s| (s.seconds > 0.0 && s.cycles > 0.0).then(|| s.cycles / s.seconds / 1e6))
             .collect::<Vec<_>>(),
     );
-    let cycles = integers(&st.iter().map(|s| s.cycles).collect::<Vec<_>>());
+    // A stage timed in seconds by its data sheet (the analog array, a
+    // converter) has no clock: "timed", not a clock and a count of 0.
+    let cycles: Vec<String> = integers(&st.iter().map(|s| s.cycles).collect::<Vec<_>>())
+        .into_iter()
+        .zip(st)
+        .map(|(c, s)| if s.cycles > 0.0 { c } else { "timed".into() })
+        .collect();
+    let clock: Vec<String> = clock
+        .into_iter()
+        .zip(st)
+        .map(|(c, s)| if s.cycles > 0.0 { c } else { "timed".into() })
+        .collect();
     let mut secs: Vec<Option<f64>> = st.iter().map(|s| Some(s.seconds * 1e6)).collect();
     secs.push(Some(r.latency.seconds * 1e6));
     let secs = column(&secs);
