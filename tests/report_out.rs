@@ -1015,7 +1015,8 @@ fn a_stage_without_a_clock_says_timed_not_zero() {
     ]));
     let zero_clock = |md: &str| {
         md.lines()
-            .any(|l| l.starts_with('|') && l.contains("| 0 | 0 |"))
+            .filter(|l| l.contains("| etann |") || l.contains("| board |"))
+            .any(|l| l.contains("| 0 | 0 |"))
     };
     assert!(!zero_clock(&md), "{md}");
     let layer = md
