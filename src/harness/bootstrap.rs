@@ -20,15 +20,6 @@ use crate::net::rng::SplitMix64;
 /// Bootstrap replicates per interval.
 pub const REPLICATES: usize = 1000;
 
-/// One scored step: its sample index and its squared errors.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct ScoredStep {
-    /// The sample the prediction was made at.
-    pub k: usize,
-    /// Its squared differences (one step's sums).
-    pub sums: PositionSums,
-}
-
 /// Each scored step of `runs` (the instances of one row) with its squared
 /// errors summed over the instances, in sample order.
 pub(crate) fn scored_steps(runs: &[&TrackRun]) -> Vec<(usize, PositionSums)> {

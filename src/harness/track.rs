@@ -170,6 +170,16 @@ fn rms(sq: f64, n: u64) -> f64 {
     if n == 0 { 0.0 } else { (sq / n as f64).sqrt() }
 }
 
+/// One scored step: its sample index and its squared errors (what
+/// [`super::bootstrap`] resamples).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ScoredStep {
+    /// The sample the prediction was made at.
+    pub k: usize,
+    /// Its squared differences (one step's sums).
+    pub sums: PositionSums,
+}
+
 /// What one runner produced on one track.
 pub(crate) struct TrackRun {
     /// Against the f64 network, one step ahead.
@@ -180,7 +190,7 @@ pub(crate) struct TrackRun {
     pub next: PositionSums,
     /// A measured file: each one-step prediction's squared errors, in order
     /// (for the intervals, [`super::bootstrap`]); else empty.
-    pub next_steps: Vec<super::bootstrap::ScoredStep>,
+    pub next_steps: Vec<ScoredStep>,
     /// Against the truth at the instant of use.
     pub at_use: PositionSums,
     /// Periods ahead at use.
@@ -282,7 +292,7 @@ pub(crate) fn run_track(
         );
         next.merge(&one);
         if measured {
-            next_steps.push(super::bootstrap::ScoredStep { k: s.k, sums: one });
+            next_steps.push(ScoredStep { k: s.k, sums: one });
         }
         if let Some(c) = &s.cost {
             costs.push(c.clone());
