@@ -322,6 +322,11 @@ fn run_measured(args: &[String]) -> (Option<i32>, String, Duration, i64) {
 #[test]
 fn every_file_a_command_reads_is_refused_from_dev_zero_and_an_endless_fifo() {
     if !Path::new("/dev/zero").exists() || !Path::new("/usr/bin/time").exists() {
+        // CI installs GNU time (.ci/run): there the check must run.
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI=true but /dev/zero or /usr/bin/time is missing: the memory check cannot run"
+        );
         return;
     }
     let dir = temp_dir();
