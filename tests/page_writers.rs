@@ -20,7 +20,6 @@ fn page() -> Page {
     Page {
         title: Some("A <page>".into()),
         header: vec![("seed".into(), "1".into()), ("file".into(), "a&b.ron".into())],
-        files: vec![],
         blocks: vec![
             Block::Heading(2, "Rows".into()),
             Block::Paragraph("Two rows.".into()),

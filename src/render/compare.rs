@@ -31,7 +31,6 @@ pub fn page(comparison: &Comparison) -> Page {
     Page {
         title: Some("Comparison".into()),
         header: vec![],
-        files: vec![],
         blocks,
     }
 }

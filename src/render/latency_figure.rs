@@ -245,6 +245,7 @@ pub fn blocks(report: &Report) -> Vec<Block> {
     let numbers = |f: &dyn Fn(&ImplementationReport) -> Option<f64>| {
         column(&rows.iter().map(f).collect::<Vec<_>>())
     };
+    let measured = rows.iter().any(|r| r.error_vs_next.is_some());
     out.push(Block::Table(Table::from_columns(
         vec![
             (
@@ -278,20 +279,21 @@ pub fn blocks(report: &Report) -> Vec<Block> {
                 Align::Right,
                 numbers(&|r| r.orientation_rms_deg),
             ),
+        ]
+        .into_iter()
+        // The steps scored against a next measurement: a measured file's
+        // column, not a column of dashes on the generated scenarios.
+        .chain(measured.then(|| {
             (
                 "steps".into(),
                 Align::Right,
                 text(&|r| {
                     r.error_vs_next
                         .as_ref()
-                        .map_or("-".into(), |e| e.steps.to_string())
+                        .map_or(String::new(), |e| e.steps.to_string())
                 }),
-            ),
-        ]
-        .into_iter()
-        // The steps scored against a next measurement: a measured file's
-        // column, not a column of dashes on the generated scenarios.
-        .filter(|(h, _, _)| h != "steps" || rows.iter().any(|r| r.error_vs_next.is_some()))
+            )
+        }))
         .chain(at_use_columns(
             &rows.iter().map(|r| r.error_at_use).collect::<Vec<_>>(),
             &rows.iter().map(|r| r.host_operations).collect::<Vec<_>>(),

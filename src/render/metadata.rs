@@ -340,9 +340,23 @@ impl Metadata {
         ]
     }
 
-    /// The header's long entries: each scenario with its parameters, the
-    /// model and every chip file with its SHA-256.
-    pub fn files(&self) -> Vec<(String, String)> {
+    /// The header's long entries as the page's last section, "Files read":
+    /// each scenario with its parameters, the model and every chip file
+    /// with its SHA-256 (after the page's front, folded in HTML).
+    pub fn files_section(&self) -> super::page::Block {
+        super::page::Block::Section {
+            title: "Files read".into(),
+            blocks: vec![super::page::Block::List(
+                self.files()
+                    .into_iter()
+                    .map(|(k, v)| format!("{k}: {v}"))
+                    .collect(),
+            )],
+        }
+    }
+
+    /// The header's long entries, `(key, value)`.
+    fn files(&self) -> Vec<(String, String)> {
         let mut h: Vec<(String, String)> = self
             .scenarios
             .iter()

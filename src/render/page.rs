@@ -19,10 +19,6 @@ pub struct Page {
     pub title: Option<String>,
     /// The metadata header, `key: value`, in order.
     pub header: Vec<(String, String)>,
-    /// The header's long entries, `key: value` (the files read with their
-    /// SHA-256, the scenarios' descriptions): written after the header,
-    /// folded in HTML so the header stays a few lines.
-    pub files: Vec<(String, String)>,
     /// The body.
     pub blocks: Vec<Block>,
 }
@@ -33,7 +29,6 @@ impl Page {
         Page {
             title: Some(title.into()),
             header,
-            files: vec![],
             blocks: vec![],
         }
     }
@@ -43,7 +38,6 @@ impl Page {
         Page {
             title: None,
             header: vec![],
-            files: vec![],
             blocks,
         }
     }
@@ -57,10 +51,7 @@ impl Page {
     /// Whether the page holds nothing at all (no title, header or block):
     /// every writer writes it as no text.
     pub fn is_empty(&self) -> bool {
-        self.title.is_none()
-            && self.header.is_empty()
-            && self.files.is_empty()
-            && self.blocks.is_empty()
+        self.title.is_none() && self.header.is_empty() && self.blocks.is_empty()
     }
 
     /// The page's JSON data: its first [`Block::Data`].

@@ -74,12 +74,12 @@ pub fn write_compare(dir: &Path, metadata: &Metadata, c: &Comparison) -> Result<
             "Accuracy loss against latency per step; the Pareto front marked",
         )?);
     }
+    blocks.push(metadata.files_section());
     blocks.push(Block::Data(Data::pretty(with_metadata(metadata, c)?)));
     blocks.push(Block::Records(super::compare::records(c)));
     let page = Page {
         title: Some("anticipator compare".into()),
         header: metadata.header(),
-        files: metadata.files(),
         blocks,
     };
     write_page(dir, "compare", &page)
@@ -277,12 +277,12 @@ pub fn write_sweep(
             "Accuracy loss and latency against the parameter",
         )?);
     }
+    blocks.push(metadata.files_section());
     blocks.push(Block::Data(Data::pretty(with_metadata(metadata, s)?)));
     blocks.push(Block::Records(sweep_records(s)));
     let page = Page {
         title: Some(format!("anticipator sweep of {}", s.parameter)),
         header: metadata.header(),
-        files: metadata.files(),
         blocks,
     };
     write_page(dir, &sweep_stem(s), &page)
@@ -405,12 +405,12 @@ pub fn write_budget(
 ) -> Result<Vec<PathBuf>> {
     let mut blocks = super::decision::blocks(&page.decision, &page.candidates);
     blocks.extend(budget_tables(&page.budgets));
+    blocks.push(metadata.files_section());
     blocks.push(Block::Data(Data::pretty(with_metadata(metadata, page)?)));
     blocks.push(Block::Records(budget_records(&page.budgets)));
     let doc = Page {
         title: Some("anticipator budget".into()),
         header: metadata.header(),
-        files: metadata.files(),
         blocks,
     };
     write_page(dir, "budget", &doc)

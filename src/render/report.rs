@@ -353,13 +353,13 @@ impl ReportDocument {
             ));
         }
         front.extend(sections(blocks));
+        front.push(self.metadata.files_section());
         front.push(Block::Data(Data::pretty(self.json_value()?)));
         front.push(Block::Records(records(self)));
         let blocks = front;
         Ok(Page {
             title: Some("anticipator report".into()),
             header: self.metadata.header(),
-            files: self.metadata.files(),
             blocks,
         })
     }
@@ -650,18 +650,7 @@ pub fn stage_table(r: &ImplementationReport) -> Table {
             .map(|s| (s.seconds > 0.0 && s.cycles > 0.0).then(|| s.cycles / s.seconds / 1e6))
             .collect::<Vec<_>>(),
     );
-    // A stage timed in seconds by its data sheet (the analog array, a
-    // converter) has no clock: "timed", not a clock and a count of 0.
-    let cycles: Vec<String> = integers(&st.iter().map(|s| s.cycles).collect::<Vec<_>>())
-        .into_iter()
-        .zip(st)
-        .map(|(c, s)| if s.cycles > 0.0 { c } else { "timed".into() })
-        .collect();
-    let clock: Vec<String> = clock
-        .into_iter()
-        .zip(st)
-        .map(|(c, s)| if s.cycles > 0.0 { c } else { "timed".into() })
-        .collect();
+    let cycles = integers(&st.iter().map(|s| s.cycles).collect::<Vec<_>>());
     let mut secs: Vec<Option<f64>> = st.iter().map(|s| Some(s.seconds * 1e6)).collect();
     secs.push(Some(r.latency.seconds * 1e6));
     let secs = column(&secs);
@@ -676,8 +665,10 @@ pub fn stage_table(r: &ImplementationReport) -> Table {
         t.rows.push(vec![
             s.name.clone(),
             s.unit.clone(),
-            clock[i].clone(),
-            cycles[i].clone(),
+            // A stage its data sheet times in seconds (the analog array, a
+            // converter) has no clock: "timed", not 0 MHz and 0 cycles.
+            timed_or(s, &clock[i]),
+            timed_or(s, &cycles[i]),
             secs[i].clone(),
         ]);
     }
@@ -689,6 +680,15 @@ pub fn stage_table(r: &ImplementationReport) -> Table {
         secs[st.len()].clone(),
     ]);
     t
+}
+
+/// `cell`, or `timed` for a stage with no cycles of a clock.
+fn timed_or(s: &crate::harness::StageSummary, cell: &str) -> String {
+    if s.cycles > 0.0 {
+        cell.to_string()
+    } else {
+        "timed".into()
+    }
 }
 
 /// Counts (cycles, mean over steps) rounded to whole numbers, one notation:

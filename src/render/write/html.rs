@@ -50,8 +50,7 @@ const PRINT_SCRIPT: &str = "window.addEventListener('beforeprint',function(){doc
 window.addEventListener('afterprint',function(){document.querySelectorAll('details').forEach(function(d){d.open=d.dataset.was==='1';});});";
 
 /// The page as one HTML file: the header, the page's front, then, after a
-/// print page break, its sections, each folded, and last the header's long
-/// entries (the files read with their SHA-256) as a section of their own.
+/// print page break, its sections, each folded.
 pub fn page_text(page: &Page) -> String {
     let title = escape(page.title.as_deref().unwrap_or_default());
     let mut s = format!(
@@ -68,19 +67,6 @@ pub fn page_text(page: &Page) -> String {
             s.push_str("<div class=\"rest\">\n");
         }
         block(b, &mut s);
-    }
-    if !page.files.is_empty() {
-        if !rest {
-            rest = true;
-            s.push_str("<div class=\"rest\">\n");
-        }
-        s.push_str(
-            "<details class=\"section\"><summary><h2>Files read</h2></summary>\n<dl class=\"meta\">\n",
-        );
-        for (k, v) in &page.files {
-            let _ = writeln!(s, "<dt>{}</dt><dd>{}</dd>", escape(k), escape(v));
-        }
-        s.push_str("</dl>\n</details>\n");
     }
     if rest {
         s.push_str("</div>\n");

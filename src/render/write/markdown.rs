@@ -1,6 +1,5 @@
 //! The Markdown writer: a page's title (`# title`), its header as a list of
-//! `**key**: value` lines and its blocks, each after one blank line, the
-//! header's long entries last under `## Files read`; tables
+//! `**key**: value` lines and its blocks, each after one blank line; tables
 //! as pipe tables, plots as links to their files, preformatted text as it
 //! is. Data and records blocks are for programs and are not written.
 
@@ -36,13 +35,6 @@ pub fn page_text(page: &Page) -> String {
         pieces.push(s);
     }
     pieces.extend(page.blocks.iter().filter_map(block));
-    if !page.files.is_empty() {
-        let mut s = "## Files read\n\n".to_string();
-        for (k, v) in &page.files {
-            let _ = writeln!(s, "- **{k}**: {v}");
-        }
-        pieces.push(s);
-    }
     pieces.join("\n")
 }
 
