@@ -338,9 +338,9 @@ fn budget_reports_stages_and_strict_fails_ci() {
     ]));
     for x in [
         "## Latency budget: TI TMS320C25",
-        "| sensor and vision | vision system | 20.000 ms",
+        "| sensor and vision | vision system | 20.0 ms",
         "| layer 1 | dsp |",
-        "**slack**",
+        "| slack |",
         "meets the deadline",
     ] {
         assert!(md.contains(x), "{x}: {md}");

@@ -994,6 +994,69 @@ fn compare_and_budget_open_with_their_decision_and_fold_the_rest_after_a_break()
     assert!(front_of(&html_b.replacen("<div class=\"rest\">", "<div>", 1)).is_err());
 }
 
+/// Whether `printed` (what a command writes to standard output) has the
+/// saved page's sections in its order and its tables to the line: the
+/// saved `.md`'s `## ` headings but "Files read" (the metadata stays with
+/// the saved page), and every table line.
+fn printed_as_saved(printed: &str, saved: &str) -> Result<(), String> {
+    let headings = |md: &str| -> Vec<String> {
+        md.lines()
+            .filter_map(|l| l.strip_prefix("## "))
+            .filter(|t| *t != "Files read")
+            .map(String::from)
+            .collect()
+    };
+    let tables = |md: &str| -> Vec<String> {
+        md.lines()
+            .filter(|l| l.starts_with('|'))
+            .map(String::from)
+            .collect()
+    };
+    if headings(printed) != headings(saved) {
+        return Err(format!(
+            "sections {:?} printed, {:?} saved",
+            headings(printed),
+            headings(saved)
+        ));
+    }
+    if tables(printed) != tables(saved) {
+        return Err("the tables differ".into());
+    }
+    Ok(())
+}
+
+#[test]
+fn compare_and_budget_print_what_their_saved_pages_show_in_its_order() {
+    let dir = temp_dir();
+    let (cmp, bud) = (dir.path().join("c"), dir.path().join("b"));
+    let compare = ["compare", "--chips", C25, CNU];
+    let budget = [
+        "budget",
+        "--chip",
+        CNU,
+        "--period",
+        "0.04",
+        "--vision-latency",
+        "0.02",
+    ];
+    let printed_c = stdout(&ok(&compare));
+    let printed_b = stdout(&ok(&budget));
+    ok(&[&compare[..], &["--out", cmp.to_str().unwrap()]].concat());
+    ok(&[&budget[..], &["--out", bud.to_str().unwrap()]].concat());
+    let saved_c = std::fs::read_to_string(cmp.join("compare.md")).unwrap();
+    let saved_b = std::fs::read_to_string(bud.join("budget.md")).unwrap();
+    assert_eq!(printed_as_saved(&printed_c, &saved_c), Ok(()));
+    assert_eq!(printed_as_saved(&printed_b, &saved_b), Ok(()));
+    assert!(printed_b.contains("| total |"), "{printed_b}");
+    // Broken cases: the comparison's table without its heading (the old
+    // order), and a budget line in the old format (times to 3 decimals of
+    // a millisecond).
+    assert!(printed_as_saved(&printed_c.replacen("## Comparison\n", "", 1), &saved_c).is_err());
+    let old_line = printed_b.replacen("| 20.0 ms |", "| 20.000 ms |", 1);
+    assert_ne!(old_line, printed_b);
+    assert!(printed_as_saved(&old_line, &saved_b).is_err());
+}
+
 /// The words of a rendered page that show float noise: a decimal number
 /// with more than seven significant digits (`19.998999999999878`), an
 /// exponent below -9 (`6.37e-14`), an exponent of 0 to 4 on a number that

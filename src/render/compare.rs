@@ -10,6 +10,11 @@ use crate::plot::FigureFormat;
 use crate::studies::compare::Comparison;
 use crate::studies::decision::Candidate;
 
+/// What the comparison's table measures, said above it on every page.
+pub(super) const TABLE_NOTE: &str = "Accuracy loss: position RMS difference from the f64 network \
+     predictor; error: from the clean path; both in % of the working range. A reference has no \
+     latency model.";
+
 /// What `compare` prints: the decision, the table (one number format per
 /// column, a reference's latency `none`), the error at use, the plots
 /// written; its JSON and its CSV records ([`records`]).
@@ -17,9 +22,14 @@ pub fn page(comparison: &Comparison) -> Page {
     let mut blocks = comparison.decision.as_ref().map_or(vec![], |d| {
         super::decision::blocks(d, &comparison.candidates)
     });
+    // The saved page's order: after the decision, its own section.
+    if comparison.decision.is_some() {
+        blocks.push(Block::Heading(2, "Comparison".into()));
+    }
     blocks.push(Block::Paragraph(format!(
-        "Scenarios: {}. Accuracy loss: position RMS difference from the f64 network predictor; error: from the clean path; both in % of the working range.",
-        comparison.scenarios.join(", ")
+        "Scenarios: {}. {}",
+        comparison.scenarios.join(", "),
+        TABLE_NOTE
     )));
     blocks.push(Block::Table(compare_table(comparison)));
     blocks.extend(super::latency_figure::compare_blocks(comparison));

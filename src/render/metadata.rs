@@ -54,8 +54,9 @@ pub struct Metadata {
     pub date: String,
     /// Seed of the noise and of the chip instances.
     pub seed: u64,
-    /// Object kind.
-    pub object: String,
+    /// Object kind: null when the run has neither an object nor a
+    /// scenario (the header then leaves the line out).
+    pub object: Option<String>,
     /// Every scenario with its parameters, as a scenario file spells them.
     pub scenarios: Vec<serde_json::Value>,
     /// Noise type and level.
@@ -205,7 +206,7 @@ impl Metadata {
     /// This metadata for a run on the measured file `input`: its object,
     /// period and hash come from the file, not from scenarios.
     pub fn with_input(mut self, input: &crate::harness::measured::InputSummary) -> Metadata {
-        self.object = input.object.to_string();
+        self.object = Some(input.object.to_string());
         self.period = Some(input.period);
         self.input = Some(InputMeta {
             file: input.file.clone(),
@@ -259,7 +260,7 @@ impl Metadata {
             object: facts
                 .object
                 .or(facts.scenarios.first().map(|s| s.object))
-                .map_or("-".into(), |o| o.name().into()),
+                .map(|o| o.name().into()),
             scenarios,
             noise: NoiseMeta {
                 kind: facts.noise.map_or("none".into(), |n| n.name().into()),
@@ -304,7 +305,7 @@ impl Metadata {
                 levels.join("; ")
             )
         };
-        vec![
+        let mut lines = vec![
             (
                 "tool".to_string(),
                 format!("anticipator {} (revision {})", self.version, self.revision),
@@ -312,35 +313,41 @@ impl Metadata {
             ("command".into(), self.command.clone()),
             ("date".into(), self.date.clone()),
             ("seed".into(), self.seed.to_string()),
-            ("object".into(), self.object.clone()),
-            match &self.input {
-                Some(i) => (
-                    "input".into(),
-                    format!(
-                        "{} (SHA-256 {}; DOFs {}; {} rows, {} gaps, {} dropouts, {} restarts)",
-                        i.file,
-                        i.sha256.as_deref().unwrap_or("not hashed"),
-                        i.dofs,
-                        i.rows,
-                        i.gaps,
-                        i.dropouts,
-                        i.restarts
-                    ),
+        ];
+        if let Some(o) = &self.object {
+            lines.push(("object".into(), o.clone()));
+        }
+        match &self.input {
+            Some(i) => lines.push((
+                "input".into(),
+                format!(
+                    "{} (SHA-256 {}; DOFs {}; {} rows, {} gaps, {} dropouts, {} restarts)",
+                    i.file,
+                    i.sha256.as_deref().unwrap_or("not hashed"),
+                    i.dofs,
+                    i.rows,
+                    i.gaps,
+                    i.dropouts,
+                    i.restarts
                 ),
-                None => ("scenarios".into(), names.join(", ")),
-            },
-            ("noise".into(), noise),
-            (
-                "period".into(),
-                match (&self.input, self.period) {
-                    (Some(_), Some(p)) => {
-                        format!("{}, the file's median step", super::number::seconds(p, 5))
-                    }
-                    (_, p) => p.map_or("each scenario's own".into(), |p| {
-                        super::number::seconds(p, 5)
-                    }),
-                },
-            ),
+            )),
+            None if !names.is_empty() => lines.push(("scenarios".into(), names.join(", "))),
+            None => {}
+        }
+        lines.push(("noise".into(), noise));
+        let period = match (&self.input, self.period) {
+            (Some(_), Some(p)) => Some(format!(
+                "{}, the file's median step",
+                super::number::seconds(p, 5)
+            )),
+            (_, Some(p)) => Some(super::number::seconds(p, 5)),
+            // Scenarios of different periods; with none, there is no period.
+            (_, None) => (!names.is_empty()).then(|| "each scenario's own".into()),
+        };
+        if let Some(p) = period {
+            lines.push(("period".into(), p));
+        }
+        lines.extend([
             (
                 "vision latency".into(),
                 super::number::seconds(self.vision_latency, 5),
@@ -352,7 +359,8 @@ impl Metadata {
                     self.chips.len()
                 ),
             ),
-        ]
+        ]);
+        lines
     }
 
     /// The header's long entries as the page's last section, "Files read":
@@ -399,5 +407,50 @@ impl Metadata {
             ));
         }
         h
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn keys(m: &Metadata) -> Vec<String> {
+        m.header().into_iter().map(|(k, _)| k).collect()
+    }
+
+    /// A run with neither an object nor a scenario says nothing of them:
+    /// no `object: -`, no empty scenario list, no "each scenario's own"
+    /// period; its JSON's object is null. The broken case, a run with a
+    /// scenario, must have all three lines.
+    #[test]
+    fn a_run_without_object_or_scenario_leaves_their_lines_out() {
+        let none = Metadata::new(&RunFacts {
+            command: "anticipator analog enob".into(),
+            ..RunFacts::default()
+        })
+        .unwrap();
+        let k = keys(&none);
+        for absent in ["object", "scenarios", "period"] {
+            assert!(!k.iter().any(|x| x == absent), "{absent} in {k:?}");
+        }
+        let blank = none
+            .header()
+            .into_iter()
+            .find(|(_, v)| v == "-" || v.is_empty());
+        assert_eq!(blank, None);
+        let json = serde_json::to_value(&none).unwrap();
+        assert!(json["object"].is_null(), "{json}");
+
+        let scenario = [Scenario::builtin("packaging").unwrap()];
+        let some = Metadata::new(&RunFacts {
+            scenarios: &scenario,
+            ..RunFacts::default()
+        })
+        .unwrap();
+        let k = keys(&some);
+        for present in ["object", "scenarios", "period"] {
+            assert!(k.iter().any(|x| x == present), "{present} not in {k:?}");
+        }
+        assert_eq!(serde_json::to_value(&some).unwrap()["object"], "planar");
     }
 }

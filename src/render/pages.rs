@@ -57,11 +57,7 @@ fn svg_block(path: &Path, title: &str) -> Result<Block> {
 /// sections after a page break, the files read last.
 pub fn write_compare(dir: &Path, metadata: &Metadata, c: &Comparison) -> Result<Vec<PathBuf>> {
     let table = vec![
-        Block::Paragraph(
-            "Accuracy loss: position RMS difference from the f64 network predictor; error: from the \
-             clean path; both in % of the working range. A reference has no latency model."
-                .into(),
-        ),
+        Block::Paragraph(super::compare::TABLE_NOTE.into()),
         Block::Table(super::compare::compare_table(c)),
     ];
     let mut rest = vec![];
