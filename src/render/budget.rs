@@ -1,10 +1,12 @@
-//! The latency budget (`anticipator budget`) as Markdown for a design
-//! review: one table per implementation, stage by stage, and the verdict;
-//! the page `budget` prints ([`page`]).
+//! The latency budget (`anticipator budget`) for a design review: one
+//! table per implementation, stage by stage, and the verdict
+//! ([`budget_tables`]), its CSV records, and the page `budget` prints
+//! ([`page`]); the saved page is [`super::pages::write_budget`].
 
 use serde::Serialize;
 
-use super::page::{Block, Data, Page};
+use super::page::{Block, Data, Page, Records};
+use super::table::{Align, Table, column};
 use crate::harness::budget::LatencyBudget;
 use crate::studies::decision::{Candidate, Decision};
 
@@ -22,12 +24,12 @@ pub struct BudgetPage {
 }
 
 /// What `budget` prints: the decision first, then each part's budget
-/// ([`super::pages::budget_tables`], as the saved page has them); its
+/// ([`budget_tables`], as the saved page has them); its
 /// JSON stays the array of budgets scripts read (the saved page's adds the
 /// decision, [`super::pages::write_budget`]).
 pub fn page(page: &BudgetPage) -> Page {
     let mut blocks = super::decision::blocks(&page.decision, &page.candidates);
-    blocks.extend(super::pages::budget_tables(&page.budgets));
+    blocks.extend(budget_tables(&page.budgets));
     blocks.push(Block::Data(Data::pretty(page.budgets.clone())));
     Page::of(blocks)
 }
@@ -38,8 +40,109 @@ pub fn page_markdown(p: &BudgetPage) -> String {
 }
 
 /// The budgets as Markdown for a design review: the tables of
-/// [`super::pages::budget_tables`], which the saved page shows in its
+/// [`budget_tables`], which the saved page shows in its
 /// sections.
 pub fn to_markdown(budgets: &[LatencyBudget]) -> String {
-    super::write::markdown::page_text(&Page::of(super::pages::budget_tables(budgets)))
+    super::write::markdown::page_text(&Page::of(budget_tables(budgets)))
+}
+
+/// The budget tables: per implementation, stage by stage, one format per column.
+pub fn budget_tables(budgets: &[LatencyBudget]) -> Vec<Block> {
+    let mut blocks = vec![];
+    for b in budgets {
+        blocks.push(Block::Heading(
+            2,
+            format!("Latency budget: {}", b.implementation),
+        ));
+        let mut p = String::new();
+        if let Some(f) = &b.chip_file {
+            p.push_str(&format!("Chip file {}; ", super::path::shown(f)));
+        }
+        p.push_str(&format!(
+            "deadline (sampling period) {}.",
+            super::number::seconds(b.deadline, 5)
+        ));
+        blocks.push(Block::Paragraph(p));
+        // Times with their own prefix (15.0 ms of vision beside 804 ns of
+        // postconditioning): one column of milliseconds would need four
+        // decades.
+        let time = |v: f64| super::number::seconds(v, 3);
+        let mut typical: Vec<String> = b.lines.iter().map(|l| time(l.typical_seconds)).collect();
+        typical.extend([time(b.total_typical), time(b.slack_typical)]);
+        let mut worst: Vec<String> = b.lines.iter().map(|l| time(l.worst_seconds)).collect();
+        worst.extend([time(b.total_worst), time(b.slack_worst)]);
+        let mut share: Vec<Option<f64>> = b
+            .lines
+            .iter()
+            .map(|l| Some(100.0 * l.worst_seconds / b.deadline))
+            .collect();
+        share.extend([Some(100.0 * b.total_worst / b.deadline), None]);
+        let share = column(&share);
+        let mut names: Vec<(String, String)> = b
+            .lines
+            .iter()
+            .map(|l| (l.stage.clone(), l.unit.clone()))
+            .collect();
+        names.push(("total".into(), String::new()));
+        names.push(("slack".into(), String::new()));
+        let mut t = Table::new(&[
+            ("stage", Align::Left),
+            ("unit", Align::Left),
+            ("typical", Align::Right),
+            ("worst case", Align::Right),
+            ("share of period %", Align::Right),
+        ]);
+        for (i, (stage, unit)) in names.into_iter().enumerate() {
+            t.rows.push(vec![
+                stage,
+                unit,
+                typical[i].clone(),
+                worst[i].clone(),
+                share[i].clone(),
+            ]);
+        }
+        blocks.push(Block::Table(t.explain_empty(
+            "share of period %",
+            "the slack is what the period leaves, not a share of it",
+        )));
+        blocks.push(Block::Paragraph(format!(
+            "Verdict: {}.",
+            if b.fits {
+                "the worst case meets the deadline".to_string()
+            } else {
+                format!(
+                    "the worst case misses the deadline by {}",
+                    super::number::seconds(-b.slack_worst, 3)
+                )
+            }
+        )));
+    }
+    blocks
+}
+
+/// The budget's CSV records: one per stage of each implementation.
+pub fn budget_records(budgets: &[LatencyBudget]) -> Records {
+    let mut out = Records::new([
+        "implementation",
+        "stage",
+        "unit",
+        "typical_seconds",
+        "worst_seconds",
+        "deadline",
+        "fits",
+    ]);
+    for b in budgets {
+        for l in &b.lines {
+            out.rows.push(vec![
+                b.implementation.clone(),
+                l.stage.clone(),
+                l.unit.clone(),
+                l.typical_seconds.to_string(),
+                l.worst_seconds.to_string(),
+                b.deadline.to_string(),
+                b.fits.to_string(),
+            ]);
+        }
+    }
+    out
 }

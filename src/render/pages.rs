@@ -13,7 +13,6 @@ use super::metadata::Metadata;
 use super::page::{Block, Data, Page, Records, sections};
 use super::table::{Align, Table, column};
 use super::write::write_page;
-use crate::harness::budget::LatencyBudget;
 use crate::studies::compare::Comparison;
 use crate::studies::sweep::Sweep;
 use crate::{Error, Result};
@@ -301,107 +300,6 @@ pub fn sweep_stem(s: &Sweep) -> String {
     super::sweep_figure::file_stem(s)
 }
 
-/// The budget tables: per implementation, stage by stage, one format per column.
-pub fn budget_tables(budgets: &[LatencyBudget]) -> Vec<Block> {
-    let mut blocks = vec![];
-    for b in budgets {
-        blocks.push(Block::Heading(
-            2,
-            format!("Latency budget: {}", b.implementation),
-        ));
-        let mut p = String::new();
-        if let Some(f) = &b.chip_file {
-            p.push_str(&format!("Chip file {}; ", super::path::shown(f)));
-        }
-        p.push_str(&format!(
-            "deadline (sampling period) {}.",
-            super::number::seconds(b.deadline, 5)
-        ));
-        blocks.push(Block::Paragraph(p));
-        // Times with their own prefix (15.0 ms of vision beside 804 ns of
-        // postconditioning): one column of milliseconds would need four
-        // decades.
-        let time = |v: f64| super::number::seconds(v, 3);
-        let mut typical: Vec<String> = b.lines.iter().map(|l| time(l.typical_seconds)).collect();
-        typical.extend([time(b.total_typical), time(b.slack_typical)]);
-        let mut worst: Vec<String> = b.lines.iter().map(|l| time(l.worst_seconds)).collect();
-        worst.extend([time(b.total_worst), time(b.slack_worst)]);
-        let mut share: Vec<Option<f64>> = b
-            .lines
-            .iter()
-            .map(|l| Some(100.0 * l.worst_seconds / b.deadline))
-            .collect();
-        share.extend([Some(100.0 * b.total_worst / b.deadline), None]);
-        let share = column(&share);
-        let mut names: Vec<(String, String)> = b
-            .lines
-            .iter()
-            .map(|l| (l.stage.clone(), l.unit.clone()))
-            .collect();
-        names.push(("total".into(), String::new()));
-        names.push(("slack".into(), String::new()));
-        let mut t = Table::new(&[
-            ("stage", Align::Left),
-            ("unit", Align::Left),
-            ("typical", Align::Right),
-            ("worst case", Align::Right),
-            ("share of period %", Align::Right),
-        ]);
-        for (i, (stage, unit)) in names.into_iter().enumerate() {
-            t.rows.push(vec![
-                stage,
-                unit,
-                typical[i].clone(),
-                worst[i].clone(),
-                share[i].clone(),
-            ]);
-        }
-        blocks.push(Block::Table(t.explain_empty(
-            "share of period %",
-            "the slack is what the period leaves, not a share of it",
-        )));
-        blocks.push(Block::Paragraph(format!(
-            "Verdict: {}.",
-            if b.fits {
-                "the worst case meets the deadline".to_string()
-            } else {
-                format!(
-                    "the worst case misses the deadline by {}",
-                    super::number::seconds(-b.slack_worst, 3)
-                )
-            }
-        )));
-    }
-    blocks
-}
-
-/// The budget's CSV records: one per stage of each implementation.
-pub fn budget_records(budgets: &[LatencyBudget]) -> Records {
-    let mut out = Records::new([
-        "implementation",
-        "stage",
-        "unit",
-        "typical_seconds",
-        "worst_seconds",
-        "deadline",
-        "fits",
-    ]);
-    for b in budgets {
-        for l in &b.lines {
-            out.rows.push(vec![
-                b.implementation.clone(),
-                l.stage.clone(),
-                l.unit.clone(),
-                l.typical_seconds.to_string(),
-                l.worst_seconds.to_string(),
-                b.deadline.to_string(),
-                b.fits.to_string(),
-            ]);
-        }
-    }
-    out
-}
-
 /// Writes the budget's page (`budget.md`, `.html`, `.json`, `.csv`) into
 /// `dir`: its front the decision with its candidate table, then, after a
 /// page break, each part's budget in a section, the files read last.
@@ -411,10 +309,10 @@ pub fn write_budget(
     page: &super::budget::BudgetPage,
 ) -> Result<Vec<PathBuf>> {
     let mut blocks = super::decision::blocks(&page.decision, &page.candidates);
-    blocks.extend(sections(budget_tables(&page.budgets)));
+    blocks.extend(sections(super::budget::budget_tables(&page.budgets)));
     blocks.push(metadata.files_section());
     blocks.push(Block::Data(Data::pretty(with_metadata(metadata, page)?)));
-    blocks.push(Block::Records(budget_records(&page.budgets)));
+    blocks.push(Block::Records(super::budget::budget_records(&page.budgets)));
     let doc = Page {
         title: Some("anticipator budget".into()),
         header: metadata.header(),
