@@ -6,9 +6,9 @@
 //! Exit status: 0 on success (also when standard output is a closed pipe,
 //! `| head`), 1 on an error or a failed outcome, 2 on a flag clap refuses.
 
-use std::cell::RefCell;
 use std::io::IsTerminal;
 use std::process::ExitCode;
+use std::sync::Mutex;
 
 use anticipator::{CommandOption, Error, app, render};
 
@@ -40,7 +40,7 @@ fn in_flag_terms(e: Error) -> anyhow::Error {
 
 /// Bars and spinners on standard error, hidden when it is not a terminal.
 #[derive(Default)]
-struct Bars(RefCell<Option<indicatif::ProgressBar>>);
+struct Bars(Mutex<Option<indicatif::ProgressBar>>);
 
 impl app::Progress for Bars {
     fn begin(&self, what: &str, steps: Option<u64>) {
@@ -63,11 +63,11 @@ impl app::Progress for Bars {
             bar.enable_steady_tick(std::time::Duration::from_millis(120));
             bar
         };
-        *self.0.borrow_mut() = Some(bar);
+        *self.0.lock().unwrap_or_else(|e| e.into_inner()) = Some(bar);
     }
 
     fn step(&self, done: u64, message: Option<String>) {
-        if let Some(bar) = &*self.0.borrow() {
+        if let Some(bar) = &*self.0.lock().unwrap_or_else(|e| e.into_inner()) {
             bar.set_position(done);
             if let Some(m) = message {
                 bar.set_message(m);
@@ -76,7 +76,7 @@ impl app::Progress for Bars {
     }
 
     fn end(&self) {
-        if let Some(bar) = self.0.borrow_mut().take() {
+        if let Some(bar) = self.0.lock().unwrap_or_else(|e| e.into_inner()).take() {
             bar.finish_and_clear();
         }
     }

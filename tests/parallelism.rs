@@ -1,7 +1,8 @@
 //! The instances of a study run in parallel: in a pool of two named
 //! threads, the instance tasks of a Monte Carlo, a drift study, the
-//! harness over analog instances and a retraining's held-out measurement
-//! are observed on both threads ([`anticipator::placement`]). A fact about
+//! harness over analog instances and a retraining's held-out measurement,
+//! the points of a sweep and the per-method fits of a measured file are
+//! observed on both threads ([`anticipator::placement`]). A fact about
 //! where the work ran, not a timing. Broken case: the same study in a pool
 //! of one thread is observed on one thread only, and the check says so.
 
@@ -11,7 +12,7 @@ use anticipator::hardware::Deployment;
 use anticipator::hardware::chip_file::ChipFile;
 use anticipator::motion::scenario::modulated_circle_path;
 use anticipator::net::default_model;
-use anticipator::placement::Recorder;
+use anticipator::placement::{Recorder, Task};
 use anticipator::predict::{ObjectKind, Rho, RhoTable};
 use anticipator::studies::analog as studies;
 use anticipator::studies::retrain::{self, RetrainSettings};
@@ -35,6 +36,16 @@ fn deployment() -> Deployment {
 /// Runs `study` in a pool of `threads` threads named `<prefix><i>` and
 /// returns how many instance tasks each thread of that pool took.
 fn tasks_per_thread(prefix: &str, threads: usize, study: impl FnOnce() + Send) -> Vec<usize> {
+    of_kind_per_thread(Task::Instance, prefix, threads, study)
+}
+
+/// [`tasks_per_thread`] for the tasks of kind `task`.
+fn of_kind_per_thread(
+    task: Task,
+    prefix: &str,
+    threads: usize,
+    study: impl FnOnce() + Send,
+) -> Vec<usize> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .thread_name({
@@ -46,7 +57,7 @@ fn tasks_per_thread(prefix: &str, threads: usize, study: impl FnOnce() + Send) -
     let recorder = Recorder::start();
     pool.install(study);
     recorder
-        .tasks_by_thread(prefix)
+        .by_thread(task, prefix)
         .into_iter()
         .map(|(_, n)| n)
         .collect()
@@ -122,4 +133,76 @@ fn retraining_held_out_instances_run_on_both_threads() {
         retrain::retrain(&chip, &d, &p, None, &settings).unwrap();
     });
     assert!(spread_over(&two, 2), "{two:?}");
+}
+
+/// A sweep's points are independent harness runs: all of them go to the
+/// pool at once. Counted are the point tasks (not the harness's own runs
+/// inside each point): 13 of them, on both threads of two, on one of one.
+#[test]
+fn sweep_points_run_on_both_threads() {
+    use anticipator::harness::HarnessConfig;
+    use anticipator::motion::Scenario;
+    use anticipator::studies::sweep::{SweepRange, run_sweep};
+    let base = anticipator::hardware::chip_file::ChipFile::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("chips/ti-tms320c25.ron"),
+    )
+    .unwrap();
+    let config = HarnessConfig {
+        chips: vec![],
+        loaded_chips: vec![],
+        scenarios: vec![Scenario::resolve("packaging").unwrap()],
+        network: default_model().unwrap().1,
+        period: None,
+        vision_latency: 0.02,
+        seed: 1,
+        noise: None,
+        include_cubic_references: false,
+        chips_sampled: 1,
+    };
+    let range = SweepRange::parse("formats.weight_frac_bits=3..15").unwrap();
+    let sweep = |seen: &mut usize| {
+        let s = run_sweep(&base, &range, None, &config, |k| *seen = k).unwrap();
+        assert_eq!(s.points.len(), 13);
+    };
+    let mut seen = 0;
+    let two = of_kind_per_thread(Task::SweepPoint, "sweep-two-", 2, || sweep(&mut seen));
+    assert!(spread_over(&two, 2), "{two:?}");
+    assert_eq!(two.iter().sum::<usize>(), 13);
+    assert_eq!(seen, 13, "the progress counts every point");
+    let one = of_kind_per_thread(Task::SweepPoint, "sweep-one-", 1, || sweep(&mut seen));
+    assert!(!spread_over(&one, 2), "one thread cannot spread: {one:?}");
+}
+
+/// The methods' fits on a measured file (alpha-beta-gamma, the two Kalman
+/// filters, the network's factor) are independent searches: the four run
+/// in parallel, on both threads of two, on one of one.
+#[test]
+fn measured_file_fits_run_on_both_threads() {
+    use anticipator::harness::fit::{FitInputs, GivenParams, fit};
+    use anticipator::motion::measurements::read_measurements;
+    let file = read_measurements(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/hawkeye-ball-1.csv"),
+        0.1,
+    )
+    .unwrap();
+    let (model, net) = default_model().unwrap();
+    let inputs = FitInputs {
+        on: "file".into(),
+        scored: "file".into(),
+        network: Some(&net),
+        model_rho: Rho::uniform(model.rho),
+        rho_given: None,
+        given: GivenParams::default(),
+        no_fit: false,
+        only: None,
+    };
+    let two = of_kind_per_thread(Task::Fit, "fit-two-", 2, || {
+        fit(&file, &inputs).unwrap();
+    });
+    assert!(spread_over(&two, 2), "{two:?}");
+    assert_eq!(two.iter().sum::<usize>(), 4);
+    let one = of_kind_per_thread(Task::Fit, "fit-one-", 1, || {
+        fit(&file, &inputs).unwrap();
+    });
+    assert!(!spread_over(&one, 2), "one thread cannot spread: {one:?}");
 }

@@ -203,7 +203,7 @@ impl Outcome {
 
 /// How a job reports progress: the binary draws bars and spinners, tests
 /// pass [`Quiet`].
-pub trait Progress {
+pub trait Progress: Sync {
     /// Work named `what` begins: `steps` of it, or of unknown length.
     fn begin(&self, what: &str, steps: Option<u64>);
     /// `done` steps are done; `message` says how it goes.

@@ -8,6 +8,7 @@
 
 use std::path::{Path, PathBuf};
 
+use rayon::prelude::*;
 use serde::Serialize;
 
 use std::sync::Arc;
@@ -288,9 +289,11 @@ fn compare_with_best(rows: &mut [super::ImplementationReport], seed: u64) {
     };
     let best_steps = std::mem::take(&mut rows[best].scored_steps);
     let best_name = rows[best].name.clone();
-    for (i, r) in rows.iter_mut().enumerate() {
+    // Each row's resampling is its own (seeded alike): in parallel, the
+    // same bits.
+    rows.par_iter_mut().enumerate().for_each(|(i, r)| {
         if i == best {
-            continue;
+            return;
         }
         let (linear, angles) = super::bootstrap::versus(&r.scored_steps, &best_steps, seed);
         if let Some(e) = &mut r.error_vs_next {
@@ -300,7 +303,7 @@ fn compare_with_best(rows: &mut [super::ImplementationReport], seed: u64) {
                 orientation_rms_deg_diff_ci95: angles,
             });
         }
-    }
+    });
     rows[best].scored_steps = best_steps;
 }
 

@@ -19,12 +19,12 @@ pub mod measured;
 pub mod metrics;
 mod observe;
 pub mod pareto;
+mod sources;
 pub(crate) mod track;
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::hardware::chip_file::LoadedChip;
@@ -41,7 +41,8 @@ use crate::predict::{
     PaperCubic, Prediction, Window,
 };
 use crate::{Error, Result};
-use observe::{ProfileObserver, deployment_of};
+use observe::deployment_of;
+pub(crate) use sources::run_sources;
 
 pub use loaded::{ChipEntry, ChipSet};
 pub use metrics::{AccuracyStats, QuantityStats};
@@ -701,95 +702,6 @@ pub(crate) struct Common<'a> {
     pub classical: ClassicalParams,
     /// Observe the fixed-point profile of every chip row.
     pub profile: bool,
-}
-
-/// Runs every source (every instance of an analog part) over every track,
-/// in parallel but in a fixed order, and summarises each source into one
-/// row; a chip that fails goes to `failures`. With `common.profile`, also
-/// the fixed-point profile of the rows, observed over the windows each
-/// chip's instance 0 predicted from.
-pub(crate) fn run_sources(
-    sources: &[Source],
-    tracks: &[track::Track],
-    common: &Common,
-    failures: &mut Vec<Failure>,
-) -> Result<(Vec<ImplementationReport>, Option<Profile>)> {
-    // (source, instance, track) in a fixed order; the parallel map keeps
-    // it, so the result does not depend on the thread count.
-    let counts: Vec<usize> = sources
-        .iter()
-        .map(|s| s.instances(common.chips_sampled))
-        .collect();
-    let n_tracks = tracks.len();
-    let triples: Vec<(usize, usize, usize)> = (0..sources.len())
-        .flat_map(|i| (0..counts[i]).flat_map(move |k| (0..n_tracks).map(move |j| (i, k, j))))
-        .collect();
-    let runs: Vec<Result<track::TrackRun>> = triples
-        .par_iter()
-        .map(|&(i, k, j)| {
-            crate::placement::task_started();
-            let seed = instance_seed(common.seed, k);
-            let observe = common.profile && k == 0 && sources[i].chip().is_some();
-            run_one(&sources[i], &tracks[j], common, seed, observe)
-        })
-        .collect();
-    let mut implementations = Vec::new();
-    let mut profile = common.profile.then(ProfileObserver::default);
-    let mut start = 0;
-    for (i, source) in sources.iter().enumerate() {
-        let len = counts[i] * n_tracks;
-        let mine: Vec<&Result<track::TrackRun>> = runs[start..start + len].iter().collect();
-        start += len;
-        if let Some(Err(e)) = mine.iter().find(|r| r.is_err()) {
-            match source {
-                Source::Chip(c) | Source::ChipMethod(c, _) => failures.push(Failure {
-                    chip_file: c.path.clone(),
-                    error: e.to_string(),
-                }),
-                _ => {
-                    return Err(Error::Unsupported(format!(
-                        "the float reference failed: {e}"
-                    )));
-                }
-            }
-            continue;
-        }
-        let ok: Vec<&track::TrackRun> = mine.iter().filter_map(|r| r.as_ref().ok()).collect();
-        let method = source.method();
-        let shape = common.network.shape();
-        let mut report = summarise(&ok, common.vision_latency, method, &shape);
-        if let Some(e) = &mut report.error_vs_next {
-            report.scored_steps = bootstrap::scored_steps(&ok);
-            (e.position_rms_mm_ci95, e.orientation_rms_deg_ci95) =
-                bootstrap::intervals_of(&report.scored_steps, common.seed);
-        }
-        if counts[i] > 1 {
-            let per_instance: Vec<f64> = ok
-                .chunks(n_tracks)
-                .map(|runs| {
-                    let mut loss = metrics::AccuracyAccumulator::default();
-                    for r in runs {
-                        loss.merge(&r.loss);
-                    }
-                    loss.stats().position.rms_pct
-                })
-                .collect();
-            let first = summarise(&ok[..n_tracks], common.vision_latency, method, &shape);
-            report.latency = first.latency;
-            report.budget = first.budget;
-            report.notes = first.notes;
-            report.instances = Some(InstanceSpread {
-                count: counts[i],
-                position_rms_pct: SpreadStats::of(&per_instance),
-            });
-        }
-        report.chip = source.chip().cloned();
-        if let Some(p) = &mut profile {
-            p.row(&report, &ok[..n_tracks], tracks, common)?;
-        }
-        implementations.push(report);
-    }
-    Ok((implementations, profile.map(|p| p.profile)))
 }
 
 impl Source {

@@ -595,7 +595,7 @@ pub fn run_sweep(
     range: &SweepRange,
     budget_pct: Option<f64>,
     config: &crate::harness::HarnessConfig,
-    mut progress: impl FnMut(usize),
+    progress: impl FnMut(usize) + Send,
 ) -> Result<Sweep> {
     if let Some(b) = budget_pct
         && !(b.is_finite() && b >= 0.0)
@@ -663,23 +663,35 @@ pub fn run_sweep(
             },
         )
     };
-    let jobs: Vec<(f64, ChipFile)> = range.values.iter().copied().zip(variants).collect();
-    let chunk = rayon::current_num_threads().max(1);
-    let mut points = Vec::with_capacity(jobs.len());
+    // All the points at once, each point's runs spread over the threads
+    // too (the harness's own parallel map): a point waits for no other, so
+    // no thread idles at the end of a batch of points while the other
+    // finishes its last run. Collected in order: the same bits on any
+    // thread count. The progress counts points as they finish.
+    let finished = std::sync::Mutex::new((0usize, progress));
+    let done: Vec<Result<(SweepPoint, Option<f64>)>> = range
+        .values
+        .par_iter()
+        .zip(variants)
+        .with_max_len(1)
+        .map(|(&value, chip)| {
+            crate::placement::started(crate::placement::Task::SweepPoint);
+            let point = run_point(value, chip);
+            let mut finished = finished.lock().unwrap_or_else(|e| e.into_inner());
+            finished.0 += 1;
+            let n = finished.0;
+            (finished.1)(n);
+            point
+        })
+        .collect();
+    let mut points = Vec::with_capacity(done.len());
     let mut latency_budget_seconds = None;
-    for group in jobs.chunks(chunk) {
-        let done: Vec<Result<(SweepPoint, Option<f64>)>> = group
-            .par_iter()
-            .map(|(value, chip)| run_point(*value, chip.clone()))
-            .collect();
-        for result in done {
-            let (point, latency_budget) = result?;
-            if latency_budget_seconds.is_none() {
-                latency_budget_seconds = latency_budget;
-            }
-            points.push(point);
-            progress(points.len());
+    for result in done {
+        let (point, latency_budget) = result?;
+        if latency_budget_seconds.is_none() {
+            latency_budget_seconds = latency_budget;
         }
+        points.push(point);
     }
     if points.iter().all(|p| p.error.is_some()) {
         return Err(Error::Unsupported(format!(

@@ -460,32 +460,77 @@ fn fit_with(dofs: DofSet, file: Option<&MeasurementFile>, inputs: &FitInputs) ->
     // The data fitted on: none without fitting.
     let data = file.filter(|_| !inputs.no_fit);
     let defaults = ClassicalParams::default();
+    // The four fits are independent (each sets its own fields of the
+    // classical parameters, from the defaults): they run in parallel, each
+    // on its own copy, and are merged in the order they were written, so
+    // the first error and every value are as if run one after another.
+    type Fitted = Result<Option<(Vec<Param>, ClassicalParams)>>;
+    let classical_fit = |method: Method,
+                         f: &(dyn Fn(&mut ClassicalParams) -> Result<Vec<Param>> + Sync)|
+     -> Fitted {
+        if !inputs.wants(method) {
+            return Ok(None);
+        }
+        crate::placement::started(crate::placement::Task::Fit);
+        let mut c = defaults;
+        Ok(Some((f(&mut c)?, c)))
+    };
+    let ((abg, cv), (ca, network)): ((Fitted, Fitted), (Fitted, Result<Option<_>>)) = rayon::join(
+        || {
+            rayon::join(
+                || classical_fit(Method::Abg, &|c| fit_abg(dofs, data, inputs, c)),
+                || {
+                    classical_fit(Method::KalmanCv, &|c| {
+                        fit_kalman::<2>(dofs, data, inputs, c)
+                    })
+                },
+            )
+        },
+        || {
+            rayon::join(
+                || {
+                    classical_fit(Method::KalmanCa, &|c| {
+                        fit_kalman::<3>(dofs, data, inputs, c)
+                    })
+                },
+                || {
+                    inputs
+                        .wants(Method::Network)
+                        .then(|| {
+                            crate::placement::started(crate::placement::Task::Fit);
+                            fit_rho(dofs, data, inputs)
+                        })
+                        .transpose()
+                },
+            )
+        },
+    );
     let mut classical = defaults;
     let mut params = BTreeMap::new();
-    if inputs.wants(Method::Abg) {
-        params.insert("abg", fit_abg(dofs, data, inputs, &mut classical)?);
+    if let Some((p, c)) = abg? {
+        params.insert("abg", p);
+        classical.linear.abg_theta = c.linear.abg_theta;
+        classical.angles.abg_theta = c.angles.abg_theta;
     }
-    if inputs.wants(Method::KalmanCv) {
-        params.insert(
-            "kalman-cv",
-            fit_kalman::<2>(dofs, data, inputs, &mut classical)?,
-        );
+    if let Some((p, c)) = cv? {
+        params.insert("kalman-cv", p);
+        classical.linear.kalman_cv = c.linear.kalman_cv;
+        classical.angles.kalman_cv = c.angles.kalman_cv;
     }
-    if inputs.wants(Method::KalmanCa) {
-        params.insert(
-            "kalman-ca",
-            fit_kalman::<3>(dofs, data, inputs, &mut classical)?,
-        );
+    if let Some((p, c)) = ca? {
+        params.insert("kalman-ca", p);
+        classical.linear.kalman_ca = c.linear.kalman_ca;
+        classical.angles.kalman_ca = c.angles.kalman_ca;
     }
-    let rho = if inputs.wants(Method::Network) {
-        let (rho, network) = fit_rho(dofs, data, inputs)?;
-        params.insert("network", network);
-        rho
-    } else {
-        inputs
+    let rho = match network? {
+        Some((rho, network)) => {
+            params.insert("network", network);
+            rho
+        }
+        None => inputs
             .rho_given
             .clone()
-            .unwrap_or_else(|| RhoTable::uniform(dofs.len(), inputs.model_rho))
+            .unwrap_or_else(|| RhoTable::uniform(dofs.len(), inputs.model_rho)),
     };
     // The FIR programs narrow by the data they run on even when nothing
     // is fitted: their scaling is not a tuning but their word length's.
