@@ -8,6 +8,8 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use rayon::prelude::*;
+
 use crate::hardware::chip_file::{ChipFile, LoadedChip};
 
 use super::Failure;
@@ -31,10 +33,11 @@ pub struct ChipSet {
 }
 
 impl ChipSet {
-    /// Reads, hashes, parses and validates every file of `paths` once.
+    /// Reads, hashes, parses and validates every file of `paths` once,
+    /// the files in parallel (each on its own; kept in the order given).
     pub fn load(paths: &[PathBuf]) -> ChipSet {
         ChipSet {
-            entries: paths.iter().map(|p| Self::entry(p)).collect(),
+            entries: paths.par_iter().map(|p| Self::entry(p)).collect(),
         }
     }
 

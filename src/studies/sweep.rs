@@ -608,11 +608,15 @@ pub fn run_sweep(
     }
     let path = resolve_field(&base.chip, &range.name)?;
     let layers = config.network.layers().len();
-    let variants: Vec<ChipFile> = range
+    // Each value's chip file is built and validated on the pool (a few ms
+    // for a dozen values, all before any point runs); the first error in
+    // the range's order is the one reported.
+    let variants: Vec<Result<ChipFile>> = range
         .values
-        .iter()
+        .par_iter()
         .map(|&v| with_value(&base.chip, &path, v, range.integers, layers))
-        .collect::<Result<_>>()?;
+        .collect();
+    let variants: Vec<ChipFile> = variants.into_iter().collect::<Result<_>>()?;
     // The work budget (crate::work): every point is one harness run of the
     // chip (all its instances) and the f64 reference.
     let base_config = crate::harness::HarnessConfig {
