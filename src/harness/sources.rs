@@ -67,11 +67,11 @@ enum Row {
 
 impl Source {
     /// What one run of it costs, relative to a step of an f64 row: its
-    /// part's weight-visit cost ([`crate::studies::visit_cost`]) for a part,
-    /// 1 for a row on the host.
+    /// part kind's weight-visit cost (`visit_cost` of the kind's identity,
+    /// what the work budget counts) for a part, 1 for a row on the host.
     fn run_cost(&self) -> u64 {
         match self {
-            Source::Chip(c) | Source::ChipMethod(c, _) => crate::studies::visit_cost(&c.chip.part),
+            Source::Chip(c) | Source::ChipMethod(c, _) => c.chip.part.kind().identity().visit_cost,
             _ => 1,
         }
     }
