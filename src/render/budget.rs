@@ -6,7 +6,7 @@
 use serde::Serialize;
 
 use super::page::{Block, Data, Page, Records};
-use super::table::{Align, Table, column};
+use super::table::{Align, Table};
 use crate::harness::budget::LatencyBudget;
 use crate::studies::decision::{Candidate, Decision};
 
@@ -77,7 +77,7 @@ pub fn budget_tables(budgets: &[LatencyBudget]) -> Vec<Block> {
             .map(|l| Some(100.0 * l.worst_seconds / b.deadline))
             .collect();
         share.extend([Some(100.0 * b.total_worst / b.deadline), None]);
-        let share = column(&share);
+        let share = share_cells(&share);
         let mut names: Vec<(String, String)> = b
             .lines
             .iter()
@@ -145,4 +145,81 @@ pub fn budget_records(budgets: &[LatencyBudget]) -> Records {
         }
     }
     out
+}
+
+/// The cells of a "share of period %" column: two decimals, a
+/// hundredth of a percent of the period being the finest share a budget
+/// is read to (4 us of a 40 ms period); a share that rounds below it is
+/// `< 0.01`, not `0.00`. The one formatter's rule ([`super::table::column`]) would give
+/// every cell of a column spanning 0.002 to 50 five decimals
+/// (`50.00000`), digits the quantity does not have.
+fn share_cells(values: &[Option<f64>]) -> Vec<String> {
+    values
+        .iter()
+        .map(|v| match v {
+            None => String::new(),
+            Some(v) if !v.is_finite() => "failed".into(),
+            Some(v) if *v == 0.0 => "0".into(),
+            Some(v) if v.abs() < 0.005 => "< 0.01".into(),
+            Some(v) => format!("{v:.2}"),
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::harness::budget::BudgetLine;
+
+    /// A 40 ms period: 20 ms of vision, a 180 us layer, a 2.28 us and an
+    /// 804 ns stage. Their shares, computed here: 50 %, 0.45 %, 0.0057 %,
+    /// 0.00201 %; the total 50.45849 %.
+    fn budget() -> LatencyBudget {
+        let line = |stage: &str, s: f64| BudgetLine {
+            stage: stage.into(),
+            unit: "u".into(),
+            typical_seconds: s,
+            worst_seconds: s,
+        };
+        let lines = vec![
+            line("sensor and vision", 0.02),
+            line("layer 1", 180e-6),
+            line("postcondition", 2.28e-6),
+            line("tiny", 804e-9),
+        ];
+        let total: f64 = lines.iter().map(|l| l.worst_seconds).sum();
+        LatencyBudget {
+            implementation: "part".into(),
+            chip_file: None,
+            deadline: 0.04,
+            lines,
+            total_typical: total,
+            total_worst: total,
+            slack_typical: 0.04 - total,
+            slack_worst: 0.04 - total,
+            fits: true,
+        }
+    }
+
+    fn share_column(md: &str) -> Vec<String> {
+        md.lines()
+            .filter(|l| l.starts_with("| ") && !l.starts_with("| stage"))
+            .map(|l| l.split('|').nth(5).unwrap_or("").trim().to_string())
+            .collect()
+    }
+
+    /// The shares to two decimals, the smallest as `< 0.01`; the broken
+    /// case, the one formatter's column of the same shares, fails.
+    #[test]
+    fn the_share_of_the_period_has_the_digits_a_budget_is_read_to() {
+        let md = to_markdown(&[budget()]);
+        let want = ["50.00", "0.45", "0.01", "< 0.01", "50.46", ""];
+        assert_eq!(share_column(&md), want, "{md}");
+        let shares: Vec<Option<f64>> = [50.0, 0.45, 0.0057, 0.00201, 50.45849]
+            .into_iter()
+            .map(Some)
+            .chain([None])
+            .collect();
+        assert_ne!(super::super::table::column(&shares), want);
+    }
 }
