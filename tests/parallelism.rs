@@ -99,18 +99,11 @@ fn drift_measurements_run_on_both_threads() {
 #[test]
 fn harness_instances_run_on_both_threads() {
     use anticipator::harness::{HarnessConfig, run};
-    use anticipator::motion::Scenario;
     let config = HarnessConfig {
         chips: vec![Path::new(env!("CARGO_MANIFEST_DIR")).join("chips/intel-80170nx.ron")],
-        loaded_chips: vec![],
-        scenarios: vec![Scenario::resolve("packaging").unwrap()],
-        network: default_model().unwrap().1,
-        period: None,
-        vision_latency: 0.02,
         seed: 4,
-        noise: None,
-        include_cubic_references: false,
         chips_sampled: 8,
+        ..packaging_config()
     };
     let two = tasks_per_thread("harness-two-", 2, || {
         run(&config).unwrap();
@@ -141,7 +134,6 @@ fn retraining_held_out_instances_run_on_both_threads() {
 #[test]
 fn sweep_points_run_on_both_threads() {
     use anticipator::harness::HarnessConfig;
-    use anticipator::motion::Scenario;
     use anticipator::studies::sweep::{SweepRange, run_sweep};
     let base = anticipator::hardware::chip_file::ChipFile::load(
         &Path::new(env!("CARGO_MANIFEST_DIR")).join("chips/ti-tms320c25.ron"),
@@ -149,15 +141,9 @@ fn sweep_points_run_on_both_threads() {
     .unwrap();
     let config = HarnessConfig {
         chips: vec![],
-        loaded_chips: vec![],
-        scenarios: vec![Scenario::resolve("packaging").unwrap()],
-        network: default_model().unwrap().1,
-        period: None,
-        vision_latency: 0.02,
         seed: 1,
-        noise: None,
-        include_cubic_references: false,
         chips_sampled: 1,
+        ..packaging_config()
     };
     let range = SweepRange::parse("formats.weight_frac_bits=3..15").unwrap();
     let sweep = |seen: &mut usize| {
@@ -205,4 +191,21 @@ fn measured_file_fits_run_on_both_threads() {
         fit(&file, &inputs).unwrap();
     });
     assert!(!spread_over(&one, 2), "one thread cannot spread: {one:?}");
+}
+
+/// The harness on the packaging scenario with the default model, no chip,
+/// no noise: what the tests above vary.
+fn packaging_config() -> anticipator::harness::HarnessConfig {
+    anticipator::harness::HarnessConfig {
+        chips: vec![],
+        loaded_chips: vec![],
+        scenarios: vec![anticipator::motion::Scenario::resolve("packaging").unwrap()],
+        network: default_model().unwrap().1,
+        period: None,
+        vision_latency: 0.02,
+        seed: 1,
+        noise: None,
+        include_cubic_references: false,
+        chips_sampled: 1,
+    }
 }

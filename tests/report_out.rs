@@ -927,29 +927,25 @@ fn section_titles(html: &str) -> Vec<String> {
         .collect()
 }
 
+/// `compare` of the C25 and the CNU, and the CNU's `budget` at 40 ms with
+/// 20 ms of vision: the pages the tests below save and print.
+const COMPARE_TWO: [&str; 4] = ["compare", "--chips", C25, CNU];
+const BUDGET_CNU: [&str; 7] = [
+    "budget",
+    "--chip",
+    CNU,
+    "--period",
+    "0.04",
+    "--vision-latency",
+    "0.02",
+];
+
 #[test]
 fn compare_and_budget_open_with_their_decision_and_fold_the_rest_after_a_break() {
     let dir = temp_dir();
     let (cmp, bud) = (dir.path().join("c"), dir.path().join("b"));
-    ok(&[
-        "compare",
-        "--chips",
-        C25,
-        CNU,
-        "--out",
-        cmp.to_str().unwrap(),
-    ]);
-    ok(&[
-        "budget",
-        "--chip",
-        CNU,
-        "--period",
-        "0.04",
-        "--vision-latency",
-        "0.02",
-        "--out",
-        bud.to_str().unwrap(),
-    ]);
+    ok(&[&COMPARE_TWO[..], &["--out", cmp.to_str().unwrap()]].concat());
+    ok(&[&BUDGET_CNU[..], &["--out", bud.to_str().unwrap()]].concat());
     let key = |front: &[String]| -> Vec<String> {
         front
             .iter()
@@ -1029,16 +1025,7 @@ fn printed_as_saved(printed: &str, saved: &str) -> Result<(), String> {
 fn compare_and_budget_print_what_their_saved_pages_show_in_its_order() {
     let dir = temp_dir();
     let (cmp, bud) = (dir.path().join("c"), dir.path().join("b"));
-    let compare = ["compare", "--chips", C25, CNU];
-    let budget = [
-        "budget",
-        "--chip",
-        CNU,
-        "--period",
-        "0.04",
-        "--vision-latency",
-        "0.02",
-    ];
+    let (compare, budget) = (COMPARE_TWO, BUDGET_CNU);
     let printed_c = stdout(&ok(&compare));
     let printed_b = stdout(&ok(&budget));
     ok(&[&compare[..], &["--out", cmp.to_str().unwrap()]].concat());
