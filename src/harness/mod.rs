@@ -898,6 +898,13 @@ pub fn default_chip_dir() -> PathBuf {
     if here.is_dir() {
         return here.to_path_buf();
     }
+    shipped_chip_dir()
+}
+
+/// The chip directory of the checkout the binary was built from: where
+/// [`default_chip_dir`] looks when the working directory has no `chips/`,
+/// and what a page names as `chips/`.
+pub fn shipped_chip_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("chips")
 }
 

@@ -3,34 +3,27 @@
 //! binary found its chip files there from elsewhere; never the absolute
 //! path of the machine's checkout (a path the user gave stays theirs).
 
-use std::path::{Path, PathBuf};
-
-/// The chip directory of the checkout the binary was built from (where
-/// [`crate::harness::default_chip_dir`] looks when the working directory
-/// has no `chips/`).
-fn shipped_chips() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("chips")
-}
+use std::path::Path;
 
 /// `path` as a page shows it ([`shown_in`] from the working directory).
 pub fn shown(path: &Path) -> String {
-    match std::env::current_dir() {
-        Ok(cwd) => shown_in(path, &cwd, &shipped_chips()),
-        Err(_) => shown_in(path, Path::new("/"), &shipped_chips()),
-    }
+    // Without a working directory (removed under the process) nothing is
+    // relative to it.
+    let cwd = std::env::current_dir().ok();
+    shown_in(path, cwd.as_deref(), &crate::harness::shipped_chip_dir())
 }
 
 /// `path` as seen from `cwd`: a relative path as given; an absolute one
-/// under `cwd` relative to it; one under `chips` (the shipped chip
+/// under `cwd` (if there is one) relative to it; one under `chips` (the shipped chip
 /// directory, where the binary looks when `cwd` has none) as
 /// `chips/NAME`. Any other absolute path is one the user named on the
 /// command line (a chip file in a folder of theirs) and is shown as they
 /// gave it: a chain of `..` up from the working directory reads worse.
-pub fn shown_in(path: &Path, cwd: &Path, chips: &Path) -> String {
+pub fn shown_in(path: &Path, cwd: Option<&Path>, chips: &Path) -> String {
     if path.is_relative() {
         return path.display().to_string();
     }
-    if let Ok(r) = path.strip_prefix(cwd) {
+    if let Some(r) = cwd.and_then(|c| path.strip_prefix(c).ok()) {
         return r.display().to_string();
     }
     if let Ok(r) = path.strip_prefix(chips) {
@@ -65,7 +58,7 @@ mod tests {
     #[test]
     fn a_page_names_no_absolute_path() {
         let chips = Path::new("/build/anticipator/chips");
-        let at = |p: &str, cwd: &str| shown_in(Path::new(p), Path::new(cwd), chips);
+        let at = |p: &str, cwd: &str| shown_in(Path::new(p), Some(Path::new(cwd)), chips);
         // Run from /tmp, the files found in the checkout's chips/.
         assert_eq!(
             at("/build/anticipator/chips/ti-tms320c25.ron", "/tmp"),
@@ -76,6 +69,16 @@ mod tests {
         assert_eq!(at("chips/x.ron", "/tmp"), "chips/x.ron");
         // Elsewhere: as the user named it.
         assert_eq!(at("/home/u/a/b.ron", "/home/u/c"), "/home/u/a/b.ron");
+        // No working directory: an absolute path outside the chips stays
+        // whole (it had been cut against "/" into "home/u/a/b.ron").
+        assert_eq!(
+            shown_in(Path::new("/home/u/a/b.ron"), None, chips),
+            "/home/u/a/b.ron"
+        );
+        assert_eq!(
+            shown_in(Path::new("/home/u/a/b.ron"), Some(Path::new("/")), chips),
+            "home/u/a/b.ron"
+        );
         // Broken case: the path as given is absolute.
         assert!(!at("/build/anticipator/chips/x.ron", "/tmp").starts_with('/'));
         assert_ne!(
