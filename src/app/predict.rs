@@ -102,36 +102,22 @@ pub fn bias_notes(
 /// measurements they predicted is in [`PredictOutcome::notes`].
 pub type Score = crate::motion::ErrorVsMeasured;
 
-/// How the paper's modules are normalised.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum RhoChoice {
-    /// These factors for every DOF.
-    Fixed(Rho),
-    /// Each DOF's factors from the leading samples
-    /// ([`MeasurementStream::auto_rho`]); the given factors where a quantity
-    /// does not move there.
-    Auto(Rho),
-    /// Fitted by the fitting protocol: the position factor of each DOF
-    /// group minimises the one-step error on the fitting data, the velocity
-    /// and acceleration factors come from its leading samples
-    /// ([`crate::harness::fit`]); these factors where nothing is fitted.
-    Fitted(Rho),
-}
+/// How the paper's modules are normalised: the report's choice
+/// ([`crate::harness::measured::RhoSpec`]: fixed, `--rho auto`, or fitted
+/// by the protocol), one type for both commands.
+pub use crate::harness::measured::RhoSpec as RhoChoice;
 
-impl RhoChoice {
-    /// The factors for `stream`.
-    pub fn table<R: std::io::Read>(&self, stream: &MeasurementStream<R>) -> RhoTable {
-        match *self {
-            RhoChoice::Fixed(r) | RhoChoice::Fitted(r) => RhoTable::uniform(stream.dofs().len(), r),
-            RhoChoice::Auto(r) => stream.auto_rho(r),
-        }
-    }
-
-    /// The model's factors this choice starts from.
-    fn given(&self) -> Rho {
-        match *self {
-            RhoChoice::Fixed(r) | RhoChoice::Auto(r) | RhoChoice::Fitted(r) => r,
-        }
+/// The factors `rho` gives before any fit: fixed ones for every DOF of
+/// `stream`, or from its leading samples with `--rho auto`; `None` when
+/// the protocol fits them.
+fn rho_before_fit<R: std::io::Read>(
+    rho: RhoChoice,
+    stream: &MeasurementStream<R>,
+) -> Option<RhoTable> {
+    match rho {
+        RhoChoice::Fixed(r) => Some(RhoTable::uniform(stream.dofs().len(), r)),
+        RhoChoice::Auto(r) => Some(stream.auto_rho(r)),
+        RhoChoice::Fitted(_) => None,
     }
 }
 
@@ -388,10 +374,7 @@ pub fn resolve_fit<R: std::io::Read>(
     use crate::harness::fit;
     let dofs = stream.dofs();
     let name = stream.source();
-    let rho_given = match job.rho {
-        RhoChoice::Fitted(_) => None,
-        _ => Some(job.rho.table(stream)),
-    };
+    let rho_given = rho_before_fit(job.rho, stream);
     let given = job.fit.resolved_given()?;
     let inputs = |on: String, scored: String, no_fit: bool| FitInputs {
         on,
@@ -579,7 +562,8 @@ pub fn run_stream_as<R: std::io::Read>(
     run_fitted(job, stream, out, format, fit)
 }
 
-/// [`run_stream_as`] with the parameters resolved.
+/// [`run_stream_as`] with the parameters resolved (the horizon checked
+/// by both callers, before the fit).
 fn run_fitted<R: std::io::Read>(
     job: &PredictJob,
     mut stream: MeasurementStream<R>,
@@ -587,7 +571,6 @@ fn run_fitted<R: std::io::Read>(
     format: StreamFormat,
     resolved: ResolvedFit,
 ) -> Result<PredictOutcome> {
-    check_horizon(job.horizon)?;
     let dofs = stream.dofs();
     let angles: Vec<usize> = (0..dofs.len())
         .filter(|&i| dofs.as_slice()[i].is_angle())

@@ -37,6 +37,15 @@ pub enum RhoSpec {
     Fitted(Rho),
 }
 
+impl RhoSpec {
+    /// The model's factors this choice starts from.
+    pub fn given(&self) -> Rho {
+        match *self {
+            RhoSpec::Fixed(r) | RhoSpec::Auto(r) | RhoSpec::Fitted(r) => r,
+        }
+    }
+}
+
 /// A validated run over a measured file.
 #[derive(Clone, Debug)]
 pub struct MeasuredConfig {

@@ -408,7 +408,6 @@ fn groups(dofs: DofSet) -> Vec<bool> {
 }
 
 /// Everything a fit needs besides the data.
-#[derive(Clone)]
 pub struct FitInputs<'a> {
     /// What the data are, for the page (`the first 50 % of FILE ...`).
     pub on: String,
@@ -444,14 +443,7 @@ pub fn fit(data: &MeasurementFile, inputs: &FitInputs) -> Result<Fit> {
 /// Every parameter as given or its default, no data read: what a run with
 /// nothing to fit on uses (`predict --no-fit`, which streams).
 pub fn as_given(dofs: DofSet, inputs: &FitInputs) -> Result<Fit> {
-    fit_with(
-        dofs,
-        None,
-        &FitInputs {
-            no_fit: true,
-            ..inputs.clone()
-        },
-    )
+    fit_with(dofs, None, inputs)
 }
 
 /// [`fit`] over `dofs`: fitted on `data` unless it is `None` or
@@ -688,6 +680,11 @@ fn fit_kalman<const N: usize>(
                 },
             ),
             (_, _, Some(file)) => {
+                let group: Vec<usize> = if angles {
+                    dofs.angles().collect()
+                } else {
+                    dofs.linear().collect()
+                };
                 let run = |p: KalmanParams| -> Result<(GroupRms, f64)> {
                     let mut t = KalmanTracker::<N>::new(p, file.dofs, file.period, 1)?
                         .with_angle_params(p)?;
@@ -698,14 +695,7 @@ fn fit_kalman<const N: usize>(
                         }
                         Some(v) => t.push(v),
                     })?;
-                    let idx: Vec<usize> = dofs
-                        .as_slice()
-                        .iter()
-                        .enumerate()
-                        .filter(|(_, d)| d.is_angle() == angles)
-                        .map(|(i, _)| i)
-                        .collect();
-                    Ok((r, t.innovation_scale(idx.into_iter()).0))
+                    Ok((r, t.innovation_scale(group.iter().copied()).0))
                 };
                 let unit = |ratio: f64| KalmanParams {
                     measurement_sigma: 1.0,
